@@ -1,0 +1,1 @@
+"""The "Clue Core": rule text, preprocessing, task split, validation, dispatch, shared landmarks."""

@@ -1,0 +1,169 @@
+"""The robotics competency library: typed models of ``data/competency.yaml``.
+
+YAML is loaded here and nowhere else (``yaml.safe_load``). Unknown keys are rejected with a
+"did you mean" hint and every error names the field path, e.g. ``robots.uav.tasks.takeoff.params``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import types
+import typing
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any, Literal
+
+import pydantic
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from multibot.core.errors import ConfigError
+
+DEFAULT_PATH = Path(str(resources.files("multibot") / "data" / "competency.yaml"))
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class ParamSpec(_Strict):
+    type: Literal["int", "float"]
+    unit: str | None = None
+    min: float | None = None
+    max: float | None = None
+    bounds: Literal["arena"] | None = None  # the arena's extent, less its margin
+    required: bool = True
+    description: str = ""
+
+    @model_validator(mode="after")
+    def _range_is_ordered(self) -> ParamSpec:
+        if self.min is not None and self.max is not None and self.min > self.max:
+            raise ValueError(f"min {self.min} is above max {self.max}")
+        return self
+
+
+class ExampleTask(_Strict):
+    robot: str
+    task: str
+    params: dict[str, float | int] = Field(default_factory=dict)
+
+
+class Example(_Strict):
+    command: str
+    tasks: list[ExampleTask]
+
+
+class TaskSpec(_Strict):
+    description: str
+    params: dict[str, ParamSpec] = Field(default_factory=dict)
+    examples: list[Example] = Field(default_factory=list)
+
+
+class RobotLimits(_Strict):
+    altitude_min: float | None = None  # [m]
+    altitude_max: float | None = None  # [m]
+    speed_max: float  # [m/s]
+    yaw_rate_max: float | None = None  # [rad/s]
+
+
+class RobotSpec(_Strict):
+    kind: Literal["aerial", "ground"]
+    description: str
+    aliases: list[str] = Field(default_factory=list)
+    limits: RobotLimits
+    tasks: dict[str, TaskSpec]
+
+
+class ArenaSpec(_Strict):
+    size: float = Field(gt=0)  # [m] side of the square, origin at the centre
+    margin: float = Field(default=0.0, ge=0)  # [m]
+
+    @property
+    def half_extent(self) -> float:
+        """Largest |x| or |y| a goal point may have [m]."""
+        return self.size / 2 - self.margin
+
+    def contains(self, x: float, y: float) -> bool:
+        h = self.half_extent
+        return -h <= x <= h and -h <= y <= h
+
+
+class SystemText(_Strict):
+    name: str
+    description: str
+    concluding: str
+
+
+class CompetencyLibrary(_Strict):
+    version: int
+    system: SystemText
+    arena: ArenaSpec
+    robots: dict[str, RobotSpec]
+
+    @model_validator(mode="after")
+    def _examples_use_known_tasks(self) -> CompetencyLibrary:
+        for rname, robot in self.robots.items():
+            for tname, task in robot.tasks.items():
+                for ex in task.examples:
+                    for code in ex.tasks:
+                        where = f"robots.{rname}.tasks.{tname}.examples"
+                        if code.robot not in self.robots:
+                            raise ValueError(f"{where}: unknown robot {code.robot!r}")
+                        if code.task not in self.robots[code.robot].tasks:
+                            raise ValueError(f"{where}: unknown task {code.task!r}")
+        return self
+
+    def task_spec(self, robot: str, task: str) -> TaskSpec | None:
+        spec = self.robots.get(robot)
+        return spec.tasks.get(task) if spec else None
+
+    def examples(self) -> list[Example]:
+        """Every example of the library, in file order."""
+        return [ex for r in self.robots.values() for t in r.tasks.values() for ex in t.examples]
+
+    def to_dict(self) -> dict[str, Any]:
+        return self.model_dump(mode="json", exclude_none=True)
+
+
+def _hint(loc: tuple[Any, ...]) -> str:
+    """A "did you mean" hint for an unknown key, from the allowed names at its level."""
+    model: Any = CompetencyLibrary
+    for part in loc[:-1]:
+        if isinstance(model, type) and issubclass(model, BaseModel):
+            model = model.model_fields[str(part)].annotation
+        else:  # a dict[str, Model] level: the key is free, step into the value type
+            model = typing.get_args(model)[-1]
+        while typing.get_origin(model) in (typing.Union, types.UnionType):
+            model = next(a for a in typing.get_args(model) if a is not type(None))
+    if not (isinstance(model, type) and issubclass(model, BaseModel)):
+        return ""
+    close = difflib.get_close_matches(str(loc[-1]), list(model.model_fields), n=1, cutoff=0.5)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def parse_library(data: Any, source: str = "<data>") -> CompetencyLibrary:
+    try:
+        return CompetencyLibrary.model_validate(data)
+    except pydantic.ValidationError as exc:
+        lines = []
+        for err in exc.errors():
+            path = ".".join(str(p) for p in err["loc"]) or "<root>"
+            hint = _hint(err["loc"]) if err["type"] == "extra_forbidden" else ""
+            lines.append(f"{path}: {err['msg']}{hint}")
+        raise ConfigError(f"{source}: invalid competency library:\n  " + "\n  ".join(lines)) from None
+
+
+def load_library(path: str | Path | None = None) -> CompetencyLibrary:
+    """Load and validate a competency library file (the packaged one by default)."""
+    path = Path(path) if path else DEFAULT_PATH
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError(f"{path}: cannot read competency library: {exc}") from None
+    return parse_library(data, str(path))
+
+
+@cache
+def default_library() -> CompetencyLibrary:
+    return load_library()

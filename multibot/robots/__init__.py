@@ -1,0 +1,1 @@
+"""The "Layer of Robot Control": basic control, missions, planning, mapping, perception."""

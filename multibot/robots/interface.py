@@ -1,0 +1,203 @@
+"""The seam between the robot layer and whatever moves the robots (simulator, ROS, MAVLink).
+
+Commands go in, sensor messages come out: the same messages a real robot's driver publishes.
+The robot layer sees only these types, so it cannot tell the built-in simulator from hardware,
+and an adapter in another process can sit behind the same seam (STYLE.md §2, §6).
+
+Frames: arena frame, metres, origin at the arena's centre, x east, y north, z up; yaw [rad]
+counter-clockwise from +x. Body frame: x forward, y left, z up. Times are seconds on ``Clock``.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from enum import Enum
+
+import numpy as np
+
+
+# --------------------------------------------------------------------------- messages
+@dataclass(frozen=True, slots=True)
+class Pose:
+    x: float  # [m]
+    y: float  # [m]
+    z: float = 0.0  # [m]
+    roll: float = 0.0  # [rad]
+    pitch: float = 0.0  # [rad]
+    yaw: float = 0.0  # [rad]
+
+
+@dataclass(frozen=True, slots=True)
+class Twist:
+    """Velocity: linear in the arena frame for the UAV, in the body frame for the UGV."""
+
+    vx: float = 0.0  # [m/s]
+    vy: float = 0.0  # [m/s]
+    vz: float = 0.0  # [m/s]
+    wz: float = 0.0  # [rad/s]
+
+
+@dataclass(frozen=True, slots=True)
+class Odometry:
+    """A pose estimate: the UAV's state estimate, or the UGV's wheel odometry (which drifts)."""
+
+    stamp: float  # [s]
+    pose: Pose
+    twist: Twist
+
+
+@dataclass(frozen=True, slots=True)
+class Imu:
+    stamp: float  # [s]
+    angular_velocity: tuple[float, float, float]  # [rad/s] body frame
+    linear_acceleration: tuple[float, float, float]  # [m/s^2] body frame, gravity included
+
+
+@dataclass(frozen=True, slots=True)
+class LaserScan:
+    """A planar scan in the sensor (= body) frame; beam i points at angle_min + i*angle_increment."""
+
+    stamp: float  # [s]
+    angle_min: float  # [rad]
+    angle_increment: float  # [rad]
+    range_min: float  # [m]
+    range_max: float  # [m]
+    ranges: np.ndarray  # [m] float32, shape (n,); range_max + 1 or inf where nothing was hit
+
+
+@dataclass(frozen=True, slots=True)
+class CameraInfo:
+    """Pinhole intrinsics and where the camera sits on the body."""
+
+    width: int  # [px]
+    height: int  # [px]
+    fx: float  # [px]
+    fy: float  # [px]
+    cx: float  # [px]
+    cy: float  # [px]
+    # camera-to-body rotation (3x3, row-major) and offset [m]; camera axes: x right, y down,
+    # z along the optical axis (OpenCV convention)
+    rotation_body: tuple[float, ...] = (1, 0, 0, 0, 1, 0, 0, 0, 1)
+    offset_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True, slots=True)
+class CameraImage:
+    stamp: float  # [s]
+    image: np.ndarray  # uint8 (h, w, 3), BGR as OpenCV
+    info: CameraInfo
+    pose: Pose  # the robot's estimated pose when the frame was taken
+
+
+class FlightMode(str, Enum):
+    LANDED = "landed"
+    TAKING_OFF = "taking_off"
+    FLYING = "flying"
+    LANDING = "landing"
+
+
+@dataclass(frozen=True, slots=True)
+class RobotStatus:
+    stamp: float  # [s]
+    armed: bool = True
+    mode: FlightMode | None = None  # UAV only
+    battery: float = 1.0  # fraction of full
+    collision: bool = False  # UGV: touching an obstacle or a wall now
+    collisions: int = 0  # collision events since start
+    extra: dict[str, float] = field(default_factory=dict)
+
+
+# --------------------------------------------------------------------------- drivers
+class Clock(ABC):
+    """Time of the robot world. The simulator's clock advances the world when slept on."""
+
+    @abstractmethod
+    def now(self) -> float:
+        """Current time [s]."""
+
+    @abstractmethod
+    def sleep(self, duration: float) -> None:
+        """Let ``duration`` seconds pass (simulated or real)."""
+
+
+class UavDriver(ABC):
+    """Basic control of a quadrotor, as PX4 offers it (offboard setpoints)."""
+
+    name: str = "uav"
+
+    @abstractmethod
+    def arm(self) -> None: ...
+
+    @abstractmethod
+    def disarm(self) -> None: ...
+
+    @abstractmethod
+    def takeoff(self, altitude: float) -> None:
+        """Climb vertically to ``altitude`` [m] and hold. Returns at once."""
+
+    @abstractmethod
+    def land(self) -> None:
+        """Descend and disarm on touchdown. Returns at once."""
+
+    @abstractmethod
+    def set_position(self, x: float, y: float, z: float, yaw: float | None = None) -> None:
+        """Position setpoint in the arena frame [m], [rad]; ``None`` keeps the heading."""
+
+    @abstractmethod
+    def set_velocity(self, vx: float, vy: float, vz: float, yaw_rate: float = 0.0) -> None:
+        """Velocity setpoint in the arena frame [m/s], [rad/s]."""
+
+    @abstractmethod
+    def hold(self) -> None:
+        """Hold the current position (brake)."""
+
+    @abstractmethod
+    def odometry(self) -> Odometry: ...
+
+    @abstractmethod
+    def imu(self) -> Imu: ...
+
+    @abstractmethod
+    def status(self) -> RobotStatus: ...
+
+    @abstractmethod
+    def camera(self) -> CameraImage | None:
+        """The latest downward camera frame, or None before the first."""
+
+
+class UgvDriver(ABC):
+    """Basic control of a differential-drive ground vehicle."""
+
+    name: str = "ugv"
+
+    @abstractmethod
+    def cmd_vel(self, linear: float, angular: float) -> None:
+        """Body-frame velocity command [m/s], [rad/s]; held until the next one."""
+
+    @abstractmethod
+    def stop(self) -> None: ...
+
+    @abstractmethod
+    def odometry(self) -> Odometry:
+        """Wheel odometry: starts at the true start pose, drifts with distance."""
+
+    @abstractmethod
+    def scan(self) -> LaserScan | None:
+        """The latest LiDAR scan, or None before the first."""
+
+    @abstractmethod
+    def status(self) -> RobotStatus: ...
+
+    @abstractmethod
+    def camera(self) -> CameraImage | None:
+        """The latest front camera frame, or None before the first."""
+
+
+@dataclass
+class RobotTeam:
+    """What a backend hands the robot layer: a clock and a driver per robot name."""
+
+    clock: Clock
+    uav: UavDriver
+    ugv: UgvDriver

@@ -1,0 +1,1 @@
+"""The built-in simulator: arena, quadrotor, differential-drive UGV, LiDAR and cameras."""
