@@ -1,0 +1,1 @@
+"""Command understanding: sentence encoder, datasets, the tuned parser backend, benchmarks."""
