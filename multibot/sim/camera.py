@@ -1,0 +1,232 @@
+"""Pinhole cameras over the arena: the UAV's downward camera and the UGV's front camera.
+
+Rendering is vectorised (OpenCV), never per pixel in Python:
+
+1. the floor (texture, grid, stickers; ``floor.py``) is the plane z = 0, so its image is one
+   homography of a pre-rendered floor texture: ``H = K [r1 r2 t] A^-1`` (Hartley & Zisserman,
+   *Multiple View Geometry*, §8.1.1), applied with ``cv2.warpPerspective``; the texture level is
+   picked from a mipmap pyramid by the ground sample distance, so stickers stay crisp and
+   unaliased from 1 m to 10 m altitude;
+2. above the horizon (front camera) the sky is filled;
+3. boxes and walls are drawn face by face (painter's order, far to near, back faces culled,
+   faces clipped at the near plane) with ``cv2.fillConvexPoly``.
+
+Camera conventions follow ``CameraInfo`` (multibot/robots/interface.py): camera x right, y down,
+z along the optical axis; ``rotation_body`` maps camera axes into the body frame. The default
+downward camera is 640 x 480 px with a 90 deg horizontal field of view (fx = fy = 320 px, 73.7 deg
+vertical), mounted at the body origin looking along body -z, with the image's up = body forward.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import cv2
+import numpy as np
+
+from multibot.robots.interface import CameraInfo, Pose
+from multibot.sim.floor import floor_level, floor_pyramid
+from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
+
+DOWNWARD_ROTATION = (0, -1, 0, -1, 0, 0, 0, 0, -1)  # cam x = body -y, cam y = body -x, z = -z
+FRONT_ROTATION = (0, 0, 1, -1, 0, 0, 0, -1, 0)  # cam x = body -y, cam y = body -z, z = body x
+SKY = (235, 206, 170)  # BGR
+BOX_TOP = (70, 120, 185)
+WALL_TOP = (150, 150, 150)
+NEAR = 0.05  # [m] near clipping plane
+
+
+def default_camera_info(width: int = 640, height: int = 480, hfov_deg: float = 90.0
+                        ) -> CameraInfo:
+    """The UAV's downward camera: ``width`` x ``height`` px, ``hfov_deg`` horizontal FOV."""
+    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
+    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
+                      DOWNWARD_ROTATION, (0.0, 0.0, 0.0))
+
+
+def front_camera_info(width: int = 320, height: int = 240, hfov_deg: float = 90.0) -> CameraInfo:
+    """The UGV's front camera: forward-looking, 0.2 m ahead of and 0.3 m above the body origin."""
+    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
+    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
+                      FRONT_ROTATION, (0.2, 0.0, 0.3))
+
+
+def rotation_world_body(pose: Pose) -> np.ndarray:
+    """Body-to-arena rotation from roll, pitch, yaw (Z-Y-X Euler angles) [rad]."""
+    cr, sr = math.cos(pose.roll), math.sin(pose.roll)
+    cp, sp = math.cos(pose.pitch), math.sin(pose.pitch)
+    cy, sy = math.cos(pose.yaw), math.sin(pose.yaw)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def camera_pose(pose: Pose, info: CameraInfo) -> tuple[np.ndarray, np.ndarray]:
+    """The camera's rotation ``R_wc`` (camera axes in the arena frame) and position [m]."""
+    r_wb = rotation_world_body(pose)
+    r_bc = np.asarray(info.rotation_body, float).reshape(3, 3)
+    t_wc = np.array([pose.x, pose.y, pose.z]) + r_wb @ np.asarray(info.offset_body, float)
+    return r_wb @ r_bc, t_wc
+
+
+def intrinsics(info: CameraInfo) -> np.ndarray:
+    return np.array([[info.fx, 0.0, info.cx], [0.0, info.fy, info.cy], [0.0, 0.0, 1.0]])
+
+
+def project(points: np.ndarray, pose: Pose, info: CameraInfo) -> tuple[np.ndarray, np.ndarray]:
+    """Arena points (n, 3) [m] -> pixels (n, 2) and depth (n,) [m] (negative: behind)."""
+    r_wc, t_wc = camera_pose(pose, info)
+    cam = (np.asarray(points, float) - t_wc) @ r_wc
+    z = cam[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        uv = np.stack([info.fx * cam[:, 0] / z + info.cx, info.fy * cam[:, 1] / z + info.cy], 1)
+    return uv, z
+
+
+# --------------------------------------------------------------------------- geometry helpers
+def _clip_poly(poly: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
+    """Sutherland-Hodgman: keep the part of a convex polygon where ``poly @ normal >= offset``."""
+    d = poly @ normal - offset
+    if (d >= 0).all():
+        return poly
+    if (d < 0).all():
+        return poly[:0]
+    out = []
+    n = len(poly)
+    for i in range(n):
+        j = (i + 1) % n
+        if d[i] >= 0:
+            out.append(poly[i])
+        if (d[i] >= 0) != (d[j] >= 0):
+            t = d[i] / (d[i] - d[j])
+            out.append(poly[i] + t * (poly[j] - poly[i]))
+    return np.array(out)
+
+
+_FACES = ((4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7))
+_SHADE = (1.0, 0.62, 0.75, 0.55, 0.85)  # top, then the four sides
+
+
+def _box_vertices(box: Box) -> np.ndarray:
+    base = box.corners()
+    lo = np.column_stack([base, np.zeros(4)])
+    hi = np.column_stack([base, np.full(4, box.height)])
+    return np.vstack([lo, hi])
+
+
+def wall_boxes(world: WorldSpec, thickness: float = 0.2) -> tuple[Box, ...]:
+    """The four arena walls as boxes just outside the floor."""
+    h, t, s, z = world.half, thickness, world.size + 2 * thickness, WALL_HEIGHT
+    return (Box(0.0, h + t / 2, s, t, 0.0, z), Box(0.0, -h - t / 2, s, t, 0.0, z),
+            Box(h + t / 2, 0.0, t, s, 0.0, z), Box(-h - t / 2, 0.0, t, s, 0.0, z))
+
+
+def _draw_boxes(img: np.ndarray, boxes: Iterable[tuple[Box, tuple[int, int, int]]],
+                r_wc: np.ndarray, t_wc: np.ndarray, info: CameraInfo) -> None:
+    k = intrinsics(info)
+    items = []
+    for box, colour in boxes:
+        verts = _box_vertices(box)
+        cam = (verts - t_wc) @ r_wc
+        if (cam[:, 2] < NEAR).all():
+            continue
+        uvz = cam @ k.T
+        zs = np.where(cam[:, 2] > NEAR, cam[:, 2], NEAR)
+        uv = uvz[:, :2] / zs[:, None]
+        if (uv[:, 0] < -info.width).all() or (uv[:, 0] > 2 * info.width).all() or \
+                (uv[:, 1] < -info.height).all() or (uv[:, 1] > 2 * info.height).all():
+            if (cam[:, 2] > NEAR).all():
+                continue
+        dist = float(np.linalg.norm(np.array([box.x, box.y, box.height / 2]) - t_wc))
+        items.append((dist, box, colour, verts, cam))
+    items.sort(key=lambda item: -item[0])
+    z_axis = np.array([0.0, 0.0, 1.0])
+    for _, _box, colour, verts, cam in items:
+        for face, shade in zip(_FACES, _SHADE, strict=True):
+            pts = verts[list(face)]
+            normal = np.cross(pts[1] - pts[0], pts[2] - pts[0])
+            if np.dot(normal, pts[0] - t_wc) >= 0:  # back face
+                continue
+            poly = _clip_poly(cam[list(face)], z_axis, NEAR)
+            if len(poly) < 3:
+                continue
+            pix = (poly @ k.T)[:, :2] / poly[:, 2:3]
+            pix = np.clip(pix, -4 * info.width, 5 * info.width)
+            col = tuple(int(c * shade) for c in colour)
+            cv2.fillConvexPoly(img, np.round(pix * 16).astype(np.int32), col, cv2.LINE_AA, 4)
+
+
+def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
+    """Paint pixels whose ray points above the horizon (ray z >= 0) with the sky colour."""
+    kinv = np.linalg.inv(intrinsics(info))
+    a, b, c = r_wc[2] @ kinv  # ray_z(u, v) = a u + b v + c
+    w, h = info.width, info.height
+    rect = np.array([[0, 0], [w, 0], [w, h], [0, h]], float) - 0.5
+    # sky where a u + b v + c >= -eps  <=>  (-a, -b) . (u, v) <= c + eps
+    sky = _clip_poly(rect, np.array([a, b]), -c - 1e-9)
+    if len(sky) >= 3:
+        cv2.fillConvexPoly(img, np.round(sky * 16).astype(np.int32), SKY, cv2.LINE_AA, 4)
+
+
+def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
+           extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
+           noise: float = 0.0, blur: float = 0.0,
+           rng: np.random.Generator | None = None) -> np.ndarray:
+    """The image (h, w, 3) BGR uint8 that a camera at robot ``pose`` sees (true pose).
+
+    ``extra_boxes``: moving objects (e.g. the UGV) as (box, colour). ``noise``: std of additive
+    Gaussian pixel noise [grey levels] drawn from ``rng``; ``blur``: Gaussian blur sigma [px].
+    """
+    r_wc, t_wc = camera_pose(pose, info)
+    k = intrinsics(info)
+    r_cw = r_wc.T
+    ext = np.column_stack([r_cw[:, 0], r_cw[:, 1], -r_cw @ t_wc])
+    # ground sample distance at the image centre picks the texture level
+    ray = r_wc[:, 2]
+    depth = t_wc[2] / max(-ray[2], 1e-3) if t_wc[2] > 0 else 1.0
+    gsd = max(depth, 0.05) / info.fx * max(1.0, 1.0 / max(-ray[2], 0.2))
+    pyramid = floor_pyramid(world)
+    level = floor_level(pyramid, gsd)
+    texture, tex_from_world = level.image, level.tex_from_world
+    m = k @ ext @ np.linalg.inv(tex_from_world)
+    img = cv2.warpPerspective(texture, m, (info.width, info.height), flags=cv2.INTER_LINEAR,
+                              borderMode=cv2.BORDER_CONSTANT, borderValue=level.outside)
+    _fill_sky(img, r_wc, info)
+    boxes = [(b, BOX_TOP) for b in world.obstacles] + [(b, WALL_TOP) for b in wall_boxes(world)]
+    _draw_boxes(img, [*boxes, *extra_boxes], r_wc, t_wc, info)
+    if blur > 0:
+        img = cv2.GaussianBlur(img, (0, 0), blur)
+    if noise > 0:
+        gen = rng if rng is not None else np.random.default_rng(0)
+        img = add_noise(img, noise, gen)
+    return img
+
+
+def render_downward(world: WorldSpec, pose: Pose, info: CameraInfo | None = None, *,
+                    extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
+                    noise: float = 0.0, blur: float = 0.0,
+                    rng: np.random.Generator | None = None) -> np.ndarray:
+    """What the UAV's downward camera sees from the true ``pose`` (a pure function)."""
+    return render(world, pose, info or default_camera_info(), extra_boxes=extra_boxes,
+                  noise=noise, blur=blur, rng=rng)
+
+
+_NOISE_BANK: dict[tuple[int, int, float], list[tuple[np.ndarray, np.ndarray]]] = {}
+
+
+def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
+    """Additive Gaussian noise, saturating; frames draw from a bank of 8 noise fields so that a
+    frame costs two saturating adds, not a fresh Gaussian field per pixel."""
+    key = (img.shape[0], img.shape[1], float(sigma))
+    bank = _NOISE_BANK.get(key)
+    if bank is None:
+        gen = np.random.default_rng(12345)
+        bank = []
+        for _ in range(8):
+            field = gen.normal(0.0, sigma, img.shape)
+            bank.append((np.clip(field, 0, 255).astype(np.uint8),
+                         np.clip(-field, 0, 255).astype(np.uint8)))
+        _NOISE_BANK[key] = bank
+    pos, neg = bank[int(rng.integers(len(bank)))]
+    return cv2.subtract(cv2.add(img, pos), neg)

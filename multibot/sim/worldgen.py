@@ -1,0 +1,140 @@
+"""Seeded world generation: always solvable arenas (rejection sampling + grid flood fill).
+
+The same seed gives the same world, byte for byte (one ``numpy.random.Generator`` seeded from
+it, values rounded to millimetres and milliradians). A generated world is solvable:
+
+* the start poses are free, with a clear disc around them;
+* every sticker lies on the open floor, not under or inside a box, not overlapping another
+  sticker, at least ``wall_margin`` from the walls;
+* every sticker is reachable by the UGV: its centre lies in the connected component of the UGV
+  start on the free grid, where the grid is the floor minus boxes and walls inflated by the
+  UGV's footprint radius (a 4-connected flood fill, ``scipy.ndimage.label``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from multibot.sim.stickers import DIGITS, STICKER_SIZE
+from multibot.sim.world import Box, Landmark, RobotStart, WorldSpec
+
+UGV_RADIUS = 0.35  # [m] footprint radius used for the reachability check
+GRID = 0.1  # [m] cell size of the reachability grid
+START_CLEARANCE = 1.6  # [m] no box within this distance of a start pose
+STICKER_GAP = 0.5  # [m] free floor between two stickers
+BOX_STICKER_GAP = 0.3  # [m] free floor between a sticker and a box
+
+
+def _r(value: float, digits: int = 3) -> float:
+    return float(round(float(value), digits))
+
+
+def _starts(rng: np.random.Generator, half: float) -> tuple[RobotStart, ...]:
+    """UGV and UAV pad in a random corner, facing the centre."""
+    sx, sy = rng.choice([-1.0, 1.0], size=2)
+    off = min(2.0, half * 0.3)
+    ux, uy = sx * (half - off), sy * (half - off)
+    yaw = _r(math.atan2(-sy, -sx), 4)
+    ugv = RobotStart("ugv", _r(ux), _r(uy), yaw)
+    uav = RobotStart("uav", _r(ux), _r(uy - sy * 1.2), yaw)
+    return (uav, ugv)
+
+
+def free_grid(world: WorldSpec, radius: float = UGV_RADIUS, cell: float = GRID) -> np.ndarray:
+    """Boolean grid [row=y index from south, col=x index from west]: True where a disc of
+    ``radius`` fits without touching a box or a wall."""
+    n = int(round(world.size / cell))
+    centres = -world.half + (np.arange(n) + 0.5) * cell
+    xx, yy = np.meshgrid(centres, centres)
+    free = (np.abs(xx) < world.half - radius) & (np.abs(yy) < world.half - radius)
+    for box in world.obstacles:
+        near = (np.abs(xx - box.x) < box.radius + radius + cell) & \
+               (np.abs(yy - box.y) < box.radius + radius + cell)
+        if near.any():
+            free[near] &= box.distance(xx[near], yy[near]) > radius
+    return free
+
+
+def reachable(world: WorldSpec, points: list[tuple[float, float]],
+              radius: float = UGV_RADIUS) -> list[bool]:
+    """Whether the UGV (a disc of ``radius``) can drive from its start to each point."""
+    free = free_grid(world, radius)
+    labels, _ = ndimage.label(free)
+    n = free.shape[0]
+
+    def cell(x: float, y: float) -> tuple[int, int]:
+        i = min(n - 1, max(0, int((y + world.half) / GRID)))
+        j = min(n - 1, max(0, int((x + world.half) / GRID)))
+        return i, j
+
+    start = world.start("ugv")
+    home = labels[cell(start.x, start.y)]
+    if home == 0:
+        return [False] * len(points)
+    return [bool(labels[cell(x, y)] == home) for x, y in points]
+
+
+def _place_boxes(rng: np.random.Generator, half: float, starts: tuple[RobotStart, ...],
+                 count: int) -> list[Box]:
+    boxes: list[Box] = []
+    tries = 0
+    while len(boxes) < count and tries < 500:
+        tries += 1
+        w, h = rng.uniform(0.8, 3.2), rng.uniform(0.8, 2.4)
+        lim = half - 1.5
+        box = Box(_r(rng.uniform(-lim, lim)), _r(rng.uniform(-lim, lim)), _r(w), _r(h),
+                  _r(rng.uniform(-math.pi, math.pi), 4), _r(rng.uniform(0.5, 1.5), 2))
+        if any(box.distance(s.x, s.y) < START_CLEARANCE for s in starts):
+            continue
+        if any(math.hypot(box.x - o.x, box.y - o.y) < 0.5 * (box.radius + o.radius) + 0.8
+               for o in boxes):
+            continue
+        boxes.append(box)
+    return boxes
+
+
+def _place_stickers(rng: np.random.Generator, world: WorldSpec,
+                    wall_margin: float) -> list[Landmark] | None:
+    half = world.half
+    reach_r = STICKER_SIZE * math.sqrt(0.5)  # circumscribed radius of a sticker
+    lim = half - wall_margin - reach_r
+    marks: list[Landmark] = []
+    for number in DIGITS:
+        for _ in range(300):
+            x, y = _r(rng.uniform(-lim, lim)), _r(rng.uniform(-lim, lim))
+            yaw = _r(rng.uniform(-math.pi, math.pi), 4)
+            if any(b.distance(x, y) < reach_r + BOX_STICKER_GAP for b in world.obstacles):
+                continue
+            if any(math.hypot(x - m.x, y - m.y) < 2 * reach_r + STICKER_GAP for m in marks):
+                continue
+            if any(math.hypot(x - s.x, y - s.y) < 1.2 for s in world.robots):
+                continue
+            marks.append(Landmark(number, x, y, yaw))
+            break
+        else:
+            return None
+    return marks
+
+
+def generate(seed: int, *, size: float = 20.0, obstacles: tuple[int, int] = (6, 10),
+             wall_margin: float = 0.5) -> WorldSpec:
+    """A solvable random world from ``seed``: ``obstacles`` = (min, max) box count."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    rng = np.random.default_rng(int(seed))
+    half = size / 2
+    for _ in range(50):
+        starts = _starts(rng, half)
+        count = int(rng.integers(obstacles[0], obstacles[1] + 1))
+        boxes = _place_boxes(rng, half, starts, count)
+        base = WorldSpec(size, tuple(boxes), (), starts, int(seed))
+        marks = _place_stickers(rng, base, wall_margin)
+        if marks is None:
+            continue
+        if not all(reachable(base, [(m.x, m.y) for m in marks])):
+            continue
+        return WorldSpec(size, tuple(boxes), tuple(marks), starts, int(seed))
+    raise RuntimeError(f"no solvable world found for seed {seed} after 50 tries")
