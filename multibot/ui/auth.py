@@ -12,8 +12,8 @@ query parameter (a cookie alone is not enough: it would let a foreign page's for
 from __future__ import annotations
 
 import hmac
-import json
 import ipaddress
+import json
 import secrets
 from collections.abc import Awaitable, Callable
 from http.cookies import SimpleCookie
