@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -104,15 +106,8 @@ def _clip_poly(poly: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarra
     return np.array(out)
 
 
-_FACES = ((4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7))
-_SHADE = (1.0, 0.62, 0.75, 0.55, 0.85)  # top, then the four sides
-
-
-def _box_vertices(box: Box) -> np.ndarray:
-    base = box.corners()
-    lo = np.column_stack([base, np.zeros(4)])
-    hi = np.column_stack([base, np.full(4, box.height)])
-    return np.vstack([lo, hi])
+_FACES = np.array([(4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)])
+_SHADE = np.array([1.0, 0.62, 0.75, 0.55, 0.85])  # top, then the four sides
 
 
 def wall_boxes(world: WorldSpec, thickness: float = 0.2) -> tuple[Box, ...]:
@@ -122,39 +117,80 @@ def wall_boxes(world: WorldSpec, thickness: float = 0.2) -> tuple[Box, ...]:
             Box(h + t / 2, 0.0, t, s, 0.0, z), Box(-h - t / 2, 0.0, t, s, 0.0, z))
 
 
-def _draw_boxes(img: np.ndarray, boxes: Iterable[tuple[Box, tuple[int, int, int]]],
-                r_wc: np.ndarray, t_wc: np.ndarray, info: CameraInfo) -> None:
+@dataclass(frozen=True)
+class BoxSet:
+    """Boxes as face arrays, ready for vectorised projection."""
+
+    faces: np.ndarray  # (n, 5, 4, 3) [m] top and four sides, outward winding
+    normals: np.ndarray  # (n, 5, 3) outward face normals
+    centres: np.ndarray  # (n, 3) [m]
+    colours: np.ndarray  # (n, 5, 3) BGR per face, shaded
+
+
+def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
+    faces, colours, centres = [], [], []
+    for box, colour in items:
+        base = box.corners()
+        verts = np.vstack([np.column_stack([base, np.zeros(4)]),
+                           np.column_stack([base, np.full(4, box.height)])])
+        faces.append(verts[_FACES])
+        colours.append(np.outer(_SHADE, colour))
+        centres.append((box.x, box.y, box.height / 2))
+    if not faces:
+        empty = np.zeros((0, 5, 3))
+        return BoxSet(np.zeros((0, 5, 4, 3)), empty, np.zeros((0, 3)), empty)
+    f = np.array(faces)
+    normals = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])
+    return BoxSet(f, normals, np.array(centres, float), np.array(colours))
+
+
+@lru_cache(maxsize=8)
+def world_boxes(world: WorldSpec) -> BoxSet:
+    """The obstacles and the walls of ``world`` (cached per world)."""
+    return box_set([(b, BOX_TOP) for b in world.obstacles] +
+                   [(b, WALL_TOP) for b in wall_boxes(world)])
+
+
+def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.ndarray,
+                info: CameraInfo) -> None:
+    """Painter's algorithm over box faces: cull back faces and boxes outside the view, project
+    all vertices in one product, clip at the near plane only the faces that cross it."""
+    sets = [b for b in sets if len(b.faces)]
+    if not sets:
+        return
+    faces = np.concatenate([b.faces for b in sets]) if len(sets) > 1 else sets[0].faces
+    normals = np.concatenate([b.normals for b in sets]) if len(sets) > 1 else sets[0].normals
+    centres = np.concatenate([b.centres for b in sets]) if len(sets) > 1 else sets[0].centres
+    colours = np.concatenate([b.colours for b in sets]) if len(sets) > 1 else sets[0].colours
     k = intrinsics(info)
-    items = []
-    for box, colour in boxes:
-        verts = _box_vertices(box)
-        cam = (verts - t_wc) @ r_wc
-        if (cam[:, 2] < NEAR).all():
-            continue
-        uvz = cam @ k.T
-        zs = np.where(cam[:, 2] > NEAR, cam[:, 2], NEAR)
-        uv = uvz[:, :2] / zs[:, None]
-        if (uv[:, 0] < -info.width).all() or (uv[:, 0] > 2 * info.width).all() or \
-                (uv[:, 1] < -info.height).all() or (uv[:, 1] > 2 * info.height).all():
-            if (cam[:, 2] > NEAR).all():
-                continue
-        dist = float(np.linalg.norm(np.array([box.x, box.y, box.height / 2]) - t_wc))
-        items.append((dist, box, colour, verts, cam))
-    items.sort(key=lambda item: -item[0])
+    cam = (faces - t_wc) @ r_wc  # (n, 5, 4, 3) camera coordinates
+    visible = np.einsum("nfk,nfk->nf", normals, faces[:, :, 0] - t_wc) < 0
+    z = cam[..., 2]
+    front = z > NEAR
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zs = np.where(front, z, NEAR)
+        u = info.fx * cam[..., 0] / zs + info.cx
+        v = info.fy * cam[..., 1] / zs + info.cy
+    all_front = front.all(axis=(1, 2))
+    out = all_front & ((u.max(axis=(1, 2)) < -1) | (u.min(axis=(1, 2)) > info.width) |
+                       (v.max(axis=(1, 2)) < -1) | (v.min(axis=(1, 2)) > info.height))
+    keep = visible & ~out[:, None] & front.any(axis=2)
+    dist = np.linalg.norm(centres - t_wc, axis=1)
+    uv16 = np.round(np.stack([u, v], -1).clip(-8 * info.width, 8 * info.width) * 16)
+    uv16 = uv16.astype(np.int32)
     z_axis = np.array([0.0, 0.0, 1.0])
-    for _, _box, colour, verts, cam in items:
-        for face, shade in zip(_FACES, _SHADE, strict=True):
-            pts = verts[list(face)]
-            normal = np.cross(pts[1] - pts[0], pts[2] - pts[0])
-            if np.dot(normal, pts[0] - t_wc) >= 0:  # back face
-                continue
-            poly = _clip_poly(cam[list(face)], z_axis, NEAR)
-            if len(poly) < 3:
-                continue
-            pix = (poly @ k.T)[:, :2] / poly[:, 2:3]
-            pix = np.clip(pix, -4 * info.width, 5 * info.width)
-            col = tuple(int(c * shade) for c in colour)
-            cv2.fillConvexPoly(img, np.round(pix * 16).astype(np.int32), col, cv2.LINE_AA, 4)
+    for i in np.argsort(-dist, kind="stable"):
+        for f in np.flatnonzero(keep[i]):
+            col = tuple(int(c) for c in colours[i, f])
+            if front[i, f].all():
+                pts = uv16[i, f]
+            else:
+                poly = _clip_poly(cam[i, f], z_axis, NEAR)
+                if len(poly) < 3:
+                    continue
+                pix = (poly @ k.T)[:, :2] / poly[:, 2:3]
+                pts = np.round(pix.clip(-8 * info.width, 8 * info.width) * 16).astype(np.int32)
+            cv2.fillConvexPoly(img, pts, col, cv2.LINE_AA, 4)
 
 
 def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
@@ -193,8 +229,9 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     img = cv2.warpPerspective(texture, m, (info.width, info.height), flags=cv2.INTER_LINEAR,
                               borderMode=cv2.BORDER_CONSTANT, borderValue=level.outside)
     _fill_sky(img, r_wc, info)
-    boxes = [(b, BOX_TOP) for b in world.obstacles] + [(b, WALL_TOP) for b in wall_boxes(world)]
-    _draw_boxes(img, [*boxes, *extra_boxes], r_wc, t_wc, info)
+    extra = list(extra_boxes)
+    _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
+                r_wc, t_wc, info)
     if blur > 0:
         img = cv2.GaussianBlur(img, (0, 0), blur)
     if noise > 0:

@@ -1,0 +1,212 @@
+"""The simulator's implementation of the robot seam: a clock and the UAV and UGV drivers.
+
+Each driver call takes the simulator's lock, changes a setpoint or copies a message out, and
+returns at once; only ``SimClock.sleep`` lets time pass. Refusals follow PX4: no setpoint or
+takeoff while disarmed, no disarm in the air (``SafetyError`` with the reason).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from multibot.core.errors import SafetyError
+from multibot.robots.interface import (
+    CameraImage,
+    Clock,
+    FlightMode,
+    Imu,
+    LaserScan,
+    Odometry,
+    RobotStatus,
+    Twist,
+    UavDriver,
+    UgvDriver,
+)
+from multibot.sim.camera import rotation_world_body
+
+if TYPE_CHECKING:
+    from multibot.sim.simulator import Simulator
+
+G = 9.81  # [m/s^2]
+
+
+def _finite(*values: float) -> None:
+    for v in values:
+        if not isinstance(v, int | float) or isinstance(v, bool) or not math.isfinite(v):
+            raise SafetyError(f"setpoint {v!r} is not a finite number")
+
+
+class SimClock(Clock):
+    """Simulated time; ``sleep`` advances the world (or waits for its background thread)."""
+
+    def __init__(self, sim: Simulator) -> None:
+        self.sim = sim
+
+    def now(self) -> float:
+        return self.sim.time
+
+    def sleep(self, duration: float) -> None:
+        self.sim.sleep(duration)
+
+
+class SimUav(UavDriver):
+    """PX4-style offboard control of the simulated quadrotor."""
+
+    name = "uav"
+
+    def __init__(self, sim: Simulator) -> None:
+        self.sim = sim
+
+    def _event(self, kind: str) -> None:
+        from multibot.sim.simulator import SimEvent
+
+        q = self.sim.quad
+        self.sim.events.append(SimEvent(self.sim.time, "uav", kind, q.pos[0], q.pos[1]))
+
+    def _require_armed(self, what: str) -> None:
+        if not self.sim.quad.armed:
+            raise SafetyError(f"UAV is disarmed: arm it before {what}")
+
+    def arm(self) -> None:
+        with self.sim._lock:
+            q = self.sim.quad
+            if q.armed:
+                return
+            if self.sim.uav_battery() <= 0.0:
+                raise SafetyError("UAV battery is empty: cannot arm")
+            q.armed = True
+            q.hold()
+            self._event("armed")
+
+    def disarm(self) -> None:
+        with self.sim._lock:
+            q = self.sim.quad
+            if not q.armed:
+                return
+            if not q.on_ground:
+                raise SafetyError("UAV is in the air: land before disarming")
+            q.armed = False
+            q.mode = FlightMode.LANDED
+            self._event("disarmed")
+
+    def takeoff(self, altitude: float) -> None:
+        _finite(altitude)
+        with self.sim._lock:
+            self._require_armed("takeoff")
+            q = self.sim.quad
+            alt = min(max(float(altitude), 0.3), q.p.altitude_max)
+            if q.mode in (FlightMode.LANDED, FlightMode.LANDING):
+                q.mode = FlightMode.TAKING_OFF
+            q.set_position(q.pos[0], q.pos[1], alt, None)
+
+    def land(self) -> None:
+        with self.sim._lock:
+            q = self.sim.quad
+            if q.on_ground and q.mode is FlightMode.LANDED:
+                q.armed = False
+                return
+            q.mode = FlightMode.LANDING
+            q.set_position(q.pos[0], q.pos[1], 0.0, None)
+
+    def set_position(self, x: float, y: float, z: float, yaw: float | None = None) -> None:
+        _finite(x, y, z, *(() if yaw is None else (yaw,)))
+        with self.sim._lock:
+            self._require_armed("a position setpoint")
+            q = self.sim.quad
+            q.set_position(float(x), float(y), float(z), None if yaw is None else float(yaw))
+            if q.mode is FlightMode.LANDING:
+                q.mode = FlightMode.FLYING
+            elif q.mode is FlightMode.LANDED and z > 0.15:
+                q.mode = FlightMode.TAKING_OFF
+
+    def set_velocity(self, vx: float, vy: float, vz: float, yaw_rate: float = 0.0) -> None:
+        _finite(vx, vy, vz, yaw_rate)
+        with self.sim._lock:
+            self._require_armed("a velocity setpoint")
+            q = self.sim.quad
+            if q.mode is FlightMode.LANDED and vz <= 0.0:
+                return  # on the ground, nothing to do
+            q.set_velocity(float(vx), float(vy), float(vz), float(yaw_rate))
+            if q.mode is FlightMode.LANDING:
+                q.mode = FlightMode.FLYING
+
+    def hold(self) -> None:
+        with self.sim._lock:
+            q = self.sim.quad
+            if q.mode is FlightMode.LANDED:
+                return
+            q.hold()
+            if q.mode in (FlightMode.LANDING, FlightMode.TAKING_OFF):
+                q.mode = FlightMode.FLYING
+
+    def odometry(self) -> Odometry:
+        with self.sim._lock:
+            stamp, pose, vel = self.sim.uav_estimate()
+            yaw_rate = self.sim.quad.rates[2]
+            return Odometry(stamp, pose, Twist(vel[0], vel[1], vel[2], yaw_rate))
+
+    def imu(self) -> Imu:
+        with self.sim._lock:
+            sim, q, cfg = self.sim, self.sim.quad, self.sim.config
+            rng = np.random.default_rng([sim.seed, 6, sim.step_count])
+            e = rng.standard_normal(6)
+            r = rotation_world_body(sim.truth()["uav"])
+            f = (q.acc[0], q.acc[1], q.acc[2] + G) if q.armed or not q.on_ground else (0, 0, G)
+            body = r.T @ np.asarray(f, float)
+            gyro = tuple(float(q.rates[i] + cfg.imu_gyro_noise * e[i]) for i in range(3))
+            acc = tuple(float(body[i] + cfg.imu_accel_noise * e[3 + i]) for i in range(3))
+            return Imu(sim.time, gyro, acc)  # type: ignore[arg-type]
+
+    def status(self) -> RobotStatus:
+        with self.sim._lock:
+            q = self.sim.quad
+            return RobotStatus(self.sim.time, armed=q.armed, mode=q.mode,
+                               battery=self.sim.uav_battery(),
+                               extra={"altitude": q.pos[2], "thrust": q.thrust})
+
+    def camera(self) -> CameraImage | None:
+        return self.sim.camera_frame("camera")
+
+
+class SimUgv(UgvDriver):
+    """Velocity control of the simulated differential-drive UGV."""
+
+    name = "ugv"
+
+    def __init__(self, sim: Simulator) -> None:
+        self.sim = sim
+
+    def cmd_vel(self, linear: float, angular: float) -> None:
+        _finite(linear, angular)
+        with self.sim._lock:
+            self.sim.ugv.command(float(linear), float(angular))
+
+    def stop(self) -> None:
+        with self.sim._lock:
+            self.sim.ugv.command(0.0, 0.0)
+
+    def odometry(self) -> Odometry:
+        with self.sim._lock:
+            u = self.sim.ugv
+            return Odometry(self.sim.time, self.sim.ugv_odometry_pose(),
+                            Twist(u.odo_v, 0.0, 0.0, u.odo_w))
+
+    def scan(self) -> LaserScan | None:
+        with self.sim._lock:
+            stamp, ranges = self.sim._produce("lidar")
+            p = self.sim.lidar.p
+            return LaserScan(stamp, self.sim.lidar.angle_min, self.sim.lidar.angle_increment,
+                             p.range_min, p.range_max, ranges)
+
+    def status(self) -> RobotStatus:
+        with self.sim._lock:
+            u = self.sim.ugv
+            return RobotStatus(self.sim.time, armed=True, mode=None,
+                               battery=self.sim.ugv_battery(), collision=u.collision,
+                               collisions=u.collisions, extra={"speed": u.v})
+
+    def camera(self) -> CameraImage | None:
+        return self.sim.camera_frame("front")

@@ -1,0 +1,78 @@
+"""A 2D LiDAR: all beams against all boxes and the walls at once (vectorised slab method).
+
+Ray-box intersection by the slab method (Kay & Kajiya, SIGGRAPH 1986; Williams et al., "An
+efficient and robust ray-box intersection algorithm", JGT 2005): each beam is expressed in every
+box's frame and clipped against the box's two slabs; the nearest positive entry is the range.
+The walls are the inside of the arena square. Beams that hit nothing within ``range_max``
+return ``inf``; returns are corrupted by Gaussian noise and quantised to millimetres.
+The scan plane is at ``height`` above the floor: boxes lower than it are not seen.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from multibot.sim.world import WorldSpec
+
+
+@dataclass(frozen=True)
+class LidarParams:
+    beams: int = 360
+    range_min: float = 0.12  # [m]
+    range_max: float = 10.0  # [m]
+    noise: float = 0.01  # [m] 1 sigma
+    rate: float = 10.0  # [Hz]
+    height: float = 0.3  # [m] scan plane above the floor
+
+
+class Lidar:
+    """Precomputes the box geometry of a world; ``scan(x, y, yaw, rng)`` gives the ranges."""
+
+    def __init__(self, world: WorldSpec, params: LidarParams | None = None) -> None:
+        self.p = params or LidarParams()
+        self.half = world.half
+        boxes = [b for b in world.obstacles if b.height > self.p.height]
+        self.bx = np.array([b.x for b in boxes], float)
+        self.by = np.array([b.y for b in boxes], float)
+        self.bc = np.cos([b.yaw for b in boxes])
+        self.bs = np.sin([b.yaw for b in boxes])
+        self.hw = np.array([b.w / 2 for b in boxes], float)
+        self.hh = np.array([b.h / 2 for b in boxes], float)
+        self.angle_increment = 2 * np.pi / self.p.beams
+        self.angle_min = -np.pi
+        self.angles = self.angle_min + np.arange(self.p.beams) * self.angle_increment
+
+    def true_ranges(self, x: float, y: float, yaw: float) -> np.ndarray:
+        """Noise-free ranges [m] (inf beyond ``range_max``) from a sensor at (x, y, yaw)."""
+        a = self.angles + yaw
+        dx, dy = np.cos(a), np.sin(a)
+        # walls: the arena is |x|, |y| < half; the exit distance of the square
+        with np.errstate(divide="ignore"):
+            tx = np.where(dx > 0, (self.half - x) / dx, (-self.half - x) / dx)
+            ty = np.where(dy > 0, (self.half - y) / dy, (-self.half - y) / dy)
+        best = np.minimum(np.abs(tx), np.abs(ty))
+        if len(self.bx):
+            ox, oy = x - self.bx, y - self.by  # (m,)
+            lox = self.bc * ox + self.bs * oy
+            loy = -self.bs * ox + self.bc * oy
+            ldx = np.outer(dx, self.bc) + np.outer(dy, self.bs)  # (n, m)
+            ldy = -np.outer(dx, self.bs) + np.outer(dy, self.bc)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                inv_x, inv_y = 1.0 / ldx, 1.0 / ldy
+                t1x, t2x = (-self.hw - lox) * inv_x, (self.hw - lox) * inv_x
+                t1y, t2y = (-self.hh - loy) * inv_y, (self.hh - loy) * inv_y
+                t_near = np.maximum(np.minimum(t1x, t2x), np.minimum(t1y, t2y))
+                t_far = np.minimum(np.maximum(t1x, t2x), np.maximum(t1y, t2y))
+            hit = (t_near <= t_far) & (t_far > 0)
+            t_hit = np.where(hit, np.where(t_near > 0, t_near, 0.0), np.inf)
+            best = np.minimum(best, np.nan_to_num(t_hit, nan=np.inf).min(axis=1))
+        return np.where(best <= self.p.range_max, best, np.inf)
+
+    def scan(self, x: float, y: float, yaw: float, rng: np.random.Generator) -> np.ndarray:
+        """Noisy ranges [m] as float32: Gaussian noise, clipped to ``range_min``, mm steps."""
+        r = self.true_ranges(x, y, yaw)
+        noisy = r + rng.normal(0.0, self.p.noise, r.shape)
+        noisy = np.where(np.isfinite(r), np.clip(noisy, self.p.range_min, self.p.range_max), r)
+        return np.round(noisy, 3).astype(np.float32)

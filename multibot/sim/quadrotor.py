@@ -1,0 +1,220 @@
+"""A rigid-body quadrotor under a PX4-style cascaded controller (position > velocity > attitude >
+rate), stepped at a fixed rate.
+
+Dynamics (Mahony, Kumar & Corke, "Multirotor Aerial Vehicles", IEEE RAM 2012): thrust T along
+the body z axis, gravity, linear drag ``-c v``; attitude as Z-Y-X Euler angles with body rates
+(p, q, r) driven by motor torques through a first-order motor lag; ground contact at z = 0.
+Controller as PX4's multicopter stack (mc_pos_control, mc_att_control, mc_rate_control): a P
+position loop with speed limits, a PI velocity loop producing an acceleration setpoint limited by
+the maximum tilt, the acceleration mapped to a thrust vector (roll/pitch setpoints and collective
+thrust), a P attitude loop and a P rate loop.
+
+Pure Python floats on purpose: one step is ~100 flops, far cheaper than numpy's per-call cost on
+3-vectors, which is what lets the simulator run hundreds of times faster than real time.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from multibot.robots.interface import FlightMode
+
+G = 9.81  # [m/s^2]
+
+
+@dataclass
+class QuadParams:
+    mass: float = 1.5  # [kg] (an Iris-class quadrotor)
+    inertia: tuple[float, float, float] = (0.029, 0.029, 0.055)  # [kg m^2] diagonal
+    drag: float = 0.25  # [N s/m] linear drag coefficient
+    thrust_max: float = 2.2 * 1.5 * G  # [N]
+    motor_tau: float = 0.03  # [s] thrust/torque first-order lag
+    speed_max: float = 4.0  # [m/s] horizontal
+    climb_max: float = 2.0  # [m/s]
+    descent_max: float = 1.0  # [m/s]
+    tilt_max: float = math.radians(35.0)  # [rad]
+    yaw_rate_max: float = math.radians(120.0)  # [rad/s]
+    altitude_max: float = 30.0  # [m] physical ceiling of the simulated vehicle
+    kp_pos: float = 1.0  # [1/s]
+    kp_vel: float = 3.0  # [1/s]
+    ki_vel: float = 0.8  # [1/s^2]
+    kp_att: float = 7.0  # [1/s]
+    kp_rate: float = 20.0  # [1/s]
+    land_speed: float = 0.7  # [m/s]
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _clamp(x: float, lo: float, hi: float) -> float:
+    return lo if x < lo else hi if x > hi else x
+
+
+class Quadrotor:
+    """State, setpoints and the cascaded controller of one quadrotor. ``step(dt)`` advances it."""
+
+    def __init__(self, x: float, y: float, yaw: float, params: QuadParams | None = None) -> None:
+        self.p = params or QuadParams()
+        self.pos = [x, y, 0.0]  # [m]
+        self.vel = [0.0, 0.0, 0.0]  # [m/s] arena frame
+        self.att = [0.0, 0.0, yaw]  # roll, pitch, yaw [rad]
+        self.rates = [0.0, 0.0, 0.0]  # body p, q, r [rad/s]
+        self.acc = [0.0, 0.0, 0.0]  # [m/s^2] last linear acceleration (arena frame)
+        self.thrust = 0.0  # [N] actual (after the motor lag)
+        self.torque = [0.0, 0.0, 0.0]  # [N m] actual
+        self.armed = False
+        self.mode = FlightMode.LANDED
+        self.pos_sp: list[float] | None = [x, y, 0.0]
+        self.vel_sp = [0.0, 0.0, 0.0]
+        self.yaw_sp = yaw
+        self.yaw_rate_sp: float | None = None
+        self.vel_int = [0.0, 0.0, 0.0]
+        self.energy = 0.0  # [J] spent by the motors (battery model)
+
+    # ------------------------------------------------------------------ commands
+    def set_position(self, x: float, y: float, z: float, yaw: float | None) -> None:
+        self.pos_sp = [x, y, _clamp(z, 0.0, self.p.altitude_max)]
+        self.yaw_rate_sp = None
+        if yaw is not None:
+            self.yaw_sp = _wrap(yaw)
+
+    def set_velocity(self, vx: float, vy: float, vz: float, yaw_rate: float) -> None:
+        self.pos_sp = None
+        self.vel_sp = [vx, vy, vz]
+        self.yaw_rate_sp = _clamp(yaw_rate, -self.p.yaw_rate_max, self.p.yaw_rate_max)
+
+    def hold(self) -> None:
+        self.set_position(self.pos[0], self.pos[1], max(self.pos[2], 0.0), None)
+        self.yaw_sp = self.att[2]
+
+    @property
+    def on_ground(self) -> bool:
+        return self.pos[2] <= 1e-6 and self.vel[2] <= 1e-6
+
+    # ------------------------------------------------------------------ control
+    def _velocity_setpoint(self) -> tuple[float, float, float]:
+        p = self.p
+        if self.mode is FlightMode.LANDING:
+            sp = self.pos_sp or self.pos
+            vx, vy = p.kp_pos * (sp[0] - self.pos[0]), p.kp_pos * (sp[1] - self.pos[1])
+            vz = -p.land_speed if self.pos[2] > 0.3 else -0.4
+        elif self.pos_sp is not None:
+            sp = self.pos_sp
+            vx, vy = p.kp_pos * (sp[0] - self.pos[0]), p.kp_pos * (sp[1] - self.pos[1])
+            vz = p.kp_pos * 1.2 * (sp[2] - self.pos[2])
+        else:
+            vx, vy, vz = self.vel_sp
+        h = math.hypot(vx, vy)
+        if h > p.speed_max:
+            vx, vy = vx * p.speed_max / h, vy * p.speed_max / h
+        return vx, vy, _clamp(vz, -p.descent_max, p.climb_max)
+
+    def _control(self, dt: float) -> tuple[float, float, float, float]:
+        """Cascade: returns the commanded thrust [N] and body torques [N m]."""
+        p = self.p
+        vsp = self._velocity_setpoint()
+        # velocity PI -> acceleration setpoint (PX4 mc_pos_control)
+        acc = [0.0, 0.0, 0.0]
+        for i in range(3):
+            err = vsp[i] - self.vel[i]
+            self.vel_int[i] = _clamp(self.vel_int[i] + p.ki_vel * err * dt, -3.0, 3.0)
+            acc[i] = p.kp_vel * err + self.vel_int[i]
+        acc[2] = _clamp(acc[2], -0.7 * G, 0.8 * G)
+        amax = (G + acc[2]) * math.tan(p.tilt_max)
+        ah = math.hypot(acc[0], acc[1])
+        if ah > amax:
+            acc[0], acc[1] = acc[0] * amax / ah, acc[1] * amax / ah
+        # thrust vector -> roll/pitch setpoints in the heading frame
+        roll, pitch, yaw = self.att
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        ax, ay = cy * acc[0] + sy * acc[1], -sy * acc[0] + cy * acc[1]
+        az = G + acc[2]
+        pitch_sp = math.atan2(ax, az)
+        roll_sp = math.atan2(-ay * math.cos(pitch_sp), az)
+        thrust = p.mass * az / max(math.cos(roll) * math.cos(pitch), 0.5)
+        # yaw setpoint
+        if self.yaw_rate_sp is not None:
+            self.yaw_sp = _wrap(self.yaw_sp + self.yaw_rate_sp * dt)
+            if abs(_wrap(self.yaw_sp - yaw)) > 0.3:  # do not run away from a slow vehicle
+                self.yaw_sp = _wrap(yaw + math.copysign(0.3, _wrap(self.yaw_sp - yaw)))
+        # attitude P -> rate setpoints (small-angle Euler-rate mapping) -> rate P -> torques
+        rsp = (p.kp_att * (roll_sp - roll), p.kp_att * (pitch_sp - pitch),
+               _clamp(p.kp_att * 0.5 * _wrap(self.yaw_sp - yaw), -p.yaw_rate_max, p.yaw_rate_max))
+        jx, jy, jz = p.inertia
+        tq = (jx * p.kp_rate * (rsp[0] - self.rates[0]), jy * p.kp_rate * (rsp[1] - self.rates[1]),
+              jz * p.kp_rate * 0.5 * (rsp[2] - self.rates[2]))
+        return _clamp(thrust, 0.0, p.thrust_max), tq[0], tq[1], tq[2]
+
+    # ------------------------------------------------------------------ physics
+    def step(self, dt: float) -> None:
+        """Advance ``dt`` [s]: controller, motor lag, rigid-body integration, ground contact."""
+        p = self.p
+        if not self.armed and self.on_ground:
+            self.vel = [0.0, 0.0, 0.0]
+            self.rates = [0.0, 0.0, 0.0]
+            self.acc = [0.0, 0.0, 0.0]
+            self.thrust = 0.0
+            self.vel_int = [0.0, 0.0, 0.0]
+            return
+        if self.armed:
+            t_cmd, tx, ty, tz = self._control(dt)
+        else:
+            t_cmd, tx, ty, tz = 0.0, 0.0, 0.0, 0.0
+        k = dt / (p.motor_tau + dt)
+        self.thrust += k * (t_cmd - self.thrust)
+        tq = self.torque
+        tq[0] += k * (tx - tq[0])
+        tq[1] += k * (ty - tq[1])
+        tq[2] += k * (tz - tq[2])
+        roll, pitch, yaw = self.att
+        cr, sr = math.cos(roll), math.sin(roll)
+        cp, sp = math.cos(pitch), math.sin(pitch)
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        # body z axis in the arena frame (third column of R = Rz Ry Rx)
+        zx, zy, zz = cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr
+        f = self.thrust / p.mass
+        c = p.drag / p.mass
+        v = self.vel
+        acc = [f * zx - c * v[0], f * zy - c * v[1], f * zz - G - c * v[2]]
+        # angular dynamics: J w' = tau - w x J w
+        jx, jy, jz = p.inertia
+        w = self.rates
+        w[0] += dt * (tq[0] - (jz - jy) * w[1] * w[2]) / jx
+        w[1] += dt * (tq[1] - (jx - jz) * w[0] * w[2]) / jy
+        w[2] += dt * (tq[2] - (jy - jx) * w[0] * w[1]) / jz
+        tp = sp / cp
+        self.att[0] = roll + dt * (w[0] + sr * tp * w[1] + cr * tp * w[2])
+        self.att[1] = pitch + dt * (cr * w[1] - sr * w[2])
+        self.att[2] = _wrap(yaw + dt * (sr * w[1] + cr * w[2]) / cp)
+        for i in range(3):
+            v[i] += acc[i] * dt
+            self.pos[i] += v[i] * dt
+        self.acc = acc
+        self.energy += self.thrust * dt
+        if self.pos[2] <= 0.0:  # ground contact: no penetration, friction stops sliding
+            self.pos[2] = 0.0
+            if v[2] < 0.0:
+                v[0] = v[1] = v[2] = 0.0
+                self.acc = [0.0, 0.0, 0.0]
+            if f < G:
+                self.att[0] *= 0.5
+                self.att[1] *= 0.5
+                w[0] = w[1] = w[2] = 0.0
+                v[0] = v[1] = 0.0
+        self._update_mode()
+
+    def _update_mode(self) -> None:
+        z = self.pos[2]
+        if self.mode is FlightMode.TAKING_OFF and self.pos_sp is not None and \
+                abs(z - self.pos_sp[2]) < 0.15:
+            self.mode = FlightMode.FLYING
+        elif self.mode is FlightMode.LANDED and z > 0.15:
+            self.mode = FlightMode.FLYING
+        elif self.mode is FlightMode.LANDING and z <= 1e-6:
+            self.mode = FlightMode.LANDED
+            self.armed = False
+            self.thrust = 0.0
+            self.pos_sp = [self.pos[0], self.pos[1], 0.0]
+            self.vel_int = [0.0, 0.0, 0.0]

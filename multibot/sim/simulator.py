@@ -1,0 +1,349 @@
+"""The built-in simulator behind the robot seam (multibot/robots/interface.py).
+
+Fixed step (``dt`` = 1/240 s), deterministic: every random number comes from generators seeded
+from ``seed`` (one ``SeedSequence`` stream per sensor; the lazily produced sensors draw from a
+generator keyed by (seed, sensor, tick), so their noise does not depend on who asked when).
+
+Time advances only through the clock: ``team().clock.sleep(dt)`` steps the world by ``dt`` (the
+robot layer's loop is ``read sensors; send commands; clock.sleep(0.05)``). Driver calls return at
+once. With ``realtime_factor`` set, ``sleep`` also waits wall time (sim time / factor); with
+``start()`` a background thread advances the world at that pace and ``sleep`` only waits for
+it (the operator interfaces). ``snapshot()`` is safe to call from any thread.
+
+Sensor rates are divisors of the physics rate, each sampled on its tick: UAV state estimate
+60 Hz, LiDAR 10 Hz, downward camera 30 Hz, front camera 10 Hz. Scans and frames are computed
+when asked for (from the pose stored at their tick) unless ``eager_sensors`` is set.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from multibot.robots.interface import CameraImage, CameraInfo, FlightMode, Pose, RobotTeam
+from multibot.sim.camera import default_camera_info, front_camera_info, render
+from multibot.sim.drivers import SimClock, SimUav, SimUgv
+from multibot.sim.lidar import Lidar, LidarParams
+from multibot.sim.quadrotor import QuadParams, Quadrotor
+from multibot.sim.ugv import Ugv, UgvParams
+from multibot.sim.world import Box, WorldSpec, generate_world
+
+UGV_BODY = (0.7, 0.5, 0.35)  # [m] length, width, height of the UGV as drawn by the cameras
+UGV_COLOUR = (40, 160, 40)  # BGR
+STREAM = {"uav_est": 1, "ugv": 2, "lidar": 3, "camera": 4, "front": 5, "imu": 6}
+
+
+@dataclass
+class SimConfig:
+    """Rates [Hz], noise and vehicle parameters of one simulation."""
+
+    dt: float = 1.0 / 240.0  # [s] physics and controller step
+    estimator_rate: float = 60.0  # [Hz] UAV pose/velocity estimate
+    camera_rate: float = 30.0  # [Hz] UAV downward camera
+    front_camera_rate: float = 10.0  # [Hz] UGV front camera
+    camera_info: CameraInfo = field(default_factory=default_camera_info)
+    front_info: CameraInfo = field(default_factory=front_camera_info)
+    camera_noise: float = 2.0  # [grey levels] 1 sigma
+    pose_noise: float = 0.02  # [m] UAV estimate error (Gauss-Markov, 1 sigma)
+    yaw_noise: float = 0.01  # [rad]
+    pose_noise_tau: float = 2.0  # [s] correlation time of the estimate error
+    velocity_noise: float = 0.02  # [m/s]
+    imu_gyro_noise: float = 0.005  # [rad/s]
+    imu_accel_noise: float = 0.05  # [m/s^2]
+    uav_endurance: float = 1200.0  # [s] hover time on a full battery
+    ugv_endurance: float = 7200.0  # [s] driving time on a full battery
+    eager_sensors: bool = False  # compute every scan and frame at its tick
+    lidar: LidarParams = field(default_factory=LidarParams)
+    quad: QuadParams = field(default_factory=QuadParams)
+    ugv: UgvParams = field(default_factory=UgvParams)
+
+    def divisor(self, rate: float) -> int:
+        return max(1, int(round(1.0 / (rate * self.dt))))
+
+
+@dataclass(frozen=True)
+class SimEvent:
+    """Something that happened in the world: ``kind`` is collision, armed, disarmed, takeoff,
+    landed or battery_empty."""
+
+    time: float  # [s]
+    robot: str
+    kind: str
+    x: float = 0.0  # [m]
+    y: float = 0.0  # [m]
+
+
+class Simulator:
+    """A world, its robots and sensors; ``team()`` hands out the seam's drivers."""
+
+    def __init__(self, world: WorldSpec, *, seed: int = 0, config: SimConfig | None = None,
+                 realtime_factor: float | None = None) -> None:
+        if realtime_factor is not None and not realtime_factor > 0:
+            raise ValueError(f"realtime_factor must be positive, got {realtime_factor!r}")
+        self.world = world
+        self.seed = int(seed)
+        self.config = cfg = config or SimConfig()
+        self.realtime_factor = realtime_factor
+        self.events: list[SimEvent] = []
+        self._lock = threading.RLock()
+        self._cond = threading.Condition(self._lock)
+        self.step_count = 0
+        seeds = np.random.SeedSequence(self.seed).spawn(len(STREAM) + 1)
+        self._rng_est = np.random.default_rng(seeds[STREAM["uav_est"]])
+        s_uav, s_ugv = world.start("uav"), world.start("ugv")
+        self.quad = Quadrotor(s_uav.x, s_uav.y, s_uav.yaw, cfg.quad)
+        self.ugv = Ugv(world, s_ugv.x, s_ugv.y, s_ugv.yaw,
+                       np.random.default_rng(seeds[STREAM["ugv"]]), cfg.ugv)
+        self.lidar = Lidar(world, cfg.lidar)
+        self._div_est = cfg.divisor(cfg.estimator_rate)
+        self._div_cam = cfg.divisor(cfg.camera_rate)
+        self._div_front = cfg.divisor(cfg.front_camera_rate)
+        self._div_lidar = cfg.divisor(cfg.lidar.rate)
+        self._est_bias = [0.0, 0.0, 0.0, 0.0]  # x, y, z, yaw
+        self._est: tuple[float, Pose, tuple[float, float, float]] | None = None
+        self._ticks: dict[str, tuple[int, Any]] = {}
+        self._cache: dict[str, tuple[int, Any]] = {}
+        self._was_airborne = False
+        self._battery_warned = False
+        self._sample(0)
+        self._team: RobotTeam | None = None
+        self._thread: threading.Thread | None = None
+        self._stop = threading.Event()
+        self._pace: tuple[float, float] | None = None  # (wall, sim) anchor of real-time pacing
+
+    @classmethod
+    def from_seed(cls, seed: int, **options: Any) -> Simulator:
+        """The generated world of ``seed``, simulated with the same seed."""
+        return cls(generate_world(seed), seed=seed, **options)
+
+    # ------------------------------------------------------------------ time
+    @property
+    def time(self) -> float:
+        """Simulated time [s] (exact multiple of ``dt``)."""
+        return self.step_count * self.config.dt
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps."""
+        dt = self.config.dt
+        with self._lock:
+            for _ in range(n):
+                self.quad.step(dt)
+                self.ugv.step(dt)
+                self.step_count += 1
+                self._after_step()
+            self._cond.notify_all()
+
+    def advance_to(self, t: float) -> None:
+        """Step until the simulated time reaches ``t`` [s] (paced if real time, unthreaded)."""
+        dt = self.config.dt
+        n = int(math.ceil(t / dt - 1e-9)) - self.step_count
+        if n <= 0:
+            return
+        if self.realtime_factor is None:
+            self.step(n)
+            return
+        chunk = max(1, int(round(1.0 / 60.0 / dt)))
+        while n > 0:
+            k = min(chunk, n)
+            self.step(k)
+            n -= k
+            self._wait_wall()
+
+    def _wait_wall(self) -> None:
+        factor = self.realtime_factor or 1.0
+        now = time.perf_counter()
+        if self._pace is None or now - self._pace[0] - (self.time - self._pace[1]) / factor > 0.5:
+            self._pace = (now, self.time)  # (re)anchor: never try to catch up a long stall
+            return
+        due = self._pace[0] + (self.time - self._pace[1]) / factor
+        if due > now:
+            time.sleep(due - now)
+
+    def sleep(self, duration: float) -> None:
+        """What ``Clock.sleep`` does: let ``duration`` [s] pass from now."""
+        if not duration > 0:
+            return
+        target = self.time + duration
+        if self._thread is not None:
+            with self._cond:
+                while self.time < target - 1e-9 and self._thread is not None:
+                    self._cond.wait(0.5)
+            return
+        self.advance_to(target)
+
+    def start(self, realtime_factor: float | None = None) -> None:
+        """Run the world in a background thread at ``realtime_factor`` x real time."""
+        if self._thread is not None:
+            return
+        self.realtime_factor = realtime_factor or self.realtime_factor or 1.0
+        self._stop.clear()
+        self._pace = None
+        self._thread = threading.Thread(target=self._run, name="multibot-sim", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        chunk = max(1, int(round(1.0 / 60.0 / self.config.dt)))
+        while not self._stop.is_set():
+            self.step(chunk)
+            self._wait_wall()
+
+    def close(self) -> None:
+        """Stop the background thread, if any."""
+        thread = self._thread
+        if thread is not None:
+            self._stop.set()
+            thread.join(timeout=2.0)
+            with self._cond:
+                self._thread = None
+                self._cond.notify_all()
+
+    def __enter__(self) -> Simulator:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # ------------------------------------------------------------------ sampling
+    def _after_step(self) -> None:
+        s = self.step_count
+        if s % self._div_est == 0:
+            self._estimate()
+        if s % self._div_lidar == 0 or s % self._div_cam == 0 or s % self._div_front == 0:
+            self._sample(s)
+        q = self.quad
+        airborne = q.pos[2] > 0.05
+        if airborne != self._was_airborne:
+            self.events.append(SimEvent(self.time, "uav", "takeoff" if airborne else "landed",
+                                        q.pos[0], q.pos[1]))
+            self._was_airborne = airborne
+        if self.ugv.new_collision is not None:
+            x, y = self.ugv.new_collision
+            self.events.append(SimEvent(self.time, "ugv", "collision", x, y))
+            self.ugv.new_collision = None
+        if not self._battery_warned and self.uav_battery() <= 0.0:
+            self._battery_warned = True
+            self.events.append(SimEvent(self.time, "uav", "battery_empty", q.pos[0], q.pos[1]))
+            if not q.on_ground:
+                q.mode = FlightMode.LANDING
+
+    def _estimate(self) -> None:
+        """The UAV's state estimate: truth + Gauss-Markov error (as an EKF with GPS drifts)."""
+        cfg = self.config
+        a = math.exp(-self._div_est * cfg.dt / cfg.pose_noise_tau)
+        k = math.sqrt(1 - a * a)
+        e = self._rng_est.standard_normal(7)
+        b = self._est_bias
+        sig = (cfg.pose_noise, cfg.pose_noise, cfg.pose_noise * 0.5, cfg.yaw_noise)
+        for i in range(4):
+            b[i] = a * b[i] + k * sig[i] * float(e[i])
+        q = self.quad
+        pose = Pose(q.pos[0] + b[0], q.pos[1] + b[1], max(q.pos[2] + b[2], 0.0),
+                    q.att[0], q.att[1], (q.att[2] + b[3] + math.pi) % (2 * math.pi) - math.pi)
+        vn = cfg.velocity_noise
+        vel = tuple(q.vel[i] + vn * float(e[4 + i]) for i in range(3))
+        self._est = (self.time, pose, vel)  # type: ignore[assignment]
+
+    def _sample(self, s: int) -> None:
+        """Store the poses a sensor due at step ``s`` sees; compute it at once if eager."""
+        q, u = self.quad, self.ugv
+        uav_true = Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2])
+        ugv_true = Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw)
+        if self._est is None:
+            self._estimate()
+        for name, div in (("lidar", self._div_lidar), ("camera", self._div_cam),
+                          ("front", self._div_front)):
+            if s % div == 0:
+                est = self._est[1] if name == "camera" else self.ugv_odometry_pose()
+                self._ticks[name] = (s // div, (s * self.config.dt, uav_true, ugv_true, est))
+                if self.config.eager_sensors:
+                    self._produce(name)
+
+    # ------------------------------------------------------------------ sensors
+    def _produce(self, name: str) -> Any:
+        """The sensor output of ``name`` for its latest tick (cached per tick)."""
+        tick, (stamp, uav_true, ugv_true, est) = self._ticks[name]
+        cached = self._cache.get(name)
+        if cached is not None and cached[0] == tick:
+            return cached[1]
+        rng = np.random.default_rng([self.seed, STREAM[name], tick])
+        if name == "lidar":
+            ranges = self.lidar.scan(ugv_true.x, ugv_true.y, ugv_true.yaw, rng)
+            ranges.setflags(write=False)
+            out: Any = (stamp, ranges)
+        else:
+            cfg = self.config
+            if name == "camera":
+                pose, info, extra = uav_true, cfg.camera_info, [self._ugv_box(ugv_true)]
+            else:
+                pose, info, extra = ugv_true, cfg.front_info, []
+            img = render(self.world, pose, info, extra_boxes=extra, noise=cfg.camera_noise,
+                         rng=rng)
+            img.setflags(write=False)
+            out = CameraImage(stamp, img, info, est)
+        self._cache[name] = (tick, out)
+        return out
+
+    def _ugv_box(self, pose: Pose) -> tuple[Box, tuple[int, int, int]]:
+        length, width, height = UGV_BODY
+        return Box(pose.x, pose.y, length, width, pose.yaw, height), UGV_COLOUR
+
+    def camera_frame(self, name: str) -> Any:
+        with self._lock:
+            return self._produce(name)
+
+    def ugv_odometry_pose(self) -> Pose:
+        o = self.ugv.odo
+        return Pose(o[0], o[1], 0.0, 0.0, 0.0, o[2])
+
+    def uav_estimate(self) -> tuple[float, Pose, tuple[float, float, float]]:
+        assert self._est is not None
+        return self._est
+
+    def uav_battery(self) -> float:
+        hover = self.config.quad.mass * 9.81
+        return max(0.0, 1.0 - self.quad.energy / (hover * self.config.uav_endurance))
+
+    def ugv_battery(self) -> float:
+        return max(0.0, 1.0 - self.ugv.distance / (self.config.ugv.speed_max * 0.5
+                                                    * self.config.ugv_endurance))
+
+    # ------------------------------------------------------------------ public views
+    def team(self) -> RobotTeam:
+        """The seam: a clock and the two drivers (the same objects on every call)."""
+        if self._team is None:
+            self._team = RobotTeam(SimClock(self), SimUav(self), SimUgv(self))
+        return self._team
+
+    def truth(self) -> dict[str, Pose]:
+        """Ground-truth poses (for tests, benchmarks and the UIs; never for the robot layer)."""
+        with self._lock:
+            q, u = self.quad, self.ugv
+            return {"uav": Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2]),
+                    "ugv": Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw)}
+
+    def snapshot(self) -> dict[str, Any]:
+        """A consistent JSON-able copy of the state, safe to take while another thread steps."""
+        with self._lock:
+            q, u = self.quad, self.ugv
+            return {
+                "time": self.time,
+                "realtime_factor": self.realtime_factor,
+                "running": self._thread is not None,
+                "robots": {
+                    "uav": {"x": q.pos[0], "y": q.pos[1], "z": q.pos[2], "roll": q.att[0],
+                            "pitch": q.att[1], "yaw": q.att[2], "vx": q.vel[0], "vy": q.vel[1],
+                            "vz": q.vel[2], "mode": q.mode.value, "armed": q.armed,
+                            "battery": self.uav_battery()},
+                    "ugv": {"x": u.x, "y": u.y, "yaw": u.yaw, "v": u.v, "w": u.w,
+                            "collision": u.collision, "collisions": u.collisions,
+                            "battery": self.ugv_battery()},
+                },
+                "events": [{"time": e.time, "robot": e.robot, "kind": e.kind, "x": e.x,
+                            "y": e.y} for e in self.events[-20:]],
+                "event_count": len(self.events),
+            }
