@@ -44,3 +44,58 @@ class LLMBackend(ABC):
 
     def close(self) -> None:
         """Release what the backend holds (a model, a connection)."""
+
+
+# --------------------------------------------------------------------------- lookup by name
+# Built-in backends live in their own modules, imported only when asked for (the ``openai`` SDK
+# and llama.cpp stay off the import path of anything that does not use them, STYLE.md §7).
+BUILTIN_MODULES: dict[str, str] = {
+    "local": "multibot.llm.local",
+    "openai": "multibot.llm.openai_chat",
+    "similarity": "multibot.llm.similarity",
+    "scripted": "multibot.llm.scripted",
+}
+# Modules of other areas that register backends of their own when imported, if present.
+EXTRA_MODULES: tuple[str, ...] = ("multibot.nlu.backend",)
+
+
+def _import_optional(module: str) -> None:
+    import importlib
+
+    try:
+        importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name is None or not module.startswith(exc.name):
+            raise  # the module exists but one of its own imports is missing
+
+
+def backend_names() -> list[str]:
+    """Every backend name that ``make_backend`` accepts."""
+    for module in EXTRA_MODULES:
+        _import_optional(module)
+    return sorted(set(BUILTIN_MODULES) | set(LLMBackend.registry))
+
+
+def make_backend(name: str, library: CompetencyLibrary, **options: Any) -> LLMBackend:
+    """The backend registered under ``name``, built for ``library`` with ``options``.
+
+    Raises ``ConfigError`` (with a "did you mean" hint) for an unknown name.
+    """
+    import difflib
+    import importlib
+
+    from multibot.core.errors import ConfigError
+
+    if name not in LLMBackend.registry:
+        if name in BUILTIN_MODULES:
+            importlib.import_module(BUILTIN_MODULES[name])
+        else:
+            for module in EXTRA_MODULES:
+                _import_optional(module)
+    cls = LLMBackend.registry.get(name)
+    if cls is None:
+        names = backend_names()
+        close = difflib.get_close_matches(name, names, n=1, cutoff=0.5)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise ConfigError(f"unknown language backend {name!r}{hint}; known: {', '.join(names)}")
+    return cls(library, **options)
