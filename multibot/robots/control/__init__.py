@@ -1,0 +1,1 @@
+"""Basic control: safety limits, UGV navigation and path following, UAV offboard control."""

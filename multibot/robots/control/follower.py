@@ -1,0 +1,138 @@
+"""Path follower for the differential-drive UGV: a look-ahead ("carrot") point on the path
+(pure pursuit, Coulter 1992), steered through the APF heading, with a trapezoidal speed profile
+and a hard stop when the LiDAR sees something inside the swept safety zone ahead.
+
+``step`` is a pure function of the pose estimate, the path and the scan; it returns the body
+velocity to command, kept within the robot's speed and yaw-rate limits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from multibot.robots.interface import Pose
+from multibot.robots.planning.apf import ApfConfig, apf_heading
+
+Point = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class FollowerConfig:
+    lookahead: float = 0.6  # [m]
+    speed_max: float = 1.5  # [m/s]
+    yaw_rate_max: float = 2.0  # [rad/s]
+    accel: float = 1.0  # [m/s^2] braking used for the approach profile
+    heading_gain: float = 3.0  # [1/s] yaw rate per rad of heading error
+    turn_in_place: float = 0.9  # [rad] larger heading errors turn on the spot
+    goal_tolerance: float = 0.15  # [m]
+    hull_radius: float = 0.3  # [m] disc containing the robot (for APF and the stop zone)
+    stop_distance: float = 0.12  # [m] gap to the hull at which forward motion stops
+    slow_distance: float = 0.6  # [m] gap at which the speed starts to fall
+
+
+@dataclass(frozen=True)
+class Command:
+    linear: float  # [m/s]
+    angular: float  # [rad/s]
+    done: bool = False  # the goal is reached
+    blocked: bool = False  # stopped by the safety zone
+
+
+def _wrap(a: float) -> float:
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+class PathFollower:
+    """Tracks one path; keeps the index of the segment it is on."""
+
+    def __init__(self, path: list[Point], config: FollowerConfig | None = None,
+                 apf: ApfConfig | None = None) -> None:
+        if len(path) < 2:
+            raise ValueError("a path needs at least two points")
+        self.path = [tuple(p) for p in path]
+        self.config = config or FollowerConfig()
+        self.apf = apf or ApfConfig()
+        self.segment = 0
+        self._seg_len = [math.dist(a, b) for a, b in zip(self.path, self.path[1:], strict=False)]
+
+    @property
+    def goal(self) -> Point:
+        return self.path[-1]
+
+    def remaining(self, pose: Pose) -> list[Point]:
+        """The path still ahead: the robot's position, then the vertices not yet passed."""
+        return [(pose.x, pose.y)] + list(self.path[self.segment + 1:])
+
+    def _project(self, x: float, y: float) -> None:
+        """Advance ``segment`` past the segments whose end the robot has passed."""
+        while self.segment < len(self._seg_len) - 1:
+            (ax, ay), (bx, by) = self.path[self.segment], self.path[self.segment + 1]
+            L = self._seg_len[self.segment]
+            t = ((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / (L * L) if L > 1e-9 else 1.0
+            if t < 1.0 and math.hypot(x - bx, y - by) > self.config.lookahead * 0.5:
+                break
+            self.segment += 1
+
+    def _carrot(self, x: float, y: float) -> Point:
+        """The point ``lookahead`` ahead of the robot's projection on the path."""
+        (ax, ay), (bx, by) = self.path[self.segment], self.path[self.segment + 1]
+        L = self._seg_len[self.segment]
+        t = ((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / (L * L) if L > 1e-9 else 1.0
+        t = min(max(t, 0.0), 1.0)
+        left = self.config.lookahead
+        px, py = ax + t * (bx - ax), ay + t * (by - ay)
+        seg, pos = self.segment, (px, py)
+        while True:
+            end = self.path[seg + 1]
+            d = math.dist(pos, end)
+            if d >= left or seg + 1 >= len(self.path) - 1:
+                if d >= left:
+                    k = left / d
+                    return (pos[0] + k * (end[0] - pos[0]), pos[1] + k * (end[1] - pos[1]))
+                return end
+            left -= d
+            seg, pos = seg + 1, end
+
+    def distance_to_goal(self, x: float, y: float) -> float:
+        """Path length [m] from the robot's position to the goal."""
+        gx, gy = self.path[self.segment + 1]
+        rest = sum(self._seg_len[self.segment + 1:])
+        return math.hypot(gx - x, gy - y) + rest
+
+    def step(self, pose: Pose, points_body: np.ndarray) -> Command:
+        """Velocity command for this control step; ``points_body`` are LiDAR returns (n, 2) [m]."""
+        cfg = self.config
+        gx, gy = self.goal
+        if math.hypot(gx - pose.x, gy - pose.y) < cfg.goal_tolerance:
+            return Command(0.0, 0.0, done=True)
+        self._project(pose.x, pose.y)
+        cx, cy = self._carrot(pose.x, pose.y)
+        c, s = math.cos(pose.yaw), math.sin(pose.yaw)
+        tx, ty = c * (cx - pose.x) + s * (cy - pose.y), -s * (cx - pose.x) + c * (cy - pose.y)
+        heading, _push = apf_heading((tx, ty), points_body, cfg.hull_radius, self.apf)
+        err = _wrap(heading)
+        w = max(-cfg.yaw_rate_max, min(cfg.yaw_rate_max, cfg.heading_gain * err))
+        remaining = self.distance_to_goal(pose.x, pose.y)
+        v = min(cfg.speed_max, math.sqrt(2 * cfg.accel * max(remaining - 0.05, 0.0)) + 0.05)
+        if abs(err) > cfg.turn_in_place:
+            v = 0.0
+        else:
+            v *= math.cos(err) ** 2
+        gap = _front_gap(points_body, cfg.hull_radius)
+        if gap < cfg.slow_distance:
+            v *= max(0.0, (gap - cfg.stop_distance) / (cfg.slow_distance - cfg.stop_distance))
+        blocked = gap <= cfg.stop_distance and abs(err) <= cfg.turn_in_place
+        return Command(max(0.0, v), w, blocked=blocked)
+
+
+def _front_gap(points: np.ndarray, hull: float) -> float:
+    """Free distance [m] ahead of the hull within a corridor as wide as the robot."""
+    if points.size == 0:
+        return math.inf
+    ahead = (points[:, 0] > 0) & (np.abs(points[:, 1]) < hull + 0.05)
+    if not ahead.any():
+        return math.inf
+    return float(points[ahead, 0].min() - hull)

@@ -1,0 +1,1 @@
+"""UGV mapping: log-odds occupancy grid, correlative scan matching, grid SLAM front end."""

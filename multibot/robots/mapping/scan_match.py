@@ -1,0 +1,110 @@
+"""Correlative scan matching against a likelihood field (Olson, "Real-time correlative scan
+matching", ICRA 2009; likelihood field: Thrun et al., *Probabilistic Robotics*, §6.4).
+
+The map's occupied cells are turned into a field ``exp(-d^2 / 2 sigma^2)`` of the distance ``d``
+to the nearest one. A scan's end points, placed at a candidate pose, score the sum of the field
+under them. The search is exhaustive over a small window around the odometry's prediction,
+coarse then fine, all candidates of one heading evaluated at once with numpy. This corrects the
+wheel odometry's drift, the role scan matching plays inside Gmapping.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from multibot.robots.interface import Pose
+from multibot.robots.mapping.grid import GridGeometry
+
+
+@dataclass(frozen=True)
+class MatchConfig:
+    sigma: float = 0.12  # [m] width of the likelihood field
+    window_xy: float = 0.2  # [m] half-width of the translation search
+    window_yaw: float = 0.06  # [rad] half-width of the heading search
+    coarse_xy: float = 0.04  # [m] coarse translation step
+    coarse_yaw: float = 0.015  # [rad] coarse heading step
+    fine_xy: float = 0.01  # [m]
+    fine_yaw: float = 0.004  # [rad]
+    prior_weight: float = 0.5  # score penalty per metre of correction (keeps ties at odometry)
+    min_points: int = 20  # fewer scan points than this: no correction
+    min_score: float = 0.35  # mean field value below which a match is distrusted
+
+
+@dataclass(frozen=True)
+class MatchResult:
+    pose: Pose
+    score: float  # mean likelihood of the end points, in [0, 1]
+    accepted: bool
+
+
+class LikelihoodField:
+    """``exp(-d^2/2sigma^2)`` of the distance to the nearest occupied cell, cached per version."""
+
+    def __init__(self, geometry: GridGeometry, sigma: float) -> None:
+        self.geometry = geometry
+        self.sigma = sigma
+        self.field = np.zeros(geometry.shape, np.float32)
+        self.version = -1
+
+    def update(self, occupied: np.ndarray, version: int) -> None:
+        if version == self.version:
+            return
+        if occupied.any():
+            d = ndimage.distance_transform_edt(~occupied) * self.geometry.resolution
+            self.field = np.exp(-(d * d) / (2 * self.sigma**2)).astype(np.float32)
+        else:
+            self.field = np.zeros(self.geometry.shape, np.float32)
+        self.version = version
+
+    def score(self, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """Sum of the field at points ``(..., P)`` -> ``(...)``; outside the grid scores 0."""
+        g = self.geometry
+        rows = np.floor((ys - g.y0) / g.resolution).astype(np.intp)
+        cols = np.floor((xs - g.x0) / g.resolution).astype(np.intp)
+        ok = (rows >= 0) & (rows < g.ny) & (cols >= 0) & (cols < g.nx)
+        vals = self.field[np.where(ok, rows, 0), np.where(ok, cols, 0)]
+        return np.where(ok, vals, 0.0).sum(axis=-1)
+
+
+def _search(field: LikelihoodField, bx: np.ndarray, by: np.ndarray, pose: Pose,
+            center: tuple[float, float, float], half_xy: float, step_xy: float,
+            half_yaw: float, step_yaw: float, prior: float) -> tuple[float, float, float, float]:
+    """Best (x, y, yaw, raw score) over a window around ``center``."""
+    cx, cy, cyaw = center
+    offs = np.arange(-half_xy, half_xy + 1e-9, step_xy)
+    dx, dy = np.meshgrid(offs, offs, indexing="ij")
+    dx, dy = dx.ravel(), dy.ravel()
+    best = (cx, cy, cyaw, -np.inf, -np.inf)
+    for yaw in cyaw + np.arange(-half_yaw, half_yaw + 1e-9, step_yaw):
+        c, s = np.cos(yaw), np.sin(yaw)
+        wx = cx + c * bx - s * by
+        wy = cy + s * bx + c * by
+        raw = field.score(wx[None, :] + dx[:, None], wy[None, :] + dy[:, None])
+        px, py = cx + dx - pose.x, cy + dy - pose.y
+        pen = raw - prior * (np.hypot(px, py) + 0.5 * abs(yaw - pose.yaw)) * bx.size
+        k = int(np.argmax(pen))
+        if pen[k] > best[4]:
+            best = (cx + dx[k], cy + dy[k], float(yaw), float(raw[k]), float(pen[k]))
+    return best[0], best[1], best[2], best[3]
+
+
+def match(field: LikelihoodField, angles: np.ndarray, ranges: np.ndarray, predicted: Pose,
+          config: MatchConfig | None = None) -> MatchResult:
+    """The pose near ``predicted`` at which the scan (body-frame ``angles``, ``ranges``) best
+    fits the map, or ``predicted`` itself (not accepted) when the scan or the fit is too poor."""
+    cfg = config or MatchConfig()
+    if ranges.size < cfg.min_points:
+        return MatchResult(predicted, 0.0, False)
+    bx, by = np.cos(angles) * ranges, np.sin(angles) * ranges
+    prior = cfg.prior_weight * 0.05
+    x, y, yaw, _ = _search(field, bx, by, predicted, (predicted.x, predicted.y, predicted.yaw),
+                           cfg.window_xy, cfg.coarse_xy, cfg.window_yaw, cfg.coarse_yaw, prior)
+    x, y, yaw, raw = _search(field, bx, by, predicted, (x, y, yaw), cfg.coarse_xy, cfg.fine_xy,
+                             cfg.coarse_yaw, cfg.fine_yaw, prior)
+    score = raw / ranges.size
+    if score < cfg.min_score:
+        return MatchResult(predicted, score, False)
+    return MatchResult(Pose(x, y, predicted.z, predicted.roll, predicted.pitch, yaw), score, True)

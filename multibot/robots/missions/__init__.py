@@ -1,0 +1,1 @@
+"""Task handlers (paper "Execution Mission", Figure 7): one class per (robot, task) code."""

@@ -1,0 +1,216 @@
+"""UAV search for a digit landmark (``searchNum``, paper Figure 9A).
+
+Coverage: a boustrophedon (lawn-mower) pattern whose lane spacing and along-track extent come from
+the camera footprint at the search altitude (pinhole model: footprint = altitude * image size /
+focal length, less a sticker's diagonal so a digit lies wholly in some frame). The altitude is the
+highest that still shows a sticker at ``min_sticker_px`` pixels, under the ceiling; the lane
+direction and starting corner are the ones that make the shortest pattern from where the UAV is.
+
+While flying, camera frames go to the detection worker at ``frame_period``; every digit seen is
+stored in the shared landmark library (pixel + pose -> floor, ``pixel_to_floor``). When the wanted
+digit appears the UAV flies over it, descends to ``confirm_altitude`` and refines the fix with
+near-nadir looks. A digit the library already holds is not searched again: the UAV flies to it.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from multibot.robots.control.state import NavState
+from multibot.robots.interface import CameraImage, CameraInfo
+from multibot.robots.missions.base import TaskFailed
+
+if TYPE_CHECKING:
+    from multibot.robots.layer import RobotLayer
+
+STICKER_SIZE = 0.8  # [m] side of a landmark sticker (the robot layer's knowledge of the signs)
+
+
+@dataclass(frozen=True)
+class SearchConfig:
+    min_sticker_px: float = 36.0  # [px] smallest sticker image the detector is trusted with
+    margin: float = 0.4  # [m] extra overlap between neighbouring footprints
+    frame_period: float = 0.5  # [s] camera frames sent to detection
+    min_confidence: float = 0.6
+    edge_px: float = 6.0  # [px] detections whose box touches the border are partial: skipped
+    confirm_altitude: float = 4.0  # [m] altitude of the refining looks over a found digit
+    confirm_frames: int = 2
+    timeout: float = 180.0  # [s]
+
+
+def footprint(info: CameraInfo, altitude: float) -> tuple[float, float]:
+    """Floor extent (along x, along y) [m] of a nadir camera at ``altitude`` [m], yaw 0."""
+    rot = np.asarray(info.rotation_body, float).reshape(3, 3)
+    corners = np.array([[0, 0], [info.width, 0], [0, info.height], [info.width, info.height]], float)
+    rays = np.column_stack(((corners[:, 0] - info.cx) / info.fx,
+                            (corners[:, 1] - info.cy) / info.fy, np.ones(4)))
+    body = rays @ rot.T  # camera -> body (= arena at yaw 0, level)
+    if np.any(body[:, 2] >= 0):
+        raise ValueError("the camera does not look down")
+    t = altitude / -body[:, 2]
+    xs, ys = body[:, 0] * t, body[:, 1] * t
+    return float(xs.max() - xs.min()), float(ys.max() - ys.min())
+
+
+def search_altitude(info: CameraInfo, cfg: SearchConfig, floor: float, ceiling: float) -> float:
+    """Highest altitude [m] at which a sticker still spans ``min_sticker_px``."""
+    f = min(info.fx, info.fy)
+    return max(floor, min(ceiling - 0.5, f * STICKER_SIZE / cfg.min_sticker_px))
+
+
+def coverage(start: tuple[float, float], half: float, extent: tuple[float, float],
+             cfg: SearchConfig) -> list[tuple[float, float]]:
+    """Waypoints [m] of a lawn-mower pattern covering ``[-half, half]^2`` with a footprint of
+    ``extent`` (x, y) [m]; the shortest of the candidate patterns from ``start``."""
+    inset = STICKER_SIZE * math.sqrt(2) + cfg.margin
+    best: list[tuple[float, float]] = []
+    best_len = math.inf
+    for along in (0, 1):  # lanes along x, or along y
+        eff_along = max(extent[along] - inset, 0.5)
+        eff_across = max(extent[1 - along] - inset, 0.5)
+        n = max(1, math.ceil(2 * half / eff_across))
+        end = max(0.0, half - eff_along / 2)
+        lanes = [-half + eff_across * (i + 0.5) * (2 * half / (eff_across * n)) for i in range(n)]
+        for flip_lanes, flip_dir in itertools.product((False, True), repeat=2):
+            order = lanes[::-1] if flip_lanes else lanes
+            pts: list[tuple[float, float]] = []
+            for k, c in enumerate(order):
+                a, b = (-end, end) if (k % 2 == 0) != flip_dir else (end, -end)
+                for s in (a, b) if end > 0 else (a,):
+                    pts.append((s, c) if along == 0 else (c, s))
+            length = math.dist(start, pts[0]) + sum(
+                math.dist(p, q) for p, q in zip(pts, pts[1:], strict=False))
+            if length < best_len - 1e-9:
+                best, best_len = pts, length
+    return best
+
+
+class Searcher:
+    """Frames -> detections -> landmarks, for one search (or one flight)."""
+
+    def __init__(self, layer: RobotLayer, cfg: SearchConfig) -> None:
+        self.layer = layer
+        self.cfg = cfg
+        self._last_stamp = -math.inf
+        self._next_frame = -math.inf
+        self._pending: list[tuple[CameraImage, Any]] = []
+        self.frames = 0  # frames sent to detection
+
+    def poll(self, wanted: int | None) -> tuple[float, float] | None:
+        """Send a frame if one is due, collect finished detections; the wanted digit's floor
+        position if it was seen in this step."""
+        layer, now = self.layer, self.layer.now()
+        if now >= self._next_frame:
+            frame = layer.team.uav.camera()
+            if frame is not None and frame.stamp > self._last_stamp:
+                self._last_stamp = frame.stamp
+                self._next_frame = now + self.cfg.frame_period
+                self.frames += 1
+                self._pending.append((frame, layer.detection_worker().submit(frame)))
+        found = None
+        still: list[tuple[CameraImage, Any]] = []
+        for frame, fut in self._pending:
+            if layer.config.sync_detection or fut.done():
+                if fut.cancelled():
+                    continue
+                for number, x, y in self._floor_fixes(frame, fut.result(timeout=30.0)):
+                    if number == wanted:
+                        found = (x, y)
+            else:
+                still.append((frame, fut))
+        self._pending = still
+        return found
+
+    def _floor_fixes(self, frame: CameraImage,
+                     detections: list[Any]) -> list[tuple[int, float, float]]:
+        info, out = frame.info, []
+        for det in detections:
+            half = float(getattr(det, "size_px", 0.0)) / 2
+            if det.confidence < self.cfg.min_confidence or not (
+                    self.cfg.edge_px + half <= det.u <= info.width - 1 - self.cfg.edge_px - half
+                    and self.cfg.edge_px + half <= det.v <= info.height - 1 - self.cfg.edge_px - half):
+                continue
+            x, y = self.layer.pixel_to_floor(det.u, det.v, info, frame.pose)
+            if not (math.isfinite(x) and math.isfinite(y)):
+                continue
+            weight = float(det.confidence) / max(frame.pose.z, 1.0) ** 2
+            mark = self.layer.landmarks.add(int(det.number), x, y, "uav", weight=weight)
+            if mark.sightings == 1:
+                self.layer.emit("landmark", f"Saw number {mark.number} at "
+                                f"({mark.x:.2f}, {mark.y:.2f}).", robot="uav", **mark.to_dict())
+            out.append((int(det.number), x, y))
+        return out
+
+
+def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: float, y: float,
+         z: float, deadline: float) -> tuple[float, float] | None:
+    """Fly to (x, y, z); with a ``searcher``, stop early when ``wanted`` is seen."""
+    uav = layer.uav
+    uav.begin_goto(x, y, z, yaw=0.0)
+    while True:
+        with layer.control():
+            state = uav.step_goto()
+            seen = searcher.poll(wanted) if searcher is not None else None
+            if seen is not None:
+                return seen
+            if state is NavState.ARRIVED:
+                return None
+            if layer.now() > deadline:
+                layer.halt()
+                raise TaskFailed("the search timed out")
+        layer.sleep()
+
+
+def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) -> dict[str, Any]:
+    """Find ``number``, hover over it, store it; returns its ``x``, ``y`` [m]."""
+    cfg = cfg or SearchConfig()
+    deadline = layer.now() + cfg.timeout
+    lim = layer.limits
+    layer.ensure_flying(deadline)
+    known = layer.landmarks.get(number)
+    searcher = Searcher(layer, cfg)
+    if known is None:
+        frame = layer.team.uav.camera()
+        while frame is None:
+            with layer.control():
+                frame = layer.team.uav.camera()
+            layer.sleep()
+        alt = layer.config.search_altitude or search_altitude(
+            frame.info, cfg, lim.altitude_min, lim.altitude_max)
+        p = layer.uav.odometry().pose
+        route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
+        layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
+                  altitude=round(alt, 2), waypoints=[list(w) for w in route])
+        seen = None
+        for wx, wy in route:
+            seen = _fly(layer, searcher, number, wx, wy, alt, deadline)
+            if seen is not None:
+                break
+        if seen is None and layer.landmarks.get(number) is None:
+            raise TaskFailed(f"number {number} was not found in the arena")
+    else:
+        layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",
+                  robot="uav", task="searchNum", number=number)
+    mark = layer.landmarks.get(number)
+    assert mark is not None
+    z = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
+    _fly(layer, None, None, mark.x, mark.y, z, deadline)
+    looks = 0
+    while looks < cfg.confirm_frames:  # near-nadir looks refine the fix
+        with layer.control():
+            layer.uav.step_goto()
+            before = searcher.frames
+            searcher.poll(number)
+            looks += searcher.frames > before
+        layer.sleep()
+    mark = layer.landmarks.get(number)
+    assert mark is not None
+    _fly(layer, None, None, mark.x, mark.y, z, deadline)
+    layer.say(f"Searching for target with coordinates ({mark.x:.2f},{mark.y:.2f}).",
+              robot="uav", task="searchNum", number=number, x=mark.x, y=mark.y)
+    return {"x": round(mark.x, 3), "y": round(mark.y, 3), "number": number}

@@ -1,0 +1,73 @@
+"""UAV tasks (paper Figure 7): ``takeoff``, ``goToPoint``, ``searchNum``.
+
+Each checks its outcome against the UAV's own state estimate and flight mode. A UAV asked to fly
+while landed takes off by itself (to the task's altitude, or the default one).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from multibot.robots.interface import FlightMode
+from multibot.robots.missions.base import TaskFailed, TaskHandler, run_until
+from multibot.robots.missions.search import search_for
+
+POSITION_TOLERANCE = 0.3  # [m]
+
+
+class Takeoff(TaskHandler):
+    robot = "uav"
+    task = "takeoff"
+    timeout = 60.0
+
+    def run(self) -> dict[str, Any]:
+        layer = self.layer
+        alt = float(self.params.get("altitude", layer.config.uav.default_altitude))
+        layer.limits.check_altitude(alt)
+        with layer.control():
+            layer.uav.begin_takeoff(alt)
+        run_until(layer, layer.uav.step_takeoff, self.deadline(), "take-off")
+        odom, status = layer.uav.odometry(), layer.team.uav.status()
+        if status.mode != FlightMode.FLYING or abs(odom.pose.z - alt) > POSITION_TOLERANCE:
+            raise TaskFailed(f"the UAV is {status.mode} at {odom.pose.z:.2f} m, not flying at "
+                             f"{alt:g} m")
+        return {"z": round(odom.pose.z, 3)}
+
+
+class GoToPoint(TaskHandler):
+    robot = "uav"
+    task = "goToPoint"
+    timeout = 120.0
+
+    def run(self) -> dict[str, Any]:
+        layer = self.layer
+        x, y = float(self.params["x"]), float(self.params["y"])
+        deadline = self.deadline()
+        z_param = self.params.get("z")
+        if z_param is not None:
+            z = float(z_param)
+        elif layer.uav.flying():
+            z = max(layer.limits.altitude_min, layer.uav.odometry().pose.z)
+        else:
+            z = layer.config.uav.default_altitude
+        layer.limits.check_point("uav", x, y)
+        layer.limits.check_altitude(z)
+        layer.ensure_flying(deadline, z)
+        with layer.control():
+            layer.uav.begin_goto(x, y, z)
+        run_until(layer, layer.uav.step_goto, deadline, f"flying to ({x:g}, {y:g}, {z:g})")
+        p = layer.uav.odometry().pose
+        err = math.dist((p.x, p.y, p.z), (x, y, z))
+        if err > POSITION_TOLERANCE:
+            raise TaskFailed(f"the UAV stopped {err:.2f} m from ({x:g}, {y:g}, {z:g})")
+        return {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3)}
+
+
+class SearchNum(TaskHandler):
+    robot = "uav"
+    task = "searchNum"
+    timeout = 200.0
+
+    def run(self) -> dict[str, Any]:
+        return search_for(self.layer, int(self.params["number"]))

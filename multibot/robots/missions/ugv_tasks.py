@@ -1,0 +1,98 @@
+"""UGV tasks (paper Figure 7): ``goPosition``, ``goToUavLoc``, ``goToNum``.
+
+All three are "drive to a point" with Theta*-APF on the UGV's own map; they differ in where the
+point comes from: the task code, the UAV's state estimate, or the shared landmark library (and, for
+a digit nobody has found yet, a UAV search first, as the operator would want).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from multibot.robots.control.state import NavState
+from multibot.robots.missions.base import TaskFailed, TaskHandler, run_until
+
+ARRIVE_TOLERANCE = 0.3  # [m] the estimated pose must end this close to the goal
+
+
+class _Drive(TaskHandler):
+    """Shared driving loop of the UGV tasks."""
+
+    robot = "ugv"
+
+    def drive(self, goal: tuple[float, float], label: str) -> dict[str, Any]:
+        layer, nav = self.layer, self.layer.ugv
+        with layer.control():
+            why = nav.goal_blocked(goal)
+            if why is not None:
+                raise TaskFailed(f"cannot drive to {label}: {why}")
+            plan = nav.start(goal)
+        if plan.path is None:
+            raise TaskFailed(f"cannot drive to {label}: {plan.reason}")
+        layer.emit("path", robot="ugv", task=self.code.task, path=[list(p) for p in plan.path])
+        shown = plan.path
+
+        def step() -> NavState:
+            nonlocal shown
+            state = nav.step(layer.now())
+            if nav.path is not None and nav.path is not shown:
+                shown = nav.path
+                layer.emit("path", robot="ugv", task=self.code.task,
+                           path=[list(p) for p in shown], replans=nav.replans)
+            return state
+
+        try:
+            run_until(layer, step, self.deadline(), f"driving to {label}")
+        except TaskFailed as exc:
+            raise TaskFailed(f"{exc.reason}: {nav.reason}" if nav.reason else exc.reason) from None
+        target = plan.goal or goal
+        pose = nav.pose
+        err = math.hypot(pose.x - target[0], pose.y - target[1])
+        if err > ARRIVE_TOLERANCE:
+            raise TaskFailed(f"stopped {err:.2f} m from {label}")
+        return {"x": round(pose.x, 3), "y": round(pose.y, 3)}
+
+
+class GoPosition(_Drive):
+    task = "goPosition"
+
+    def run(self) -> dict[str, Any]:
+        x, y = float(self.params["x"]), float(self.params["y"])
+        return self.drive((x, y), f"({x:g}, {y:g})")
+
+
+class GoToUavLoc(_Drive):
+    task = "goToUavLoc"
+
+    def run(self) -> dict[str, Any]:
+        p = self.layer.uav.odometry().pose  # the UAV's own state estimate, shared
+        try:
+            self.layer.limits.check_point("ugv", p.x, p.y)
+        except Exception as exc:
+            raise TaskFailed(f"the point under the UAV is not reachable: {exc}") from None
+        self.layer.say(f"Driving to the point under the UAV ({p.x:.2f}, {p.y:.2f}).",
+                       robot="ugv", task=self.task)
+        return self.drive((p.x, p.y), f"the point under the UAV ({p.x:.2f}, {p.y:.2f})")
+
+
+class GoToNum(_Drive):
+    task = "goToNum"
+
+    def run(self) -> dict[str, Any]:
+        number = int(self.params["number"])
+        mark = self.layer.landmarks.get(number)
+        searched = False
+        if mark is None:
+            from multibot.robots.missions.search import search_for
+
+            self.layer.say(f"The position of number {number} is not known yet; "
+                           "the UAV searches for it first.", robot="ugv", task=self.task)
+            search_for(self.layer, number)
+            mark = self.layer.landmarks.get(number)
+            searched = True
+            if mark is None:
+                raise TaskFailed(f"number {number} is not in the shared landmark library")
+        data = self.drive((mark.x, mark.y), f"number {number} at ({mark.x:.2f}, {mark.y:.2f})")
+        data["searched"] = searched
+        return data
