@@ -28,7 +28,7 @@ class FollowerConfig:
     heading_gain: float = 3.0  # [1/s] yaw rate per rad of heading error
     turn_in_place: float = 0.9  # [rad] larger heading errors turn on the spot
     goal_tolerance: float = 0.15  # [m]
-    hull_radius: float = 0.3  # [m] disc containing the robot (for APF and the stop zone)
+    hull_radius: float = 0.35  # [m] disc containing the robot (for APF and the stop zone)
     stop_distance: float = 0.12  # [m] gap to the hull at which forward motion stops
     slow_distance: float = 0.6  # [m] gap at which the speed starts to fall
 

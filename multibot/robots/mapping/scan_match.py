@@ -12,8 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
-from scipy import ndimage
 
 from multibot.robots.interface import Pose
 from multibot.robots.mapping.grid import GridGeometry
@@ -22,12 +22,12 @@ from multibot.robots.mapping.grid import GridGeometry
 @dataclass(frozen=True)
 class MatchConfig:
     sigma: float = 0.12  # [m] width of the likelihood field
-    window_xy: float = 0.2  # [m] half-width of the translation search
+    window_xy: float = 0.15  # [m] half-width of the translation search
     window_yaw: float = 0.06  # [rad] half-width of the heading search
-    coarse_xy: float = 0.04  # [m] coarse translation step
+    coarse_xy: float = 0.05  # [m] coarse translation step
     coarse_yaw: float = 0.015  # [rad] coarse heading step
-    fine_xy: float = 0.01  # [m]
-    fine_yaw: float = 0.004  # [rad]
+    fine_xy: float = 0.0125  # [m]
+    fine_yaw: float = 0.005  # [rad]
     prior_weight: float = 0.5  # score penalty per metre of correction (keeps ties at odometry)
     min_points: int = 20  # fewer scan points than this: no correction
     min_score: float = 0.35  # mean field value below which a match is distrusted
@@ -38,6 +38,12 @@ class MatchResult:
     pose: Pose
     score: float  # mean likelihood of the end points, in [0, 1]
     accepted: bool
+
+
+def distance_to(mask: np.ndarray) -> np.ndarray:
+    """Exact Euclidean distance [cells] from every cell to the nearest True cell (OpenCV's
+    ``distanceTransform``, DIST_MASK_PRECISE: Felzenszwalb & Huttenlocher's algorithm)."""
+    return cv2.distanceTransform((~mask).astype(np.uint8), cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
 
 
 class LikelihoodField:
@@ -53,42 +59,50 @@ class LikelihoodField:
         if version == self.version:
             return
         if occupied.any():
-            d = ndimage.distance_transform_edt(~occupied) * self.geometry.resolution
+            d = distance_to(occupied) * self.geometry.resolution
             self.field = np.exp(-(d * d) / (2 * self.sigma**2)).astype(np.float32)
         else:
             self.field = np.zeros(self.geometry.shape, np.float32)
         self.version = version
 
     def score(self, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        """Sum of the field at points ``(..., P)`` -> ``(...)``; outside the grid scores 0."""
+        """Sum of the bilinearly interpolated field at points ``(..., P)`` -> ``(...)``;
+        outside the grid scores 0."""
         g = self.geometry
-        rows = np.floor((ys - g.y0) / g.resolution).astype(np.intp)
-        cols = np.floor((xs - g.x0) / g.resolution).astype(np.intp)
-        ok = (rows >= 0) & (rows < g.ny) & (cols >= 0) & (cols < g.nx)
-        vals = self.field[np.where(ok, rows, 0), np.where(ok, cols, 0)]
-        return np.where(ok, vals, 0.0).sum(axis=-1)
+        fx = (xs - g.x0) / g.resolution - 0.5
+        fy = (ys - g.y0) / g.resolution - 0.5
+        c0 = np.floor(fx)
+        r0 = np.floor(fy)
+        ax, ay = fx - c0, fy - r0
+        c0 = c0.astype(np.intp)
+        r0 = r0.astype(np.intp)
+        ok = (r0 >= 0) & (r0 < g.ny - 1) & (c0 >= 0) & (c0 < g.nx - 1)
+        r0 = np.where(ok, r0, 0)
+        c0 = np.where(ok, c0, 0)
+        f = self.field
+        v = ((f[r0, c0] * (1 - ax) + f[r0, c0 + 1] * ax) * (1 - ay)
+             + (f[r0 + 1, c0] * (1 - ax) + f[r0 + 1, c0 + 1] * ax) * ay)
+        return np.where(ok, v, 0.0).sum(axis=-1)
 
 
 def _search(field: LikelihoodField, bx: np.ndarray, by: np.ndarray, pose: Pose,
             center: tuple[float, float, float], half_xy: float, step_xy: float,
             half_yaw: float, step_yaw: float, prior: float) -> tuple[float, float, float, float]:
-    """Best (x, y, yaw, raw score) over a window around ``center``."""
+    """Best (x, y, yaw, raw score) over a window around ``center``; all candidates at once."""
     cx, cy, cyaw = center
     offs = np.arange(-half_xy, half_xy + 1e-9, step_xy)
     dx, dy = np.meshgrid(offs, offs, indexing="ij")
-    dx, dy = dx.ravel(), dy.ravel()
-    best = (cx, cy, cyaw, -np.inf, -np.inf)
-    for yaw in cyaw + np.arange(-half_yaw, half_yaw + 1e-9, step_yaw):
-        c, s = np.cos(yaw), np.sin(yaw)
-        wx = cx + c * bx - s * by
-        wy = cy + s * bx + c * by
-        raw = field.score(wx[None, :] + dx[:, None], wy[None, :] + dy[:, None])
-        px, py = cx + dx - pose.x, cy + dy - pose.y
-        pen = raw - prior * (np.hypot(px, py) + 0.5 * abs(yaw - pose.yaw)) * bx.size
-        k = int(np.argmax(pen))
-        if pen[k] > best[4]:
-            best = (cx + dx[k], cy + dy[k], float(yaw), float(raw[k]), float(pen[k]))
-    return best[0], best[1], best[2], best[3]
+    dx, dy = dx.ravel(), dy.ravel()  # (T,)
+    yaws = cyaw + np.arange(-half_yaw, half_yaw + 1e-9, step_yaw)  # (Y,)
+    c, s = np.cos(yaws)[:, None], np.sin(yaws)[:, None]
+    wx = cx + c * bx[None, :] - s * by[None, :]  # (Y, P)
+    wy = cy + s * bx[None, :] + c * by[None, :]
+    raw = field.score(wx[:, None, :] + dx[None, :, None], wy[:, None, :] + dy[None, :, None])
+    dist = np.hypot(cx + dx - pose.x, cy + dy - pose.y)[None, :]
+    turn = np.abs(yaws - pose.yaw)[:, None]
+    pen = raw - prior * (dist + 0.5 * turn) * bx.size  # (Y, T)
+    k = np.unravel_index(int(np.argmax(pen)), pen.shape)
+    return float(cx + dx[k[1]]), float(cy + dy[k[1]]), float(yaws[k[0]]), float(raw[k])
 
 
 def match(field: LikelihoodField, angles: np.ndarray, ranges: np.ndarray, predicted: Pose,
@@ -102,8 +116,8 @@ def match(field: LikelihoodField, angles: np.ndarray, ranges: np.ndarray, predic
     prior = cfg.prior_weight * 0.05
     x, y, yaw, _ = _search(field, bx, by, predicted, (predicted.x, predicted.y, predicted.yaw),
                            cfg.window_xy, cfg.coarse_xy, cfg.window_yaw, cfg.coarse_yaw, prior)
-    x, y, yaw, raw = _search(field, bx, by, predicted, (x, y, yaw), cfg.coarse_xy, cfg.fine_xy,
-                             cfg.coarse_yaw, cfg.fine_yaw, prior)
+    x, y, yaw, raw = _search(field, bx, by, predicted, (x, y, yaw), cfg.coarse_xy / 2,
+                             cfg.fine_xy, cfg.coarse_yaw / 2, cfg.fine_yaw, prior)
     score = raw / ranges.size
     if score < cfg.min_score:
         return MatchResult(predicted, score, False)

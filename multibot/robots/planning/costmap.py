@@ -2,7 +2,7 @@
 
 The robot is a disc of ``robot_radius``; every occupied cell (and everything outside the
 geofence) is grown by it so the planner can treat the robot as a point. Planning first tries a
-wider berth (``robot_radius + clearance``) for safety and falls back to the bare radius where a
+wider berth (``robot_radius + clearances[0]``) for safety and falls back to narrower ones where a
 passage is narrow. Unknown cells count as free (optimistic planning); the path follower replans
 when the map learns otherwise.
 """
@@ -13,9 +13,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
 
 from multibot.robots.mapping.grid import GridGeometry
+from multibot.robots.mapping.scan_match import distance_to
 from multibot.robots.planning.theta_star import shortcut, theta_star
 
 Point = tuple[float, float]
@@ -23,8 +23,8 @@ Point = tuple[float, float]
 
 @dataclass(frozen=True)
 class PlannerConfig:
-    robot_radius: float = 0.35  # [m] disc that contains the robot, plus a small margin
-    clearance: float = 0.3  # [m] extra berth preferred where the map allows it
+    robot_radius: float = 0.42  # [m] disc that contains the robot (0.35), plus a margin
+    clearances: tuple[float, ...] = (0.35, 0.12, 0.0)  # [m] extra berths, tried widest first
     goal_snap: float = 0.4  # [m] a goal this close to an inflated cell moves to free space
     start_escape: float = 1.0  # [m] a start inside the inflation may step out this far
     heuristic_weight: float = 1.5  # Theta* heuristic weight (speed), then string pulling
@@ -44,7 +44,7 @@ class Costmap:
         self.geometry = geometry
         self.obstacles = obstacles
         if obstacles.any():
-            self.distance = ndimage.distance_transform_edt(~obstacles) * geometry.resolution
+            self.distance = distance_to(obstacles) * geometry.resolution
         else:
             self.distance = np.full(obstacles.shape, np.inf)
 
@@ -91,7 +91,7 @@ def plan_path(costmap: Costmap, start: Point, goal: Point,
         return PlanResult(None, f"goal ({goal[0]:.2f}, {goal[1]:.2f}) is inside an obstacle")
     res = geo.resolution
     last_reason = ""
-    for radius in (cfg.robot_radius + cfg.clearance, cfg.robot_radius):
+    for radius in (cfg.robot_radius + c for c in cfg.clearances):
         blocked = costmap.blocked(radius)
         g_used = gcell
         if blocked[gcell]:
