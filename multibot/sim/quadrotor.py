@@ -119,7 +119,8 @@ class Quadrotor:
         acc = [0.0, 0.0, 0.0]
         for i in range(3):
             err = vsp[i] - self.vel[i]
-            self.vel_int[i] = _clamp(self.vel_int[i] + p.ki_vel * err * dt, -3.0, 3.0)
+            if abs(err) < 0.5:  # conditional integration: no wind-up while accelerating
+                self.vel_int[i] = _clamp(self.vel_int[i] + p.ki_vel * err * dt, -3.0, 3.0)
             acc[i] = p.kp_vel * err + self.vel_int[i]
         acc[2] = _clamp(acc[2], -0.7 * G, 0.8 * G)
         amax = (G + acc[2]) * math.tan(p.tilt_max)
