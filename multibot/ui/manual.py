@@ -1,0 +1,159 @@
+"""Manual control for the paper's human baselines (§3.2, Figure 11): the operator's sticks.
+
+Participant Control drives both robots by hand; Mix Control lets the operator drive the UGV while
+MultiBotGPT flies the UAV. Commands go straight to the drivers of ``RobotTeam``
+(multibot/robots/interface.py), so they are clamped here to the competency library's limits:
+speed [m/s], yaw rate [rad/s], the UAV's altitude ceiling [m] and the arena's geofence [m].
+A dead-man timer stops a robot whose commands stop coming (a lost key-up, a closed tab).
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from multibot.core.competency import CompetencyLibrary
+from multibot.core.errors import RefusalError
+from multibot.robots.interface import FlightMode, RobotTeam
+
+VERTICAL_SPEED_MAX = 1.0  # [m/s] UAV climb/descent in manual flight
+YAW_RATE_MAX = 1.0  # [rad/s] when the library gives none
+TAKEOFF_ALTITUDE = 3.0  # [m] the takeoff button's altitude (the library's default takeoff)
+DEADMAN_TIMEOUT = 0.6  # [s] without a command -> the robot stops
+GEOFENCE_BAND = 0.5  # [m] inside the arena's margin, outward motion is cut
+
+
+@dataclass(frozen=True)
+class ManualCommand:
+    """A velocity command after clamping. UAV: arena-frame vx, vy, vz [m/s] and yaw rate wz
+    [rad/s]. UGV: forward speed vx [m/s] and turn rate wz [rad/s]."""
+
+    robot: str
+    vx: float = 0.0
+    vy: float = 0.0
+    vz: float = 0.0
+    wz: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"robot": self.robot, "vx": self.vx, "vy": self.vy, "vz": self.vz, "wz": self.wz}
+
+    @property
+    def is_zero(self) -> bool:
+        return self.vx == self.vy == self.vz == self.wz == 0.0
+
+
+def _clip(value: float, limit: float) -> float:
+    if not math.isfinite(value):
+        raise RefusalError(f"velocity {value!r} is not a finite number")
+    return float(max(-limit, min(limit, value)))
+
+
+class ManualControl:
+    """Clamped velocity commands for the robots the current mode hands to the operator."""
+
+    def __init__(self, team: RobotTeam, library: CompetencyLibrary, *,
+                 timeout: float = DEADMAN_TIMEOUT) -> None:
+        self.team = team
+        self.library = library
+        self.timeout = timeout  # [s]
+        self.allowed: frozenset[str] = frozenset()
+        self._reason = "manual control is off in this mode"
+        self._lock = threading.Lock()
+        self._last: dict[str, float] = {}  # robot -> monotonic time of its last non-zero command
+        self.latest: dict[str, ManualCommand] = {}
+
+    def allow(self, robots: set[str] | frozenset[str], reason: str = "") -> None:
+        """Hand these robots to the operator; the others stop if they were driven by hand."""
+        with self._lock:
+            taken = set(self._last) - set(robots)
+            self.allowed = frozenset(robots)
+            self._reason = reason or "manual control is off in this mode"
+        for robot in taken:
+            self._halt(robot)
+
+    def command(self, robot: str, *, vx: float = 0.0, vy: float = 0.0, vz: float = 0.0,
+                wz: float = 0.0) -> ManualCommand:
+        """Clamp and send one velocity command; raises ``RefusalError`` if not allowed."""
+        self._check(robot)
+        limits = self.library.robots[robot].limits
+        yaw_max = limits.yaw_rate_max or YAW_RATE_MAX
+        if robot == "uav":
+            vx, vy = _clip(vx, limits.speed_max), _clip(vy, limits.speed_max)
+            speed = math.hypot(vx, vy)
+            if speed > limits.speed_max:  # keep the direction, cap the magnitude
+                vx, vy = vx * limits.speed_max / speed, vy * limits.speed_max / speed
+            vx, vy, vz = self._fence_uav(vx, vy, _clip(vz, VERTICAL_SPEED_MAX))
+            cmd = ManualCommand(robot, vx, vy, vz, _clip(wz, yaw_max))
+            self.team.uav.set_velocity(cmd.vx, cmd.vy, cmd.vz, cmd.wz)
+        else:
+            cmd = ManualCommand(robot, vx=_clip(vx, limits.speed_max), wz=_clip(wz, yaw_max))
+            if cmd.is_zero:
+                self.team.ugv.stop()
+            else:
+                self.team.ugv.cmd_vel(cmd.vx, cmd.wz)
+        with self._lock:
+            self.latest[robot] = cmd
+            if cmd.is_zero:
+                self._last.pop(robot, None)
+            else:
+                self._last[robot] = time.monotonic()
+        return cmd
+
+    def takeoff(self, altitude: float = TAKEOFF_ALTITUDE) -> None:
+        self._check("uav")
+        if self.team.uav.status().mode in (FlightMode.LANDED, None):
+            self.team.uav.arm()
+        self.team.uav.takeoff(altitude)
+
+    def land(self) -> None:
+        self._check("uav")
+        self.team.uav.land()
+
+    def tick(self) -> list[str]:
+        """Dead-man check; call a few times a second. Returns the robots it stopped."""
+        now = time.monotonic()
+        with self._lock:
+            stale = [r for r, t in self._last.items() if now - t > self.timeout]
+        for robot in stale:
+            self._halt(robot)
+        return stale
+
+    def release_all(self) -> None:
+        """Stop every robot that is being driven by hand (STOP, mode change, shutdown)."""
+        with self._lock:
+            robots = list(self._last)
+        for robot in robots:
+            self._halt(robot)
+
+    # ------------------------------------------------------------------ internals
+    def _check(self, robot: str) -> None:
+        if robot not in ("uav", "ugv"):
+            raise RefusalError(f"no robot {robot!r} to drive: uav or ugv")
+        if robot not in self.allowed:
+            raise RefusalError(
+                f"the {robot.upper()} is not under manual control: {self._reason}")
+
+    def _halt(self, robot: str) -> None:
+        with self._lock:
+            self._last.pop(robot, None)
+            self.latest[robot] = ManualCommand(robot)
+        if robot == "uav":
+            self.team.uav.hold()
+        else:
+            self.team.ugv.stop()
+
+    def _fence_uav(self, vx: float, vy: float, vz: float) -> tuple[float, float, float]:
+        """Cut velocity components that would leave the arena or pass the altitude limits."""
+        pose = self.team.uav.odometry().pose
+        limits = self.library.robots["uav"].limits
+        edge = self.library.arena.half_extent - GEOFENCE_BAND
+        if (pose.x >= edge and vx > 0) or (pose.x <= -edge and vx < 0):
+            vx = 0.0
+        if (pose.y >= edge and vy > 0) or (pose.y <= -edge and vy < 0):
+            vy = 0.0
+        if limits.altitude_max is not None and pose.z >= limits.altitude_max and vz > 0:
+            vz = 0.0
+        return vx, vy, vz

@@ -1,0 +1,205 @@
+"""The robots an operator session drives: world, simulator in real time, dispatcher, views.
+
+The simulator (multibot/sim/simulator.py) runs in its own background thread at
+``realtime_factor`` x real time, so the world moves whether a plan runs, an operator drives by
+hand, or nobody does. The dispatcher (multibot/core/dispatch.py) executes plans on the same
+``RobotTeam`` and writes what the UAV finds into the shared ``LandmarkLibrary``. This module also
+turns what the robots know into pictures for the dashboard: the UAV's camera frame with its
+detections drawn on it (JPEG), and the UGV's occupancy grid as it grows (PNG, north up).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+import cv2
+import numpy as np
+
+from multibot.core.competency import CompetencyLibrary
+from multibot.core.dispatch import Dispatcher, Event
+from multibot.core.landmarks import LandmarkLibrary
+from multibot.core.tasks import Plan
+from multibot.sim.simulator import Simulator
+from multibot.sim.world import WorldSpec, generate_world
+
+DETECT_PERIOD = 0.5  # [s] at most this often the camera view runs the digit detector
+GRID_PERIOD = 1.0  # [s] at most this often the occupancy grid picture is redrawn
+JPEG_QUALITY = 80
+
+EventSink = Callable[[str, str, str | None, str | None, dict[str, Any]], None]
+
+
+class Runtime:
+    """Simulator + team + dispatcher + landmark library for one session."""
+
+    def __init__(self, *, seed: int, realtime_factor: float, library: CompetencyLibrary,
+                 on_event: EventSink, world: WorldSpec | None = None) -> None:
+        self.world = world or generate_world(seed)
+        self.library = library
+        self.sim = Simulator(self.world, seed=seed, realtime_factor=realtime_factor)
+        self.team = self.sim.team()
+        self.landmarks = LandmarkLibrary()
+        self._on_event = on_event
+        self.dispatcher = Dispatcher(self.team, library, self.landmarks,
+                                     on_event=self._dispatch_event)
+        self._path: list[list[float]] | None = None
+        self._detector: Any = None
+        self._detector_tried = False
+        self._camera_cache: tuple[float, bytes] | None = None
+        self._detections: tuple[float, list[dict[str, Any]]] = (0.0, [])
+        self._last_detect = 0.0
+        self._grid: tuple[float, int, int, dict[str, Any], bytes] | None = None
+        self._view_lock = threading.Lock()
+
+    # ------------------------------------------------------------------ life cycle
+    def start(self) -> None:
+        self.sim.start(self.sim.realtime_factor)
+
+    def close(self) -> None:
+        self.stop()
+        self.sim.close()
+
+    def now(self) -> float:
+        return self.sim.time
+
+    # ------------------------------------------------------------------ plans
+    def execute(self, plan: Plan) -> list[dict[str, Any]]:
+        """Run ``plan`` to its end (or its first failure, or a stop); results as dicts, one
+        per task run, as ``multibot run --json`` gives them."""
+        self._path = None
+        return [r.to_dict() for r in self.dispatcher.execute(plan)]
+
+    def stop(self, action: str = "stop") -> None:
+        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``."""
+        {"stop": self.dispatcher.stop, "hold": self.dispatcher.hold,
+         "land": self.dispatcher.land}[action]()
+
+    def tick(self) -> None:
+        """Between plans, keep the UGV's map and pose estimate current (manual driving)."""
+        layer = self.dispatcher.layer
+        if self.dispatcher.running is None and layer.lock.acquire(blocking=False):
+            try:
+                layer.ugv.update()
+            finally:
+                layer.lock.release()
+
+    def _dispatch_event(self, event: Event) -> None:
+        """A dispatcher event (paper Table 1 messages, progress, path) to the session."""
+        data = dict(event.data)
+        if event.kind == "path":
+            self._path = [[round(float(p[0]), 3), round(float(p[1]), 3)]
+                          for p in data.get("path") or []] or None
+        self._on_event(event.kind, event.message, event.robot, event.task, data)
+
+    # ------------------------------------------------------------------ views
+    def robots(self) -> dict[str, dict[str, Any]]:
+        snap = self.sim.snapshot()["robots"]
+        uav, ugv = snap["uav"], snap["ugv"]
+        moving = abs(ugv["v"]) > 0.02 or abs(ugv["w"]) > 0.02
+        return {
+            "uav": {"x": uav["x"], "y": uav["y"], "z": uav["z"], "yaw": uav["yaw"],
+                    "state": uav["mode"], "battery": uav["battery"]},
+            "ugv": {"x": ugv["x"], "y": ugv["y"], "z": 0.0, "yaw": ugv["yaw"],
+                    "state": "driving" if moving else "idle", "battery": ugv["battery"],
+                    "collisions": ugv["collisions"]},
+        }
+
+    def planned_path(self) -> list[list[float]] | None:
+        """The UGV's latest planned path [m] (Theta*-APF), as its last ``path`` event gave it."""
+        return self._path
+
+    def _grid_source(self) -> Any:
+        return self.dispatcher.layer.ugv.slam.grid
+
+    def grid_meta(self) -> dict[str, Any] | None:
+        entry = self._render_grid()
+        return None if entry is None else {"version": entry[1], **entry[3]}
+
+    def grid_png(self) -> bytes | None:
+        entry = self._render_grid()
+        return None if entry is None else entry[4]
+
+    def _render_grid(self) -> tuple[float, int, int, dict[str, Any], bytes] | None:
+        """The occupancy grid as an RGBA picture, north up; redrawn at most every GRID_PERIOD
+        and only when the grid changed (its ``version``)."""
+        with self._view_lock:
+            now = time.monotonic()
+            if self._grid is not None and now - self._grid[0] < GRID_PERIOD:
+                return self._grid
+            grid = self._grid_source()
+            if self._grid is not None and grid.version == self._grid[2]:
+                self._grid = (now, *self._grid[1:])
+                return self._grid
+            if grid.version == 0:  # nothing mapped yet
+                return None
+            version = grid.version
+            prob = np.asarray(grid.probability(), np.float32)
+            known = np.asarray(grid.known(), bool)
+            img = np.zeros((*prob.shape, 4), np.uint8)  # BGRA, transparent where unknown
+            img[known & (prob < 0.5)] = (70, 60, 50, 90)  # free
+            img[known & (prob >= 0.5)] = (60, 80, 230, 230)  # occupied
+            ok, png = cv2.imencode(".png", np.ascontiguousarray(np.flipud(img)))
+            if not ok:
+                return self._grid
+            g = grid.geometry
+            meta = {"extent": [g.x0, g.x0 + g.nx * g.resolution, g.y0,
+                               g.y0 + g.ny * g.resolution], "resolution": g.resolution}
+            shown = 1 if self._grid is None else self._grid[1] + 1
+            self._grid = (now, shown, version, meta, png.tobytes())
+            return self._grid
+
+    def has_camera(self) -> bool:
+        return self.team.uav.camera() is not None
+
+    def detections(self) -> list[dict[str, Any]]:
+        stamp, found = self._detections
+        return found if time.monotonic() - stamp < 2 * DETECT_PERIOD + 0.5 else []
+
+    def camera_jpeg(self) -> bytes | None:
+        """The UAV's latest downward frame, with the digit detector's findings drawn on it."""
+        frame = self.team.uav.camera()
+        if frame is None:
+            return None
+        with self._view_lock:
+            if self._camera_cache is not None and self._camera_cache[0] == frame.stamp:
+                return self._camera_cache[1]
+            img = np.ascontiguousarray(frame.image).copy()
+            self._draw_detections(img)
+            ok, jpg = cv2.imencode(".jpg", img, [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
+            if not ok:
+                return None
+            self._camera_cache = (frame.stamp, jpg.tobytes())
+            return self._camera_cache[1]
+
+    def _draw_detections(self, img: np.ndarray) -> None:
+        now = time.monotonic()
+        if now - self._last_detect >= DETECT_PERIOD:
+            self._last_detect = now
+            detector = self._get_detector()
+            if detector is not None:
+                found = [{"number": d.number, "confidence": round(d.confidence, 3),
+                          "u": d.u, "v": d.v, "corners": [list(c) for c in d.corners]}
+                         for d in detector.detect(img)]
+                self._detections = (now, found)
+        for d in self.detections():
+            pts = np.array(d["corners"], np.int32).reshape(-1, 1, 2)
+            cv2.polylines(img, [pts], True, (60, 220, 60), 2, cv2.LINE_AA)
+            label = f"{d['number']} {d['confidence']:.2f}"
+            org = (int(d["u"]) - 20, int(min(p[1] for p in d["corners"])) - 6)
+            cv2.putText(img, label, org, cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 4, cv2.LINE_AA)
+            cv2.putText(img, label, org, cv2.FONT_HERSHEY_SIMPLEX, 0.6, (60, 220, 60), 2,
+                        cv2.LINE_AA)
+
+    def _get_detector(self) -> Any:
+        if not self._detector_tried:
+            self._detector_tried = True
+            try:
+                from multibot.robots.perception.detector import DigitDetector
+
+                self._detector = DigitDetector()
+            except (ImportError, FileNotFoundError, OSError):
+                self._detector = None  # no model yet: the camera view shows the raw frame
+        return self._detector

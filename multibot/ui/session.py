@@ -1,0 +1,463 @@
+"""One operator session: the composition that the console and the dashboard both run.
+
+World + simulator in real time (or x N) in a background thread, the language planner
+(multibot/core/planner.py), the dispatcher (multibot/core/dispatch.py) over the shared landmark
+library, the mission log, manual control and the trial timer. Typed commands go through a small
+queue: one plan runs at a time, the next few wait their turn, more are refused, and the operator
+is told which. ``stop()`` halts the robots at once from any thread, through the dispatcher and
+the drivers, never through the language model; a plan still being worked out is dropped.
+
+Control modes are the paper's three conditions (§3.2): ``multibotgpt`` (typed commands only),
+``mix`` (typed commands for the UAV, the operator drives the UGV by hand) and ``participant``
+(both robots by hand, typed commands refused).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from multibot.core.competency import CompetencyLibrary, default_library
+from multibot.core.errors import MultibotError, RefusalError
+from multibot.core.tasks import Plan
+from multibot.ui.events import EventLog
+from multibot.ui.manual import ManualControl
+from multibot.ui.runtime import Runtime
+from multibot.ui.trials import CONDITION_NAMES, CONDITIONS, TrialRecorder
+
+QUEUE_LIMIT = 3  # typed commands that may wait behind the running one
+DEFAULT_RESULTS = Path("results") / "trials.jsonl"
+TICK = 0.1  # [s] dead-man and trial checks
+TRIAL_REACH_RADIUS = 1.0  # [m] the UGV this close to the trial's sticker completes it
+ROUTE_REACHED = 1.0  # [m] a search waypoint counts as passed this close
+STOP_TEXT = {"stop": "robots halted", "hold": "robots holding position",
+             "land": "the UAV lands, the UGV halted"}
+OVERRIDES = {"stop": "stop", "halt": "stop", "abort": "stop", "cancel": "stop",
+             "emergency stop": "stop", "stop all": "stop", "hold": "hold", "wait": "hold",
+             "pause": "hold", "land": "land", "land now": "land"}
+MANUAL_ROBOTS = {"multibotgpt": frozenset(), "mix": frozenset({"ugv"}),
+                 "participant": frozenset({"uav", "ugv"})}
+MANUAL_REASON = {
+    "multibotgpt": "MultiBotGPT Control: choose Mix or Participant Control to drive by hand",
+    "mix": "in Mix Control MultiBotGPT flies the UAV; you drive the UGV",
+    "participant": "",
+}
+
+
+def override_action(text: str) -> str | None:
+    """``stop``, ``hold`` or ``land`` if ``text`` is an operator override, else None."""
+    words = text.lower().strip(" .!").split()
+    while words and words[0] in ("please", "all", "robots", "robot", "everyone"):
+        words = words[1:]
+    return OVERRIDES.get(" ".join(words))
+
+
+@dataclass(frozen=True)
+class Submission:
+    """What became of a typed command, at once (the plan itself comes through the log)."""
+
+    status: Literal["accepted", "queued", "refused", "stopped"]
+    command: str
+    reason: str = ""
+    position: int = 0  # 1 = runs next
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"status": self.status, "command": self.command, "reason": self.reason,
+                "position": self.position}
+
+
+@dataclass
+class _Job:
+    command: str
+    source: str
+    cancelled: bool = False
+    plan: Plan | None = None
+    index: int = 0  # 1-based task running now, 0 while planning
+    task: str = ""
+    searching: bool = False
+    progress: float | None = None
+    route: list[list[float]] | None = None  # the UAV's search waypoints [m]
+    route_next: int = 0
+    goal: tuple[float, float, float] | None = None  # UGV goal x, y [m] and start distance [m]
+    started: float = field(default_factory=time.monotonic)
+
+
+class Session:
+    """Everything an operator interface drives; thread-safe, one per process."""
+
+    def __init__(self, *, seed: int = 0, realtime_factor: float = 1.0,
+                 backend: str | None = None, library: CompetencyLibrary | None = None,
+                 results_path: str | Path = DEFAULT_RESULTS, queue_limit: int = QUEUE_LIMIT,
+                 planner: Any = None, runtime: Runtime | None = None) -> None:
+        self.seed = seed
+        self.realtime_factor = realtime_factor
+        self.library = library or default_library()
+        self.events = EventLog()
+        self.runtime = runtime or Runtime(seed=seed, realtime_factor=realtime_factor,
+                                          library=self.library, on_event=self._on_robot_event)
+        self._current: _Job | None = None
+        self.world = self.runtime.world
+        self.manual = ManualControl(self.runtime.team, self.library)
+        self.trials = TrialRecorder(results_path, seed=seed)
+        self.queue_limit = queue_limit
+        self.mode = "multibotgpt"
+        self._backend = backend
+        self._planner = planner
+        self._planner_error: str | None = None
+        self._planner_ready = threading.Event()
+        if planner is not None:
+            self._planner_ready.set()
+        self._cond = threading.Condition()
+        self._queue: deque[_Job] = deque()
+        self._closed = threading.Event()
+        self._threads: list[threading.Thread] = []
+
+    @property
+    def backend_name(self) -> str:
+        backend = getattr(self._planner, "backend", None)
+        return getattr(backend, "name", None) or self._backend or "embedded default"
+
+    # ------------------------------------------------------------------ life cycle
+    def start(self) -> Session:
+        self.runtime.start()
+        for target, name in ((self._load_planner, "planner-load"), (self._work, "mission"),
+                             (self._ticker, "ticker")):
+            thread = threading.Thread(target=target, name=f"multibot-{name}", daemon=True)
+            thread.start()
+            self._threads.append(thread)
+        return self
+
+    def close(self) -> None:
+        if self._closed.is_set():
+            return
+        self.stop(source="shutdown", quiet=True)
+        self._closed.set()
+        with self._cond:
+            self._cond.notify_all()
+        for thread in self._threads:
+            thread.join(timeout=5)
+        self.runtime.close()
+        self.trials.close()
+        if self._planner is not None and hasattr(self._planner, "close"):
+            self._planner.close()
+
+    def __enter__(self) -> Session:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def _load_planner(self) -> None:
+        if self._planner is not None:
+            return
+        try:
+            from multibot.core.planner import make_planner
+
+            self._planner = make_planner(self._backend, self.library)
+        except (MultibotError, ImportError, OSError) as exc:
+            self._planner_error = f"the language backend could not start: {exc}"
+            self.events.append("error", self._planner_error, level="error")
+        finally:
+            self._planner_ready.set()
+
+    # ------------------------------------------------------------------ commands
+    def submit(self, command: str, *, source: str = "operator") -> Submission:
+        """Queue a typed command; returns at once whether it runs, waits, or is refused."""
+        text = " ".join(command.split())
+        action = override_action(text)
+        if action is not None:  # stop / hold / land: at once, the model never sees it
+            self.stop(source=source, action=action)
+            return Submission("stopped", text)
+        refusal = self._refusal(text)
+        if refusal is None:
+            with self._cond:
+                busy = self._current is not None or bool(self._queue)
+                if len(self._queue) >= self.queue_limit:
+                    refusal = (f"{len(self._queue)} commands are already waiting: STOP, or wait "
+                               "for the running plan to finish")
+                else:
+                    self._queue.append(_Job(text, source))
+                    position = len(self._queue) if busy else 0
+                    self._cond.notify_all()
+        if refusal is not None:
+            self.events.append("refused", f"Refused \"{text}\": {refusal}", level="warning",
+                               command=text)
+            return Submission("refused", text, refusal)
+        self.events.append("command", text, source=source)
+        if position:
+            self.events.append("queued", f"Queued (position {position}): a plan is running; "
+                               "this one runs after it. Type stop to cancel all.", command=text,
+                               position=position)
+            return Submission("queued", text, position=position)
+        return Submission("accepted", text)
+
+    def _refusal(self, text: str) -> str | None:
+        if not text:
+            return "the command is empty"
+        if self._closed.is_set():
+            return "the session is closing"
+        if self.mode == "participant":
+            return ("Participant Control: you drive both robots by hand; choose MultiBotGPT or "
+                    "Mix Control to give typed commands")
+        if self._planner_error is not None:
+            return self._planner_error
+        return None
+
+    def stop(self, *, source: str = "operator", action: str = "stop",
+             quiet: bool = False) -> None:
+        """Halt every robot now and drop what is queued; never waits for the language model.
+        ``action``: ``stop`` or ``hold`` (UGV stops, UAV hovers) or ``land`` (UAV lands)."""
+        self.runtime.stop(action)
+        self.manual.release_all()
+        with self._cond:
+            dropped = len(self._queue)
+            for job in self._queue:
+                job.cancelled = True
+            self._queue.clear()
+            if self._current is not None:
+                self._current.cancelled = True
+            self._cond.notify_all()
+        if not quiet:
+            extra = f"; {dropped} queued command(s) dropped" if dropped else ""
+            what = STOP_TEXT.get(action, STOP_TEXT["stop"])
+            self.events.append("stop", f"{action.upper()} ({source}): {what}{extra}.",
+                               level="warning", sim_time=self.runtime.now(), action=action)
+
+    @property
+    def busy(self) -> bool:
+        with self._cond:
+            return self._current is not None or bool(self._queue)
+
+    def wait_idle(self, timeout: float | None = None) -> bool:
+        """Block until no plan runs or waits; False if ``timeout`` [s] passed first."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        with self._cond:
+            while self._current is not None or self._queue:
+                left = None if deadline is None else deadline - time.monotonic()
+                if left is not None and left <= 0:
+                    return False
+                self._cond.wait(0.2 if left is None else min(0.2, left))
+        return True
+
+    def _work(self) -> None:
+        while not self._closed.is_set():
+            with self._cond:
+                while not self._queue and not self._closed.is_set():
+                    self._cond.wait(0.5)
+                if self._closed.is_set():
+                    return
+                job = self._current = self._queue.popleft()
+            try:
+                self._run(job)
+            except Exception as exc:  # a bug must not kill the console: say it, carry on
+                self.events.append("error", f"internal error running \"{job.command}\": {exc!r}",
+                                   level="error")
+                self.runtime.stop()
+            finally:
+                with self._cond:
+                    self._current = None
+                    self._cond.notify_all()
+
+    def _run(self, job: _Job) -> None:
+        self._planner_ready.wait()
+        if self._planner is None:
+            self.events.append("refused", f"Refused: {self._planner_error}", level="warning")
+            return
+        plan = self._planner.plan(job.command)
+        if job.cancelled:
+            self.events.append("stop", f"Dropped \"{job.command}\": stopped while planning.",
+                               level="warning")
+            return
+        if not plan.ok or not plan.tasks:
+            self.events.append("refused", f"Cannot do that: {plan.error or 'no tasks'}",
+                               level="warning", command=job.command)
+            return
+        if self.mode == "mix" and any(t.robot != "uav" for t in plan.tasks):
+            self.events.append("refused", "Refused in Mix Control: you drive the UGV yourself; "
+                               "ask only for the UAV.", level="warning", plan=plan.to_dict())
+            return
+        job.plan = plan
+        lines = "; ".join(f"{i}. {t}" for i, t in enumerate(plan.tasks, 1))
+        self.events.append("plan", f"Plan: {lines}", plan=plan.to_dict())
+        t0 = self.runtime.now()
+        results = self.runtime.execute(plan)
+        took = self.runtime.now() - t0
+        ok = len(results) == len(plan.tasks) and all(r["success"] for r in results)
+        found = [f"number {r['number']} at ({r['x']:.2f}, {r['y']:.2f})" for r in results
+                 if r.get("task") == "searchNum" and r["success"] and "x" in r]
+        tail = f": found {', '.join(found)}" if found else ""
+        if ok:
+            self.events.append("done", f"Mission complete in {took:.1f} s{tail}.",
+                               level="success", sim_time=self.runtime.now(), success=True,
+                               results=results)
+        else:
+            failed = next((r for r in results if not r["success"]), None)
+            why = failed["reason"] if failed else "nothing ran"
+            self.events.append("done", f"Mission not completed ({took:.1f} s): {why}{tail}.",
+                               level="error", sim_time=self.runtime.now(), success=False,
+                               results=results)
+
+    def _on_robot_event(self, kind: str, text: str, robot: str | None, task: str | None,
+                        data: dict[str, Any]) -> None:
+        """A dispatcher event: keep the running job's progress, log the operator lines."""
+        job = self._current
+        if kind in ("done", "stop"):  # the session says these itself, with more context
+            return
+        if job is not None and kind == "task":
+            params = data.get("params") or {}
+            job.index += 1
+            job.task = f"{robot}.{task}(" + ", ".join(f"{k}={v}" for k, v in params.items()) + ")"
+            job.searching = task == "searchNum"
+            job.progress, job.route, job.route_next, job.goal = None, None, 0, None
+        elif job is not None and kind == "message" and data.get("waypoints"):
+            job.route, job.route_next, job.progress = data["waypoints"], 0, 0.0
+        elif job is not None and kind == "path" and data.get("path"):
+            end = data["path"][-1]
+            if job.goal is None or np.hypot(end[0] - job.goal[0], end[1] - job.goal[1]) > 0.5:
+                ugv = self.runtime.robots()["ugv"]  # a new goal, not a re-plan to the same one
+                dist = float(np.hypot(end[0] - ugv["x"], end[1] - ugv["y"]))
+                job.goal, job.progress = (float(end[0]), float(end[1]), max(dist, 1e-3)), 0.0
+        if not text:
+            return
+        level = "info"
+        if kind == "landmark":
+            level = "success"
+        elif kind == "result":
+            level = "success" if data.get("success") else "error"
+        small = {k: v for k, v in data.items() if k not in ("robot", "task", "kind")
+                 and (isinstance(v, str | int | float | bool) or v is None)}
+        kind = "start" if kind == "plan" else kind  # "plan" is the session's own line
+        self.events.append(kind, text, level=level, sim_time=self.runtime.now(),  # type: ignore[arg-type]
+                           robot=robot, task=task, **small)
+
+    def _track_progress(self) -> None:
+        """The running task's progress indicator: search waypoints passed, UGV distance left."""
+        job = self._current
+        if job is None:
+            return
+        robots = self.runtime.robots()
+        if job.route and job.searching:
+            uav = robots["uav"]
+            while job.route_next < len(job.route) and np.hypot(
+                    job.route[job.route_next][0] - uav["x"],
+                    job.route[job.route_next][1] - uav["y"]) < ROUTE_REACHED:
+                job.route_next += 1
+            job.progress = job.route_next / len(job.route)
+        elif job.goal is not None:
+            ugv = robots["ugv"]
+            left = float(np.hypot(job.goal[0] - ugv["x"], job.goal[1] - ugv["y"]))
+            job.progress = max(job.progress or 0.0, min(1.0, 1.0 - left / job.goal[2]))
+
+    # ------------------------------------------------------------------ modes and trials
+    def set_mode(self, mode: str) -> None:
+        if mode not in CONDITIONS:
+            raise RefusalError(f"unknown mode {mode!r}: one of {', '.join(CONDITIONS)}")
+        if mode == self.mode:
+            return
+        if self.busy:
+            raise RefusalError("a plan is running: wait for it or STOP before changing mode")
+        self.mode = mode
+        self.manual.allow(MANUAL_ROBOTS[mode], MANUAL_REASON[mode])
+        self.events.append("mode", f"Control mode: {CONDITION_NAMES[mode]}.", mode=mode)
+
+    def trial_start(self, condition: str, participant: str = "") -> dict[str, Any]:
+        self.set_mode(condition)
+        numbers = sorted(m.number for m in self.world.landmarks)
+        target = None
+        if numbers:  # the paper assigns each trial's digit at random: seeded per trial here
+            rng = np.random.default_rng([self.seed, self.trials.count + 1])
+            target = int(rng.choice(numbers))
+        trial = self.trials.start(condition, target=target, participant=participant,
+                                  sim_time=self.runtime.now())
+        what = f": find number {target} and bring the UGV there" if target else ""
+        self.events.append("trial", f"Trial #{trial.trial} started, "
+                           f"{CONDITION_NAMES[condition]}{what}.", trial=trial.to_dict())
+        return self.trial_state()  # type: ignore[return-value]
+
+    def trial_finish(self, success: bool, reason: str = "") -> dict[str, Any]:
+        trial = self.trials.finish(success, reason=reason, sim_time=self.runtime.now())
+        verdict = "completed" if success else f"ended ({reason or 'not completed'})"
+        self.events.append("trial", f"Trial #{trial.trial} {verdict} in "
+                           f"{trial.completion_s:.1f} s. Please score it.",
+                           level="success" if success else "warning", trial=trial.to_dict())
+        return self.trial_state()  # type: ignore[return-value]
+
+    def trial_answer(self, self_evaluation: Any, consumption: Any) -> dict[str, Any]:
+        trial = self.trials.answer(self_evaluation, consumption)
+        self.events.append("trial", f"Trial #{trial.trial} scored: self-evaluation "
+                           f"{trial.self_evaluation}/10, consumption {trial.consumption}/10; "
+                           f"saved to {self.trials.path}.", trial=trial.to_dict())
+        return trial.to_dict()
+
+    def trial_state(self) -> dict[str, Any] | None:
+        trial = self.trials.current
+        if trial is None:
+            return None
+        out = trial.to_dict()
+        out.update(running=trial.success is None, elapsed=self.trials.elapsed() or 0.0,
+                   condition_name=CONDITION_NAMES[trial.condition],
+                   awaiting_answers=trial.success is not None)
+        return out
+
+    def _ticker(self) -> None:
+        while not self._closed.wait(TICK):
+            self.manual.tick()
+            self.runtime.tick()
+            self._track_progress()
+            job = self._current
+            if job is not None and job.cancelled and self.runtime.dispatcher.running is not None:
+                self.runtime.stop()  # a stop that raced the plan's start: stop it again
+            trial = self.trials.current
+            if trial is not None and trial.success is None and trial.target is not None:
+                ugv = self.runtime.robots().get("ugv")
+                mark = self.world.landmark(trial.target)
+                if ugv and (ugv["x"] - mark.x) ** 2 + (ugv["y"] - mark.y) ** 2 \
+                        <= TRIAL_REACH_RADIUS ** 2:
+                    try:
+                        self.trial_finish(True, f"UGV reached number {trial.target}")
+                    except RefusalError:
+                        pass
+
+    # ------------------------------------------------------------------ views
+    def world_dict(self) -> dict[str, Any]:
+        return self.world.to_dict()
+
+    def state(self) -> dict[str, Any]:
+        """The live state the dashboard draws and the console's status bar shows."""
+        with self._cond:
+            job, queue = self._current, [j.command for j in self._queue]
+        robots = self.runtime.robots()
+        current = None
+        if job is not None and job.plan is not None and job.index:
+            current = {"command": job.command, "task": job.task, "index": job.index,
+                       "total": len(job.plan.tasks), "searching": job.searching,
+                       "progress": job.progress}
+        for name, robot in robots.items():
+            manual = self.manual.latest.get(name)
+            if current and current["task"].startswith(name + "."):
+                robot["state"] = current["task"].split(".", 1)[1].split("(")[0]
+            elif manual is not None and not manual.is_zero:
+                robot["state"] = "manual"
+        return {
+            "t": self.runtime.now(), "realtime_factor": self.realtime_factor,
+            "mode": self.mode, "busy": job is not None or bool(queue), "queue": queue,
+            "planning": job is not None and job.plan is None,
+            "current": current, "robots": robots,
+            "landmarks": [m.to_dict() for m in self.runtime.landmarks.all()],
+            "path": self.runtime.planned_path(), "grid": self.runtime.grid_meta(),
+            "detections": self.runtime.detections(), "camera": self.runtime.has_camera(),
+            "trial": self.trial_state(),
+            "manual": {"allowed": sorted(self.manual.allowed)},
+        }
+
+    def camera_jpeg(self) -> bytes | None:
+        return self.runtime.camera_jpeg()
+
+    def grid_png(self) -> bytes | None:
+        return self.runtime.grid_png()

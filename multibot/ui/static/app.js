@@ -1,0 +1,326 @@
+// MultiBotGPT dashboard: live map, camera, log, command box, STOP, manual control, trials.
+// Plain JS, no build step. Talks to multibot/ui/server.py (REST + one WebSocket).
+"use strict";
+
+const $ = (id) => document.getElementById(id);
+const params = new URLSearchParams(location.search);
+const cookieToken = (document.cookie.match(/(?:^|; )multibot_token=([^;]*)/) || [])[1];
+const TOKEN = params.get("token") || (cookieToken && decodeURIComponent(cookieToken)) || null;
+const withToken = (url) => TOKEN ? url + (url.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(TOKEN) : url;
+
+const ui = { world: null, state: null, trails: { uav: [], ugv: [] }, grid: null, gridVersion: null,
+             connected: false, dirty: true, lastSeq: 0 };
+window.multibot = ui;  // for tests and the curious operator
+
+// ------------------------------------------------------------------ REST
+async function api(path, body) {
+  const opts = { method: body === undefined ? "GET" : "POST", headers: {} };
+  if (TOKEN) opts.headers["X-Multibot-Token"] = TOKEN;
+  if (body !== undefined) { opts.headers["Content-Type"] = "application/json"; opts.body = JSON.stringify(body); }
+  const res = await fetch(path, opts);
+  let data = {};
+  try { data = await res.json(); } catch (e) { /* empty body */ }
+  if (!res.ok && data.status === undefined) data.status = "error";
+  if (!res.ok && !data.reason) data.reason = (data.detail && JSON.stringify(data.detail)) || res.statusText;
+  return data;
+}
+
+// ------------------------------------------------------------------ log
+function fmtTime(t) { return new Date(t * 1000).toLocaleTimeString([], { hour12: false }); }
+function addLog(ev) {
+  if (ev.seq && ev.seq <= ui.lastSeq) return;
+  if (ev.seq) ui.lastSeq = ev.seq;
+  const li = document.createElement("li");
+  li.className = ev.kind === "command" ? "command" : ev.level;
+  li.dataset.kind = ev.kind;
+  const time = document.createElement("time");
+  time.textContent = fmtTime(ev.time || Date.now() / 1000);
+  li.append(time, document.createTextNode(ev.text));
+  const log = $("log");
+  const atBottom = log.scrollHeight - log.scrollTop - log.clientHeight < 40;
+  log.append(li);
+  while (log.children.length > 600) log.firstChild.remove();
+  if (atBottom) log.scrollTop = log.scrollHeight;
+}
+function localNote(text, level = "warning") { addLog({ kind: "local", level, text, time: Date.now() / 1000 }); }
+
+// ------------------------------------------------------------------ live connection
+let backoff = 500;
+function connect() {
+  const proto = location.protocol === "https:" ? "wss:" : "ws:";
+  const ws = new WebSocket(withToken(`${proto}//${location.host}/ws`));
+  ws.onopen = () => { ui.connected = true; backoff = 500; setConn(); };
+  ws.onclose = () => { ui.connected = false; setConn(); setTimeout(connect, backoff); backoff = Math.min(backoff * 2, 5000); };
+  ws.onmessage = (msg) => {
+    const data = JSON.parse(msg.data);
+    if (data.type === "hello") { ui.world = data.world; data.log.forEach(addLog); ui.dirty = true; }
+    else if (data.type === "state") { (data.events || []).forEach(addLog); onState(data); }
+  };
+}
+function setConn() { const c = $("conn"); c.textContent = ui.connected ? "live" : "offline"; c.className = "pill " + (ui.connected ? "on" : "off"); }
+
+// ------------------------------------------------------------------ state -> page
+const MODE_TEXT = { multibotgpt: "off in MultiBotGPT Control", mix: "you drive the UGV; MultiBotGPT flies the UAV", participant: "you drive both robots" };
+function onState(s) {
+  ui.state = s; ui.dirty = true;
+  $("clock").textContent = `t = ${s.t.toFixed(1)} s` + (s.realtime_factor && s.realtime_factor !== 1 ? ` (×${s.realtime_factor})` : "");
+  const busy = $("busy");
+  busy.textContent = s.busy ? (s.queue.length ? `running · ${s.queue.length} queued` : "running") : "idle";
+  busy.className = "pill " + (s.busy ? "busy" : "idle");
+  if (document.activeElement !== $("mode")) $("mode").value = s.mode;
+  for (const name of ["uav", "ugv"]) {
+    const r = s.robots[name]; if (!r) continue;
+    const row = $("row-" + name);
+    row.querySelector(".st").textContent = r.state || "–";
+    row.querySelector(".x").textContent = r.x.toFixed(2);
+    row.querySelector(".y").textContent = r.y.toFixed(2);
+    row.querySelector(".z").textContent = r.z.toFixed(2);
+    row.querySelector(".yaw").textContent = (r.yaw * 180 / Math.PI).toFixed(0);
+    row.dataset.x = r.x; row.dataset.y = r.y;
+    const trail = ui.trails[name], last = trail[trail.length - 1];
+    if (!last || Math.hypot(last[0] - r.x, last[1] - r.y) > 0.05) { trail.push([r.x, r.y]); if (trail.length > 800) trail.shift(); }
+  }
+  const cur = s.current, prog = $("progress");
+  $("task").textContent = cur ? `${cur.index}/${cur.total} ${cur.task}` : "no task";
+  prog.hidden = !cur;
+  if (cur) {
+    const known = typeof cur.progress === "number";
+    prog.classList.toggle("indeterminate", !known);
+    $("progress-bar").style.width = known ? `${Math.round(cur.progress * 100)}%` : "30%";
+  }
+  $("found").textContent = "landmarks found: " + (s.landmarks.length
+    ? s.landmarks.map((l) => `${l.number} at (${l.x.toFixed(2)}, ${l.y.toFixed(2)})`).join(" · ") : "none");
+  $("detections").textContent = s.detections && s.detections.length
+    ? s.detections.map((d) => `${d.number} (${Math.round(d.confidence * 100)}%)`).join(", ") : "no detections";
+  const allowed = new Set(s.manual.allowed);
+  document.querySelectorAll(".pad").forEach((p) => p.classList.toggle("disabled", !allowed.has(p.dataset.robot)));
+  $("manual-who").textContent = MODE_TEXT[s.mode] || "";
+  if (s.grid && s.grid.version !== ui.gridVersion) loadGrid(s.grid);
+  updateTrial(s.trial);
+}
+
+function loadGrid(meta) {
+  ui.gridVersion = meta.version;
+  const img = new Image();
+  img.onload = () => { ui.grid = { img, meta }; ui.dirty = true; };
+  img.src = withToken(`/api/grid.png?v=${meta.version}`);
+}
+
+// ------------------------------------------------------------------ map
+const canvas = $("map"), ctx = canvas.getContext("2d");
+function resize() {
+  const r = canvas.getBoundingClientRect(), dpr = window.devicePixelRatio || 1;
+  canvas.width = Math.max(1, Math.round(r.width * dpr)); canvas.height = Math.max(1, Math.round(r.height * dpr));
+  ui.dirty = true;
+}
+new ResizeObserver(resize).observe(canvas);
+
+function draw() {
+  requestAnimationFrame(draw);
+  if (!ui.dirty || !ui.world) return;
+  ui.dirty = false;
+  const W = canvas.width, H = canvas.height, size = ui.world.arena.size, half = size / 2;
+  const pad = 0.04 * Math.min(W, H), scale = (Math.min(W, H) - 2 * pad) / size;
+  const ox = W / 2, oy = H / 2;
+  const X = (x) => ox + x * scale, Y = (y) => oy - y * scale;  // arena frame: y north = up
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.clearRect(0, 0, W, H);
+  // floor and 1 m grid
+  ctx.fillStyle = "#141b22"; ctx.fillRect(X(-half), Y(half), size * scale, size * scale);
+  ctx.lineWidth = 1;
+  for (let v = -Math.floor(half); v <= half; v += 1) {
+    ctx.strokeStyle = v % 5 === 0 ? "#2b3744" : "#1b242d";
+    ctx.beginPath(); ctx.moveTo(X(v), Y(-half)); ctx.lineTo(X(v), Y(half)); ctx.stroke();
+    ctx.beginPath(); ctx.moveTo(X(-half), Y(v)); ctx.lineTo(X(half), Y(v)); ctx.stroke();
+  }
+  // occupancy grid as it grows
+  if (ui.grid) {
+    const e = ui.grid.meta.extent;  // [xmin, xmax, ymin, ymax], image north-up
+    ctx.globalAlpha = 0.75; ctx.imageSmoothingEnabled = false;
+    ctx.drawImage(ui.grid.img, X(e[0]), Y(e[3]), (e[1] - e[0]) * scale, (e[3] - e[2]) * scale);
+    ctx.globalAlpha = 1;
+  }
+  // obstacles (boxes: centre x, y, size w, h, yaw)
+  ctx.fillStyle = "#55606c"; ctx.strokeStyle = "#8a97a4";
+  for (const o of ui.world.obstacles) {
+    ctx.save(); ctx.translate(X(o.x), Y(o.y)); ctx.rotate(-(o.yaw || 0));
+    ctx.fillRect(-o.w * scale / 2, -o.h * scale / 2, o.w * scale, o.h * scale);
+    ctx.strokeRect(-o.w * scale / 2, -o.h * scale / 2, o.w * scale, o.h * scale);
+    ctx.restore();
+  }
+  // arena walls
+  ctx.strokeStyle = "#9fb0c0"; ctx.lineWidth = 2; ctx.strokeRect(X(-half), Y(half), size * scale, size * scale);
+  // true stickers, faintly (simulator truth)
+  const sticker = 0.8 * scale;
+  ctx.font = `${Math.max(9, sticker * 0.7)}px sans-serif`; ctx.textAlign = "center"; ctx.textBaseline = "middle";
+  for (const l of ui.world.landmarks) {
+    ctx.save(); ctx.translate(X(l.x), Y(l.y)); ctx.rotate(-(l.yaw || 0));
+    ctx.setLineDash([3, 3]); ctx.strokeStyle = "#ffffff40"; ctx.lineWidth = 1;
+    ctx.strokeRect(-sticker / 2, -sticker / 2, sticker, sticker); ctx.setLineDash([]);
+    ctx.fillStyle = "#ffffff44"; ctx.fillText(String(l.number), 0, 0);
+    ctx.restore();
+  }
+  const s = ui.state;
+  if (s) {
+    // planned path
+    if (s.path && s.path.length > 1) {
+      ctx.strokeStyle = "#ab47bc"; ctx.lineWidth = 2.5; ctx.setLineDash([8, 5]);
+      ctx.beginPath(); s.path.forEach((p, i) => (i ? ctx.lineTo(X(p[0]), Y(p[1])) : ctx.moveTo(X(p[0]), Y(p[1])))); ctx.stroke();
+      ctx.setLineDash([]);
+      const g = s.path[s.path.length - 1];
+      ctx.fillStyle = "#ab47bc"; ctx.beginPath(); ctx.arc(X(g[0]), Y(g[1]), 5, 0, 2 * Math.PI); ctx.fill();
+    }
+    // trails
+    for (const [name, color] of [["ugv", "#ffb74d66"], ["uav", "#4fc3f766"]]) {
+      const t = ui.trails[name]; if (t.length < 2) continue;
+      ctx.strokeStyle = color; ctx.lineWidth = 1.5; ctx.beginPath();
+      t.forEach((p, i) => (i ? ctx.lineTo(X(p[0]), Y(p[1])) : ctx.moveTo(X(p[0]), Y(p[1])))); ctx.stroke();
+    }
+    // landmarks found, prominently
+    for (const l of s.landmarks) {
+      const r = Math.max(9, 0.45 * scale);
+      ctx.fillStyle = "#66bb6a"; ctx.strokeStyle = "#fff"; ctx.lineWidth = 2;
+      ctx.beginPath(); ctx.arc(X(l.x), Y(l.y), r, 0, 2 * Math.PI); ctx.fill(); ctx.stroke();
+      ctx.fillStyle = "#000"; ctx.font = `bold ${r * 1.2}px sans-serif`; ctx.fillText(String(l.number), X(l.x), Y(l.y) + 1);
+      ctx.fillStyle = "#66bb6a"; ctx.font = "12px sans-serif";
+      ctx.fillText(`(${l.x.toFixed(1)}, ${l.y.toFixed(1)})`, X(l.x), Y(l.y) + r + 10);
+    }
+    drawUgv(s.robots.ugv, X, Y, scale);
+    drawUav(s.robots.uav, X, Y, scale);
+  }
+}
+
+function drawUgv(r, X, Y, scale) {
+  if (!r) return;
+  const L = Math.max(14, 0.6 * scale), Wd = Math.max(10, 0.45 * scale);
+  ctx.save(); ctx.translate(X(r.x), Y(r.y)); ctx.rotate(-r.yaw);
+  ctx.fillStyle = "#ffb74d"; ctx.strokeStyle = "#000"; ctx.lineWidth = 1.5;
+  ctx.fillRect(-L / 2, -Wd / 2, L, Wd); ctx.strokeRect(-L / 2, -Wd / 2, L, Wd);
+  ctx.fillStyle = "#000"; ctx.beginPath(); ctx.moveTo(L / 2, 0); ctx.lineTo(L / 6, -Wd / 3); ctx.lineTo(L / 6, Wd / 3); ctx.fill();
+  ctx.restore();
+}
+
+function drawUav(r, X, Y, scale) {
+  if (!r) return;
+  const R = Math.max(12, 0.5 * scale), x = X(r.x), y = Y(r.y);
+  ctx.save(); ctx.translate(x, y); ctx.rotate(-r.yaw);
+  ctx.strokeStyle = "#4fc3f7"; ctx.lineWidth = 2.5;
+  ctx.beginPath(); ctx.moveTo(-R * .7, -R * .7); ctx.lineTo(R * .7, R * .7); ctx.moveTo(-R * .7, R * .7); ctx.lineTo(R * .7, -R * .7); ctx.stroke();
+  for (const [a, b] of [[1, 1], [1, -1], [-1, 1], [-1, -1]]) { ctx.beginPath(); ctx.arc(a * R * .7, b * R * .7, R * .3, 0, 2 * Math.PI); ctx.stroke(); }
+  ctx.fillStyle = "#4fc3f7"; ctx.beginPath(); ctx.moveTo(R * 1.3, 0); ctx.lineTo(R * .5, -R * .3); ctx.lineTo(R * .5, R * .3); ctx.fill();
+  ctx.restore();
+  ctx.fillStyle = "#4fc3f7"; ctx.font = "11px sans-serif"; ctx.textAlign = "left";
+  ctx.fillText(`${r.z.toFixed(1)} m`, x + R + 4, y - R); ctx.textAlign = "center";
+}
+requestAnimationFrame(draw);
+
+// ------------------------------------------------------------------ camera
+const cam = $("camera");
+let camBusy = false;
+setInterval(() => {
+  if (camBusy || document.hidden || !ui.state || !ui.state.camera) return;
+  camBusy = true;
+  const img = new Image();
+  img.onload = () => { cam.src = img.src; cam.classList.add("live"); camBusy = false; };
+  img.onerror = () => { camBusy = false; };
+  img.src = withToken(`/api/camera.jpg?ts=${Date.now()}`);
+}, 250);
+
+// ------------------------------------------------------------------ commands and STOP
+$("command-form").addEventListener("submit", async (ev) => {
+  ev.preventDefault();
+  const input = $("command"), text = input.value.trim();
+  if (!text) return;
+  input.value = "";
+  const res = await api("/api/command", { text });
+  if (res.status === "error") localNote(`not sent: ${res.reason}`, "error");
+});
+async function stopAll() {
+  const b = $("stop"); b.classList.add("flash"); setTimeout(() => b.classList.remove("flash"), 250);
+  keys.clear(); document.querySelectorAll(".keys button.held").forEach((x) => x.classList.remove("held"));
+  const res = await api("/api/stop", {});
+  if (res.status !== "stopped") localNote(`STOP failed: ${res.reason}`, "error");
+}
+$("stop").addEventListener("click", stopAll);
+$("mode").addEventListener("change", async (ev) => {
+  const res = await api("/api/mode", { mode: ev.target.value });
+  if (res.status !== "ok") localNote(`mode not changed: ${res.reason}`, "error");
+  ev.target.blur();
+});
+
+// ------------------------------------------------------------------ manual control
+const keys = new Set();
+const UAV_KEYS = new Set(["w", "a", "s", "d", "r", "f", "q", "e"]);
+const UGV_KEYS = new Set(["ArrowUp", "ArrowDown", "ArrowLeft", "ArrowRight"]);
+const SPEED = { uav: 2.0, uavZ: 0.8, uavYaw: 0.8, ugv: 0.8, ugvTurn: 1.0 };  // [m/s], [rad/s]
+const typing = () => ["INPUT", "SELECT", "TEXTAREA"].includes(document.activeElement.tagName);
+const normKey = (k) => (k.length === 1 ? k.toLowerCase() : k);
+function manualAllowed(robot) { return ui.state && ui.state.manual.allowed.includes(robot); }
+
+document.addEventListener("keydown", (ev) => {
+  if (ev.key === "Escape") { ev.preventDefault(); stopAll(); return; }
+  if (typing()) return;
+  const k = normKey(ev.key);
+  if (UAV_KEYS.has(k) || UGV_KEYS.has(k)) { ev.preventDefault(); keys.add(k); }
+});
+document.addEventListener("keyup", (ev) => keys.delete(normKey(ev.key)));
+window.addEventListener("blur", () => keys.clear());
+document.querySelectorAll(".keys button[data-key]").forEach((b) => {
+  const down = (ev) => { ev.preventDefault(); keys.add(b.dataset.key); b.classList.add("held"); };
+  const up = () => { keys.delete(b.dataset.key); b.classList.remove("held"); };
+  b.addEventListener("pointerdown", down); b.addEventListener("pointerup", up);
+  b.addEventListener("pointerleave", up); b.addEventListener("pointercancel", up);
+});
+document.querySelectorAll(".keys button[data-action]").forEach((b) => b.addEventListener("click", async () => {
+  const res = await api("/api/manual", { robot: "uav", action: b.dataset.action });
+  if (res.status !== "ok") localNote(res.reason, "error");
+}));
+
+const wasMoving = { uav: false, ugv: false };
+function manualCommand(robot) {
+  const h = (k) => (keys.has(k) ? 1 : 0);
+  if (robot === "uav") return { robot, vx: SPEED.uav * (h("d") - h("a")), vy: SPEED.uav * (h("w") - h("s")),
+                                vz: SPEED.uavZ * (h("r") - h("f")), wz: SPEED.uavYaw * (h("q") - h("e")) };
+  return { robot, vx: SPEED.ugv * (h("ArrowUp") - h("ArrowDown")), wz: SPEED.ugvTurn * (h("ArrowLeft") - h("ArrowRight")) };
+}
+setInterval(async () => {
+  for (const robot of ["uav", "ugv"]) {
+    if (!manualAllowed(robot)) { wasMoving[robot] = false; continue; }
+    const cmd = manualCommand(robot), moving = cmd.vx || cmd.vy || cmd.vz || cmd.wz;
+    if (moving || wasMoving[robot]) {
+      wasMoving[robot] = !!moving;
+      const res = await api("/api/manual", cmd);
+      if (res.status !== "ok") { localNote(res.reason, "error"); keys.clear(); }
+    }
+  }
+}, 100);
+
+// ------------------------------------------------------------------ trials and questionnaire
+let answered = null;
+function updateTrial(t) {
+  const running = t && t.running;
+  $("trial-start").disabled = !!running;
+  $("trial-done").disabled = $("trial-abort").disabled = !running;
+  $("timer").textContent = t ? `${t.elapsed.toFixed(1)} s` : "0.0 s";
+  $("trial-state").textContent = !t ? "none running"
+    : running ? `#${t.trial} ${t.condition_name}` + (t.target ? ` · find ${t.target}, bring the UGV there` : "")
+    : `#${t.trial} ${t.success ? "done" : "given up"} in ${t.elapsed.toFixed(1)} s`;
+  if (t && !running && t.awaiting_answers && answered !== t.trial && !$("questionnaire").open) {
+    $("q-trial").textContent = "#" + t.trial; $("q-time").textContent = `${t.elapsed.toFixed(1)} s`;
+    $("questionnaire").showModal();
+  }
+}
+$("trial-start").addEventListener("click", async () => {
+  const res = await api("/api/trial/start", { condition: $("mode").value, participant: $("participant").value });
+  if (res.status !== "ok") localNote(res.reason, "error");
+});
+$("trial-done").addEventListener("click", () => api("/api/trial/finish", { success: true }));
+$("trial-abort").addEventListener("click", () => api("/api/trial/finish", { success: false, reason: "given up" }));
+for (const id of ["q-perf", "q-cons"]) $(id).addEventListener("input", (e) => { $(id + "-out").textContent = e.target.value; });
+$("q-form").addEventListener("submit", async () => {
+  const res = await api("/api/trial/answer", { self_evaluation: +$("q-perf").value, consumption: +$("q-cons").value });
+  if (res.status === "ok") { answered = res.trial.trial; localNote(`trial #${res.trial.trial} saved to ${res.results}`, "success"); }
+  else localNote(res.reason, "error");
+});
+
+connect();

@@ -1,0 +1,138 @@
+"""The session: queue policy, stop, control modes, manual control, trials."""
+
+import math
+import time
+
+import pytest
+
+from multibot.core.errors import RefusalError
+from tests.ui.conftest import reply
+
+
+def _wait(predicate, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def test_commands_behind_a_running_one_are_queued_then_refused(make_session, gate):
+    def slow_model(messages):
+        gate.wait(10)
+        return reply(("uav", "takeoff", {}))
+
+    s = make_session(respond=slow_model, queue_limit=2)
+    assert s.submit("UAV take off").status == "accepted"
+    assert _wait(lambda: s.state()["planning"])
+    second = s.submit("UAV take off again")
+    assert (second.status, second.position) == ("queued", 1)
+    assert s.submit("and again").position == 2
+    refused = s.submit("one too many")
+    assert refused.status == "refused" and "already waiting" in refused.reason
+    assert s.state()["queue"] == ["UAV take off again", "and again"]
+    texts = [e.text for e in s.events.since(0)]
+    assert any(t.startswith("Queued (position 1)") for t in texts)
+    assert any(t.startswith('Refused "one too many"') for t in texts)
+
+
+def test_stop_drops_the_queue_and_the_plan_being_worked_out(make_session, gate):
+    s = make_session(respond=lambda m: (gate.wait(10), reply(("uav", "takeoff", {})))[1])
+    s.submit("UAV take off")
+    s.submit("UAV take off again")
+    assert _wait(lambda: s.state()["planning"])
+    s.stop(source="test")  # returns at once, though the model has not answered
+    stop = s.events.find("stop")[0]
+    assert "1 queued command(s) dropped" in stop.text
+    gate.set()
+    assert s.wait_idle(10)
+    assert any("stopped while planning" in e.text for e in s.events.find("stop"))
+    assert s.events.find("plan") == []  # the late plan never ran
+    assert s.runtime.sim.snapshot()["robots"]["uav"]["z"] < 0.05
+
+
+def test_typed_stop_never_reaches_the_model(make_session):
+    s = make_session()
+    for word in ("stop", "STOP", " halt "):
+        assert s.submit(word).status == "stopped"
+    assert s.backend.calls == []
+    assert len(s.events.find("stop")) == 3
+
+
+def test_refusal_from_the_model_is_reported_and_nothing_moves(make_session):
+    s = make_session(replies=['{"tasks": [], "error": "the UGV cannot fly"}'])
+    s.submit("UGV fly to 3 m")
+    assert s.wait_idle(10)
+    refused = s.events.find("refused")
+    assert refused and "the UGV cannot fly" in refused[0].text
+    assert s.state()["robots"]["ugv"]["state"] == "idle"
+
+
+def test_participant_mode_refuses_commands_and_hands_over_both_robots(make_session):
+    s = make_session()
+    s.set_mode("participant")
+    result = s.submit("UAV take off")
+    assert result.status == "refused" and "Participant Control" in result.reason
+    assert s.state()["manual"]["allowed"] == ["uav", "ugv"]
+    with pytest.raises(RefusalError, match="unknown mode"):
+        s.set_mode("autopilot")
+
+
+def test_mix_mode_drives_only_the_ugv_by_hand(make_session):
+    s = make_session()
+    with pytest.raises(RefusalError, match="not under manual control"):
+        s.manual.command("ugv", vx=0.5)
+    s.set_mode("mix")
+    with pytest.raises(RefusalError, match="MultiBotGPT flies the UAV"):
+        s.manual.command("uav", vx=1.0)
+    cmd = s.manual.command("ugv", vx=50.0, wz=-50.0)  # clamped to the library's limits
+    limits = s.library.robots["ugv"].limits
+    assert cmd.vx == limits.speed_max and cmd.wz < 0
+
+
+def test_mix_mode_refuses_a_plan_that_would_drive_the_ugv(make_session):
+    s = make_session(replies=[reply(("ugv", "goToUavLoc", {}))])
+    s.set_mode("mix")
+    s.submit("UGV go under the UAV")
+    assert s.wait_idle(10)
+    assert "Mix Control" in s.events.find("refused")[0].text
+
+
+def test_manual_driving_moves_the_ugv_and_the_dead_man_stops_it(make_session):
+    s = make_session()
+    s.set_mode("participant")
+    start = s.state()["robots"]["ugv"]
+    s.manual.command("ugv", vx=0.6)
+    assert _wait(lambda: math.dist((start["x"], start["y"]), (s.state()["robots"]["ugv"]["x"],
+                                                               s.state()["robots"]["ugv"]["y"]))
+                 > 0.2)
+    # no further commands: the dead-man timer brakes it
+    assert _wait(lambda: abs(s.runtime.sim.snapshot()["robots"]["ugv"]["v"]) < 1e-3, timeout=5)
+
+
+def test_manual_takeoff_then_stop_holds_the_uav(make_session):
+    s = make_session()
+    s.set_mode("participant")
+    s.manual.takeoff(2.0)
+    assert _wait(lambda: s.state()["robots"]["uav"]["z"] > 1.0, timeout=15)
+    s.manual.command("uav", vx=2.0)
+    s.stop(source="test")
+    assert _wait(lambda: math.hypot(*(s.runtime.sim.snapshot()["robots"]["uav"][k]
+                                      for k in ("vx", "vy"))) < 0.2, timeout=10)
+
+
+def test_a_trial_finishes_when_the_ugv_reaches_its_digit(make_session):
+    s = make_session()
+    trial = s.trial_start("participant", "P07")
+    assert trial["running"] and trial["target"] in range(1, 10)
+    mark = s.world.landmark(trial["target"])
+    with s.runtime.sim._lock:  # put the UGV there, as if driven
+        s.runtime.sim.ugv.x, s.runtime.sim.ugv.y = mark.x, mark.y
+    assert _wait(lambda: not s.trial_state()["running"])
+    done = s.trial_state()
+    assert done["success"] and done["awaiting_answers"] and done["completion_s"] >= 0
+    record = s.trial_answer(6, 4)
+    assert (record["self_evaluation"], record["consumption"]) == (6, 4)
+    assert s.trials.records()[0]["participant"] == "P07"
+    assert s.trial_state() is None
