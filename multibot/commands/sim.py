@@ -1,10 +1,107 @@
-"""Placeholder: filled in by the sim area."""
+"""``multibot sim`` (the world a seed makes, drawn or printed) and ``multibot bench sim``."""
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
+
+from multibot.core.errors import ConfigError
+
+
+def _world(args: argparse.Namespace):
+    from multibot.sim.world import generate_world, load_world
+
+    if args.world:
+        return load_world(args.world)
+    return generate_world(args.seed)
+
+
+def _sim(args: argparse.Namespace) -> int:
+    try:
+        world = _world(args)
+    except (ConfigError, ValueError) as exc:
+        print(f"multibot sim: {exc}", file=sys.stderr)
+        return 2
+    poses = trails = None
+    final = None
+    if args.run:
+        from multibot.bench.sim import run_mission
+        from multibot.sim.simulator import Simulator
+
+        sim = Simulator(world, seed=args.seed, realtime_factor=args.realtime)
+        trails = {"uav": [], "ugv": []}
+        team = sim.team()
+
+        def record() -> None:
+            for name, pose in sim.truth().items():
+                trails[name].append((pose.x, pose.y))
+
+        run_mission(sim, args.run, cameras=False, on_loop=record)
+        poses = sim.truth()
+        final = {name: {"x": p.x, "y": p.y, "z": p.z, "yaw": p.yaw} for name, p in poses.items()}
+        final["collisions"] = team.ugv.status().collisions  # type: ignore[assignment]
+    if args.render:
+        from multibot.sim.render import render_map, write_png
+
+        title = f"seed {args.seed}" if not args.world else str(args.world)
+        try:
+            write_png(args.render, render_map(world, px_per_m=args.scale, poses=poses,
+                                              trails=trails, title=title))
+        except OSError as exc:
+            print(f"multibot sim: {exc}", file=sys.stderr)
+            return 1
+    if args.json:
+        out = world.to_dict()
+        if final is not None:
+            out["final"] = final
+        print(json.dumps(out, sort_keys=True))
+    elif args.yaml:
+        print(world.to_yaml(), end="")
+    else:
+        print(f"arena {world.size:g} m x {world.size:g} m, {len(world.obstacles)} boxes, "
+              f"{len(world.landmarks)} stickers")
+        for r in world.robots:
+            print(f"  {r.name} starts at ({r.x:.2f}, {r.y:.2f}), yaw {r.yaw:.2f} rad")
+        for m in world.landmarks:
+            print(f"  sticker {m.number} at ({m.x:.2f}, {m.y:.2f}), yaw {m.yaw:.2f} rad")
+        if final is not None:
+            print(f"after {args.run:g} s: " + ", ".join(
+                f"{k} ({v['x']:.2f}, {v['y']:.2f}, {v['z']:.2f})"
+                for k, v in final.items() if isinstance(v, dict)))
+        if args.render:
+            print(f"drawn to {args.render}")
+    return 0
+
+
+def _bench(args: argparse.Namespace) -> int:
+    from multibot.bench.sim import format_table, run_benchmark
+
+    if not args.seconds > 0:
+        print("multibot bench sim: --seconds must be positive", file=sys.stderr)
+        return 2
+    result = run_benchmark(seed=args.seed, seconds=args.seconds)
+    print(json.dumps(result) if args.json else format_table(result))
+    return 0
 
 
 def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAction,
              train: argparse._SubParsersAction) -> None:
-    return None
+    p = commands.add_parser("sim", help="the simulated world a seed makes (print, draw, run)")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
+    src.add_argument("--world", metavar="FILE.yaml", help="load the world from YAML instead")
+    p.add_argument("--json", action="store_true", help="print the world as JSON")
+    p.add_argument("--yaml", action="store_true", help="print the world as YAML")
+    p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
+    p.add_argument("--scale", type=float, default=40.0, help="pixels per metre of --render")
+    p.add_argument("--run", type=float, default=0.0, metavar="SECONDS",
+                   help="fly and drive the demo mission for SECONDS (trails in --render)")
+    p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
+                   help="with --run: pace at FACTOR x real time (default: as fast as it can)")
+    p.set_defaults(func=_sim)
+    b = bench.add_parser("sim", help="simulator real-time factor with every sensor on")
+    b.add_argument("--json", action="store_true")
+    b.add_argument("--seed", type=int, default=0)
+    b.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per mode")
+    b.set_defaults(func=_bench)

@@ -107,6 +107,9 @@ class Simulator:
         self._est_bias = [0.0, 0.0, 0.0, 0.0]  # x, y, z, yaw
         self._est: tuple[float, Pose, tuple[float, float, float]] | None = None
         self._ticks: dict[str, tuple[int, Any]] = {}
+        # [s] spent and count, per part: physics steps and each sensor produced (benchmarks)
+        self.timing: dict[str, tuple[float, int]] = {
+            k: (0.0, 0) for k in ("physics", "lidar", "camera", "front")}
         self._cache: dict[str, tuple[int, Any]] = {}
         self._was_airborne = False
         self._battery_warned = False
@@ -131,12 +134,21 @@ class Simulator:
         """Advance ``n`` physics steps."""
         dt = self.config.dt
         with self._lock:
+            t0 = time.perf_counter()
+            before = dict(self.timing)
             for _ in range(n):
                 self.quad.step(dt)
                 self.ugv.step(dt)
                 self.step_count += 1
                 self._after_step()
+            # physics time = the batch minus the sensors it produced (eager mode)
+            sensors = sum(self.timing[k][0] - before[k][0] for k in self.timing if k != "physics")
+            self._account("physics", time.perf_counter() - t0 - sensors, n)
             self._cond.notify_all()
+
+    def _account(self, name: str, seconds: float, count: int = 1) -> None:
+        total, calls = self.timing[name]
+        self.timing[name] = (total + seconds, calls + count)
 
     def advance_to(self, t: float) -> None:
         """Step until the simulated time reaches ``t`` [s] (paced if real time, unthreaded)."""
@@ -270,6 +282,7 @@ class Simulator:
         cached = self._cache.get(name)
         if cached is not None and cached[0] == tick:
             return cached[1]
+        t0 = time.perf_counter()
         rng = np.random.default_rng([self.seed, STREAM[name], tick])
         if name == "lidar":
             ranges = self.lidar.scan(ugv_true.x, ugv_true.y, ugv_true.yaw, rng)
@@ -286,6 +299,7 @@ class Simulator:
             img.setflags(write=False)
             out = CameraImage(stamp, img, info, est)
         self._cache[name] = (tick, out)
+        self._account(name, time.perf_counter() - t0)
         return out
 
     def _ugv_box(self, pose: Pose) -> tuple[Box, tuple[int, int, int]]:

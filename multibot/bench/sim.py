@@ -1,0 +1,154 @@
+"""``multibot bench sim``: the simulator's real-time factor with every sensor on.
+
+Method. A scripted mission through the seam, as the robot layer drives it: a 20 Hz loop that
+reads every sensor message (UAV odometry, IMU, status and downward camera; UGV odometry, status,
+LiDAR scan and front camera), sends commands and sleeps 0.05 s on the simulator's clock. The UAV
+takes off to 5 m and flies a lawnmower over the arena at up to 4 m/s; the UGV wanders, turning
+away from what its LiDAR sees ahead. Measured three ways:
+
+* ``all_sensors``: every scan and frame produced at its default rate whether or not it is read
+  (eager; physics 240 Hz, estimate 60 Hz, downward camera 640x480 at 30 Hz, front camera
+  320x240 at 10 Hz, LiDAR 360 beams at 10 Hz) -- the headline ``real_time_factor``;
+* ``on_demand``: sensors produced when the loop asks (at most at their rates), as a real run;
+* ``no_cameras``: physics, estimate, odometry and LiDAR only.
+
+Wall time by ``time.perf_counter`` around the whole loop (the robot-side calls included), one
+thread, OpenCV limited to one thread; CPU time by ``time.process_time``. The machine may be
+shared: the CPU-time factor is the steadier figure.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import cv2
+import numpy as np
+
+from multibot.sim.simulator import SimConfig, Simulator
+from multibot.sim.world import generate_world
+
+LOOP_DT = 0.05  # [s] robot-layer loop period
+
+
+def _lawnmower(half: float, altitude: float) -> list[tuple[float, float, float]]:
+    pts = []
+    for i, y in enumerate(np.arange(-half + 2.0, half - 1.0, 3.0)):
+        xs = (-half + 2.0, half - 2.0) if i % 2 == 0 else (half - 2.0, -half + 2.0)
+        pts += [(xs[0], float(y), altitude), (xs[1], float(y), altitude)]
+    return pts
+
+
+def run_mission(sim: Simulator, seconds: float, *, cameras: bool = True,
+                on_loop: Callable[[], None] | None = None) -> dict[str, int]:
+    """Drive the scripted mission for ``seconds`` of simulated time; returns message counts.
+    ``on_loop`` is called once per loop (e.g. to record trails)."""
+    team = sim.team()
+    uav, ugv, clock = team.uav, team.ugv, team.clock
+    uav.arm()
+    uav.takeoff(5.0)
+    route = _lawnmower(sim.world.half, 5.0)
+    leg = 0
+    counts = {"loops": 0, "frames": 0, "scans": 0}
+    last_frame = last_scan = -1.0
+    while clock.now() < seconds:
+        odo = uav.odometry()
+        uav.imu()
+        status = uav.status()
+        ugv.odometry()
+        ugv.status()
+        scan = ugv.scan()
+        if cameras:
+            frame = uav.camera()
+            ugv.camera()
+            if frame is not None and frame.stamp != last_frame:
+                counts["frames"] += 1
+                last_frame = frame.stamp
+        if status.mode is not None and status.mode.value == "flying":
+            x, y, z = route[leg % len(route)]
+            if math.dist((odo.pose.x, odo.pose.y), (x, y)) < 0.5:
+                leg += 1
+                x, y, z = route[leg % len(route)]
+            uav.set_position(x, y, z)
+        if scan is not None:
+            if scan.stamp != last_scan:
+                counts["scans"] += 1
+                last_scan = scan.stamp
+            angles = scan.angle_min + scan.angle_increment * np.arange(len(scan.ranges))
+            ahead = scan.ranges[np.abs(np.angle(np.exp(1j * angles))) < 0.5]
+            if float(np.min(ahead)) < 1.2:
+                ugv.cmd_vel(0.0, 1.2)
+            else:
+                ugv.cmd_vel(1.0, 0.15 * math.sin(clock.now() / 3.0))
+        counts["loops"] += 1
+        if on_loop is not None:
+            on_loop()
+        clock.sleep(LOOP_DT)
+    return counts
+
+
+def _measure(seed: int, seconds: float, *, eager: bool, cameras: bool) -> dict[str, Any]:
+    sim = Simulator(generate_world(seed), seed=seed, config=SimConfig(eager_sensors=eager))
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    counts = run_mission(sim, seconds, cameras=cameras)
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    per_sim_s = {k: round(1e3 * v[0] / sim.time, 3) for k, v in sim.timing.items()}
+    per_call = {k: round(1e3 * v[0] / v[1], 4) for k, v in sim.timing.items() if v[1]}
+    produced = {k: v[1] for k, v in sim.timing.items()}
+    return {"real_time_factor": round(sim.time / wall, 2),
+            "cpu_real_time_factor": round(sim.time / max(cpu, 1e-9), 2),
+            "sim_seconds": round(sim.time, 3), "wall_seconds": round(wall, 3),
+            "cpu_seconds": round(cpu, 3), "ms_per_sim_second": per_sim_s,
+            "ms_per_call": per_call, "produced": produced,
+            "collisions": sim.ugv.collisions, **counts}
+
+
+def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
+    """All three measurements; the top-level ``real_time_factor`` is ``all_sensors``'."""
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(1)
+    try:
+        # warm the caches (floor texture, noise bank) outside the timed runs
+        _measure(seed, 1.0, eager=True, cameras=True)
+        all_sensors = _measure(seed, seconds, eager=True, cameras=True)
+        on_demand = _measure(seed, seconds, eager=False, cameras=True)
+        no_cameras = _measure(seed, seconds, eager=False, cameras=False)
+    finally:
+        cv2.setNumThreads(threads)
+    cfg = SimConfig()
+    return {
+        "real_time_factor": all_sensors["real_time_factor"],
+        "target": 100.0,
+        "seed": seed,
+        "rates_hz": {"physics": round(1 / cfg.dt), "estimate": cfg.estimator_rate,
+                     "downward_camera": cfg.camera_rate, "front_camera": cfg.front_camera_rate,
+                     "lidar": cfg.lidar.rate, "robot_loop": 1 / LOOP_DT},
+        "camera_px": {"downward": [cfg.camera_info.width, cfg.camera_info.height],
+                      "front": [cfg.front_info.width, cfg.front_info.height]},
+        "all_sensors": all_sensors,
+        "on_demand": on_demand,
+        "no_cameras": no_cameras,
+    }
+
+
+def format_table(result: dict[str, Any]) -> str:
+    """The human-readable table of ``run_benchmark``'s result."""
+    rows = [("mode", "RTF wall", "RTF cpu", "physics", "lidar", "camera", "front",
+             "ms / sim s")]
+    for mode in ("all_sensors", "on_demand", "no_cameras"):
+        r = result[mode]
+        ms = r["ms_per_sim_second"]
+        rows.append((mode, f"{r['real_time_factor']:.1f}x", f"{r['cpu_real_time_factor']:.1f}x",
+                     f"{ms['physics']:.1f}", f"{ms['lidar']:.1f}", f"{ms['camera']:.1f}",
+                     f"{ms['front']:.1f}", f"{1e3 * r['wall_seconds'] / r['sim_seconds']:.1f}"))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)) for row in rows]
+    a = result["all_sensors"]
+    per = ", ".join(f"{k} {v:.3f} ms" for k, v in a["ms_per_call"].items())
+    lines += ["", f"per call (physics per step): {per}",
+              f"simulated {a['sim_seconds']:.0f} s per mode, seed {result['seed']}; "
+              f"real_time_factor (all sensors at default rates) = {result['real_time_factor']}x "
+              f"(target {result['target']:.0f}x)"]
+    return "\n".join(lines)
