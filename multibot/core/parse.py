@@ -137,7 +137,8 @@ def _task(item: Any, index: int) -> Task:
         raise ParseError(f"{where} ({robot}.{name}): params must be an object, got {params!r:.60}")
     extra = set(item) - {"robot", "task", *_PARAM_KEYS}
     if extra:
-        raise ParseError(f"{where} ({robot}.{name}): unexpected field(s) {', '.join(map(str, extra))}")
+        names = ", ".join(map(str, extra))
+        raise ParseError(f"{where} ({robot}.{name}): unexpected field(s) {names}")
     return Task(robot.strip(), name.strip(), {str(k): v for k, v in params.items()})
 
 

@@ -111,7 +111,7 @@ def check_param(name: str, value: Any, spec: ParamSpec, robot: RobotSpec,
         low = _fmt(spec.min) if spec.min is not None else "-inf"
         high = _fmt(spec.max) if spec.max is not None else "inf"
         label = "the number" if name == "number" else name
-        raise LimitError(f"{what}: {label} {_fmt(number)} is outside {low}-{high}")
+        raise LimitError(f"{where}: {label} {_fmt(number)} is outside {low}-{high}")
     if spec.bounds == "arena":
         h = library.arena.half_extent
         if not -h <= number <= h:

@@ -42,7 +42,7 @@ class LLMBackend(ABC):
     def complete(self, messages: list[Message]) -> str:
         """The model's raw reply to ``messages``. Raises ``LLMError`` on failure."""
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027 - optional hook, a no-op by default
         """Release what the backend holds (a model, a connection)."""
 
 

@@ -125,7 +125,8 @@ def plan_json_schema(library: CompetencyLibrary, *, max_tasks: int = MAX_TASKS) 
                     "task": {"const": tname},
                     "params": {
                         "type": "object",
-                        "properties": {n: _param_schema(p, library) for n, p in task.params.items()},
+                        "properties": {n: _param_schema(p, library)
+                                       for n, p in task.params.items()},
                         "required": [n for n, p in task.params.items() if p.required],
                         "additionalProperties": False,
                     },

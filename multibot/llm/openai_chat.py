@@ -81,6 +81,14 @@ class OpenAIChatBackend(LLMBackend):
             raise LLMError("the server answered with an empty message")
         return content
 
+    def _format_rejected(self, exc: Exception) -> bool:
+        """Whether the server rejected the structured-output request (400/422, or another
+        status whose message names ``response_format``: llama.cpp's server answers 500)."""
+        oa = self._openai
+        if isinstance(exc, oa.BadRequestError | oa.UnprocessableEntityError):
+            return True
+        return "response_format" in str(exc)
+
     def _retryable(self, exc: Exception) -> bool:
         oa = self._openai
         if isinstance(exc, oa.APIConnectionError | oa.RateLimitError | oa.InternalServerError):
@@ -98,12 +106,14 @@ class OpenAIChatBackend(LLMBackend):
                 self.attempts += 1
                 try:
                     return self._request(messages)
-                except (oa.BadRequestError, oa.UnprocessableEntityError) as exc:
-                    if self.mode == "text":
+                except oa.APIStatusError as exc:
+                    if self.mode != "text" and self._format_rejected(exc):
+                        self.mode = MODES[MODES.index(self.mode) + 1]  # a step down, not a retry
+                        self.attempts -= 1
+                        continue
+                    if not self._retryable(exc):
                         raise LLMError(f"the server refused the request: {exc}") from None
-                    self.mode = MODES[MODES.index(self.mode) + 1]  # a step down, not a retry
-                    self.attempts -= 1
-                    continue
+                    last = exc
                 except oa.APITimeoutError as exc:
                     timeouts += 1
                     last = exc

@@ -6,7 +6,8 @@ offline) between the command and the competency library's examples, then slot fi
 1. the command is split into clauses at sequence words ("and then", "then", "after that",
    ";" ...), one clause per step;
 2. each clause is matched to the most similar library example (cosine of L2-normalised
-   embeddings); the example's task list is the template of that step. Under ``threshold`` the
+   embeddings; an example with one clause per task is indexed clause by clause); the
+   example's task list is the template of that step. Under ``threshold`` the
    clause matches nothing and the reply is a refusal;
 3. a robot named in the clause (by name or alias) replaces the template's robot in a
    single-robot template, so that "the car flies to 5 m" becomes ``ugv.takeoff`` and validation
@@ -72,9 +73,14 @@ class SimilarityBackend(LLMBackend):
             encoder = SentenceEncoder()
         self.encoder = encoder
         self.threshold = float(threshold)
-        self.templates: list[tuple[str, list[Task]]] = [
-            (ex.command, [Task(c.robot, c.task, dict(c.params)) for c in ex.tasks])
-            for ex in library.examples()]
+        self.templates: list[tuple[str, list[Task]]] = []
+        for ex in library.examples():
+            tasks = [Task(c.robot, c.task, dict(c.params)) for c in ex.tasks]
+            clauses = split_clauses(ex.command)
+            if len(clauses) == len(tasks) > 1:  # one step per clause: index the steps
+                self.templates += [(c, [t]) for c, t in zip(clauses, tasks, strict=True)]
+            else:
+                self.templates.append((ex.command, tasks))
         for rname, robot in library.robots.items():  # task descriptions as extra templates
             for tname, spec in robot.tasks.items():
                 example = {p: 0 for p, s in spec.params.items() if s.required}

@@ -1,0 +1,18 @@
+import pytest
+
+SHORT_RULES = (
+    "You turn robot commands into JSON task codes. Robots: uav (tasks takeoff, goToPoint x y, "
+    "searchNum number) and ugv (tasks goPosition x y, goToUavLoc, goToNum number). Reply "
+    'like {"tasks": [{"robot": "uav", "task": "searchNum", "params": {"number": 3}}]}.'
+)
+
+
+@pytest.fixture(scope="session")
+def short_rules():
+    """A short system text: the tests check the plumbing, not the model's accuracy, and a
+    short prompt keeps a CPU-only run fast."""
+    return SHORT_RULES
+
+
+def needs_llama():
+    return pytest.importorskip("llama_cpp", reason="llama-cpp-python is not installed")
