@@ -80,6 +80,8 @@ class ManualControl:
         self._check(robot)
         limits = self.library.robots[robot].limits
         yaw_max = limits.yaw_rate_max or YAW_RATE_MAX
+        if robot == "uav" and self.team.uav.status().mode in (FlightMode.LANDED, None):
+            raise RefusalError("the UAV is on the ground: take off first (button or T)")
         if robot == "uav":
             vx, vy = _clip(vx, limits.speed_max), _clip(vy, limits.speed_max)
             speed = math.hypot(vx, vy)

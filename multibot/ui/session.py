@@ -177,13 +177,15 @@ class Session:
         refusal = self._refusal(text)
         if refusal is None:
             with self._cond:
-                busy = self._current is not None or bool(self._queue)
-                if len(self._queue) >= self.queue_limit:
-                    refusal = (f"{len(self._queue)} commands are already waiting: STOP, or wait "
+                # the head of the queue is as good as running when the worker has not taken it
+                waiting = len(self._queue) - (self._current is None and bool(self._queue))
+                if waiting >= self.queue_limit:
+                    refusal = (f"{waiting} commands are already waiting: STOP, or wait "
                                "for the running plan to finish")
                 else:
+                    busy = self._current is not None or bool(self._queue)
                     self._queue.append(_Job(text, source))
-                    position = len(self._queue) if busy else 0
+                    position = waiting + 1 if busy else 0
                     self._cond.notify_all()
         if refusal is not None:
             self.events.append("refused", f"Refused \"{text}\": {refusal}", level="warning",

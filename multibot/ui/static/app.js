@@ -261,6 +261,11 @@ document.addEventListener("keydown", (ev) => {
   if (ev.key === "Escape") { ev.preventDefault(); stopAll(); return; }
   if (typing()) return;
   const k = normKey(ev.key);
+  if ((k === "t" || k === "g") && !ev.repeat && manualAllowed("uav")) {
+    api("/api/manual", { robot: "uav", action: k === "t" ? "takeoff" : "land" })
+      .then((res) => { if (res.status !== "ok") localNote(res.reason, "error"); });
+    return;
+  }
   if (UAV_KEYS.has(k) || UGV_KEYS.has(k)) { ev.preventDefault(); keys.add(k); }
 });
 document.addEventListener("keyup", (ev) => keys.delete(normKey(ev.key)));

@@ -1,0 +1,123 @@
+"""The console: scripted lines, the prompt_toolkit loop (pipe input), and the command line."""
+
+import io
+import os
+import socket
+import subprocess
+import sys
+import time
+
+from prompt_toolkit.input import create_pipe_input
+from prompt_toolkit.output import DummyOutput
+
+from multibot.ui.console import Console, status_line
+from tests.ui.conftest import reply
+
+
+def _run(session, lines, **kw):
+    out = io.StringIO()
+    Console(session, out=out, colour=False, **kw).run_lines(lines)
+    return out.getvalue()
+
+
+def test_plan_shown_then_table_1_messages_then_the_result(make_session):
+    session = make_session([reply(("uav", "takeoff", {"altitude": 2.0}))], realtime_factor=8.0)
+    text = _run(session, ["UAV take off to 2 m"], web_url="http://127.0.0.1:9/")
+    lines = text.splitlines()
+    assert "Dashboard: http://127.0.0.1:9/" in text
+    plan = next(i for i, t in enumerate(lines) if "Plan: 1. uav.takeoff(altitude=2.0)" in t)
+    go = next(i for i, t in enumerate(lines) if "Obtained the task, executing." in t)
+    done = next(i for i, t in enumerate(lines) if "Mission complete" in t)
+    assert plan < go < done
+    assert "you: UAV take off to 2 m" in text
+
+
+def test_console_words_never_reach_the_model(make_session):
+    session = make_session()
+    text = _run(session, ["help", "status", "landmarks", "mode", "mode participant",
+                          "UAV take off", "stop", "log 3"])
+    assert "Console commands:" in text
+    assert "UAV landed (" in text and "UGV idle (" in text
+    assert "landmarks found: none" in text
+    assert "mode: multibotgpt" in text
+    assert "Participant Control" in text and "Refused" in text
+    assert "STOP (console): robots halted." in text
+    assert session.backend.calls == []
+
+
+def test_a_command_behind_a_running_one_is_queued_and_the_console_says_so(make_session, gate):
+    def slow(messages):
+        gate.wait(10)
+        return reply(("uav", "takeoff", {}))
+
+    session = make_session(respond=slow)
+    out = io.StringIO()
+    console = Console(session, out=out, colour=False)
+    console.handle("UAV take off")
+    deadline = time.monotonic() + 10
+    while not session.state()["planning"] and time.monotonic() < deadline:
+        time.sleep(0.02)
+    console.handle("UAV take off again")
+    console.handle("stop")
+    gate.set()
+    session.wait_idle(10)
+    console.flush()
+    text = out.getvalue()
+    assert "Queued (position 1)" in text and "1 queued command(s) dropped" in text
+
+
+def test_trial_commands(make_session):
+    session = make_session()
+    text = _run(session, ["trial start P9", "trial done", "trial score 12 1", "trial score 8 2"])
+    assert "trial #1 started (MultiBotGPT Control)" in text
+    assert "finished in" in text and "must be from 0 to 10" in text
+    assert "saved to" in text
+    assert session.trials.records()[0]["self_evaluation"] == 8
+
+
+def test_the_prompt_loop_handles_ctrl_c_as_stop_and_keeps_going(make_session, tmp_path):
+    session = make_session()
+    out = io.StringIO()
+    console = Console(session, out=out, colour=False)
+    with create_pipe_input() as pipe:
+        pipe.send_text("status\r")
+        pipe.send_text("\x03")  # Ctrl-C at the prompt
+        pipe.send_text("landmarks\r")
+        pipe.send_text("quit\r")
+        code = console.run_interactive(input=pipe, output=DummyOutput(),
+                                       history_path=tmp_path / "history")
+    text = out.getvalue()
+    assert code == 0
+    assert "t=" in text and "mode=multibotgpt" in text
+    assert "STOP (console (Ctrl-C)): robots halted." in text
+    assert "landmarks found: none" in text
+    assert (tmp_path / "history").read_text().count("+status") == 1
+
+
+def test_status_line_shows_task_progress_and_queue():
+    state = {"t": 12.5, "mode": "mix", "busy": True, "queue": ["x"], "robots": {
+        "uav": {"x": 1.0, "y": 2.0, "z": 3.0, "state": "flying"},
+        "ugv": {"x": -1.0, "y": 0.5, "z": 0.0, "state": "manual"}},
+        "current": {"index": 1, "total": 2, "task": "uav.searchNum(number=5)",
+                    "searching": True, "progress": 0.25}}
+    line = status_line(state)
+    assert "UAV flying (1.0, 2.0, 3.0)" in line and "UGV manual (-1.0, 0.5)" in line
+    assert "1/2 uav.searchNum(number=5) 25%" in line and "1 queued" in line
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_multibot_console_from_a_pipe_prints_where_the_dashboard_is(tmp_path):
+    port = _free_port()
+    env = {**os.environ, "OMP_WAIT_POLICY": "PASSIVE"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "multibot.cli", "console", "--backend", "similarity",
+         "--port", str(port), "--results", str(tmp_path / "t.jsonl")],
+        input="help\nstatus\n", capture_output=True, text=True, timeout=120, env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert f"Dashboard: http://127.0.0.1:{port}/" in proc.stdout
+    assert "Console commands:" in proc.stdout and "mode=multibotgpt" in proc.stdout

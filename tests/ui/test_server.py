@@ -1,0 +1,148 @@
+"""The dashboard's REST and WebSocket API over a real session (only the model is scripted)."""
+
+import time
+
+import pytest
+from fastapi.testclient import TestClient
+
+from multibot.ui.server import create_app
+from tests.ui.conftest import reply
+
+BASE = "http://127.0.0.1:8765"
+
+
+def _client(session, token=None, base=BASE):
+    return TestClient(create_app(session, token=token, rate=20.0), base_url=base)
+
+
+def _wait_log(client, text, timeout=60.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        events = client.get("/api/log").json()["events"]
+        if any(text in e["text"] for e in events):
+            return events
+        time.sleep(0.1)
+    raise AssertionError(f"no log line with {text!r}: {[e['text'] for e in events]}")
+
+
+def test_the_page_and_its_assets_are_served(make_session):
+    client = _client(make_session())
+    page = client.get("/")
+    assert page.status_code == 200 and 'id="stop"' in page.text and 'id="map"' in page.text
+    for asset in ("/static/app.js", "/static/style.css"):
+        assert client.get(asset).status_code == 200
+    assert client.get("/static/../session.py").status_code == 404
+
+
+def test_world_and_state(make_session):
+    session = make_session()
+    client = _client(session)
+    assert client.get("/api/world").json() == session.world.to_dict()
+    state = client.get("/api/state").json()
+    assert set(state["robots"]) == {"uav", "ugv"}
+    assert state["mode"] == "multibotgpt" and state["busy"] is False
+    start = session.world.start("ugv")
+    assert state["robots"]["ugv"]["x"] == pytest.approx(start.x, abs=0.05)
+
+
+def test_a_command_runs_through_the_pipeline_and_moves_the_uav(make_session):
+    session = make_session([reply(("uav", "goToPoint", {"x": 2.0, "y": 1.0}))],
+                           realtime_factor=8.0)
+    client = _client(session)
+    answer = client.post("/api/command", json={"text": "UAV flies to the point (2, 1)"})
+    assert answer.status_code == 202 and answer.json()["status"] == "accepted"
+    events = _wait_log(client, "Mission complete")
+    texts = [e["text"] for e in events]
+    assert "Obtained the task, executing." in texts
+    assert any(t.startswith("Plan: 1. uav.goToPoint(x=2.0, y=1.0)") for t in texts)
+    uav = client.get("/api/state").json()["robots"]["uav"]
+    assert uav["x"] == pytest.approx(2.0, abs=0.5) and uav["y"] == pytest.approx(1.0, abs=0.5)
+    assert uav["z"] > 1.0
+
+
+@pytest.mark.parametrize("body", [{"text": ""}, {"text": "x" * 501}, {"text": "a", "extra": 1},
+                                  {}])
+def test_malformed_commands_are_rejected(make_session, body):
+    session = make_session()
+    assert _client(session).post("/api/command", json=body).status_code == 422
+    assert session.backend.calls == []
+
+
+def test_stop_is_immediate_and_logged(make_session):
+    client = _client(make_session())
+    assert client.post("/api/stop").json() == {"status": "stopped"}
+    assert _wait_log(client, "STOP (web): robots halted", timeout=2)
+
+
+def test_modes_and_manual_control(make_session):
+    session = make_session()
+    client = _client(session)
+    refused = client.post("/api/manual", json={"robot": "ugv", "vx": 0.5})
+    assert refused.status_code == 409 and "not under manual control" in refused.json()["reason"]
+    assert client.post("/api/mode", json={"mode": "nonsense"}).status_code == 409
+    assert client.post("/api/mode", json={"mode": "participant"}).json()["mode"] == "participant"
+    ok = client.post("/api/manual", json={"robot": "ugv", "vx": 9.0, "wz": 0.0})
+    assert ok.status_code == 200
+    assert ok.json()["command"]["vx"] == session.library.robots["ugv"].limits.speed_max
+    landed = client.post("/api/manual", json={"robot": "uav", "vx": 1.0})
+    assert landed.status_code == 409 and "take off" in landed.json()["reason"]
+    assert client.post("/api/manual", json={"robot": "uav", "action": "takeoff"}).status_code \
+        == 200
+    assert client.post("/api/manual", json={"robot": "tank", "vx": 1}).status_code == 422
+
+
+def test_trial_timer_and_questionnaire_write_the_results_file(make_session, tmp_path):
+    session = make_session()
+    client = _client(session)
+    started = client.post("/api/trial/start", json={"condition": "mix", "participant": "P3"})
+    assert started.status_code == 200 and started.json()["trial"]["running"]
+    assert session.mode == "mix"
+    assert client.post("/api/trial/answer", json={"self_evaluation": 5,
+                                                  "consumption": 5}).status_code == 409
+    finished = client.post("/api/trial/finish", json={"success": True}).json()["trial"]
+    assert finished["awaiting_answers"] and finished["completion_s"] >= 0
+    bad = client.post("/api/trial/answer", json={"self_evaluation": 11, "consumption": 2})
+    assert bad.status_code == 409 and "0 to 10" in bad.json()["reason"]
+    saved = client.post("/api/trial/answer", json={"self_evaluation": 7, "consumption": 2})
+    assert saved.status_code == 200
+    records = client.get("/api/trials").json()["trials"]
+    assert records[0]["condition"] == "mix" and records[0]["self_evaluation"] == 7
+    assert (tmp_path / "trials.jsonl").exists()
+
+
+def test_camera_and_grid_pictures(make_session):
+    client = _client(make_session())
+    cam = client.get("/api/camera.jpg")
+    assert cam.status_code == 200 and cam.content[:2] == b"\xff\xd8"
+    deadline = time.monotonic() + 10
+    while (grid := client.get("/api/grid.png")).status_code == 204:
+        assert time.monotonic() < deadline, "the occupancy grid never appeared"
+        time.sleep(0.2)
+    assert grid.content[:8] == b"\x89PNG\r\n\x1a\n"
+    meta = client.get("/api/state").json()["grid"]
+    assert meta["extent"][0] < 0 < meta["extent"][1] and meta["version"] >= 1
+
+
+def test_websocket_sends_the_world_then_live_state_with_new_log_lines(make_session):
+    session = make_session()
+    client = _client(session)
+    with client.websocket_connect("ws://127.0.0.1:8765/ws") as ws:
+        hello = ws.receive_json()
+        assert hello["type"] == "hello" and hello["world"] == session.world.to_dict()
+        session.events.append("info", "hello operator")
+        for _ in range(50):
+            message = ws.receive_json()
+            assert message["type"] == "state" and "robots" in message
+            if any(e["text"] == "hello operator" for e in message["events"]):
+                break
+        else:
+            raise AssertionError("the new log line never came through the WebSocket")
+
+
+def test_off_loopback_the_token_is_required_everywhere(make_session):
+    client = _client(make_session(), token="tok", base="http://192.168.0.9:8765")
+    assert client.get("/api/state").status_code == 403
+    assert client.post("/api/stop").status_code == 403
+    assert client.get("/api/state", headers={"X-Multibot-Token": "tok"}).status_code == 200
+    page = client.get("/?token=tok")
+    assert page.status_code == 200 and page.cookies.get("multibot_token") == "tok"
