@@ -86,6 +86,9 @@ class OccupancyGrid:
         self.geometry = geometry
         self.model = model or SensorModel()
         self.logodds = np.zeros(geometry.shape, np.float32)
+        # sub-cell position of the returns that fell in each cell (sum of x, y and their count),
+        # so that scan matching aligns to where surfaces are, not to cell centres
+        self.hit_sum = np.zeros((3, geometry.ny * geometry.nx), np.float64)
         self.version = 0  # bumps on every change, so that derived maps know when to rebuild
 
     # ------------------------------------------------------------------ views
@@ -95,7 +98,8 @@ class OccupancyGrid:
 
     def known(self) -> np.ndarray:
         """Boolean ``(ny, nx)``: cells observed as either free or occupied."""
-        return (self.logodds > self.model.occ_threshold) | (self.logodds < self.model.free_threshold)
+        lo, m = self.logodds, self.model
+        return (lo > m.occ_threshold) | (lo < m.free_threshold)
 
     def probability(self) -> np.ndarray:
         """Occupancy probability in [0, 1] (0.5 = unknown), float32."""
@@ -128,15 +132,32 @@ class OccupancyGrid:
         occ = np.zeros(flat, bool)
         if hit.any():
             ah, rh = a[hit], r[hit]
-            rows, cols = g.to_cells(pose.x + np.cos(ah) * rh, pose.y + np.sin(ah) * rh)
+            hx, hy = pose.x + np.cos(ah) * rh, pose.y + np.sin(ah) * rh
+            rows, cols = g.to_cells(hx, hy)
             ok = (rows >= 0) & (rows < g.ny) & (cols >= 0) & (cols < g.nx)
-            occ[rows[ok] * g.nx + cols[ok]] = True
+            idx = rows[ok] * g.nx + cols[ok]
+            occ[idx] = True
+            self.hit_sum[0] += np.bincount(idx, hx[ok], flat)
+            self.hit_sum[1] += np.bincount(idx, hy[ok], flat)
+            self.hit_sum[2] += np.bincount(idx, None, flat)
         free &= ~occ
         lo = self.logodds.reshape(-1)
         lo[free] += m.l_free
         lo[occ] += m.l_occ
         np.clip(lo, m.l_min, m.l_max, out=lo)
         self.version += 1
+
+    def hit_means(self) -> tuple[np.ndarray, np.ndarray]:
+        """Mean position [m] of the returns in each cell (flat); the cell centre where none."""
+        g = self.geometry
+        n = self.hit_sum[2]
+        rows, cols = np.divmod(np.arange(g.nx * g.ny), g.nx)
+        cx = g.x0 + (cols + 0.5) * g.resolution
+        cy = g.y0 + (rows + 0.5) * g.resolution
+        with np.errstate(invalid="ignore", divide="ignore"):
+            mx = np.where(n > 0, self.hit_sum[0] / n, cx)
+            my = np.where(n > 0, self.hit_sum[1] / n, cy)
+        return mx, my
 
     def mark_occupied(self, mask: np.ndarray) -> None:
         """Set cells as surely occupied (e.g. the space outside the geofence)."""

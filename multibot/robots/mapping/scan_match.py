@@ -2,7 +2,7 @@
 matching", ICRA 2009; likelihood field: Thrun et al., *Probabilistic Robotics*, §6.4).
 
 The map's occupied cells are turned into a field ``exp(-d^2 / 2 sigma^2)`` of the distance ``d``
-to the nearest one. A scan's end points, placed at a candidate pose, score the sum of the field
+to the nearest mapped surface point. A scan's end points, placed at a candidate pose, score the sum of the field
 under them. The search is exhaustive over a small window around the odometry's prediction,
 coarse then fine, all candidates of one heading evaluated at once with numpy. This corrects the
 wheel odometry's drift, the role scan matching plays inside Gmapping.
@@ -47,42 +47,53 @@ def distance_to(mask: np.ndarray) -> np.ndarray:
 
 
 class LikelihoodField:
-    """``exp(-d^2/2sigma^2)`` of the distance to the nearest occupied cell, cached per version."""
+    """``exp(-d^2/2sigma^2)`` of the distance ``d`` from a point to the nearest mapped surface.
+
+    For every cell the nearest occupied cell is found once per map version (OpenCV's
+    ``distanceTransformWithLabels``, one label per occupied pixel, labels in raster order); a
+    point then scores against that cell's mean return position, so the field is continuous and
+    unbiased by the grid's quantisation.
+    """
 
     def __init__(self, geometry: GridGeometry, sigma: float) -> None:
         self.geometry = geometry
         self.sigma = sigma
-        self.field = np.zeros(geometry.shape, np.float32)
+        self.near_x = np.full(geometry.shape, np.inf, np.float64)
+        self.near_y = np.full(geometry.shape, np.inf, np.float64)
         self.version = -1
 
-    def update(self, occupied: np.ndarray, version: int) -> None:
+    def update(self, occupied: np.ndarray, version: int,
+               hit_means: tuple[np.ndarray, np.ndarray] | None = None) -> None:
         if version == self.version:
             return
-        if occupied.any():
-            d = distance_to(occupied) * self.geometry.resolution
-            self.field = np.exp(-(d * d) / (2 * self.sigma**2)).astype(np.float32)
-        else:
-            self.field = np.zeros(self.geometry.shape, np.float32)
         self.version = version
+        g = self.geometry
+        if not occupied.any():
+            self.near_x.fill(np.inf)
+            self.near_y.fill(np.inf)
+            return
+        if hit_means is None:
+            rows, cols = np.divmod(np.arange(g.nx * g.ny), g.nx)
+            hit_means = (g.x0 + (cols + 0.5) * g.resolution, g.y0 + (rows + 0.5) * g.resolution)
+        _, labels = cv2.distanceTransformWithLabels((~occupied).astype(np.uint8), cv2.DIST_L2,
+                                                    cv2.DIST_MASK_5,
+                                                    labelType=cv2.DIST_LABEL_PIXEL)
+        occ_flat = np.flatnonzero(occupied.ravel())
+        nearest = occ_flat[np.clip(labels.ravel() - 1, 0, occ_flat.size - 1)]
+        self.near_x = hit_means[0][nearest].reshape(g.shape)
+        self.near_y = hit_means[1][nearest].reshape(g.shape)
 
     def score(self, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        """Sum of the bilinearly interpolated field at points ``(..., P)`` -> ``(...)``;
-        outside the grid scores 0."""
+        """Sum of the field at points ``(..., P)`` -> ``(...)``; outside the grid scores 0."""
         g = self.geometry
-        fx = (xs - g.x0) / g.resolution - 0.5
-        fy = (ys - g.y0) / g.resolution - 0.5
-        c0 = np.floor(fx)
-        r0 = np.floor(fy)
-        ax, ay = fx - c0, fy - r0
-        c0 = c0.astype(np.intp)
-        r0 = r0.astype(np.intp)
-        ok = (r0 >= 0) & (r0 < g.ny - 1) & (c0 >= 0) & (c0 < g.nx - 1)
-        r0 = np.where(ok, r0, 0)
-        c0 = np.where(ok, c0, 0)
-        f = self.field
-        v = ((f[r0, c0] * (1 - ax) + f[r0, c0 + 1] * ax) * (1 - ay)
-             + (f[r0 + 1, c0] * (1 - ax) + f[r0 + 1, c0 + 1] * ax) * ay)
-        return np.where(ok, v, 0.0).sum(axis=-1)
+        rows = np.floor((ys - g.y0) / g.resolution).astype(np.intp)
+        cols = np.floor((xs - g.x0) / g.resolution).astype(np.intp)
+        ok = (rows >= 0) & (rows < g.ny) & (cols >= 0) & (cols < g.nx)
+        rows, cols = np.where(ok, rows, 0), np.where(ok, cols, 0)
+        dx = xs - self.near_x[rows, cols]
+        dy = ys - self.near_y[rows, cols]
+        vals = np.exp(-(dx * dx + dy * dy) / (2 * self.sigma**2))
+        return np.where(ok, vals, 0.0).sum(axis=-1)
 
 
 def _search(field: LikelihoodField, bx: np.ndarray, by: np.ndarray, pose: Pose,

@@ -45,7 +45,7 @@ class SlamConfig:
     scan_period: float = 0.2  # [s] at most this often (5 Hz)
     linear_update: float = 0.05  # [m] travel before a new scan is used
     angular_update: float = 0.05  # [rad]
-    match_points: int = 120  # scan end points used for matching
+    match_points: int = 90  # scan end points used for matching
     map_beams: int | None = None  # beams used for mapping (None: all)
 
 
@@ -88,7 +88,7 @@ class GridSlam:
         self._last_scan_stamp = scan.stamp
         pose = predicted
         if self._scans > 0:
-            self.field.update(self.grid.occupied(), self.grid.version)
+            self.field.update(self.grid.occupied(), self.grid.version, self.grid.hit_means())
             angles, ranges = scan_points(scan, self.config.match_points)
             result = match(self.field, angles, ranges, predicted, self.match_config)
             self.last_score = result.score

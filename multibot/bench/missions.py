@@ -1,0 +1,329 @@
+"""``multibot bench missions``: the six tasks and 2-/3-step missions over many seeds.
+
+Each scenario builds the seed's world, runs a fixed task-code plan (no language model: this
+measures the robot layer) in the headless simulator and scores it against ground truth, which
+only the bench sees: success, mission time against an oracle (landmark known, straight line or
+shortest path at maximum speed), landmark position error, UGV collisions, the UGV's map and pose
+accuracy, and wall time.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from typing import Any, TextIO
+
+import numpy as np
+
+from multibot.core.competency import default_library
+from multibot.core.landmarks import LandmarkLibrary
+from multibot.core.tasks import Plan, Task
+
+CLIMB = 1.5  # [m/s] the layer's vertical speed limit (oracle)
+DEFAULT_ALT = 3.0  # [m] implicit take-off altitude (oracle)
+
+
+@dataclass
+class Outcome:
+    """What one run of a plan did (JSON of ``multibot run``, plus bench-only fields)."""
+
+    plan: Plan
+    success: bool
+    reason: str
+    results: list[dict[str, Any]]
+    sim_seconds: float
+    wall_seconds: float
+    final: dict[str, dict[str, float]]
+    collisions: int = 0
+    landmarks: dict[str, Any] = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"success": self.success, "reason": self.reason, "plan": self.plan.to_dict(),
+                "results": self.results, "sim_seconds": round(self.sim_seconds, 3),
+                "wall_seconds": round(self.wall_seconds, 3), "final": self.final,
+                "collisions": self.collisions, "landmarks": self.landmarks}
+
+
+def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None = None,
+               realtime_factor: float | None = None,
+               setup: Callable[[Any, Any], None] | None = None,
+               score: Callable[[Any, Any], dict[str, Any]] | None = None) -> Outcome:
+    """Execute ``plan`` on the generated world of ``seed``; ``setup(sim, dispatcher)`` before,
+    ``score(sim, dispatcher)`` after (bench only)."""
+    from multibot.core.dispatch import Dispatcher
+    from multibot.sim.simulator import Simulator
+    from multibot.sim.world import generate_world
+
+    wall = time.perf_counter()
+    sim = Simulator(generate_world(seed), seed=seed, realtime_factor=realtime_factor)
+    landmarks = LandmarkLibrary()
+    dispatcher = Dispatcher(sim.team(), default_library(), landmarks, on_event=on_event)
+    try:
+        if setup is not None:
+            setup(sim, dispatcher)
+        t0 = sim.time
+        results = dispatcher.execute(plan)
+        extra = score(sim, dispatcher) if score is not None else {}
+    finally:
+        dispatcher.close()
+        sim.close()
+    out = [r.to_dict() for r in results]
+    for task in plan.tasks[len(results):]:
+        out.append({"robot": task.robot, "task": task.task, "success": False,
+                    "status": "skipped", "reason": "not run: an earlier task did not succeed"})
+    ok = plan.error is None and bool(plan.tasks) and len(results) == len(plan.tasks) and \
+        all(r.success for r in results)
+    reason = plan.error or next((r.reason for r in results if not r.success), "")
+    if not plan.tasks and not reason:
+        reason = "the plan has no tasks"
+    truth = sim.truth()
+    final = {name: {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
+                    "yaw": round(p.yaw, 4)} for name, p in truth.items()}
+    return Outcome(plan, ok, reason, out, sim.time - t0, time.perf_counter() - wall, final,
+                   sim.ugv.collisions, landmarks.to_dict(), extra)
+
+
+# --------------------------------------------------------------------------- oracle
+def shortest_ugv_path(world: Any, start: tuple[float, float], goal: tuple[float, float]) -> float:
+    """Length [m] of the shortest any-angle path for the UGV disc on the true world."""
+    from multibot.robots.planning.theta_star import path_length, theta_star
+    from multibot.sim.worldgen import GRID, free_grid
+
+    free = free_grid(world)
+    n = free.shape[0]
+
+    def cell(x: float, y: float) -> tuple[int, int]:
+        return (min(n - 1, max(0, int((y + world.half) / GRID))),
+                min(n - 1, max(0, int((x + world.half) / GRID))))
+
+    s, g = cell(*start), cell(*goal)
+    blocked = ~free
+    blocked[s] = blocked[g] = False
+    cells = theta_star(blocked, s, g)
+    if cells is None:
+        return math.inf
+    pts = [start] + [(-world.half + (c + 0.5) * GRID, -world.half + (r + 0.5) * GRID)
+                     for r, c in cells[1:-1]] + [goal]
+    return path_length(pts)
+
+
+# --------------------------------------------------------------------------- scoring
+def map_quality(sim: Any, dispatcher: Any) -> dict[str, float]:
+    """UGV map against the true world: precision of occupied cells (within one cell of a true
+    surface), agreement over observed cells, and the pose estimate's error."""
+    world = sim.world
+    nav = dispatcher.layer.ugv
+    grid = nav.slam.grid
+    g = grid.geometry
+    xs = g.x0 + (np.arange(g.nx) + 0.5) * g.resolution
+    ys = g.y0 + (np.arange(g.ny) + 0.5) * g.resolution
+    xx, yy = np.meshgrid(xs, ys)
+    dist = world.half - np.maximum(np.abs(xx), np.abs(yy))  # to the walls (<0 outside)
+    for box in world.obstacles:
+        dist = np.minimum(dist, box.distance(xx, yy))
+    near_surface = np.abs(dist) <= g.resolution * 1.5
+    true_occ = dist <= g.resolution * 0.75
+    occ, known = grid.occupied(), grid.known()
+    inside = (np.abs(xx) < world.half) & (np.abs(yy) < world.half)
+    precision = float(near_surface[occ & inside].mean()) if (occ & inside).any() else 1.0
+    agree = float((occ == true_occ)[known & inside].mean()) if (known & inside).any() else 1.0
+    truth = sim.truth()["ugv"]
+    pose = nav.pose
+    return {"map_precision": precision, "map_agreement": agree,
+            "pose_error": math.hypot(pose.x - truth.x, pose.y - truth.y),
+            "yaw_error": abs(math.atan2(math.sin(pose.yaw - truth.yaw),
+                                        math.cos(pose.yaw - truth.yaw)))}
+
+
+# --------------------------------------------------------------------------- scenarios
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    build: Callable[[Any, np.random.Generator], tuple[Plan, float, Callable | None]]
+
+
+def _free_point(world: Any, rng: np.random.Generator) -> tuple[float, float]:
+    """A random point the UGV can reach with room to spare."""
+    from multibot.sim.worldgen import reachable
+
+    for _ in range(200):
+        x, y = (float(v) for v in np.round(rng.uniform(-8.5, 8.5, 2), 2))
+        if all(b.distance(x, y) > 0.9 for b in world.obstacles) and reachable(world, [(x, y)])[0]:
+            return x, y
+    raise RuntimeError("no free point found")
+
+
+def _dist(a: Any, b: tuple[float, float]) -> float:
+    return math.hypot(a.x - b[0], a.y - b[1])
+
+
+def _takeoff(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+    alt = float(np.round(rng.uniform(2.0, 8.0), 1))
+    return Plan((Task("uav", "takeoff", {"altitude": alt}),)), alt / CLIMB, None
+
+
+def _goto_point(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+    x, y = (float(v) for v in np.round(rng.uniform(-8.0, 8.0, 2), 2))
+    z = float(np.round(rng.uniform(3.0, 6.0), 1))
+    s = world.start("uav")
+    oracle = z / CLIMB + math.hypot(x - s.x, y - s.y) / 4.0
+    return Plan((Task("uav", "goToPoint", {"x": x, "y": y, "z": z}),)), oracle, None
+
+
+def _search(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+    mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
+    s = world.start("uav")
+    oracle = DEFAULT_ALT / CLIMB + math.hypot(mark.x - s.x, mark.y - s.y) / 4.0
+    return Plan((Task("uav", "searchNum", {"number": mark.number}),)), oracle, None
+
+
+def _go_position(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+    x, y = _free_point(world, rng)
+    s = world.start("ugv")
+    oracle = shortest_ugv_path(world, (s.x, s.y), (x, y)) / 1.5
+    return Plan((Task("ugv", "goPosition", {"x": x, "y": y}),)), oracle, None
+
+
+def _go_uav_loc(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+    x, y = _free_point(world, rng)
+    su, sg = world.start("uav"), world.start("ugv")
+    fly = DEFAULT_ALT / CLIMB + math.hypot(x - su.x, y - su.y) / 4.0
+    drive = shortest_ugv_path(world, (sg.x, sg.y), (x, y)) / 1.5
+    plan = Plan((Task("uav", "goToPoint", {"x": x, "y": y}), Task("ugv", "goToUavLoc", {})))
+    return plan, fly + drive, None
+
+
+def _go_num(world: Any, rng: np.random.Generator) -> tuple[Plan, float, Callable]:
+    mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
+    s = world.start("ugv")
+    oracle = shortest_ugv_path(world, (s.x, s.y), (mark.x, mark.y)) / 1.5
+
+    def setup(sim: Any, dispatcher: Any) -> None:  # "found earlier": the library knows it
+        dispatcher.landmarks.add(mark.number, mark.x, mark.y, "bench")
+
+    return Plan((Task("ugv", "goToNum", {"number": mark.number}),)), oracle, setup
+
+
+def _mission(steps: int) -> Callable[[Any, np.random.Generator], tuple[Plan, float, None]]:
+    def build(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+        mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
+        su, sg = world.start("uav"), world.start("ugv")
+        fly = DEFAULT_ALT / CLIMB + math.hypot(mark.x - su.x, mark.y - su.y) / 4.0
+        drive = shortest_ugv_path(world, (sg.x, sg.y), (mark.x, mark.y)) / 1.5
+        tasks = [Task("uav", "searchNum", {"number": mark.number}),
+                 Task("ugv", "goToUavLoc", {})]
+        if steps == 3:
+            tasks[1] = Task("ugv", "goToNum", {"number": mark.number})
+            tasks.insert(0, Task("uav", "takeoff", {"altitude": 5.0}))
+            fly += (5.0 - DEFAULT_ALT) / CLIMB
+        return Plan(tuple(tasks)), fly + drive, None
+
+    return build
+
+
+SCENARIOS = (
+    Scenario("takeoff", _takeoff),
+    Scenario("goToPoint", _goto_point),
+    Scenario("searchNum", _search),
+    Scenario("goPosition", _go_position),
+    Scenario("goToUavLoc", _go_uav_loc),
+    Scenario("goToNum", _go_num),
+    Scenario("mission2_search_then_below_uav", _mission(2)),
+    Scenario("mission3_takeoff_search_then_goToNum", _mission(3)),
+)
+
+
+def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
+    def score(sim: Any, dispatcher: Any) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        if any(t.robot == "ugv" for t in plan.tasks):
+            out.update(map_quality(sim, dispatcher))
+        errors = []
+        for t in plan.tasks:
+            if t.task == "searchNum":
+                mark = dispatcher.landmarks.get(int(t.params["number"]))
+                if mark is not None:
+                    true = sim.world.landmark(int(t.params["number"]))
+                    errors.append(math.hypot(mark.x - true.x, mark.y - true.y))
+        if errors:
+            out["landmark_error"] = max(errors)
+        return out
+
+    return score
+
+
+def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
+                  progress: TextIO | None = None) -> dict[str, Any]:
+    """Every scenario on every seed; per-scenario aggregates (see module docstring)."""
+    from multibot.sim.world import generate_world
+
+    names = None if not only else {n.strip() for n in only.split(",")}
+    seeds = list(seeds)
+    report: dict[str, Any] = {"seeds": len(seeds), "scenarios": {}}
+    for k, sc in enumerate(SCENARIOS):
+        if names is not None and sc.name not in names:
+            continue
+        rows = []
+        for seed in seeds:
+            world = generate_world(seed)
+            plan, oracle, setup = sc.build(world, np.random.default_rng([seed, k]))
+            out = run_in_sim(plan, seed, setup=setup, score=_score(plan))
+            rows.append({"seed": seed, "success": out.success, "reason": out.reason,
+                         "sim_seconds": out.sim_seconds, "oracle_seconds": oracle,
+                         "wall_seconds": out.wall_seconds, "collisions": out.collisions,
+                         **out.extra})
+            if progress is not None:
+                flag = "ok  " if out.success else "FAIL"
+                progress.write(f"{sc.name:40s} seed {seed:4d} {flag} {out.sim_seconds:6.1f} s "
+                               f"(oracle {oracle:5.1f}) wall {out.wall_seconds:5.2f} s "
+                               f"{out.reason}\n")
+                progress.flush()
+        report["scenarios"][sc.name] = _aggregate(rows)
+    return report
+
+
+def _mean(xs: list[float]) -> float | None:
+    return round(float(np.mean(xs)), 4) if xs else None
+
+
+def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    ok = [r for r in rows if r["success"]]
+    agg: dict[str, Any] = {
+        "runs": len(rows),
+        "success_rate": round(len(ok) / len(rows), 4) if rows else 0.0,
+        "sim_seconds_mean": _mean([r["sim_seconds"] for r in ok]),
+        "oracle_seconds_mean": _mean([r["oracle_seconds"] for r in ok]),
+        "time_over_oracle_mean": _mean([r["sim_seconds"] / r["oracle_seconds"] for r in ok
+                                        if r["oracle_seconds"] > 0]),
+        "collisions": int(sum(r["collisions"] for r in rows)),
+        "wall_seconds_mean": _mean([r["wall_seconds"] for r in rows]),
+        "wall_seconds_max": round(max(r["wall_seconds"] for r in rows), 3) if rows else None,
+    }
+    for key in ("landmark_error", "map_precision", "map_agreement", "pose_error", "yaw_error"):
+        vals = [r[key] for r in rows if key in r]
+        if vals:
+            agg[f"{key}_mean"] = _mean(vals)
+            agg[f"{key}_max"] = round(float(max(vals)), 4)
+    agg["failures"] = [{"seed": r["seed"], "reason": r["reason"]} for r in rows
+                       if not r["success"]][:10]
+    return agg
+
+
+def format_report(report: dict[str, Any]) -> str:
+    lines = [f"bench missions: {report['seeds']} seeds per scenario",
+             f"{'scenario':40s} {'success':>8s} {'time':>7s} {'oracle':>7s} {'ratio':>6s} "
+             f"{'lm err':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s}"]
+    for name, a in report["scenarios"].items():
+        def f(v: Any, spec: str = ".2f") -> str:
+            return "-" if v is None else format(v, spec)
+        lines.append(f"{name:40s} {a['success_rate']:8.1%} {f(a['sim_seconds_mean'], '.1f'):>7s} "
+                     f"{f(a['oracle_seconds_mean'], '.1f'):>7s} "
+                     f"{f(a['time_over_oracle_mean']):>6s} "
+                     f"{f(a.get('landmark_error_mean'), '.3f'):>7s} {a['collisions']:5d} "
+                     f"{f(a['wall_seconds_mean']):>6s} {f(a['wall_seconds_max']):>7s}")
+        for fail in a["failures"]:
+            lines.append(f"    seed {fail['seed']}: {fail['reason']}")
+    return "\n".join(lines)
