@@ -43,13 +43,13 @@ class SimClock(Clock):
     """Simulated time; ``sleep`` advances the world (or waits for its background thread)."""
 
     def __init__(self, sim: Simulator) -> None:
-        self.sim = sim
+        self._sim = sim
 
     def now(self) -> float:
-        return self.sim.time
+        return self._sim.time
 
     def sleep(self, duration: float) -> None:
-        self.sim.sleep(duration)
+        self._sim.sleep(duration)
 
 
 class SimUav(UavDriver):
@@ -58,32 +58,32 @@ class SimUav(UavDriver):
     name = "uav"
 
     def __init__(self, sim: Simulator) -> None:
-        self.sim = sim
+        self._sim = sim
 
     def _event(self, kind: str) -> None:
         from multibot.sim.simulator import SimEvent
 
-        q = self.sim.quad
-        self.sim.events.append(SimEvent(self.sim.time, "uav", kind, q.pos[0], q.pos[1]))
+        q = self._sim.quad
+        self._sim.events.append(SimEvent(self._sim.time, "uav", kind, q.pos[0], q.pos[1]))
 
     def _require_armed(self, what: str) -> None:
-        if not self.sim.quad.armed:
+        if not self._sim.quad.armed:
             raise SafetyError(f"UAV is disarmed: arm it before {what}")
 
     def arm(self) -> None:
-        with self.sim._lock:
-            q = self.sim.quad
+        with self._sim._lock:
+            q = self._sim.quad
             if q.armed:
                 return
-            if self.sim.uav_battery() <= 0.0:
+            if self._sim.uav_battery() <= 0.0:
                 raise SafetyError("UAV battery is empty: cannot arm")
             q.armed = True
             q.hold()
             self._event("armed")
 
     def disarm(self) -> None:
-        with self.sim._lock:
-            q = self.sim.quad
+        with self._sim._lock:
+            q = self._sim.quad
             if not q.armed:
                 return
             if not q.on_ground:
@@ -94,17 +94,17 @@ class SimUav(UavDriver):
 
     def takeoff(self, altitude: float) -> None:
         _finite(altitude)
-        with self.sim._lock:
+        with self._sim._lock:
             self._require_armed("takeoff")
-            q = self.sim.quad
+            q = self._sim.quad
             alt = min(max(float(altitude), 0.3), q.p.altitude_max)
             if q.mode in (FlightMode.LANDED, FlightMode.LANDING):
                 q.mode = FlightMode.TAKING_OFF
             q.set_position(q.pos[0], q.pos[1], alt, None)
 
     def land(self) -> None:
-        with self.sim._lock:
-            q = self.sim.quad
+        with self._sim._lock:
+            q = self._sim.quad
             if q.on_ground and q.mode is FlightMode.LANDED:
                 q.armed = False
                 return
@@ -113,9 +113,9 @@ class SimUav(UavDriver):
 
     def set_position(self, x: float, y: float, z: float, yaw: float | None = None) -> None:
         _finite(x, y, z, *(() if yaw is None else (yaw,)))
-        with self.sim._lock:
+        with self._sim._lock:
             self._require_armed("a position setpoint")
-            q = self.sim.quad
+            q = self._sim.quad
             q.set_position(float(x), float(y), float(z), None if yaw is None else float(yaw))
             if q.mode is FlightMode.LANDING:
                 q.mode = FlightMode.FLYING
@@ -124,9 +124,9 @@ class SimUav(UavDriver):
 
     def set_velocity(self, vx: float, vy: float, vz: float, yaw_rate: float = 0.0) -> None:
         _finite(vx, vy, vz, yaw_rate)
-        with self.sim._lock:
+        with self._sim._lock:
             self._require_armed("a velocity setpoint")
-            q = self.sim.quad
+            q = self._sim.quad
             if q.mode is FlightMode.LANDED and vz <= 0.0:
                 return  # on the ground, nothing to do
             q.set_velocity(float(vx), float(vy), float(vz), float(yaw_rate))
@@ -134,8 +134,8 @@ class SimUav(UavDriver):
                 q.mode = FlightMode.FLYING
 
     def hold(self) -> None:
-        with self.sim._lock:
-            q = self.sim.quad
+        with self._sim._lock:
+            q = self._sim.quad
             if q.mode is FlightMode.LANDED:
                 return
             q.hold()
@@ -143,14 +143,14 @@ class SimUav(UavDriver):
                 q.mode = FlightMode.FLYING
 
     def odometry(self) -> Odometry:
-        with self.sim._lock:
-            stamp, pose, vel = self.sim.uav_estimate()
-            yaw_rate = self.sim.quad.rates[2]
+        with self._sim._lock:
+            stamp, pose, vel = self._sim.uav_estimate()
+            yaw_rate = self._sim.quad.rates[2]
             return Odometry(stamp, pose, Twist(vel[0], vel[1], vel[2], yaw_rate))
 
     def imu(self) -> Imu:
-        with self.sim._lock:
-            sim, q, cfg = self.sim, self.sim.quad, self.sim.config
+        with self._sim._lock:
+            sim, q, cfg = self._sim, self._sim.quad, self._sim.config
             rng = np.random.default_rng([sim.seed, 6, sim.step_count])
             e = rng.standard_normal(6)
             r = rotation_world_body(sim.truth()["uav"])
@@ -161,14 +161,14 @@ class SimUav(UavDriver):
             return Imu(sim.time, gyro, acc)  # type: ignore[arg-type]
 
     def status(self) -> RobotStatus:
-        with self.sim._lock:
-            q = self.sim.quad
-            return RobotStatus(self.sim.time, armed=q.armed, mode=q.mode,
-                               battery=self.sim.uav_battery(),
+        with self._sim._lock:
+            q = self._sim.quad
+            return RobotStatus(self._sim.time, armed=q.armed, mode=q.mode,
+                               battery=self._sim.uav_battery(),
                                extra={"altitude": q.pos[2], "thrust": q.thrust})
 
     def camera(self) -> CameraImage | None:
-        return self.sim.camera_frame("camera")
+        return self._sim.camera_frame("camera")
 
 
 class SimUgv(UgvDriver):
@@ -177,36 +177,36 @@ class SimUgv(UgvDriver):
     name = "ugv"
 
     def __init__(self, sim: Simulator) -> None:
-        self.sim = sim
+        self._sim = sim
 
     def cmd_vel(self, linear: float, angular: float) -> None:
         _finite(linear, angular)
-        with self.sim._lock:
-            self.sim.ugv.command(float(linear), float(angular))
+        with self._sim._lock:
+            self._sim.ugv.command(float(linear), float(angular))
 
     def stop(self) -> None:
-        with self.sim._lock:
-            self.sim.ugv.command(0.0, 0.0)
+        with self._sim._lock:
+            self._sim.ugv.command(0.0, 0.0)
 
     def odometry(self) -> Odometry:
-        with self.sim._lock:
-            u = self.sim.ugv
-            return Odometry(self.sim.time, self.sim.ugv_odometry_pose(),
+        with self._sim._lock:
+            u = self._sim.ugv
+            return Odometry(self._sim.time, self._sim.ugv_odometry_pose(),
                             Twist(u.odo_v, 0.0, 0.0, u.odo_w))
 
     def scan(self) -> LaserScan | None:
-        with self.sim._lock:
-            stamp, ranges = self.sim._produce("lidar")
-            p = self.sim.lidar.p
-            return LaserScan(stamp, self.sim.lidar.angle_min, self.sim.lidar.angle_increment,
+        with self._sim._lock:
+            stamp, ranges = self._sim._produce("lidar")
+            p = self._sim.lidar.p
+            return LaserScan(stamp, self._sim.lidar.angle_min, self._sim.lidar.angle_increment,
                              p.range_min, p.range_max, ranges)
 
     def status(self) -> RobotStatus:
-        with self.sim._lock:
-            u = self.sim.ugv
-            return RobotStatus(self.sim.time, armed=True, mode=None,
-                               battery=self.sim.ugv_battery(), collision=u.collision,
+        with self._sim._lock:
+            u = self._sim.ugv
+            return RobotStatus(self._sim.time, armed=True, mode=None,
+                               battery=self._sim.ugv_battery(), collision=u.collision,
                                collisions=u.collisions, extra={"speed": u.v})
 
     def camera(self) -> CameraImage | None:
-        return self.sim.camera_frame("front")
+        return self._sim.camera_frame("front")

@@ -40,6 +40,7 @@ class Lidar:
         self.bs = np.sin([b.yaw for b in boxes])
         self.hw = np.array([b.w / 2 for b in boxes], float)
         self.hh = np.array([b.h / 2 for b in boxes], float)
+        self.reach = np.array([b.radius for b in boxes], float) + self.p.range_max
         self.angle_increment = 2 * np.pi / self.p.beams
         self.angle_min = -np.pi
         self.angles = self.angle_min + np.arange(self.p.beams) * self.angle_increment
@@ -48,26 +49,27 @@ class Lidar:
         """Noise-free ranges [m] (inf beyond ``range_max``) from a sensor at (x, y, yaw)."""
         a = self.angles + yaw
         dx, dy = np.cos(a), np.sin(a)
+        dx[dx == 0.0] = 1e-300  # no exact zeros: the slab divisions below stay finite
+        dy[dy == 0.0] = 1e-300
         # walls: the arena is |x|, |y| < half; the exit distance of the square
-        with np.errstate(divide="ignore"):
-            tx = np.where(dx > 0, (self.half - x) / dx, (-self.half - x) / dx)
-            ty = np.where(dy > 0, (self.half - y) / dy, (-self.half - y) / dy)
-        best = np.minimum(np.abs(tx), np.abs(ty))
-        if len(self.bx):
-            ox, oy = x - self.bx, y - self.by  # (m,)
-            lox = self.bc * ox + self.bs * oy
-            loy = -self.bs * ox + self.bc * oy
-            ldx = np.outer(dx, self.bc) + np.outer(dy, self.bs)  # (n, m)
-            ldy = -np.outer(dx, self.bs) + np.outer(dy, self.bc)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                inv_x, inv_y = 1.0 / ldx, 1.0 / ldy
-                t1x, t2x = (-self.hw - lox) * inv_x, (self.hw - lox) * inv_x
-                t1y, t2y = (-self.hh - loy) * inv_y, (self.hh - loy) * inv_y
+        tx = (np.copysign(self.half, dx) - x) / dx
+        ty = (np.copysign(self.half, dy) - y) / dy
+        best = np.minimum(tx, ty)
+        near = np.hypot(x - self.bx, y - self.by) < self.reach  # cull boxes out of range
+        if near.any():
+            bc, bs, hw, hh = self.bc[near], self.bs[near], self.hw[near], self.hh[near]
+            ox, oy = x - self.bx[near], y - self.by[near]  # (m,)
+            lox = bc * ox + bs * oy  # sensor in the box frames
+            loy = -bs * ox + bc * oy
+            with np.errstate(divide="ignore", invalid="ignore"):  # a beam along a box side
+                inv_x = 1.0 / (np.outer(dx, bc) + np.outer(dy, bs))  # (n, m) beam dirs
+                inv_y = 1.0 / (np.outer(dy, bc) - np.outer(dx, bs))
+                t1x, t2x = (-hw - lox) * inv_x, (hw - lox) * inv_x
+                t1y, t2y = (-hh - loy) * inv_y, (hh - loy) * inv_y
                 t_near = np.maximum(np.minimum(t1x, t2x), np.minimum(t1y, t2y))
                 t_far = np.minimum(np.maximum(t1x, t2x), np.maximum(t1y, t2y))
-            hit = (t_near <= t_far) & (t_far > 0)
-            t_hit = np.where(hit, np.where(t_near > 0, t_near, 0.0), np.inf)
-            best = np.minimum(best, np.nan_to_num(t_hit, nan=np.inf).min(axis=1))
+                t_hit = np.where((t_near <= t_far) & (t_far > 0), np.maximum(t_near, 0.0), np.inf)
+            best = np.minimum(best, t_hit.min(axis=1))
         return np.where(best <= self.p.range_max, best, np.inf)
 
     def scan(self, x: float, y: float, yaw: float, rng: np.random.Generator) -> np.ndarray:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from multibot.robots.interface import FlightMode
 
 G = 9.81  # [m/s^2]
+OUTER_DIV = 4  # position/velocity loops at 1/4 of the step rate (60 Hz at 240 Hz), as PX4
 
 
 @dataclass
@@ -71,7 +72,11 @@ class Quadrotor:
         self.yaw_sp = yaw
         self.yaw_rate_sp: float | None = None
         self.vel_int = [0.0, 0.0, 0.0]
-        self.energy = 0.0  # [J] spent by the motors (battery model)
+        self.energy = 0.0  # [N s] thrust impulse spent by the motors (battery model)
+        self._outer_count = 0
+        self._roll_sp = self._pitch_sp = 0.0
+        self._az = G
+        self._tan_tilt = math.tan(self.p.tilt_max)
 
     # ------------------------------------------------------------------ commands
     def set_position(self, x: float, y: float, z: float, yaw: float | None) -> None:
@@ -111,11 +116,12 @@ class Quadrotor:
             vx, vy = vx * p.speed_max / h, vy * p.speed_max / h
         return vx, vy, _clamp(vz, -p.descent_max, p.climb_max)
 
-    def _control(self, dt: float) -> tuple[float, float, float, float]:
-        """Cascade: returns the commanded thrust [N] and body torques [N m]."""
+    def _outer(self, dt: float) -> None:
+        """Position and velocity loops (PX4 mc_pos_control, run at 1/OUTER_DIV of the step
+        rate): velocity PI -> acceleration setpoint limited by the tilt -> roll/pitch setpoints
+        in the heading frame and the vertical specific force ``_az`` [m/s^2]."""
         p = self.p
         vsp = self._velocity_setpoint()
-        # velocity PI -> acceleration setpoint (PX4 mc_pos_control)
         acc = [0.0, 0.0, 0.0]
         for i in range(3):
             err = vsp[i] - self.vel[i]
@@ -123,30 +129,40 @@ class Quadrotor:
                 self.vel_int[i] = _clamp(self.vel_int[i] + p.ki_vel * err * dt, -3.0, 3.0)
             acc[i] = p.kp_vel * err + self.vel_int[i]
         acc[2] = _clamp(acc[2], -0.7 * G, 0.8 * G)
-        amax = (G + acc[2]) * math.tan(p.tilt_max)
+        amax = (G + acc[2]) * self._tan_tilt
         ah = math.hypot(acc[0], acc[1])
         if ah > amax:
             acc[0], acc[1] = acc[0] * amax / ah, acc[1] * amax / ah
-        # thrust vector -> roll/pitch setpoints in the heading frame
-        roll, pitch, yaw = self.att
+        yaw = self.att[2]
         cy, sy = math.cos(yaw), math.sin(yaw)
         ax, ay = cy * acc[0] + sy * acc[1], -sy * acc[0] + cy * acc[1]
         az = G + acc[2]
-        pitch_sp = math.atan2(ax, az)
-        roll_sp = math.atan2(-ay * math.cos(pitch_sp), az)
-        thrust = p.mass * az / max(math.cos(roll) * math.cos(pitch), 0.5)
-        # yaw setpoint
+        self._pitch_sp = math.atan2(ax, az)
+        self._roll_sp = math.atan2(-ay * math.cos(self._pitch_sp), az)
+        self._az = az
         if self.yaw_rate_sp is not None:
             self.yaw_sp = _wrap(self.yaw_sp + self.yaw_rate_sp * dt)
             if abs(_wrap(self.yaw_sp - yaw)) > 0.3:  # do not run away from a slow vehicle
                 self.yaw_sp = _wrap(yaw + math.copysign(0.3, _wrap(self.yaw_sp - yaw)))
+
+    def _control(self, dt: float) -> tuple[float, float, float, float]:
+        """Cascade: returns the commanded thrust [N] and body torques [N m]."""
+        p = self.p
+        if self._outer_count % OUTER_DIV == 0:
+            self._outer(dt * OUTER_DIV)
+        self._outer_count += 1
+        roll, pitch, yaw = self.att
+        thrust = p.mass * self._az / max(math.cos(roll) * math.cos(pitch), 0.5)
         # attitude P -> rate setpoints (small-angle Euler-rate mapping) -> rate P -> torques
-        rsp = (p.kp_att * (roll_sp - roll), p.kp_att * (pitch_sp - pitch),
-               _clamp(p.kp_att * 0.5 * _wrap(self.yaw_sp - yaw), -p.yaw_rate_max, p.yaw_rate_max))
+        kr = p.kp_rate
+        yaw_rate = _clamp(p.kp_att * 0.5 * _wrap(self.yaw_sp - yaw), -p.yaw_rate_max,
+                          p.yaw_rate_max)
         jx, jy, jz = p.inertia
-        tq = (jx * p.kp_rate * (rsp[0] - self.rates[0]), jy * p.kp_rate * (rsp[1] - self.rates[1]),
-              jz * p.kp_rate * 0.5 * (rsp[2] - self.rates[2]))
-        return _clamp(thrust, 0.0, p.thrust_max), tq[0], tq[1], tq[2]
+        w = self.rates
+        return (_clamp(thrust, 0.0, p.thrust_max),
+                jx * kr * (p.kp_att * (self._roll_sp - roll) - w[0]),
+                jy * kr * (p.kp_att * (self._pitch_sp - pitch) - w[1]),
+                jz * kr * 0.5 * (yaw_rate - w[2]))
 
     # ------------------------------------------------------------------ physics
     def step(self, dt: float) -> None:

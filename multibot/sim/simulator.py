@@ -104,6 +104,7 @@ class Simulator:
         self._div_cam = cfg.divisor(cfg.camera_rate)
         self._div_front = cfg.divisor(cfg.front_camera_rate)
         self._div_lidar = cfg.divisor(cfg.lidar.rate)
+        self._div_tick = math.gcd(self._div_est, self._div_cam, self._div_front, self._div_lidar)
         self._est_bias = [0.0, 0.0, 0.0, 0.0]  # x, y, z, yaw
         self._est: tuple[float, Pose, tuple[float, float, float]] | None = None
         self._ticks: dict[str, tuple[int, Any]] = {}
@@ -136,11 +137,17 @@ class Simulator:
         with self._lock:
             t0 = time.perf_counter()
             before = dict(self.timing)
+            quad_step, ugv, tick = self.quad.step, self.ugv, self._div_tick
             for _ in range(n):
-                self.quad.step(dt)
-                self.ugv.step(dt)
+                quad_step(dt)
+                ugv.step(dt)
                 self.step_count += 1
-                self._after_step()
+                if ugv.new_collision is not None:
+                    x, y = ugv.new_collision
+                    self.events.append(SimEvent(self.time, "ugv", "collision", x, y))
+                    ugv.new_collision = None
+                if self.step_count % tick == 0:
+                    self._after_tick()
             # physics time = the batch minus the sensors it produced (eager mode)
             sensors = sum(self.timing[k][0] - before[k][0] for k in self.timing if k != "physics")
             self._account("physics", time.perf_counter() - t0 - sensors, n)
@@ -221,7 +228,8 @@ class Simulator:
         self.close()
 
     # ------------------------------------------------------------------ sampling
-    def _after_step(self) -> None:
+    def _after_tick(self) -> None:
+        """Sensor ticks and mode events, every ``_div_tick`` steps (gcd of the divisors)."""
         s = self.step_count
         if s % self._div_est == 0:
             self._estimate()
@@ -233,10 +241,6 @@ class Simulator:
             self.events.append(SimEvent(self.time, "uav", "takeoff" if airborne else "landed",
                                         q.pos[0], q.pos[1]))
             self._was_airborne = airborne
-        if self.ugv.new_collision is not None:
-            x, y = self.ugv.new_collision
-            self.events.append(SimEvent(self.time, "ugv", "collision", x, y))
-            self.ugv.new_collision = None
         if not self._battery_warned and self.uav_battery() <= 0.0:
             self._battery_warned = True
             self.events.append(SimEvent(self.time, "uav", "battery_empty", q.pos[0], q.pos[1]))

@@ -67,23 +67,34 @@ class Ugv:
         self.odo_w = 0.0
         self._noise_acc = 0.0  # [m] distance since the last odometry noise draw
         r = self.p.radius
-        self._boxes = [(b.x, b.y, math.cos(b.yaw), math.sin(b.yaw), b.w / 2, b.h / 2,
-                        b.radius + r) for b in world.obstacles]
         self._lim = world.half - r
+        # broad phase: per 1 m cell, the boxes whose footprint comes within r + 0.5 m of it
+        self._n = int(math.ceil(world.size))
+        self._cells: list[list[tuple[float, ...]]] = [[] for _ in range(self._n * self._n)]
+        xx, yy = np.meshgrid(-world.half + np.arange(self._n) + 0.5,
+                             -world.half + np.arange(self._n) + 0.5)
+        for b in world.obstacles:
+            item = (b.x, b.y, math.cos(b.yaw), math.sin(b.yaw), b.w / 2, b.h / 2)
+            near = b.distance(xx, yy) < r + 0.5 + math.sqrt(0.5)
+            for k in np.flatnonzero(near.ravel()):
+                self._cells[int(k)].append(item)
 
     def command(self, v: float, w: float) -> None:
         p = self.p
         self.cmd = (_clamp(v, -p.speed_max, p.speed_max), _clamp(w, -p.turn_max, p.turn_max))
 
     def clearance(self, x: float, y: float) -> float:
-        """Free distance [m] from the footprint at (x, y) to the nearest box or wall."""
+        """Free distance [m] from the footprint at (x, y) to the nearest box or wall (exact
+        below 0.5 m; farther boxes are culled by the cell grid)."""
         lim = self._lim
         best = min(lim - abs(x), lim - abs(y))
         r = self.p.radius
-        for bx, by, c, s, hw, hh, reach in self._boxes:
+        n = self._n
+        i, j = int(y + self.world.half), int(x + self.world.half)
+        if not (0 <= i < n and 0 <= j < n):
+            return best
+        for bx, by, c, s, hw, hh in self._cells[i * n + j]:
             dx, dy = x - bx, y - by
-            if abs(dx) > reach + best or abs(dy) > reach + best:
-                continue
             lx, ly = abs(c * dx + s * dy) - hw, abs(-s * dx + c * dy) - hh
             d = math.hypot(max(lx, 0.0), max(ly, 0.0)) - r
             if lx < 0 and ly < 0:
