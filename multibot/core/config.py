@@ -51,6 +51,7 @@ class LocalSettings(_Strict):
     max_tokens: int = Field(default=160, ge=16)
     few_shot: bool = True  # the library's examples as chat turns
     grammar: bool = True  # constrain decoding with the library's grammar
+    prefix_cache: bool = True  # keep the prompt prefix's KV cache in a file between processes
 
 
 class PlannerSettings(_Strict):

@@ -16,6 +16,7 @@ them. ``plan`` never raises for bad input or a broken backend: the Plan carries 
 
 from __future__ import annotations
 
+import threading
 from collections import deque
 from typing import Any
 
@@ -44,10 +45,12 @@ class Planner:
         self.system_text = system_text if system_text is not None else rule_text(library)
         self._memory: deque[tuple[str, str]] = deque(maxlen=self.memory_turns or None)
         self.last_replies: list[str] = []  # the raw replies of the last ``plan`` call
+        self._lock = threading.RLock()  # one command at a time (console and web share one)
 
     def reset(self) -> None:
         """Forget the conversation (the console's new session)."""
-        self._memory.clear()
+        with self._lock:
+            self._memory.clear()
 
     def messages(self, command: str) -> list[Message]:
         """The chat for ``command``: rule text, remembered turns, the command."""
@@ -70,6 +73,10 @@ class Planner:
 
     def plan(self, command: str) -> Plan:
         """The validated plan for ``command``, or a Plan with ``error`` and no tasks."""
+        with self._lock:
+            return self._plan_locked(command)
+
+    def _plan_locked(self, command: str) -> Plan:
         self.last_replies = []
         if not isinstance(command, str) or not command.strip():
             return Plan(error="empty command")

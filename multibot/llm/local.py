@@ -7,7 +7,8 @@ any GGUF by path. Greedy decoding (temperature 0), so a command gives the same r
 
 Latency: the chat always begins with the same rule text and few-shot turns, and llama.cpp
 keeps the KV cache of the longest common token prefix between calls, so after the first call
-only the command and the reply are evaluated.
+only the command and the reply are evaluated. With ``prefix_cache`` that KV cache is also kept
+in a file between processes (``multibot/llm/prefix_cache.py``).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from typing import Any
 from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import LLMError
 from multibot.core.rules import few_shot_messages, rule_text
+from multibot.llm import prefix_cache
 from multibot.llm.base import LLMBackend, Message
 from multibot.llm.constraints import plan_grammar
 
@@ -83,9 +85,13 @@ class LocalBackend(LLMBackend):
     def __init__(self, library: CompetencyLibrary, *, model_path: str | Path | None = None,
                  n_threads: int = 2, n_ctx: int = 4096, max_tokens: int = 160,
                  few_shot: bool = True, grammar: bool = True, seed: int = 0,
-                 llama: Any = None, **options: Any) -> None:
+                 prefix_cache: bool = True, llama: Any = None, **options: Any) -> None:
         super().__init__(library)
         self.model_path = Path(model_path) if model_path else default_model_path()
+        self.n_ctx = int(n_ctx)
+        self.prefix_cache = prefix_cache and llama is None
+        self._cache_file: Path | None = None  # set at the first call, from its prefix
+        self.restored_tokens = 0  # tokens read from the cache file (0: none)
         self.max_tokens = int(max_tokens)
         self.few_shot = few_shot
         self.grammar_text = plan_grammar(library) if grammar else None
@@ -104,14 +110,30 @@ class LocalBackend(LLMBackend):
             messages = with_few_shot(messages, self.library)
         return [{"role": m.role, "content": m.content} for m in messages]
 
+    def _prefix_file(self, messages: list[Message]) -> Path:
+        """The cache file for the chat's fixed part: system message(s) and few-shot turns."""
+        head = 0
+        while head < len(messages) and messages[head].role == "system":
+            head += 1
+        fixed = head + (len(few_shot_messages(self.library)) if self.few_shot else 0)
+        text = "\x1e".join(f"{m['role']}:{m['content']}" for m in self.chat(messages)[:fixed])
+        return prefix_cache.state_path(self.model_path, self.n_ctx, text)
+
     def complete(self, messages: list[Message]) -> str:
         with self._lock:
+            chat = self.chat(messages)
+            first = self._cache_file is None and self.prefix_cache
+            if first:
+                self._cache_file = self._prefix_file(messages)
+                self.restored_tokens = prefix_cache.load_state(self._llm, self._cache_file)
             try:
                 out = self._llm.create_chat_completion(
-                    messages=self.chat(messages), grammar=self._grammar,
-                    max_tokens=self.max_tokens, temperature=0.0)
+                    messages=chat, grammar=self._grammar, max_tokens=self.max_tokens,
+                    temperature=0.0)
             except (ValueError, RuntimeError) as exc:  # e.g. the chat exceeds the context
                 raise LLMError(f"the local model failed: {exc}") from None
+            if first and not self.restored_tokens and self._cache_file is not None:
+                prefix_cache.save_state(self._llm, self._cache_file)
         content = out["choices"][0]["message"].get("content")
         if not isinstance(content, str):
             raise LLMError("the local model returned no text")

@@ -63,3 +63,32 @@ def test_planning_is_deterministic_and_valid(backend, library, short_rules):
     assert planner.last_replies == replies and first == second
     assert first.ok or first.error
     assert in_library(first.tasks, library)
+
+
+def test_the_prefix_cache_carries_over_to_a_new_process(library, short_rules, tmp_path,
+                                                          monkeypatch):
+    pytest.importorskip("llama_cpp")
+    monkeypatch.setenv("MULTIBOT_CACHE_DIR", str(tmp_path))
+    chat = [Message("system", short_rules), Message("user", "UAV take off")]
+    replies, restored = [], []
+    for _ in range(2):  # two backends, as two processes would have
+        b = make_backend("local", library, n_ctx=1024, max_tokens=48, few_shot=False)
+        replies.append(b.complete(chat))
+        restored.append(b.restored_tokens)
+        b.close()
+    assert restored[0] == 0 and restored[1] > 20  # the second one read the first one's file
+    assert replies[0] == replies[1]
+    assert len(list(tmp_path.glob("local-*.kv"))) == 1
+
+
+def test_a_corrupt_cache_file_is_ignored(library, short_rules, tmp_path, monkeypatch):
+    pytest.importorskip("llama_cpp")
+    monkeypatch.setenv("MULTIBOT_CACHE_DIR", str(tmp_path))
+    b = make_backend("local", library, n_ctx=1024, max_tokens=48, few_shot=False)
+    chat = [Message("system", short_rules), Message("user", "UAV take off")]
+    path = b._prefix_file(chat)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(b"not a llama state")
+    reply = b.complete(chat)
+    assert b.restored_tokens == 0 and reply.startswith("{")
+    b.close()
