@@ -12,6 +12,10 @@ import argparse
 import os
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the session imports the simulator and the robot layer: only when run
+    from multibot.ui.session import Session
 
 DEFAULT_PORT = 8765
 HISTORY = Path.home() / ".local" / "state" / "multibot" / "history"
@@ -48,7 +52,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     serve.set_defaults(func=run_serve)
 
 
-def _session(args: argparse.Namespace):  # noqa: ANN202 - lazy import keeps `--help` fast
+def _session(args: argparse.Namespace) -> Session:
     from multibot.ui.session import Session
 
     if args.speed <= 0:
@@ -87,6 +91,9 @@ def run_serve(args: argparse.Namespace) -> int:
     try:
         web = WebServer(session, args.host, args.port, token=args.token)
         print(f"MultiBotGPT dashboard: {web.url}", flush=True)
+        if args.host not in ("127.0.0.1", "localhost"):
+            print(f"(listening on {args.host}:{args.port}; every request needs the token)",
+                  flush=True)
         if web.token and not args.token:
             print("(a token was made up for this run: it is in the address above)", flush=True)
         web.run()

@@ -86,7 +86,7 @@ class Console:
     def __init__(self, session: Any, *, out: TextIO | None = None, web_url: str | None = None,
                  colour: bool | None = None) -> None:
         self.session = session
-        self.out = out or sys.stdout
+        self._out = out  # None: whatever sys.stdout is when printing (patch_stdout swaps it)
         self.web_url = web_url
         self.colour = self.out.isatty() if colour is None else colour
         self._seen = session.events.last_seq
@@ -95,6 +95,10 @@ class Console:
         self._tick = 0
 
     # ------------------------------------------------------------------ output
+    @property
+    def out(self) -> TextIO:
+        return self._out or sys.stdout
+
     def say(self, text: str) -> None:
         print(text, file=self.out, flush=True)
 

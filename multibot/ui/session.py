@@ -34,6 +34,7 @@ from multibot.ui.trials import CONDITION_NAMES, CONDITIONS, TrialRecorder
 QUEUE_LIMIT = 3  # typed commands that may wait behind the running one
 DEFAULT_RESULTS = Path("results") / "trials.jsonl"
 TICK = 0.1  # [s] dead-man and trial checks
+SLOW_PLANNING = 3.0  # [s] of planning before the log says the model is still working
 TRIAL_REACH_RADIUS = 1.0  # [m] the UGV this close to the trial's sticker completes it
 ROUTE_REACHED = 1.0  # [m] a search waypoint counts as passed this close
 STOP_TEXT = {"stop": "robots halted", "hold": "robots holding position",
@@ -85,6 +86,7 @@ class _Job:
     route: list[list[float]] | None = None  # the UAV's search waypoints [m]
     route_next: int = 0
     goal: tuple[float, float, float] | None = None  # UGV goal x, y [m] and start distance [m]
+    noted: bool = False  # the operator was told that planning takes a while
     started: float = field(default_factory=time.monotonic)
 
 
@@ -255,6 +257,7 @@ class Session:
                 if self._closed.is_set():
                     return
                 job = self._current = self._queue.popleft()
+                job.started = time.monotonic()
             try:
                 self._run(job)
             except Exception as exc:  # a bug must not kill the console: say it, carry on
@@ -413,6 +416,11 @@ class Session:
             self.runtime.tick()
             self._track_progress()
             job = self._current
+            if job is not None and job.plan is None and not job.noted and not job.cancelled \
+                    and time.monotonic() - job.started > SLOW_PLANNING:
+                job.noted = True
+                self.events.append("planning", f"Working out the plan with the language model "
+                                   f"({self.backend_name}); type stop to cancel.")
             if job is not None and job.cancelled and self.runtime.dispatcher.running is not None:
                 self.runtime.stop()  # a stop that raced the plan's start: stop it again
             trial = self.trials.current

@@ -65,7 +65,8 @@ function onState(s) {
   ui.state = s; ui.dirty = true;
   $("clock").textContent = `t = ${s.t.toFixed(1)} s` + (s.realtime_factor && s.realtime_factor !== 1 ? ` (×${s.realtime_factor})` : "");
   const busy = $("busy");
-  busy.textContent = s.busy ? (s.queue.length ? `running · ${s.queue.length} queued` : "running") : "idle";
+  busy.textContent = !s.busy ? "idle" : (s.planning ? "planning…" : "running")
+    + (s.queue.length ? ` · ${s.queue.length} queued` : "");
   busy.className = "pill " + (s.busy ? "busy" : "idle");
   if (document.activeElement !== $("mode")) $("mode").value = s.mode;
   for (const name of ["uav", "ugv"]) {
