@@ -24,7 +24,13 @@ from multibot.core.landmarks import LandmarkLibrary
 from multibot.core.tasks import Plan, Task
 from multibot.robots.interface import RobotTeam
 from multibot.robots.layer import Detector, Event, LayerConfig, Preempted, RobotLayer
-from multibot.robots.missions.base import TaskFailed, TaskHandler, TaskResult, TaskStatus, handler_for
+from multibot.robots.missions.base import (
+    TaskFailed,
+    TaskHandler,
+    TaskResult,
+    TaskStatus,
+    handler_for,
+)
 
 __all__ = ["Dispatcher", "Event", "TaskResult", "TaskStatus"]
 

@@ -99,7 +99,10 @@ class RobotLayer:
     @property
     def detector(self) -> Detector:
         if self._detector is None:
-            from multibot.robots.perception import DigitDetector
+            try:
+                from multibot.robots.perception import DigitDetector
+            except ImportError:
+                from multibot.robots.perception.detector import DigitDetector
 
             self._detector = DigitDetector()
         return self._detector
@@ -107,7 +110,10 @@ class RobotLayer:
     def pixel_to_floor(self, u: float, v: float, info: Any, pose: Any) -> tuple[float, float]:
         """Pixel + camera pose -> floor point [m] (PERCEPTION's model unless injected)."""
         if self._pixel_to_floor is None:
-            from multibot.robots.perception import pixel_to_floor
+            try:
+                from multibot.robots.perception import pixel_to_floor
+            except ImportError:
+                from multibot.robots.perception.geometry import pixel_to_floor
 
             self._pixel_to_floor = pixel_to_floor
         return self._pixel_to_floor(u, v, info, pose)
@@ -125,10 +131,15 @@ class RobotLayer:
             self._worker = None
 
     # ------------------------------------------------------------------ flying
-    def ensure_flying(self, deadline: float, altitude: float | None = None) -> None:
-        """A UAV asked to fly while landed takes off by itself (shared/CONTRACT.md)."""
+    def ensure_flying(self, deadline: float, altitude: float | None = None,
+                      clear_height: float | None = None) -> None:
+        """A UAV asked to fly while landed takes off by itself (shared/CONTRACT.md).
+
+        Returns once it is flying at ``altitude``, or, with ``clear_height`` [m], as soon as it
+        has climbed that high (the caller's set-points then carry the climb on)."""
         if self.uav.flying():
             return
+        from multibot.robots.control.state import NavState
         from multibot.robots.missions.base import run_until
 
         alt = altitude if altitude is not None else self.config.uav.default_altitude
@@ -136,7 +147,13 @@ class RobotLayer:
         self.say(f"The UAV is on the ground; taking off to {alt:g} m first.", robot="uav")
         with self.control():
             self.uav.begin_takeoff(alt)
-        run_until(self, self.uav.step_takeoff, deadline, "take-off")
+
+        def step() -> NavState:
+            if clear_height is not None and self.uav.odometry().pose.z >= clear_height:
+                return NavState.ARRIVED
+            return self.uav.step_takeoff()
+
+        run_until(self, step, deadline, "take-off")
 
     # ------------------------------------------------------------------ beat
     def now(self) -> float:

@@ -67,7 +67,7 @@ def test_paths_never_cross_a_blocked_cell(seed, density):
         return
     assert cells[0] == start and cells[-1] == goal
     for path in (cells, shortcut(blocked, cells)):
-        for a, b in zip(path, path[1:]):
+        for a, b in zip(path, path[1:], strict=False):
             assert not any(blocked[c] for c in supercover(a, b))
     assert cells_length(shortcut(blocked, cells)) <= cells_length(cells) + 1e-9
 
@@ -105,7 +105,7 @@ def test_metric_path_keeps_the_robot_radius_from_obstacles():
     result = plan_path(cm, (0.0, -3.0), (0.0, 3.0), cfg)
     assert result.path is not None
     pts = np.array(result.path)
-    for a, b in zip(pts, pts[1:]):
+    for a, b in zip(pts, pts[1:], strict=False):
         for t in np.linspace(0, 1, 50):
             x, y = a + t * (b - a)
             if math.dist((x, y), (0.0, -3.0)) > 0.1 and math.dist((x, y), (0.0, 3.0)) > 0.1:

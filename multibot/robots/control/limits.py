@@ -83,10 +83,7 @@ def check_params(library: CompetencyLibrary, limits: SafetyLimits, robot: str, t
             raise SafetyError(f"{robot}.{task}: {name}={v!r} is not a number")
         if ps.type == "int" and int(v) != v:
             raise SafetyError(f"{robot}.{task}: {name}={v!r} must be a whole number")
-        if ps.min is not None and v < ps.min or ps.max is not None and v > ps.max:
-            lo = "-inf" if ps.min is None else f"{ps.min:g}"
-            hi = "inf" if ps.max is None else f"{ps.max:g}"
-            raise SafetyError(f"{robot}.{task}: {name}={v:g} is outside {lo}..{hi}")
+    # the named safety limits first, so that the reason says which limit
     if "x" in params and "y" in params:
         limits.check_point(robot, float(params["x"]), float(params["y"]))
     for key in ("z", "altitude"):
@@ -94,3 +91,11 @@ def check_params(library: CompetencyLibrary, limits: SafetyLimits, robot: str, t
             limits.check_altitude(float(params[key]))
     if "speed" in params:
         limits.check_speed(robot, float(params["speed"]))
+    for name, ps in spec.params.items():
+        v = params.get(name)
+        if v is None:
+            continue
+        if ps.min is not None and v < ps.min or ps.max is not None and v > ps.max:
+            lo = "-inf" if ps.min is None else f"{ps.min:g}"
+            hi = "inf" if ps.max is None else f"{ps.max:g}"
+            raise SafetyError(f"{robot}.{task}: {name}={v:g} is outside {lo}..{hi}")

@@ -51,6 +51,7 @@ class UgvNavigator:
         self._outside = (np.abs(cy)[:, None] > h) | (np.abs(cx)[None, :] > h)
         self.pose: Pose = self.slam.pose(driver.odometry())
         self.points_body = np.zeros((0, 2))
+        self._idle_pose: Pose | None = None
         self.path: list[Point] | None = None
         self.goal: Point | None = None
         self.replans = 0
@@ -67,6 +68,11 @@ class UgvNavigator:
     def update(self) -> Pose:
         """Read odometry and LiDAR, update the map and the pose estimate."""
         odom = self.driver.odometry()
+        idle = self._follower is None and self.slam.scans > 0 and odom.pose == self._idle_pose
+        self._idle_pose = odom.pose
+        if idle:  # standing still, nothing to follow: no new scan is needed
+            self.pose = self.slam.pose(odom)
+            return self.pose
         scan = self.driver.scan()
         self.pose = self.slam.update(odom, scan)
         if scan is not None:
@@ -83,7 +89,8 @@ class UgvNavigator:
         return self._costmap
 
     def occupancy(self) -> tuple[np.ndarray, tuple[float, float], float]:
-        """The map for display: probability grid ``[row=y, col=x]``, origin (x0, y0) [m], res [m]."""
+        """The map for display: probability grid ``[row=y, col=x]``, its origin (x0, y0) [m]
+        and resolution [m]."""
         g = self.slam.grid.geometry
         return self.slam.grid.probability(), (g.x0, g.y0), g.resolution
 

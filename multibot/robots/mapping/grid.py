@@ -64,7 +64,7 @@ class SensorModel:
     l_max: float = 4.0
     occ_threshold: float = 0.6  # log-odds above which a cell counts as occupied
     free_threshold: float = -0.4  # log-odds below which a cell counts as free
-    max_free_range: float = 8.0  # [m] clear no further than this along a beam
+    max_free_range: float = 7.0  # [m] clear no further than this along a beam
 
 
 def scan_points(scan: LaserScan, max_points: int | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -89,6 +89,9 @@ class OccupancyGrid:
         # sub-cell position of the returns that fell in each cell (sum of x, y and their count),
         # so that scan matching aligns to where surfaces are, not to cell centres
         self.hit_sum = np.zeros((3, geometry.ny * geometry.nx), np.float64)
+        rows, cols = np.divmod(np.arange(geometry.nx * geometry.ny), geometry.nx)
+        self._mean_x = geometry.x0 + (cols + 0.5) * geometry.resolution
+        self._mean_y = geometry.y0 + (rows + 0.5) * geometry.resolution
         self.version = 0  # bumps on every change, so that derived maps know when to rebuild
 
     # ------------------------------------------------------------------ views
@@ -117,7 +120,7 @@ class OccupancyGrid:
         free_len = np.minimum(free_len, m.max_free_range)[valid]
         av = a[valid]
         c, s = np.cos(av), np.sin(av)
-        step = g.resolution * 0.5
+        step = g.resolution * 0.8
         k = int(math.ceil(free_len.max() / step)) if free_len.size else 0
         flat = g.nx * g.ny
         free = np.zeros(flat, bool)
@@ -137,27 +140,22 @@ class OccupancyGrid:
             ok = (rows >= 0) & (rows < g.ny) & (cols >= 0) & (cols < g.nx)
             idx = rows[ok] * g.nx + cols[ok]
             occ[idx] = True
-            self.hit_sum[0] += np.bincount(idx, hx[ok], flat)
-            self.hit_sum[1] += np.bincount(idx, hy[ok], flat)
-            self.hit_sum[2] += np.bincount(idx, None, flat)
+            np.add.at(self.hit_sum[0], idx, hx[ok])
+            np.add.at(self.hit_sum[1], idx, hy[ok])
+            np.add.at(self.hit_sum[2], idx, 1.0)
+            cells = np.unique(idx)
+            n = self.hit_sum[2, cells]
+            self._mean_x[cells] = self.hit_sum[0, cells] / n
+            self._mean_y[cells] = self.hit_sum[1, cells] / n
         free &= ~occ
         lo = self.logodds.reshape(-1)
-        lo[free] += m.l_free
-        lo[occ] += m.l_occ
-        np.clip(lo, m.l_min, m.l_max, out=lo)
+        lo[free] = np.maximum(lo[free] + m.l_free, m.l_min)
+        lo[occ] = np.minimum(lo[occ] + m.l_occ, m.l_max)
         self.version += 1
 
     def hit_means(self) -> tuple[np.ndarray, np.ndarray]:
         """Mean position [m] of the returns in each cell (flat); the cell centre where none."""
-        g = self.geometry
-        n = self.hit_sum[2]
-        rows, cols = np.divmod(np.arange(g.nx * g.ny), g.nx)
-        cx = g.x0 + (cols + 0.5) * g.resolution
-        cy = g.y0 + (rows + 0.5) * g.resolution
-        with np.errstate(invalid="ignore", divide="ignore"):
-            mx = np.where(n > 0, self.hit_sum[0] / n, cx)
-            my = np.where(n > 0, self.hit_sum[1] / n, cy)
-        return mx, my
+        return self._mean_x, self._mean_y
 
     def mark_occupied(self, mask: np.ndarray) -> None:
         """Set cells as surely occupied (e.g. the space outside the geofence)."""

@@ -2,7 +2,8 @@
 matching", ICRA 2009; likelihood field: Thrun et al., *Probabilistic Robotics*, §6.4).
 
 The map's occupied cells are turned into a field ``exp(-d^2 / 2 sigma^2)`` of the distance ``d``
-to the nearest mapped surface point. A scan's end points, placed at a candidate pose, score the sum of the field
+to the nearest mapped surface point. A scan's end points, placed at a candidate pose, score the sum
+of the field
 under them. The search is exhaustive over a small window around the odometry's prediction,
 coarse then fine, all candidates of one heading evaluated at once with numpy. This corrects the
 wheel odometry's drift, the role scan matching plays inside Gmapping.

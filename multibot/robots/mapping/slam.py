@@ -53,7 +53,8 @@ class GridSlam:
     """Pose tracking and mapping from a drifting odometry and a planar LiDAR."""
 
     def __init__(self, start: Odometry, config: SlamConfig | None = None,
-                 sensor: SensorModel | None = None, match_config: MatchConfig | None = None) -> None:
+                 sensor: SensorModel | None = None,
+                 match_config: MatchConfig | None = None) -> None:
         self.config = config or SlamConfig()
         geo = GridGeometry.square(self.config.half_extent, self.config.resolution)
         self.grid = OccupancyGrid(geo, sensor)

@@ -8,8 +8,9 @@ direction and starting corner are the ones that make the shortest pattern from w
 
 While flying, camera frames go to the detection worker at ``frame_period``; every digit seen is
 stored in the shared landmark library (pixel + pose -> floor, ``pixel_to_floor``). When the wanted
-digit appears the UAV flies over it, descends to ``confirm_altitude`` and refines the fix with
-near-nadir looks. A digit the library already holds is not searched again: the UAV flies to it.
+digit appears the UAV flies over it and refines the fix with near-nadir looks (sightings are
+merged, weighted by confidence / altitude^2). A digit the library already holds is not searched
+again: the UAV flies to it (at ``confirm_altitude``) and looks once more.
 """
 
 from __future__ import annotations
@@ -35,18 +36,21 @@ STICKER_SIZE = 0.8  # [m] side of a landmark sticker (the robot layer's knowledg
 class SearchConfig:
     min_sticker_px: float = 36.0  # [px] smallest sticker image the detector is trusted with
     margin: float = 0.4  # [m] extra overlap between neighbouring footprints
-    frame_period: float = 0.5  # [s] camera frames sent to detection
+    frame_period: float = 0.8  # [s] camera frames sent to detection (4 m/s: 3.2 m per frame)
     min_confidence: float = 0.6
     edge_px: float = 6.0  # [px] detections whose box touches the border are partial: skipped
-    confirm_altitude: float = 4.0  # [m] altitude of the refining looks over a found digit
-    confirm_frames: int = 2
+    confirm_altitude: float = 4.0  # [m] altitude over a digit the library already knows
+    confirm_radius: float = 0.5  # [m] the refining looks start this close above the digit
+    confirm_frames: int = 1
+    clear_height: float = 1.8  # [m] above the highest box: horizontal flight may begin
     timeout: float = 180.0  # [s]
 
 
 def footprint(info: CameraInfo, altitude: float) -> tuple[float, float]:
     """Floor extent (along x, along y) [m] of a nadir camera at ``altitude`` [m], yaw 0."""
     rot = np.asarray(info.rotation_body, float).reshape(3, 3)
-    corners = np.array([[0, 0], [info.width, 0], [0, info.height], [info.width, info.height]], float)
+    w, h = info.width, info.height
+    corners = np.array([[0, 0], [w, 0], [0, h], [w, h]], float)
     rays = np.column_stack(((corners[:, 0] - info.cx) / info.fx,
                             (corners[:, 1] - info.cy) / info.fy, np.ones(4)))
     body = rays @ rot.T  # camera -> body (= arena at yaw 0, level)
@@ -130,12 +134,15 @@ class Searcher:
                      detections: list[Any]) -> list[tuple[int, float, float]]:
         info, out = frame.info, []
         for det in detections:
-            half = float(getattr(det, "size_px", 0.0)) / 2
+            edge = self.cfg.edge_px + float(getattr(det, "size_px", 0.0)) / 2
             if det.confidence < self.cfg.min_confidence or not (
-                    self.cfg.edge_px + half <= det.u <= info.width - 1 - self.cfg.edge_px - half
-                    and self.cfg.edge_px + half <= det.v <= info.height - 1 - self.cfg.edge_px - half):
+                    edge <= det.u <= info.width - 1 - edge
+                    and edge <= det.v <= info.height - 1 - edge):
                 continue
-            x, y = self.layer.pixel_to_floor(det.u, det.v, info, frame.pose)
+            try:
+                x, y = self.layer.pixel_to_floor(det.u, det.v, info, frame.pose)
+            except ValueError:  # the pixel's ray misses the floor
+                continue
             if not (math.isfinite(x) and math.isfinite(y)):
                 continue
             weight = float(det.confidence) / max(frame.pose.z, 1.0) ** 2
@@ -148,13 +155,17 @@ class Searcher:
 
 
 def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: float, y: float,
-         z: float, deadline: float) -> tuple[float, float] | None:
-    """Fly to (x, y, z); with a ``searcher``, stop early when ``wanted`` is seen."""
+         z: float, deadline: float, within: float = 0.0) -> tuple[float, float] | None:
+    """Fly to (x, y, z); with a ``searcher``, stop early when ``wanted`` is seen; with
+    ``within`` [m], return once that close horizontally."""
     uav = layer.uav
     uav.begin_goto(x, y, z, yaw=0.0)
     while True:
         with layer.control():
             state = uav.step_goto()
+            p = uav.odometry().pose
+            if within > 0 and math.hypot(p.x - x, p.y - y) < within:
+                return None
             seen = searcher.poll(wanted) if searcher is not None else None
             if seen is not None:
                 return seen
@@ -171,17 +182,19 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
     cfg = cfg or SearchConfig()
     deadline = layer.now() + cfg.timeout
     lim = layer.limits
-    layer.ensure_flying(deadline)
     known = layer.landmarks.get(number)
     searcher = Searcher(layer, cfg)
+    frame = layer.team.uav.camera()
+    while frame is None:
+        with layer.control():
+            frame = layer.team.uav.camera()
+        layer.sleep()
+    alt = layer.config.search_altitude or search_altitude(
+        frame.info, cfg, lim.altitude_min, lim.altitude_max)
+    z_confirm = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
+    # take off straight to the altitude the task flies at; head off once clear of the boxes
+    layer.ensure_flying(deadline, alt if known is None else z_confirm, cfg.clear_height)
     if known is None:
-        frame = layer.team.uav.camera()
-        while frame is None:
-            with layer.control():
-                frame = layer.team.uav.camera()
-            layer.sleep()
-        alt = layer.config.search_altitude or search_altitude(
-            frame.info, cfg, lim.altitude_min, lim.altitude_max)
         p = layer.uav.odometry().pose
         route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
         layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
@@ -196,18 +209,18 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
     else:
         layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",
                   robot="uav", task="searchNum", number=number)
+    # fly over it; the looks on the way in (nearer nadir) refine the fix, then settle above it
     mark = layer.landmarks.get(number)
     assert mark is not None
-    z = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
-    _fly(layer, None, None, mark.x, mark.y, z, deadline)
-    looks = 0
-    while looks < cfg.confirm_frames:  # near-nadir looks refine the fix
-        with layer.control():
-            layer.uav.step_goto()
-            before = searcher.frames
-            searcher.poll(number)
-            looks += searcher.frames > before
-        layer.sleep()
+    z = alt if known is None else z_confirm
+    _fly(layer, searcher, None, mark.x, mark.y, z, deadline, within=cfg.confirm_radius)
+    for _ in range(cfg.confirm_frames):
+        before = searcher.frames
+        while searcher.frames == before:
+            with layer.control():
+                layer.uav.step_goto()
+                searcher.poll(None)
+            layer.sleep()
     mark = layer.landmarks.get(number)
     assert mark is not None
     _fly(layer, None, None, mark.x, mark.y, z, deadline)

@@ -60,7 +60,8 @@ class Costmap:
         return float(self.distance[r, c])
 
 
-def _nearest_free(blocked: np.ndarray, cell: tuple[int, int], max_cells: int) -> tuple[int, int] | None:
+def _nearest_free(blocked: np.ndarray, cell: tuple[int, int],
+                  max_cells: int) -> tuple[int, int] | None:
     r0, c0 = cell
     ny, nx = blocked.shape
     lo_r, hi_r = max(0, r0 - max_cells), min(ny, r0 + max_cells + 1)
@@ -115,7 +116,8 @@ def plan_path(costmap: Costmap, start: Point, goal: Point,
         cells = shortcut(blocked, cells)
         pts = [geo.center(r, c) for r, c in cells]
         gx, gy = (goal if g_used == gcell else pts[-1])
-        path = [start] + pts[1:-1] + [(gx, gy)] if s_used == scell else [start] + pts[:-1] + [(gx, gy)]
+        inner = pts[1:-1] if s_used == scell else pts[:-1]  # keep an escape cell
+        path = [start, *inner, (gx, gy)]
         if len(cells) == 1:
             path = [start, (gx, gy)]
         return PlanResult(_dedupe(path), "", (gx, gy))

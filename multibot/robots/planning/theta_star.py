@@ -91,6 +91,8 @@ def theta_star(blocked: np.ndarray, start: Cell, goal: Cell,
         return None
     if s == t:
         return [start]
+    if line_of_sight(flat, nx, start, goal):  # the straight line is free: nothing to search
+        return [start, goal]
     gr, gc = goal
     inf = math.inf
     g: dict[int, float] = {s: 0.0}
