@@ -1,1 +1,37 @@
-"""The built-in simulator: arena, quadrotor, differential-drive UGV, LiDAR and cameras."""
+"""The built-in simulator: arena, quadrotor, differential-drive UGV, LiDAR and cameras.
+
+It stands in for the paper's ROS + Gazebo + PX4 (§3.1, Figure 8) behind the robot seam
+(multibot/robots/interface.py): commands in, sensor messages out.
+
+Modules
+    world      WorldSpec (arena, boxes, stickers, starts), YAML loading, ``to_dict``
+    worldgen   seeded, always-solvable world generation (flood fill reachability)
+    floor      floor texture with stickers, as a mipmap pyramid
+    camera     pinhole rendering: ``render_downward(world, pose, info)``, front camera
+    render     top-down drawing for ``multibot sim --render``
+    quadrotor  rigid body + PX4-style cascaded controller
+    ugv        diff drive, acceleration limits, collisions, drifting odometry
+    lidar      vectorised 2D ray casting
+    simulator  Simulator: fixed step, sensor ticks, clock, snapshots, events
+    drivers    SimClock, SimUav, SimUgv: the seam's implementation
+
+Conventions and defaults (all in ``SimConfig`` and the parameter dataclasses)
+    physics/controller step 1/240 s; position/velocity loops at 60 Hz, attitude/rate at 240 Hz
+    UAV: 1.5 kg, max tilt 35 deg, 4 m/s horizontal, climb 2 m/s, descent 1 m/s; must be armed
+         before takeoff or setpoints; disarms itself on touchdown after ``land``
+    UGV: footprint radius 0.35 m, 1.5 m/s, 2 rad/s, 1 m/s^2, 3 rad/s^2; a step into a box or
+         wall is undone, the UGV stops, ``collisions`` counts, a ``collision`` event is logged
+    LiDAR: 360 beams from -pi, 10 m, 10 Hz, sigma 1 cm, scan plane 0.3 m (lower boxes unseen);
+         beams that hit nothing read ``inf``
+    downward camera: 640 x 480, 90 deg horizontal FOV (fx = fy = 320 px, cx = 319.5,
+         cy = 239.5), 30 Hz, at the body origin looking down; image up = body forward, image
+         right = body right; ``CameraImage.pose`` is the UAV's estimated pose at the frame
+    front camera (UGV): 320 x 240, 90 deg, 10 Hz, 0.2 m ahead and 0.3 m up, looking forward
+    UAV estimate: truth + Gauss-Markov error (2 cm, tau 2 s), 60 Hz; UGV odometry: per-run
+         scale errors (1 % linear, 3 % turn) + a random walk per metre rolled
+    determinism: one seed -> byte-identical worlds, trajectories and sensor data
+
+Cost. A downward frame (floor warp, boxes, noise) takes about 3 ms on this machine's cores, so a
+camera read at 30 Hz bounds the real-time factor near 10; without cameras the simulator runs far
+faster (``multibot bench sim`` prints both, measured).
+"""

@@ -49,6 +49,7 @@ class SimConfig:
     camera_info: CameraInfo = field(default_factory=default_camera_info)
     front_info: CameraInfo = field(default_factory=front_camera_info)
     camera_noise: float = 2.0  # [grey levels] 1 sigma
+    camera_blur: float = 0.0  # [px] Gaussian blur sigma (0: none)
     pose_noise: float = 0.02  # [m] UAV estimate error (Gauss-Markov, 1 sigma)
     yaw_noise: float = 0.01  # [rad]
     pose_noise_tau: float = 2.0  # [s] correlation time of the estimate error
@@ -118,7 +119,7 @@ class Simulator:
         self._team: RobotTeam | None = None
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
-        self._pace: tuple[float, float] | None = None  # (wall, sim) anchor of real-time pacing
+        self._pace: tuple[float, float, float] | None = None  # (wall, sim, factor) anchor
 
     @classmethod
     def from_seed(cls, seed: int, **options: Any) -> Simulator:
@@ -176,8 +177,10 @@ class Simulator:
     def _wait_wall(self) -> None:
         factor = self.realtime_factor or 1.0
         now = time.perf_counter()
-        if self._pace is None or now - self._pace[0] - (self.time - self._pace[1]) / factor > 0.5:
-            self._pace = (now, self.time)  # (re)anchor: never try to catch up a long stall
+        if self._pace is None or self._pace[2] != factor or \
+                now - self._pace[0] - (self.time - self._pace[1]) / factor > 0.5:
+            # (re)anchor on a new factor, and never try to catch up a long stall
+            self._pace = (now, self.time, factor)
             return
         due = self._pace[0] + (self.time - self._pace[1]) / factor
         if due > now:
@@ -299,7 +302,7 @@ class Simulator:
             else:
                 pose, info, extra = ugv_true, cfg.front_info, []
             img = render(self.world, pose, info, extra_boxes=extra, noise=cfg.camera_noise,
-                         rng=rng)
+                         blur=cfg.camera_blur, rng=rng)
             img.setflags(write=False)
             out = CameraImage(stamp, img, info, est)
         self._cache[name] = (tick, out)
