@@ -7,8 +7,9 @@ it, values rounded to millimetres and milliradians). A generated world is solvab
 * every sticker lies on the open floor, not under or inside a box, not overlapping another
   sticker, at least ``wall_margin`` from the walls;
 * every sticker is reachable by the UGV: its centre lies in the connected component of the UGV
-  start on the free grid, where the grid is the floor minus boxes and walls inflated by the
-  UGV's footprint radius (a 4-connected flood fill, ``scipy.ndimage.label``).
+  start on the free grid, where the grid is the floor minus boxes and walls inflated by
+  ``PLAN_RADIUS`` (the footprint radius plus a planner's safety margin; a 4-connected flood
+  fill, ``scipy.ndimage.label``).
 """
 
 from __future__ import annotations
@@ -21,7 +22,9 @@ from scipy import ndimage
 from multibot.sim.stickers import DIGITS, STICKER_SIZE
 from multibot.sim.world import Box, Landmark, RobotStart, WorldSpec
 
-UGV_RADIUS = 0.35  # [m] footprint radius used for the reachability check
+UGV_RADIUS = 0.35  # [m] the UGV's footprint radius
+PLAN_RADIUS = 0.6  # [m] generated worlds: stickers reachable with this much clearance, so a
+#                    planner that inflates obstacles by a safety margin still finds a way
 GRID = 0.1  # [m] cell size of the reachability grid
 START_CLEARANCE = 1.6  # [m] no box within this distance of a start pose
 STICKER_GAP = 0.5  # [m] free floor between two stickers
@@ -134,7 +137,7 @@ def generate(seed: int, *, size: float = 20.0, obstacles: tuple[int, int] = (6, 
         marks = _place_stickers(rng, base, wall_margin)
         if marks is None:
             continue
-        if not all(reachable(base, [(m.x, m.y) for m in marks])):
+        if not all(reachable(base, [(m.x, m.y) for m in marks], PLAN_RADIUS)):
             continue
         return WorldSpec(size, tuple(boxes), tuple(marks), starts, int(seed))
     raise RuntimeError(f"no solvable world found for seed {seed} after 50 tries")

@@ -42,7 +42,7 @@ def test_generated_worlds_are_solvable(seed):
                 assert math.hypot(m.x - o.x, m.y - o.y) > 2 * diag  # no overlap
     for r in world.robots:
         assert all(b.distance(r.x, r.y) > 1.0 for b in world.obstacles)
-    assert all(reachable(world, [(m.x, m.y) for m in world.landmarks]))
+    assert all(reachable(world, [(m.x, m.y) for m in world.landmarks], radius=0.6))
 
 
 def test_reachability_detects_a_fenced_sticker():
