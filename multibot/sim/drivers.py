@@ -151,7 +151,7 @@ class SimUav(UavDriver):
     def imu(self) -> Imu:
         with self._sim._lock:
             sim, q, cfg = self._sim, self._sim.quad, self._sim.config
-            rng = np.random.default_rng([sim.seed, 6, sim.step_count])
+            rng = sim._tick_rng["imu"].at(sim.step_count)
             e = rng.standard_normal(6)
             r = rotation_world_body(sim.truth()["uav"])
             f = (q.acc[0], q.acc[1], q.acc[2] + G) if q.armed or not q.on_ground else (0, 0, G)

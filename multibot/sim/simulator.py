@@ -79,11 +79,33 @@ class SimEvent:
     y: float = 0.0  # [m]
 
 
+class TickRng:
+    """Counter-based noise: the generator for (stream, tick) is Philox keyed by (seed, stream)
+    with the tick in its counter (Salmon et al., "Parallel random numbers: as easy as 1, 2, 3",
+    SC 2011), so a sensor's noise depends on its tick only, not on when it was asked for; a
+    counter reset costs ~9 us where a fresh ``default_rng`` costs ~50 us."""
+
+    def __init__(self, seed: int, stream: int) -> None:
+        self._key = np.array([seed, stream], np.uint64)
+        self._bits = np.random.Philox(key=self._key)
+        self.generator = np.random.Generator(self._bits)
+
+    def at(self, tick: int) -> np.random.Generator:
+        self._bits.state = {"bit_generator": "Philox",
+                            "state": {"counter": np.array([0, 0, tick, 0], np.uint64),
+                                      "key": self._key},
+                            "buffer": np.zeros(4, np.uint64), "buffer_pos": 4,
+                            "has_uint32": 0, "uinteger": 0}
+        return self.generator
+
+
 class Simulator:
     """A world, its robots and sensors; ``team()`` hands out the seam's drivers."""
 
     def __init__(self, world: WorldSpec, *, seed: int = 0, config: SimConfig | None = None,
                  realtime_factor: float | None = None) -> None:
+        if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+            raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
         if realtime_factor is not None and not realtime_factor > 0:
             raise ValueError(f"realtime_factor must be positive, got {realtime_factor!r}")
         self.world = world
@@ -96,6 +118,8 @@ class Simulator:
         self.step_count = 0
         seeds = np.random.SeedSequence(self.seed).spawn(len(STREAM) + 1)
         self._rng_est = np.random.default_rng(seeds[STREAM["uav_est"]])
+        self._tick_rng = {name: TickRng(self.seed, STREAM[name])
+                          for name in ("lidar", "camera", "front", "imu")}
         s_uav, s_ugv = world.start("uav"), world.start("ugv")
         self.quad = Quadrotor(s_uav.x, s_uav.y, s_uav.yaw, cfg.quad)
         self.ugv = Ugv(world, s_ugv.x, s_ugv.y, s_ugv.yaw,
@@ -290,7 +314,7 @@ class Simulator:
         if cached is not None and cached[0] == tick:
             return cached[1]
         t0 = time.perf_counter()
-        rng = np.random.default_rng([self.seed, STREAM[name], tick])
+        rng = self._tick_rng[name].at(tick)
         if name == "lidar":
             ranges = self.lidar.scan(ugv_true.x, ugv_true.y, ugv_true.yaw, rng)
             ranges.setflags(write=False)

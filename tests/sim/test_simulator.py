@@ -142,6 +142,8 @@ def test_paced_sleep_without_a_thread():
     assert sim.time == pytest.approx(0.3, abs=sim.config.dt)
 
 
-def test_bad_realtime_factor_is_refused():
+def test_bad_realtime_factor_and_seed_are_refused():
     with pytest.raises(ValueError):
         Simulator.from_seed(1, realtime_factor=0.0)
+    with pytest.raises(ValueError):
+        Simulator(Simulator.from_seed(1).world, seed=-3)
