@@ -17,17 +17,16 @@ from __future__ import annotations
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from multibot.core.competency import CompetencyLibrary, default_library
 from multibot.core.errors import MultibotError, RefusalError
-from multibot.core.tasks import Plan
 from multibot.ui.events import EventLog
 from multibot.ui.manual import ManualControl
+from multibot.ui.mission import STOP_TEXT, Job, Submission, override_action, summary
 from multibot.ui.runtime import Runtime
 from multibot.ui.trials import CONDITION_NAMES, CONDITIONS, TrialRecorder
 
@@ -36,12 +35,6 @@ DEFAULT_RESULTS = Path("results") / "trials.jsonl"
 TICK = 0.1  # [s] dead-man and trial checks
 SLOW_PLANNING = 3.0  # [s] of planning before the log says the model is still working
 TRIAL_REACH_RADIUS = 1.0  # [m] the UGV this close to the trial's sticker completes it
-ROUTE_REACHED = 1.0  # [m] a search waypoint counts as passed this close
-STOP_TEXT = {"stop": "robots halted", "hold": "robots holding position",
-             "land": "the UAV lands, the UGV halted"}
-OVERRIDES = {"stop": "stop", "halt": "stop", "abort": "stop", "cancel": "stop",
-             "emergency stop": "stop", "stop all": "stop", "hold": "hold", "wait": "hold",
-             "pause": "hold", "land": "land", "land now": "land"}
 MANUAL_ROBOTS = {"multibotgpt": frozenset(), "mix": frozenset({"ugv"}),
                  "participant": frozenset({"uav", "ugv"})}
 MANUAL_REASON = {
@@ -49,45 +42,6 @@ MANUAL_REASON = {
     "mix": "in Mix Control MultiBotGPT flies the UAV; you drive the UGV",
     "participant": "",
 }
-
-
-def override_action(text: str) -> str | None:
-    """``stop``, ``hold`` or ``land`` if ``text`` is an operator override, else None."""
-    words = text.lower().strip(" .!").split()
-    while words and words[0] in ("please", "all", "robots", "robot", "everyone"):
-        words = words[1:]
-    return OVERRIDES.get(" ".join(words))
-
-
-@dataclass(frozen=True)
-class Submission:
-    """What became of a typed command, at once (the plan itself comes through the log)."""
-
-    status: Literal["accepted", "queued", "refused", "stopped"]
-    command: str
-    reason: str = ""
-    position: int = 0  # 1 = runs next
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"status": self.status, "command": self.command, "reason": self.reason,
-                "position": self.position}
-
-
-@dataclass
-class _Job:
-    command: str
-    source: str
-    cancelled: bool = False
-    plan: Plan | None = None
-    index: int = 0  # 1-based task running now, 0 while planning
-    task: str = ""
-    searching: bool = False
-    progress: float | None = None
-    route: list[list[float]] | None = None  # the UAV's search waypoints [m]
-    route_next: int = 0
-    goal: tuple[float, float, float] | None = None  # UGV goal x, y [m] and start distance [m]
-    noted: bool = False  # the operator was told that planning takes a while
-    started: float = field(default_factory=time.monotonic)
 
 
 class Session:
@@ -103,7 +57,7 @@ class Session:
         self.events = EventLog()
         self.runtime = runtime or Runtime(seed=seed, realtime_factor=realtime_factor,
                                           library=self.library, on_event=self._on_robot_event)
-        self._current: _Job | None = None
+        self._current: Job | None = None
         self.world = self.runtime.world
         self.manual = ManualControl(self.runtime.team, self.library)
         self.trials = TrialRecorder(results_path, seed=seed)
@@ -116,7 +70,7 @@ class Session:
         if planner is not None:
             self._planner_ready.set()
         self._cond = threading.Condition()
-        self._queue: deque[_Job] = deque()
+        self._queue: deque[Job] = deque()
         self._closed = threading.Event()
         self._threads: list[threading.Thread] = []
 
@@ -186,7 +140,7 @@ class Session:
                                "for the running plan to finish")
                 else:
                     busy = self._current is not None or bool(self._queue)
-                    self._queue.append(_Job(text, source))
+                    self._queue.append(Job(text, source))
                     position = waiting + 1 if busy else 0
                     self._cond.notify_all()
         if refusal is not None:
@@ -269,7 +223,7 @@ class Session:
                     self._current = None
                     self._cond.notify_all()
 
-    def _run(self, job: _Job) -> None:
+    def _run(self, job: Job) -> None:
         self._planner_ready.wait()
         if self._planner is None:
             self.events.append("refused", f"Refused: {self._planner_error}", level="warning")
@@ -292,21 +246,9 @@ class Session:
         self.events.append("plan", f"Plan: {lines}", plan=plan.to_dict())
         t0 = self.runtime.now()
         results = self.runtime.execute(plan)
-        took = self.runtime.now() - t0
-        ok = len(results) == len(plan.tasks) and all(r["success"] for r in results)
-        found = [f"number {r['number']} at ({r['x']:.2f}, {r['y']:.2f})" for r in results
-                 if r.get("task") == "searchNum" and r["success"] and "x" in r]
-        tail = f": found {', '.join(found)}" if found else ""
-        if ok:
-            self.events.append("done", f"Mission complete in {took:.1f} s{tail}.",
-                               level="success", sim_time=self.runtime.now(), success=True,
-                               results=results)
-        else:
-            failed = next((r for r in results if not r["success"]), None)
-            why = failed["reason"] if failed else "nothing ran"
-            self.events.append("done", f"Mission not completed ({took:.1f} s): {why}{tail}.",
-                               level="error", sim_time=self.runtime.now(), success=False,
-                               results=results)
+        ok, text = summary(plan, results, self.runtime.now() - t0)
+        self.events.append("done", text, level="success" if ok else "error",
+                           sim_time=self.runtime.now(), success=ok, results=results)
 
     def _on_robot_event(self, kind: str, text: str, robot: str | None, task: str | None,
                         data: dict[str, Any]) -> None:
@@ -314,20 +256,8 @@ class Session:
         job = self._current
         if kind in ("done", "stop"):  # the session says these itself, with more context
             return
-        if job is not None and kind == "task":
-            params = data.get("params") or {}
-            job.index += 1
-            job.task = f"{robot}.{task}(" + ", ".join(f"{k}={v}" for k, v in params.items()) + ")"
-            job.searching = task == "searchNum"
-            job.progress, job.route, job.route_next, job.goal = None, None, 0, None
-        elif job is not None and kind == "message" and data.get("waypoints"):
-            job.route, job.route_next, job.progress = data["waypoints"], 0, 0.0
-        elif job is not None and kind == "path" and data.get("path"):
-            end = data["path"][-1]
-            if job.goal is None or np.hypot(end[0] - job.goal[0], end[1] - job.goal[1]) > 0.5:
-                ugv = self.runtime.robots()["ugv"]  # a new goal, not a re-plan to the same one
-                dist = float(np.hypot(end[0] - ugv["x"], end[1] - ugv["y"]))
-                job.goal, job.progress = (float(end[0]), float(end[1]), max(dist, 1e-3)), 0.0
+        if job is not None:
+            job.on_event(kind, robot, task, data, self.runtime.robots()["ugv"])
         if not text:
             return
         level = "info"
@@ -340,24 +270,6 @@ class Session:
         kind = "start" if kind == "plan" else kind  # "plan" is the session's own line
         self.events.append(kind, text, level=level, sim_time=self.runtime.now(),  # type: ignore[arg-type]
                            robot=robot, task=task, **small)
-
-    def _track_progress(self) -> None:
-        """The running task's progress indicator: search waypoints passed, UGV distance left."""
-        job = self._current
-        if job is None:
-            return
-        robots = self.runtime.robots()
-        if job.route and job.searching:
-            uav = robots["uav"]
-            while job.route_next < len(job.route) and np.hypot(
-                    job.route[job.route_next][0] - uav["x"],
-                    job.route[job.route_next][1] - uav["y"]) < ROUTE_REACHED:
-                job.route_next += 1
-            job.progress = job.route_next / len(job.route)
-        elif job.goal is not None:
-            ugv = robots["ugv"]
-            left = float(np.hypot(job.goal[0] - ugv["x"], job.goal[1] - ugv["y"]))
-            job.progress = max(job.progress or 0.0, min(1.0, 1.0 - left / job.goal[2]))
 
     # ------------------------------------------------------------------ modes and trials
     def set_mode(self, mode: str) -> None:
@@ -411,28 +323,45 @@ class Session:
         return out
 
     def _ticker(self) -> None:
+        failed = False
         while not self._closed.wait(TICK):
-            self.manual.tick()
-            self.runtime.tick()
-            self._track_progress()
-            job = self._current
-            if job is not None and job.plan is None and not job.noted and not job.cancelled \
-                    and time.monotonic() - job.started > SLOW_PLANNING:
-                job.noted = True
-                self.events.append("planning", f"Working out the plan with the language model "
-                                   f"({self.backend_name}); type stop to cancel.")
-            if job is not None and job.cancelled and self.runtime.dispatcher.running is not None:
-                self.runtime.stop()  # a stop that raced the plan's start: stop it again
-            trial = self.trials.current
-            if trial is not None and trial.success is None and trial.target is not None:
-                ugv = self.runtime.robots().get("ugv")
-                mark = self.world.landmark(trial.target)
-                if ugv and (ugv["x"] - mark.x) ** 2 + (ugv["y"] - mark.y) ** 2 \
-                        <= TRIAL_REACH_RADIUS ** 2:
-                    try:
-                        self.trial_finish(True, f"UGV reached number {trial.target}")
-                    except RefusalError:
-                        pass
+            try:
+                self._tick()
+            except Exception as exc:  # keep ticking (dead-man!); say it once
+                if not failed:
+                    self.events.append("error", f"live update failed: {exc!r}", level="error")
+                failed = True
+
+    def _tick(self) -> None:
+        """Dead-man timer, the robots' map between plans, progress, slow-planning notice,
+        stop races, trial completion."""
+        self.manual.tick()
+        self.runtime.tick()
+        job = self._current
+        if job is not None:
+            job.track(self.runtime.robots())
+        if job is not None and job.plan is None and not job.noted and not job.cancelled \
+                and time.monotonic() - job.started > SLOW_PLANNING:
+            job.noted = True
+            self.events.append("planning", f"Working out the plan with the language model "
+                               f"({self.backend_name}); type stop to cancel.")
+        if job is not None and job.cancelled and self.runtime.dispatcher.running is not None:
+            self.runtime.stop()  # a stop that raced the plan's start: stop it again
+        self.check_trial(self.runtime.robots())
+
+    def check_trial(self, robots: dict[str, dict[str, Any]]) -> bool:
+        """Finish the running trial if the UGV is within reach of its digit; True if it did."""
+        trial = self.trials.current
+        if trial is None or trial.success is not None or trial.target is None:
+            return False
+        ugv, mark = robots.get("ugv"), self.world.landmark(trial.target)
+        if ugv is None or np.hypot(ugv["x"] - mark.x, ugv["y"] - mark.y) > TRIAL_REACH_RADIUS:
+            return False
+        try:
+            self.trial_finish(True, f"UGV reached number {trial.target}")
+        except RefusalError:  # finished by the operator meanwhile
+            return False
+        return True
 
     # ------------------------------------------------------------------ views
     def world_dict(self) -> dict[str, Any]:

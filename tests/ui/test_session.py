@@ -127,9 +127,9 @@ def test_a_trial_finishes_when_the_ugv_reaches_its_digit(make_session):
     trial = s.trial_start("participant", "P07")
     assert trial["running"] and trial["target"] in range(1, 10)
     mark = s.world.landmark(trial["target"])
-    with s.runtime.sim._lock:  # put the UGV there, as if driven
-        s.runtime.sim.ugv.x, s.runtime.sim.ugv.y = mark.x, mark.y
-    assert _wait(lambda: not s.trial_state()["running"])
+    assert not s.check_trial({"ugv": {"x": mark.x + 1.5, "y": mark.y}})  # not there yet
+    assert s.trial_state()["running"]
+    assert s.check_trial({"ugv": {"x": mark.x + 0.5, "y": mark.y - 0.5}})
     done = s.trial_state()
     assert done["success"] and done["awaiting_answers"] and done["completion_s"] >= 0
     record = s.trial_answer(6, 4)
