@@ -323,7 +323,12 @@ $("trial-start").addEventListener("click", async () => {
 $("trial-done").addEventListener("click", () => api("/api/trial/finish", { success: true }));
 $("trial-abort").addEventListener("click", () => api("/api/trial/finish", { success: false, reason: "given up" }));
 for (const id of ["q-perf", "q-cons"]) $(id).addEventListener("input", (e) => { $(id + "-out").textContent = e.target.value; });
-$("q-form").addEventListener("submit", async () => {
+$("q-form").addEventListener("submit", async (ev) => {
+  if (ev.submitter && ev.submitter.value === "skip") {  // kept without scores in the results file
+    answered = ui.state && ui.state.trial ? ui.state.trial.trial : answered;
+    localNote("questionnaire skipped: the trial's time is kept without scores", "warning");
+    return;
+  }
   const res = await api("/api/trial/answer", { self_evaluation: +$("q-perf").value, consumption: +$("q-cons").value });
   if (res.status === "ok") { answered = res.trial.trial; localNote(`trial #${res.trial.trial} saved to ${res.results}`, "success"); }
   else localNote(res.reason, "error");
