@@ -130,9 +130,19 @@ def map_quality(sim: Any, dispatcher: Any) -> dict[str, float]:
     inside = (np.abs(xx) < world.half) & (np.abs(yy) < world.half)
     precision = float(near_surface[occ & inside].mean()) if (occ & inside).any() else 1.0
     agree = float((occ == true_occ)[known & inside].mean()) if (known & inside).any() else 1.0
+    # IoU of occupied cells against the true surfaces, over the part of the arena observed
+    seen = known.copy()
+    seen[1:, :] |= known[:-1, :]
+    seen[:-1, :] |= known[1:, :]
+    seen[:, 1:] |= known[:, :-1]
+    seen[:, :-1] |= known[:, 1:]
+    surf = (np.abs(dist) <= g.resolution * 0.75) & seen & inside
+    mapped = occ & inside
+    union = (surf | mapped).sum()
+    iou = float((surf & mapped).sum() / union) if union else 1.0
     truth = sim.truth()["ugv"]
     pose = nav.pose
-    return {"map_precision": precision, "map_agreement": agree,
+    return {"map_precision": precision, "map_agreement": agree, "map_iou": iou,
             "pose_error": math.hypot(pose.x - truth.x, pose.y - truth.y),
             "yaw_error": abs(math.atan2(math.sin(pose.yaw - truth.yaw),
                                         math.cos(pose.yaw - truth.yaw)))}
@@ -302,7 +312,8 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "wall_seconds_mean": _mean([r["wall_seconds"] for r in rows]),
         "wall_seconds_max": round(max(r["wall_seconds"] for r in rows), 3) if rows else None,
     }
-    for key in ("landmark_error", "map_precision", "map_agreement", "pose_error", "yaw_error"):
+    for key in ("landmark_error", "map_precision", "map_agreement", "map_iou", "pose_error",
+                "yaw_error"):
         vals = [r[key] for r in rows if key in r]
         if vals:
             agg[f"{key}_mean"] = _mean(vals)

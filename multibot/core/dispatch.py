@@ -166,6 +166,26 @@ class Dispatcher:
         {"stop": self.stop, "hold": self.hold, "land": self.land}[action]()
         return True
 
+    # ------------------------------------------------------------------ views for UIs
+    def occupancy(self) -> tuple[Any, tuple[float, float], float]:
+        """The UGV's map: probability grid (numpy, ``[row=y, col=x]``), origin [m], resolution
+        [m]. Safe from any thread (a copy)."""
+        with self.layer.lock:
+            grid, origin, res = self.layer.ugv.occupancy()
+            return grid.copy(), origin, res
+
+    def status(self) -> dict[str, Any]:
+        """What the robot layer believes now (its estimates, not ground truth), JSON-able."""
+        with self.layer.lock:
+            nav = self.layer.ugv
+            p = nav.pose
+            return {"running": None if self.running is None else self.running.to_dict(),
+                    "preempted": self.layer.preempted,
+                    "ugv_estimate": {"x": p.x, "y": p.y, "yaw": p.yaw},
+                    "ugv_path": [list(q) for q in nav.path] if nav.path else None,
+                    "ugv_goal": list(nav.goal) if nav.goal else None,
+                    "landmarks": self.landmarks.to_dict()}
+
     def close(self) -> None:
         self.layer.close()
 

@@ -54,6 +54,7 @@ class UgvNavigator:
         self._idle_pose: Pose | None = None
         self.path: list[Point] | None = None
         self.goal: Point | None = None
+        self.target: Point | None = None  # the goal planned to (moved off an obstacle's berth)
         self.replans = 0
         self.reason = ""
         self._costmap: Costmap | None = None
@@ -122,6 +123,7 @@ class UgvNavigator:
             self.reason = result.reason
         else:
             self.path = result.path
+            self.target = result.goal or self.goal
             self._follower = PathFollower(result.path, self.config.follower)
         return result
 

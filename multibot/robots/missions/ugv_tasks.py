@@ -46,12 +46,13 @@ class _Drive(TaskHandler):
             run_until(layer, step, self.deadline(), f"driving to {label}")
         except TaskFailed as exc:
             raise TaskFailed(f"{exc.reason}: {nav.reason}" if nav.reason else exc.reason) from None
-        target = plan.goal or goal
+        target = nav.target or goal
         pose = nav.pose
         err = math.hypot(pose.x - target[0], pose.y - target[1])
         if err > ARRIVE_TOLERANCE:
             raise TaskFailed(f"stopped {err:.2f} m from {label}")
-        return {"x": round(pose.x, 3), "y": round(pose.y, 3)}
+        return {"x": round(pose.x, 3), "y": round(pose.y, 3),
+                "offset": round(math.hypot(pose.x - goal[0], pose.y - goal[1]), 3)}
 
 
 class GoPosition(_Drive):

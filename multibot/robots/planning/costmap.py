@@ -77,6 +77,19 @@ def _nearest_free(blocked: np.ndarray, cell: tuple[int, int],
     return int(free[k, 0]), int(free[k, 1])
 
 
+def _relax(blocked: np.ndarray, hard: np.ndarray, cell: tuple[int, int], cells: int) -> None:
+    """Inside a disc of ``cells`` around ``cell`` only the robot's own radius blocks (``hard``):
+    a wide berth everywhere else, yet start and goal may lie close to an obstacle."""
+    r0, c0 = cell
+    ny, nx = blocked.shape
+    lo_r, hi_r = max(0, r0 - cells), min(ny, r0 + cells + 1)
+    lo_c, hi_c = max(0, c0 - cells), min(nx, c0 + cells + 1)
+    rr, cc = np.ogrid[lo_r:hi_r, lo_c:hi_c]
+    disc = (rr - r0) ** 2 + (cc - c0) ** 2 <= cells * cells
+    win = blocked[lo_r:hi_r, lo_c:hi_c]
+    win[disc] = hard[lo_r:hi_r, lo_c:hi_c][disc]
+
+
 def plan_path(costmap: Costmap, start: Point, goal: Point,
               config: PlannerConfig | None = None) -> PlanResult:
     """A collision-free any-angle path from ``start`` to ``goal`` [m] for a disc robot."""
@@ -91,24 +104,27 @@ def plan_path(costmap: Costmap, start: Point, goal: Point,
     if costmap.obstacles[gcell]:
         return PlanResult(None, f"goal ({goal[0]:.2f}, {goal[1]:.2f}) is inside an obstacle")
     res = geo.resolution
+    hard = costmap.blocked(cfg.robot_radius)
+    g_used = gcell
+    if hard[gcell]:  # closer to an obstacle than the robot's radius: the nearest spot it fits
+        snap = _nearest_free(hard, gcell, int(math.ceil(cfg.goal_snap / res)))
+        if snap is None:
+            return PlanResult(None, f"goal ({goal[0]:.2f}, {goal[1]:.2f}) is too close to an "
+                              f"obstacle for the robot ({cfg.robot_radius:.2f} m radius)")
+        g_used = snap
+    s_used = scell
+    if hard[scell]:
+        esc = _nearest_free(hard, scell, int(math.ceil(cfg.start_escape / res)))
+        if esc is None:
+            return PlanResult(None, "the robot is boxed in by obstacles")
+        s_used = esc
     last_reason = ""
     for radius in (cfg.robot_radius + c for c in cfg.clearances):
         blocked = costmap.blocked(radius)
-        g_used = gcell
-        if blocked[gcell]:
-            snap = _nearest_free(blocked, gcell, int(math.ceil(cfg.goal_snap / res)))
-            if snap is None:
-                last_reason = (f"goal ({goal[0]:.2f}, {goal[1]:.2f}) is too close to an obstacle "
-                               f"for the robot (needs {radius:.2f} m of clearance)")
-                continue
-            g_used = snap
-        s_used = scell
-        if blocked[scell]:
-            esc = _nearest_free(blocked, scell, int(math.ceil(cfg.start_escape / res)))
-            if esc is None:
-                last_reason = "the robot is boxed in by obstacles"
-                continue
-            s_used = esc
+        if radius > cfg.robot_radius:
+            relax = int(math.ceil((radius + res) / res))
+            _relax(blocked, hard, g_used, relax)
+            _relax(blocked, hard, s_used, relax)
         cells = theta_star(blocked, s_used, g_used, cfg.heuristic_weight)
         if cells is None:
             last_reason = f"no collision-free path to ({goal[0]:.2f}, {goal[1]:.2f})"
