@@ -37,6 +37,7 @@ SKY = (235, 206, 170)  # BGR
 BOX_TOP = (70, 120, 185)
 WALL_TOP = (150, 150, 150)
 NEAR = 0.05  # [m] near clipping plane
+MIN_LENS_HEIGHT = 0.1  # [m]
 
 
 def default_camera_info(width: int = 640, height: int = 480, hfov_deg: float = 90.0
@@ -213,8 +214,10 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
 
     ``extra_boxes``: moving objects (e.g. the UGV) as (box, colour). ``noise``: std of additive
     Gaussian pixel noise [grey levels] drawn from ``rng``; ``blur``: Gaussian blur sigma [px].
+    A lens never sits lower than ``MIN_LENS_HEIGHT`` (a landed UAV's camera is above its feet).
     """
     r_wc, t_wc = camera_pose(pose, info)
+    t_wc[2] = max(t_wc[2], MIN_LENS_HEIGHT)
     k = intrinsics(info)
     r_cw = r_wc.T
     ext = np.column_stack([r_cw[:, 0], r_cw[:, 1], -r_cw @ t_wc])

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from multibot.robots.interface import CameraImage, CameraInfo, FlightMode, Pose, RobotTeam
-from multibot.sim.camera import default_camera_info, front_camera_info, render
+from multibot.sim.camera import add_noise, default_camera_info, front_camera_info, project, render
 from multibot.sim.drivers import SimClock, SimUav, SimUgv
 from multibot.sim.lidar import Lidar, LidarParams
 from multibot.sim.quadrotor import QuadParams, Quadrotor
@@ -137,6 +137,7 @@ class Simulator:
         self.timing: dict[str, tuple[float, int]] = {
             k: (0.0, 0) for k in ("physics", "lidar", "camera", "front")}
         self._cache: dict[str, tuple[int, Any]] = {}
+        self._clean: dict[str, tuple[Any, np.ndarray]] = {}
         self._was_airborne = False
         self._battery_warned = False
         self._sample(0)
@@ -322,16 +323,55 @@ class Simulator:
         else:
             cfg = self.config
             if name == "camera":
-                pose, info, extra = uav_true, cfg.camera_info, [self._ugv_box(ugv_true)]
+                pose, info = uav_true, cfg.camera_info
             else:
-                pose, info, extra = ugv_true, cfg.front_info, []
-            img = render(self.world, pose, info, extra_boxes=extra, noise=cfg.camera_noise,
-                         blur=cfg.camera_blur, rng=rng)
+                pose, info = ugv_true, cfg.front_info
+            img = self._clean_frame(name, pose, info, ugv_true if name == "camera" else None)
+            if cfg.camera_noise > 0:
+                img = add_noise(img, cfg.camera_noise, rng)
+            else:
+                img = img.copy()
             img.setflags(write=False)
             out = CameraImage(stamp, img, info, est)
         self._cache[name] = (tick, out)
         self._account(name, time.perf_counter() - t0)
         return out
+
+    def _clean_frame(self, name: str, pose: Pose, info: CameraInfo,
+                     ugv: Pose | None) -> np.ndarray:
+        """The noise-free frame of camera ``name``, rendered from the pose quantised to 1 mm
+        and 0.1 mrad (0.03 px at 640 px), so the frame is a pure function of that key and is
+        reused, not re-rendered, while nothing in view moves (a landed or hovering UAV, a
+        parked UGV). The UGV enters the key only while it can be in view."""
+        q = Pose(*(round(v, 3) for v in (pose.x, pose.y, pose.z)),
+                 *(round(v, 4) for v in (pose.roll, pose.pitch, pose.yaw)))
+        extra = []
+        if ugv is not None:
+            ugv = Pose(*(round(v, 3) for v in (ugv.x, ugv.y, ugv.z)), 0.0, 0.0, round(ugv.yaw, 4))
+            box = self._ugv_box(ugv)
+            if self._in_view(box[0], q, info):
+                extra = [box]
+            else:
+                ugv = None
+        key = (q, ugv)
+        cached = self._clean.get(name)
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        img = render(self.world, q, info, extra_boxes=extra, blur=self.config.camera_blur)
+        self._clean[name] = (key, img)
+        return img
+
+    @staticmethod
+    def _in_view(box: Box, pose: Pose, info: CameraInfo) -> bool:
+        """Whether any part of ``box`` can project into the image (conservative)."""
+        base = box.corners()
+        pts = np.vstack([np.column_stack([base, np.zeros(4)]),
+                         np.column_stack([base, np.full(4, box.height)])])
+        uv, z = project(pts, pose, info)
+        if (z <= 0.05).any():
+            return True
+        return not ((uv[:, 0] < -2).all() or (uv[:, 0] > info.width + 2).all() or
+                    (uv[:, 1] < -2).all() or (uv[:, 1] > info.height + 2).all())
 
     def _ugv_box(self, pose: Pose) -> tuple[Box, tuple[int, int, int]]:
         length, width, height = UGV_BODY

@@ -147,3 +147,30 @@ def test_bad_realtime_factor_and_seed_are_refused():
         Simulator.from_seed(1, realtime_factor=0.0)
     with pytest.raises(ValueError):
         Simulator(Simulator.from_seed(1).world, seed=-3)
+
+
+def test_downward_camera_sees_the_ugv_drive_under_a_hovering_uav():
+    from multibot.sim.world import RobotStart, WorldSpec
+
+    world = WorldSpec(20.0, (), (), (RobotStart("uav", 3.0, 0.0), RobotStart("ugv", -6.0, 0.0)))
+    sim = Simulator(world, seed=1)
+    team = sim.team()
+    team.uav.arm()
+    team.uav.takeoff(4.0)
+    team.clock.sleep(8.0)
+
+    def green(frame):
+        b, g, r = (frame.image[..., i].astype(int) for i in range(3))
+        return int(((g > b + 60) & (g > r + 60)).sum())
+
+    before = team.uav.camera()
+    team.clock.sleep(0.5)
+    again = team.uav.camera()
+    assert again.stamp > before.stamp and green(before) == green(again) == 0
+    assert not np.array_equal(before.image, again.image)  # fresh noise on every frame
+    team.ugv.cmd_vel(1.5, 0.0)
+    team.clock.sleep(6.0)  # 9 m at 1.5 m/s, after the ramp: close to x = 3
+    team.ugv.stop()
+    team.clock.sleep(1.0)
+    assert abs(sim.truth()["ugv"].x - 3.0) < 1.0
+    assert green(team.uav.camera()) > 500  # the UGV's top, seen from 4 m
