@@ -49,6 +49,7 @@ class Runtime:
         self._detector: Any = None
         self._detector_tried = False
         self._camera_cache: tuple[float, bytes] | None = None
+        self._camera_seen = False
         self._detections: tuple[float, list[dict[str, Any]]] = (0.0, [])
         self._last_detect = 0.0
         self._grid: tuple[float, int, int, dict[str, Any], bytes] | None = None
@@ -152,7 +153,10 @@ class Runtime:
             return self._grid
 
     def has_camera(self) -> bool:
-        return self.team.uav.camera() is not None
+        """Whether the UAV's camera has produced a frame (asked once: frames cost a render)."""
+        if not self._camera_seen:
+            self._camera_seen = self.team.uav.camera() is not None
+        return self._camera_seen
 
     def detections(self) -> list[dict[str, Any]]:
         stamp, found = self._detections

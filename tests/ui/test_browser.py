@@ -87,6 +87,7 @@ def test_command_moves_the_robots_and_stop_halts_them(dashboard, browser_page):
     assert math.dist(uav, (3.0, 3.0)) < 0.7 and math.dist(uav, uav0) > 3.0
     assert page.evaluate("window.multibot.trails.uav.length") > 5  # drawn on the map
     assert page.evaluate("document.getElementById('map').toDataURL()") != map_before
+    page.wait_for_selector("#camera.live", timeout=10_000)  # the UAV camera view streams
     page.screenshot(path=str(ARTIFACTS / "dashboard-mission.png"), full_page=True)
 
     ugv0 = _pose(page, "ugv")

@@ -225,7 +225,7 @@ setInterval(() => {
   img.onload = () => { cam.src = img.src; cam.classList.add("live"); camBusy = false; };
   img.onerror = () => { camBusy = false; };
   img.src = withToken(`/api/camera.jpg?ts=${Date.now()}`);
-}, 250);
+}, 300);
 
 // ------------------------------------------------------------------ commands and STOP
 $("command-form").addEventListener("submit", async (ev) => {
