@@ -10,6 +10,7 @@ detections drawn on it (JPEG), and the UGV's occupancy grid as it grows (PNG, no
 
 from __future__ import annotations
 
+import hashlib
 import threading
 import time
 from collections.abc import Callable
@@ -28,6 +29,8 @@ from multibot.sim.world import WorldSpec, generate_world
 DETECT_PERIOD = 0.5  # [s] at most this often the camera view runs the digit detector
 GRID_PERIOD = 1.0  # [s] at most this often the occupancy grid picture is redrawn
 JPEG_QUALITY = 80
+OCCUPIED, FREE = 0.645, 0.401  # probability above / below: drawn occupied / free (the
+# robot layer's log-odds thresholds 0.6 and -0.4)
 
 EventSink = Callable[[str, str, str | None, str | None, dict[str, Any]], None]
 
@@ -52,7 +55,7 @@ class Runtime:
         self._camera_seen = False
         self._detections: tuple[float, list[dict[str, Any]]] = (0.0, [])
         self._last_detect = 0.0
-        self._grid: tuple[float, int, int, dict[str, Any], bytes] | None = None
+        self._grid: tuple[float, int, bytes, dict[str, Any], bytes] | None = None
         self._view_lock = threading.Lock()
 
     # ------------------------------------------------------------------ life cycle
@@ -112,9 +115,6 @@ class Runtime:
         """The UGV's latest planned path [m] (Theta*-APF), as its last ``path`` event gave it."""
         return self._path
 
-    def _grid_source(self) -> Any:
-        return self.dispatcher.layer.ugv.slam.grid
-
     def grid_meta(self) -> dict[str, Any] | None:
         entry = self._render_grid()
         return None if entry is None else {"version": entry[1], **entry[3]}
@@ -123,33 +123,33 @@ class Runtime:
         entry = self._render_grid()
         return None if entry is None else entry[4]
 
-    def _render_grid(self) -> tuple[float, int, int, dict[str, Any], bytes] | None:
-        """The occupancy grid as an RGBA picture, north up; redrawn at most every GRID_PERIOD
-        and only when the grid changed (its ``version``)."""
+    def _render_grid(self) -> tuple[float, int, bytes, dict[str, Any], bytes] | None:
+        """The UGV's occupancy grid (the dispatcher's view) as an RGBA picture, north up;
+        redrawn at most every GRID_PERIOD, and only when it changed."""
         with self._view_lock:
             now = time.monotonic()
             if self._grid is not None and now - self._grid[0] < GRID_PERIOD:
                 return self._grid
-            grid = self._grid_source()
-            if self._grid is not None and grid.version == self._grid[2]:
+            prob, (x0, y0), res = self.dispatcher.occupancy()
+            prob = np.asarray(prob, np.float32)
+            occupied, free = prob > OCCUPIED, prob < FREE
+            digest = hashlib.blake2b(np.packbits(occupied).tobytes()
+                                     + np.packbits(free).tobytes(), digest_size=8).digest()
+            if self._grid is not None and digest == self._grid[2]:
                 self._grid = (now, *self._grid[1:])
                 return self._grid
-            if grid.version == 0:  # nothing mapped yet
+            if not occupied.any() and not free.any():  # nothing mapped yet
                 return None
-            version = grid.version
-            prob = np.asarray(grid.probability(), np.float32)
-            known = np.asarray(grid.known(), bool)
             img = np.zeros((*prob.shape, 4), np.uint8)  # BGRA, transparent where unknown
-            img[known & (prob < 0.5)] = (70, 60, 50, 90)  # free
-            img[known & (prob >= 0.5)] = (60, 80, 230, 230)  # occupied
+            img[free] = (70, 60, 50, 90)
+            img[occupied] = (60, 80, 230, 230)
             ok, png = cv2.imencode(".png", np.ascontiguousarray(np.flipud(img)))
             if not ok:
                 return self._grid
-            g = grid.geometry
-            meta = {"extent": [g.x0, g.x0 + g.nx * g.resolution, g.y0,
-                               g.y0 + g.ny * g.resolution], "resolution": g.resolution}
+            ny, nx = prob.shape
+            meta = {"extent": [x0, x0 + nx * res, y0, y0 + ny * res], "resolution": res}
             shown = 1 if self._grid is None else self._grid[1] + 1
-            self._grid = (now, shown, version, meta, png.tobytes())
+            self._grid = (now, shown, digest, meta, png.tobytes())
             return self._grid
 
     def has_camera(self) -> bool:
