@@ -121,3 +121,47 @@ def test_multibot_console_from_a_pipe_prints_where_the_dashboard_is(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert f"Dashboard: http://127.0.0.1:{port}/" in proc.stdout
     assert "Console commands:" in proc.stdout and "mode=multibotgpt" in proc.stdout
+
+
+def test_console_and_dashboard_share_one_session(tmp_path):
+    """`multibot console` serves the dashboard too: a command sent from the web shows up, and
+    runs, in the console."""
+    import queue
+    import threading
+
+    import httpx
+
+    port = _free_port()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "multibot.cli", "console", "--backend", "similarity", "--speed",
+         "8", "--port", str(port), "--results", str(tmp_path / "t.jsonl")],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        env={**os.environ, "OMP_WAIT_POLICY": "PASSIVE"})
+    lines: queue.Queue[str] = queue.Queue()
+    threading.Thread(target=lambda: [lines.put(x) for x in proc.stdout], daemon=True).start()
+
+    def wait_for(text, timeout=90.0):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            try:
+                line = lines.get(timeout=0.5)
+            except queue.Empty:
+                continue
+            if text in line:
+                return line
+        raise AssertionError(f"the console never printed {text!r}")
+
+    try:
+        url = wait_for("Dashboard: ").split("Dashboard: ", 1)[1].strip()
+        answer = httpx.post(url + "api/command", json={"text": "drone take off"}, timeout=10)
+        assert answer.status_code == 202
+        wait_for("you: drone take off")
+        wait_for("Plan: 1. uav.takeoff()")
+        wait_for("Mission complete")
+        proc.stdin.write("quit\n")
+        proc.stdin.flush()
+        assert proc.wait(timeout=30) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
