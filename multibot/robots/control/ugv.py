@@ -106,6 +106,17 @@ class UgvNavigator:
             return f"({goal[0]:.2f}, {goal[1]:.2f}) is inside an obstacle"
         return None
 
+    def behind_surface(self, a: Point, b: Point) -> bool:
+        """Whether a mapped surface lies between points ``a`` and ``b`` (e.g. the goal is inside
+        the box whose face the robot stopped at)."""
+        grid = self.slam.grid
+        geo = grid.geometry
+        ca, cb = geo.to_cell(*a), geo.to_cell(*b)
+        if not (geo.inside(*ca) and geo.inside(*cb)):
+            return True
+        occ = grid.occupied().ravel().tolist()
+        return not line_of_sight(occ, geo.nx, ca, cb)
+
     def start(self, goal: Point) -> PlanResult:
         """Plan from the current pose estimate to ``goal``; the path is kept for following."""
         self.goal = goal

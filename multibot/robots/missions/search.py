@@ -43,6 +43,7 @@ class SearchConfig:
     confirm_radius: float = 0.5  # [m] the refining looks start this close above the digit
     confirm_frames: int = 1
     clear_height: float = 1.8  # [m] above the highest box: horizontal flight may begin
+    corner_radius: float = 1.0  # [m] head for the next waypoint this close to the current one
     timeout: float = 180.0  # [s]
 
 
@@ -200,8 +201,10 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
         layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
                   altitude=round(alt, 2), waypoints=[list(w) for w in route])
         seen = None
-        for wx, wy in route:
-            seen = _fly(layer, searcher, number, wx, wy, alt, deadline)
+        for i, (wx, wy) in enumerate(route):  # corners are cut: no stop at inner waypoints
+            last = i == len(route) - 1
+            seen = _fly(layer, searcher, number, wx, wy, alt, deadline,
+                        within=0.0 if last else cfg.corner_radius)
             if seen is not None:
                 break
         if seen is None and layer.landmarks.get(number) is None:

@@ -51,6 +51,9 @@ class _Drive(TaskHandler):
         err = math.hypot(pose.x - target[0], pose.y - target[1])
         if err > ARRIVE_TOLERANCE:
             raise TaskFailed(f"stopped {err:.2f} m from {label}")
+        if target != goal and nav.behind_surface(target, goal):
+            raise TaskFailed(f"{label} is inside an obstacle: the UGV stopped at its side, "
+                             f"{math.dist(target, goal):.2f} m away")
         return {"x": round(pose.x, 3), "y": round(pose.y, 3),
                 "offset": round(math.hypot(pose.x - goal[0], pose.y - goal[1]), 3)}
 
