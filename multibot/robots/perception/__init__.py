@@ -1,0 +1,10 @@
+"""Perception: the UAV's digit-landmark detector and downward-camera geometry.
+
+``DigitDetector().detect(image)`` finds digit stickers in a camera frame (onnxruntime, the
+committed model ``multibot/data/digits.onnx``); ``pixel_to_floor`` places a pixel on the floor.
+"""
+
+from multibot.robots.perception.detector import Detection, DigitDetector
+from multibot.robots.perception.geometry import pixel_to_floor
+
+__all__ = ["Detection", "DigitDetector", "pixel_to_floor"]

@@ -1,0 +1,101 @@
+"""Pinhole camera geometry for a downward camera: floor points to pixels and back.
+
+The standard pinhole model (Hartley & Zisserman, *Multiple View Geometry*, 2nd ed., §6.1): a
+pixel (u, v) is the ray ``R_wc K^-1 [u, v, 1]^T`` from the camera centre; intersecting it with
+the floor plane z = 0 (or any height) gives the floor point (§8.1, back-projection).
+
+Frames as in multibot/robots/interface.py: arena frame x east, y north, z up; body frame x
+forward, y left, z up; camera frame x right, y down, z along the optical axis (OpenCV).
+``CameraInfo.rotation_body`` maps camera-frame vectors into the body frame and ``offset_body`` is
+the camera centre in the body frame [m]. The body's attitude is Z-Y-X Euler angles:
+``R_wb = Rz(yaw) Ry(pitch) Rx(roll)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from multibot.robots.interface import CameraInfo, Pose
+
+
+def body_rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """Body-to-arena rotation ``Rz(yaw) Ry(pitch) Rx(roll)`` for angles [rad]."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
+    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
+    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def intrinsics(info: CameraInfo) -> np.ndarray:
+    """The 3x3 camera matrix K [px]."""
+    return np.array([[info.fx, 0.0, info.cx], [0.0, info.fy, info.cy], [0.0, 0.0, 1.0]])
+
+
+def camera_pose(info: CameraInfo, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+    """Camera-to-arena rotation ``R_wc`` (3x3) and camera centre in the arena [m]."""
+    r_wb = body_rotation(pose.roll, pose.pitch, pose.yaw)
+    r_bc = np.asarray(info.rotation_body, float).reshape(3, 3)
+    centre = np.array([pose.x, pose.y, pose.z]) + r_wb @ np.asarray(info.offset_body, float)
+    return r_wb @ r_bc, centre
+
+
+def pixel_rays(u: np.ndarray | float, v: np.ndarray | float, info: CameraInfo,
+               pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+    """Arena-frame directions (n, 3) of the rays through pixels (u, v), and the camera centre."""
+    r_wc, centre = camera_pose(info, pose)
+    uv = np.stack(np.broadcast_arrays(np.asarray(u, float), np.asarray(v, float)), -1)
+    uv = uv.reshape(-1, 2)
+    rays_c = np.column_stack([(uv[:, 0] - info.cx) / info.fx, (uv[:, 1] - info.cy) / info.fy,
+                              np.ones(len(uv))])
+    return rays_c @ r_wc.T, centre
+
+
+def pixels_to_plane(u: np.ndarray | float, v: np.ndarray | float, info: CameraInfo, pose: Pose,
+                    height: float = 0.0) -> np.ndarray:
+    """Points (n, 2) [m] where the rays through pixels (u, v) meet the plane z = ``height``.
+
+    Rays that do not point down at the plane give NaN.
+    """
+    rays, centre = pixel_rays(u, v, info, pose)
+    dz = rays[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(dz < -1e-9, (height - centre[2]) / dz, np.nan)
+    t = np.where(t > 0, t, np.nan)
+    return centre[:2] + t[:, None] * rays[:, :2]
+
+
+def pixel_to_floor(u: float, v: float, info: CameraInfo, pose: Pose) -> tuple[float, float]:
+    """The floor point (x, y) [m] seen at pixel (u, v) by a camera on a body at ``pose``.
+
+    Raises ValueError when the pixel's ray does not reach the floor (camera above the horizon).
+    """
+    x, y = pixels_to_plane(u, v, info, pose)[0]
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise ValueError(f"pixel ({u:.1f}, {v:.1f}) does not look at the floor")
+    return float(x), float(y)
+
+
+def project_points(points: np.ndarray, info: CameraInfo, pose: Pose) -> tuple[np.ndarray,
+                                                                              np.ndarray]:
+    """Pixels (n, 2) of arena points (n, 3) [m] and their depth along the optical axis [m]."""
+    r_wc, centre = camera_pose(info, pose)
+    pc = (np.asarray(points, float).reshape(-1, 3) - centre) @ r_wc
+    depth = pc[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = info.fx * pc[:, 0] / depth + info.cx
+        v = info.fy * pc[:, 1] / depth + info.cy
+    return np.column_stack([u, v]), depth
+
+
+def plane_homography(info: CameraInfo, pose: Pose, height: float = 0.0) -> np.ndarray:
+    """3x3 homography from arena (x, y) on the plane z = ``height`` [m] to pixels."""
+    r_wc, centre = camera_pose(info, pose)
+    r_cw = r_wc.T
+    t = -r_cw @ centre
+    h = intrinsics(info) @ np.column_stack([r_cw[:, 0], r_cw[:, 1], r_cw[:, 2] * height + t])
+    return h / h[2, 2]
