@@ -205,9 +205,13 @@ class Quadrotor:
         self.att[0] = roll + dt * (w[0] + sr * tp * w[1] + cr * tp * w[2])
         self.att[1] = pitch + dt * (cr * w[1] - sr * w[2])
         self.att[2] = _wrap(yaw + dt * (sr * w[1] + cr * w[2]) / cp)
-        for i in range(3):
-            v[i] += acc[i] * dt
-            self.pos[i] += v[i] * dt
+        pos = self.pos
+        v[0] += acc[0] * dt
+        v[1] += acc[1] * dt
+        v[2] += acc[2] * dt
+        pos[0] += v[0] * dt
+        pos[1] += v[1] * dt
+        pos[2] += v[2] * dt
         self.acc = acc
         self.energy += self.thrust * dt
         if self.pos[2] <= 0.0:  # ground contact: no penetration, friction stops sliding
@@ -220,7 +224,8 @@ class Quadrotor:
                 self.att[1] *= 0.5
                 w[0] = w[1] = w[2] = 0.0
                 v[0] = v[1] = 0.0
-        self._update_mode()
+        if self.mode is not FlightMode.FLYING:
+            self._update_mode()
 
     def _update_mode(self) -> None:
         z = self.pos[2]
