@@ -252,21 +252,33 @@ def render_downward(world: WorldSpec, pose: Pose, info: CameraInfo | None = None
                   noise=noise, blur=blur, rng=rng)
 
 
-_NOISE_BANK: dict[tuple[int, int, float], list[tuple[np.ndarray, np.ndarray]]] = {}
+NOISE_FIELDS = 4  # noise fields per (shape, sigma) ...
+NOISE_SHIFT = 32  # ... each read at one of 32 x 32 offsets: 4096 distinct patterns
+
+
+@lru_cache(maxsize=8)
+def _noise_bank(shape: tuple[int, ...], sigma: float) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+    gen = np.random.default_rng(12345)
+    big = (shape[0] + NOISE_SHIFT, shape[1] + NOISE_SHIFT, *shape[2:])
+    bank = []
+    for _ in range(NOISE_FIELDS):
+        field = np.round(gen.normal(0.0, sigma, big))
+        bank.append((np.clip(field, 0, 255).astype(np.uint8),
+                     np.clip(-field, 0, 255).astype(np.uint8)))
+    return tuple(bank)
 
 
 def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
-    """Additive Gaussian noise, saturating; frames draw from a bank of 8 noise fields so that a
-    frame costs two saturating adds, not a fresh Gaussian field per pixel."""
-    key = (img.shape[0], img.shape[1], float(sigma))
-    bank = _NOISE_BANK.get(key)
-    if bank is None:
-        gen = np.random.default_rng(12345)
-        bank = []
-        for _ in range(8):
-            field = gen.normal(0.0, sigma, img.shape)
-            bank.append((np.clip(field, 0, 255).astype(np.uint8),
-                         np.clip(-field, 0, 255).astype(np.uint8)))
-        _NOISE_BANK[key] = bank
-    pos, neg = bank[int(rng.integers(len(bank)))]
-    return cv2.subtract(cv2.add(img, pos), neg)
+    """Additive Gaussian noise of std ``sigma`` (rounded to 0.5 grey levels), saturating.
+
+    A frame's noise is a window of one of a few pre-drawn fields at a random offset chosen by
+    ``rng``: two saturating adds per frame instead of a fresh Gaussian per pixel (~10x cheaper).
+    """
+    sigma = round(2.0 * float(sigma)) / 2.0
+    if sigma <= 0:
+        return img.copy()
+    bank = _noise_bank(img.shape, sigma)
+    k, dy, dx = (int(v) for v in rng.integers(0, (NOISE_FIELDS, NOISE_SHIFT, NOISE_SHIFT)))
+    h, w = img.shape[:2]
+    pos, neg = bank[k]
+    return cv2.subtract(cv2.add(img, pos[dy:dy + h, dx:dx + w]), neg[dy:dy + h, dx:dx + w])
