@@ -57,7 +57,7 @@ def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None 
     from multibot.sim.simulator import Simulator
     from multibot.sim.world import generate_world
 
-    wall = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     sim = Simulator(generate_world(seed), seed=seed, realtime_factor=realtime_factor)
     landmarks = LandmarkLibrary()
     dispatcher = Dispatcher(sim.team(), default_library(), landmarks, on_event=on_event)
@@ -82,6 +82,7 @@ def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None 
     truth = sim.truth()
     final = {name: {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
                     "yaw": round(p.yaw, 4)} for name, p in truth.items()}
+    extra["cpu_seconds"] = time.process_time() - cpu
     return Outcome(plan, ok, reason, out, sim.time - t0, time.perf_counter() - wall, final,
                    sim.ugv.collisions, landmarks.to_dict(), extra)
 
@@ -289,7 +290,7 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
                 flag = "ok  " if out.success else "FAIL"
                 progress.write(f"{sc.name:40s} seed {seed:4d} {flag} {out.sim_seconds:6.1f} s "
                                f"(oracle {oracle:5.1f}) wall {out.wall_seconds:5.2f} s "
-                               f"{out.reason}\n")
+                               f"cpu {out.extra['cpu_seconds']:5.2f} s {out.reason}\n")
                 progress.flush()
         report["scenarios"][sc.name] = _aggregate(rows)
     return report
@@ -311,6 +312,8 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "collisions": int(sum(r["collisions"] for r in rows)),
         "wall_seconds_mean": _mean([r["wall_seconds"] for r in rows]),
         "wall_seconds_max": round(max(r["wall_seconds"] for r in rows), 3) if rows else None,
+        "cpu_seconds_mean": _mean([r["cpu_seconds"] for r in rows]),
+        "cpu_seconds_max": round(max(r["cpu_seconds"] for r in rows), 3) if rows else None,
     }
     for key in ("landmark_error", "map_precision", "map_agreement", "map_iou", "pose_error",
                 "yaw_error"):
@@ -326,7 +329,8 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
 def format_report(report: dict[str, Any]) -> str:
     lines = [f"bench missions: {report['seeds']} seeds per scenario",
              f"{'scenario':40s} {'success':>8s} {'time':>7s} {'oracle':>7s} {'ratio':>6s} "
-             f"{'lm err':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s}"]
+             f"{'lm err':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s} {'cpu':>6s} "
+             f"{'cpumax':>6s}"]
     for name, a in report["scenarios"].items():
         def f(v: Any, spec: str = ".2f") -> str:
             return "-" if v is None else format(v, spec)
@@ -334,7 +338,8 @@ def format_report(report: dict[str, Any]) -> str:
                      f"{f(a['oracle_seconds_mean'], '.1f'):>7s} "
                      f"{f(a['time_over_oracle_mean']):>6s} "
                      f"{f(a.get('landmark_error_mean'), '.3f'):>7s} {a['collisions']:5d} "
-                     f"{f(a['wall_seconds_mean']):>6s} {f(a['wall_seconds_max']):>7s}")
+                     f"{f(a['wall_seconds_mean']):>6s} {f(a['wall_seconds_max']):>7s} "
+                     f"{f(a['cpu_seconds_mean']):>6s} {f(a['cpu_seconds_max']):>6s}")
         for fail in a["failures"]:
             lines.append(f"    seed {fail['seed']}: {fail['reason']}")
     return "\n".join(lines)

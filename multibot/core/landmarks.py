@@ -76,6 +76,11 @@ class LandmarkLibrary:
         with self._lock:
             return [self._items[k] for k in sorted(self._items)]
 
+    def remove(self, number: int) -> Landmark | None:
+        """Forget ``number`` (a sighting that a second look did not confirm)."""
+        with self._lock:
+            return self._items.pop(int(number), None)
+
     def clear(self) -> None:
         with self._lock:
             self._items.clear()

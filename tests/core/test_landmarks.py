@@ -48,3 +48,10 @@ def test_concurrent_sightings_are_all_counted():
     for t in threads:
         t.join()
     assert lib.get(5).sightings == 2000
+
+
+def test_remove_forgets_a_landmark():
+    lib = LandmarkLibrary()
+    lib.add(3, 1.0, 1.0, "uav")
+    assert lib.remove(3).number == 3
+    assert lib.get(3) is None and lib.remove(3) is None

@@ -106,3 +106,30 @@ def test_coverage_pattern_sees_the_whole_arena():
         for gy in range(-9, 10):
             assert any(abs(gx - x) <= (ext[0] - inset) / 2 + 1e-6
                        and abs(gy - y) <= (ext[1] - inset) / 2 + 1e-6 for x, y in route)
+
+
+def test_a_sighting_not_confirmed_on_a_second_look_is_dropped(fake, library):
+    from multibot.core.dispatch import Dispatcher
+    from multibot.core.landmarks import LandmarkLibrary
+    from tests.robots.fakes import FakeDetection, fake_pixel_to_floor
+
+    real = fake.detector()
+
+    class Spurious:
+        calls = 0
+
+        def detect(self, image):
+            self.calls += 1
+            out = real.detect(image)
+            if self.calls == 3:  # a false "6" in the middle of one frame
+                out.append(FakeDetection(6, 0.99, 320.0, 240.0, 40.0))
+            return out
+
+    d = Dispatcher(fake.team(), library, LandmarkLibrary(), detector=Spurious(),
+                   pixel_to_floor=fake_pixel_to_floor)
+    try:
+        [r] = d.execute(Plan((Task("uav", "searchNum", {"number": 6}),)))
+    finally:
+        d.close()
+    assert r.success, r.reason
+    assert math.dist((r.data["x"], r.data["y"]), MARKS[6]) < 0.3

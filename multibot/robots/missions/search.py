@@ -41,7 +41,8 @@ class SearchConfig:
     edge_px: float = 6.0  # [px] detections whose box touches the border are partial: skipped
     confirm_altitude: float = 4.0  # [m] altitude over a digit the library already knows
     confirm_radius: float = 0.5  # [m] the refining looks start this close above the digit
-    confirm_frames: int = 1
+    confirm_looks: int = 3  # looks over a sighting before it counts as false
+    max_false_sightings: int = 3
     clear_height: float = 1.8  # [m] above the highest box: horizontal flight may begin
     corner_radius: float = 1.0  # [m] head for the next waypoint this close to the current one
     timeout: float = 180.0  # [s]
@@ -106,6 +107,11 @@ class Searcher:
         self._pending: list[tuple[CameraImage, Any]] = []
         self.frames = 0  # frames sent to detection
 
+    @property
+    def pending(self) -> bool:
+        """Frames sent whose detections have not been read yet."""
+        return bool(self._pending)
+
     def poll(self, wanted: int | None) -> tuple[float, float] | None:
         """Send a frame if one is due, collect finished detections; the wanted digit's floor
         position if it was seen in this step."""
@@ -146,7 +152,9 @@ class Searcher:
                 continue
             if not (math.isfinite(x) and math.isfinite(y)):
                 continue
-            weight = float(det.confidence) / max(frame.pose.z, 1.0) ** 2
+            # near-nadir, low looks count more (less tilt and pixel error on the floor)
+            off = math.hypot(det.u - info.cx, det.v - info.cy) / (0.25 * info.width)
+            weight = float(det.confidence) / (max(frame.pose.z, 1.0) ** 2 * (1.0 + off * off))
             mark = self.layer.landmarks.add(int(det.number), x, y, "uav", weight=weight)
             if mark.sightings == 1:
                 self.layer.emit("landmark", f"Saw number {mark.number} at "
@@ -178,6 +186,26 @@ def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: fl
         layer.sleep()
 
 
+def _confirm(layer: RobotLayer, searcher: Searcher, number: int, z: float, deadline: float,
+             cfg: SearchConfig) -> bool:
+    """Fly over the stored fix of ``number`` and look again; whether the digit is there."""
+    mark = layer.landmarks.get(number)
+    assert mark is not None
+    _fly(layer, searcher, None, mark.x, mark.y, z, deadline, within=cfg.confirm_radius)
+    for _ in range(cfg.confirm_looks):
+        before, seen = searcher.frames, None
+        while searcher.frames == before or searcher.pending:
+            with layer.control():
+                layer.uav.step_goto()
+                seen = searcher.poll(number) or seen
+                if layer.now() > deadline:
+                    raise TaskFailed("the search timed out")
+            layer.sleep()
+        if seen is not None:
+            return True
+    return False
+
+
 def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) -> dict[str, Any]:
     """Find ``number``, hover over it, store it; returns its ``x``, ``y`` [m]."""
     cfg = cfg or SearchConfig()
@@ -195,35 +223,40 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
     z_confirm = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
     # take off straight to the altitude the task flies at; head off once clear of the boxes
     layer.ensure_flying(deadline, alt if known is None else z_confirm, cfg.clear_height)
+    z = alt
+    if known is not None:
+        layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",
+                  robot="uav", task="searchNum", number=number)
+        if _confirm(layer, searcher, number, z_confirm, deadline, cfg):
+            z = z_confirm
+        else:
+            layer.say(f"Number {number} is not where it was recorded; searching for it.",
+                      robot="uav", task="searchNum", number=number)
+            layer.landmarks.remove(number)
+            known = None
     if known is None:
         p = layer.uav.odometry().pose
         route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
         layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
                   altitude=round(alt, 2), waypoints=[list(w) for w in route])
-        seen = None
-        for i, (wx, wy) in enumerate(route):  # corners are cut: no stop at inner waypoints
-            last = i == len(route) - 1
+        i, false_sightings = 0, 0
+        while True:
+            if i >= len(route):
+                raise TaskFailed(f"number {number} was not found in the arena")
+            wx, wy = route[i]
+            last = i == len(route) - 1  # corners are cut: no stop at inner waypoints
             seen = _fly(layer, searcher, number, wx, wy, alt, deadline,
                         within=0.0 if last else cfg.corner_radius)
-            if seen is not None:
+            if seen is None:
+                i += 1
+                continue
+            if _confirm(layer, searcher, number, alt, deadline, cfg):
                 break
-        if seen is None and layer.landmarks.get(number) is None:
-            raise TaskFailed(f"number {number} was not found in the arena")
-    else:
-        layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",
-                  robot="uav", task="searchNum", number=number)
-    # fly over it; the looks on the way in (nearer nadir) refine the fix, then settle above it
-    mark = layer.landmarks.get(number)
-    assert mark is not None
-    z = alt if known is None else z_confirm
-    _fly(layer, searcher, None, mark.x, mark.y, z, deadline, within=cfg.confirm_radius)
-    for _ in range(cfg.confirm_frames):
-        before = searcher.frames
-        while searcher.frames == before:
-            with layer.control():
-                layer.uav.step_goto()
-                searcher.poll(None)
-            layer.sleep()
+            false_sightings += 1  # not there on a second look: forget it, fly on
+            layer.landmarks.remove(number)
+            if false_sightings > cfg.max_false_sightings:
+                raise TaskFailed(f"number {number} was seen {false_sightings} times but never "
+                                 "confirmed on a second look")
     mark = layer.landmarks.get(number)
     assert mark is not None
     _fly(layer, None, None, mark.x, mark.y, z, deadline)
