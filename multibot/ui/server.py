@@ -26,6 +26,7 @@ from fastapi import FastAPI, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
+from starlette.concurrency import run_in_threadpool
 
 from multibot.core.errors import RefusalError
 from multibot.ui.auth import COOKIE, TokenGuard, is_loopback, new_token
@@ -174,15 +175,23 @@ def create_app(session: Any, *, token: str | None = None,
         await ws.accept()
         seq = session.events.last_seq
         recent = session.events.since(max(0, seq - 200))
+        failed = False
         try:
             await ws.send_json({"type": "hello", "world": session.world_dict(),
                                 "log": [e.to_dict() for e in recent]})
             while True:
+                try:  # off the event loop: the state takes the simulator's and the map's locks
+                    message = await run_in_threadpool(session.state)
+                except Exception as exc:  # say it once in the log; keep the connection
+                    if not failed:
+                        session.events.append("error", f"live state failed: {exc!r}",
+                                              level="error")
+                    failed = True
+                    message = {}
                 events = session.events.since(seq)
                 if events:
                     seq = events[-1].seq
-                message = session.state()
-                message["type"] = "state"
+                message["type"] = "state" if message else "events"
                 message["events"] = [e.to_dict() for e in events]
                 await ws.send_json(message)
                 await asyncio.sleep(1.0 / rate)

@@ -55,6 +55,7 @@ function connect() {
     const data = JSON.parse(msg.data);
     if (data.type === "hello") { ui.world = data.world; data.log.forEach(addLog); ui.dirty = true; }
     else if (data.type === "state") { (data.events || []).forEach(addLog); onState(data); }
+    else if (data.type === "events") (data.events || []).forEach(addLog);
   };
 }
 function setConn() { const c = $("conn"); c.textContent = ui.connected ? "live" : "offline"; c.className = "pill " + (ui.connected ? "on" : "off"); }
