@@ -73,6 +73,7 @@ class Quadrotor:
         self.yaw_rate_sp: float | None = None
         self.vel_int = [0.0, 0.0, 0.0]
         self.energy = 0.0  # [N s] thrust impulse spent by the motors (battery model)
+        self.wind = [0.0, 0.0, 0.0]  # [m/s] air velocity (drag acts on the airspeed)
         self._outer_count = 0
         self._roll_sp = self._pitch_sp = 0.0
         self._az = G
@@ -168,7 +169,7 @@ class Quadrotor:
     def step(self, dt: float) -> None:
         """Advance ``dt`` [s]: controller, motor lag, rigid-body integration, ground contact."""
         p = self.p
-        if not self.armed and self.on_ground:
+        if not self.armed and self.on_ground:  # resting: wind does not move a landed UAV
             self.vel = [0.0, 0.0, 0.0]
             self.rates = [0.0, 0.0, 0.0]
             self.acc = [0.0, 0.0, 0.0]
@@ -193,8 +194,9 @@ class Quadrotor:
         zx, zy, zz = cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr
         f = self.thrust / p.mass
         c = p.drag / p.mass
-        v = self.vel
-        acc = [f * zx - c * v[0], f * zy - c * v[1], f * zz - G - c * v[2]]
+        v, wind = self.vel, self.wind
+        acc = [f * zx - c * (v[0] - wind[0]), f * zy - c * (v[1] - wind[1]),
+               f * zz - G - c * (v[2] - wind[2])]
         # angular dynamics: J w' = tau - w x J w
         jx, jy, jz = p.inertia
         w = self.rates

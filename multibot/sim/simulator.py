@@ -56,6 +56,9 @@ class SimConfig:
     velocity_noise: float = 0.02  # [m/s]
     imu_gyro_noise: float = 0.005  # [rad/s]
     imu_accel_noise: float = 0.05  # [m/s^2]
+    wind: tuple[float, float] = (0.0, 0.0)  # [m/s] mean wind (east, north)
+    gust: float = 0.0  # [m/s] gust std (first-order Gauss-Markov, ``gust_tau``)
+    gust_tau: float = 3.0  # [s]
     uav_endurance: float = 1200.0  # [s] hover time on a full battery
     ugv_endurance: float = 7200.0  # [s] driving time on a full battery
     eager_sensors: bool = False  # compute every scan and frame at its tick
@@ -118,6 +121,7 @@ class Simulator:
         self.step_count = 0
         seeds = np.random.SeedSequence(self.seed).spawn(len(STREAM) + 1)
         self._rng_est = np.random.default_rng(seeds[STREAM["uav_est"]])
+        self._rng_wind = np.random.default_rng(seeds[len(STREAM)])
         self._tick_rng = {name: TickRng(self.seed, STREAM[name])
                           for name in ("lidar", "camera", "front", "imu")}
         s_uav, s_ugv = world.start("uav"), world.start("ugv")
@@ -131,6 +135,7 @@ class Simulator:
         self._div_lidar = cfg.divisor(cfg.lidar.rate)
         self._div_tick = math.gcd(self._div_est, self._div_cam, self._div_front, self._div_lidar)
         self._est_bias = [0.0, 0.0, 0.0, 0.0]  # x, y, z, yaw
+        self._gust = (0.0, 0.0)  # [m/s]
         self._est: tuple[float, Pose, tuple[float, float, float]] | None = None
         self._ticks: dict[str, tuple[int, Any]] = {}
         # [s] spent and count, per part: physics steps and each sensor produced (benchmarks)
@@ -291,6 +296,14 @@ class Simulator:
         vn = cfg.velocity_noise
         vel = tuple(q.vel[i] + vn * float(e[4 + i]) for i in range(3))
         self._est = (self.time, pose, vel)  # type: ignore[assignment]
+        # wind: mean + gusts (first-order Gauss-Markov, as the Dryden model's low-pass)
+        if cfg.gust > 0:
+            g = math.exp(-self._div_est * cfg.dt / cfg.gust_tau)
+            gk = math.sqrt(1 - g * g) * cfg.gust
+            n = self._rng_wind.standard_normal(2)
+            gx, gy = self._gust
+            self._gust = (g * gx + gk * float(n[0]), g * gy + gk * float(n[1]))
+        q.wind[0], q.wind[1] = cfg.wind[0] + self._gust[0], cfg.wind[1] + self._gust[1]
 
     def _sample(self, s: int) -> None:
         """Store the poses a sensor due at step ``s`` sees; compute it at once if eager."""

@@ -104,3 +104,29 @@ def test_estimate_and_imu_are_close_to_truth(sim):
     imu = team.uav.imu()
     assert imu.linear_acceleration[2] == pytest.approx(9.81, abs=0.3)  # hovering: 1 g up
     assert max(abs(w) for w in imu.angular_velocity) < 0.05
+
+
+def test_holds_its_setpoint_in_wind_and_gusts():
+    from multibot.sim.simulator import SimConfig
+
+    sim = Simulator(WORLD, seed=3, config=SimConfig(wind=(3.0, -1.0), gust=0.5))
+    team = sim.team()
+    team.uav.arm()
+    team.uav.takeoff(4.0)
+    team.clock.sleep(15.0)
+    errors = []
+    for _ in range(100):  # 5 s
+        team.clock.sleep(0.05)
+        p = sim.truth()["uav"]
+        errors.append(math.dist((p.x, p.y, p.z), (0.0, 0.0, 4.0)))
+    assert max(errors) < 0.15  # gusts push it a few cm; the velocity integrator holds it
+    assert abs(sim.quad.att[1]) > 0.005 or abs(sim.quad.att[0]) > 0.005  # leaning into it
+
+
+def test_a_landed_uav_is_not_blown_away():
+    from multibot.sim.simulator import SimConfig
+
+    sim = Simulator(WORLD, seed=3, config=SimConfig(wind=(8.0, 0.0)))
+    sim.team().clock.sleep(5.0)
+    pose = sim.truth()["uav"]
+    assert (pose.x, pose.y, pose.z) == (0.0, 0.0, 0.0)
