@@ -1,0 +1,181 @@
+"""``multibot bench nlu``: task-code accuracy and latency of language backends on command sets.
+
+Each command goes through the full ``Planner`` (rule text, backend, preprocessing, task split,
+validation), with the conversation memory cleared before every command. A command is correct
+when the plan's tasks equal the expected ones exactly: same order, robots, task names and
+parameters (numbers within 1e-6); a must-refuse command (no expected tasks) is correct when the
+plan has no tasks. Reported per backend and set: accuracy, accuracy per category, refusals,
+median / p95 latency per command [ms] after the backend is loaded, and the load time [s].
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import platform
+import time
+from collections.abc import Callable
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+SETS = ("dev", "heldout")
+TOLERANCE = 1e-6
+CATEGORIES = ("takeoff", "goToPoint", "searchNum", "goPosition", "goToUavLoc", "goToNum",
+              "multi", "refuse")
+
+
+def set_path(name: str) -> Path:
+    return Path(str(resources.files("multibot") / "data" / "nlu" / f"{name}.jsonl"))
+
+
+def load_set(name_or_path: str) -> list[dict]:
+    """Records ``{"command", "tasks", "category"}`` of a named set or a .jsonl file."""
+    path = Path(name_or_path) if name_or_path.endswith(".jsonl") else set_path(name_or_path)
+    with path.open(encoding="utf-8") as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def _same_value(a: Any, b: Any) -> bool:
+    try:
+        return math.isclose(float(a), float(b), rel_tol=0.0, abs_tol=TOLERANCE)
+    except (TypeError, ValueError):
+        return a == b
+
+
+def tasks_match(expected: list[dict], got: list[dict]) -> bool:
+    """Exact task-code match: order, robots, tasks, parameter names and values (1e-6)."""
+    if len(expected) != len(got):
+        return False
+    for e, g in zip(expected, got, strict=True):
+        if e["robot"] != g["robot"] or e["task"] != g["task"]:
+            return False
+        ep, gp = e.get("params") or {}, g.get("params") or {}
+        if set(ep) != set(gp) or not all(_same_value(ep[k], gp[k]) for k in ep):
+            return False
+    return True
+
+
+def _percentile(values: list[float], q: float) -> float:
+    return float(np.percentile(values, q)) if values else float("nan")
+
+
+def score(records: list[dict], plans: list[dict], latencies: list[float]) -> dict:
+    """Figures for one backend on one set; ``plans`` are ``Plan.to_dict()`` outputs."""
+    per_cat: dict[str, dict[str, int]] = {}
+    failures = []
+    correct = refused_ok = must_refuse = 0
+    for rec, plan in zip(records, plans, strict=True):
+        ok = tasks_match(rec["tasks"], plan["tasks"])
+        cat = per_cat.setdefault(rec.get("category", "?"), {"n": 0, "correct": 0})
+        cat["n"] += 1
+        cat["correct"] += int(ok)
+        correct += int(ok)
+        if not rec["tasks"]:
+            must_refuse += 1
+            refused_ok += int(not plan["tasks"])
+        if not ok:
+            failures.append({"command": rec["command"], "expected": rec["tasks"],
+                             "got": plan["tasks"], "error": plan.get("error")})
+    n = len(records)
+    return {
+        "n": n, "correct": correct, "accuracy": correct / n if n else float("nan"),
+        "per_category": {k: {**v, "accuracy": v["correct"] / v["n"]}
+                         for k, v in sorted(per_cat.items())},
+        "must_refuse": must_refuse, "refused": refused_ok,
+        "latency_ms": {"median": _percentile(latencies, 50), "p95": _percentile(latencies, 95),
+                       "mean": float(np.mean(latencies)) if latencies else float("nan")},
+        "failures": failures,
+    }
+
+
+def bench_backend(name: str, sets: dict[str, list[dict]], *,
+                  progress: Callable[[str], None] | None = None) -> dict:
+    """Load backend ``name`` once, then plan every command of every set."""
+    from multibot.core.planner import make_planner
+
+    t0 = time.perf_counter()
+    planner = make_planner(name)
+    load_s = time.perf_counter() - t0
+    out: dict[str, Any] = {"load_s": load_s, "sets": {}}
+    try:
+        for set_name, records in sets.items():
+            plans, lat = [], []
+            for i, rec in enumerate(records):
+                planner.reset()
+                t = time.perf_counter()
+                plan = planner.plan(rec["command"])
+                lat.append((time.perf_counter() - t) * 1000.0)
+                plans.append(plan.to_dict())
+                if progress and (i + 1) % 25 == 0:
+                    progress(f"{name} {set_name}: {i + 1}/{len(records)}")
+            out["sets"][set_name] = score(records, plans, lat)
+    finally:
+        planner.close()
+    return out
+
+
+def run(backends: list[str], set_names: list[str], *, limit: int | None = None,
+        progress: Callable[[str], None] | None = None) -> dict:
+    sets = {s: load_set(s)[:limit] if limit else load_set(s) for s in set_names}
+    result: dict[str, Any] = {
+        "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
+        "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "limit": limit, "backends": {}}
+    for name in backends:
+        try:
+            result["backends"][name] = bench_backend(name, sets, progress=progress)
+        except Exception as exc:  # noqa: BLE001 - a backend that cannot start is reported
+            result["backends"][name] = {"error": f"{type(exc).__name__}: {exc}"}
+    return result
+
+
+def table(result: dict) -> str:
+    """A plain-text table of the figures."""
+    cats = [c for c in CATEGORIES]
+    head = (f"{'backend':<14}{'set':<9}{'n':>5}{'acc%':>7}{'refuse':>8}{'med ms':>8}"
+            f"{'p95 ms':>8}{'load s':>7}  " + " ".join(f"{c[:7]:>7}" for c in cats))
+    lines = [head, "-" * len(head)]
+    for name, res in result["backends"].items():
+        if "error" in res:
+            lines.append(f"{name:<14}error: {res['error']}")
+            continue
+        for set_name, s in res["sets"].items():
+            pc = s["per_category"]
+            cells = " ".join(f"{100 * pc[c]['accuracy']:>7.1f}" if c in pc else f"{'-':>7}"
+                             for c in cats)
+            lines.append(
+                f"{name:<14}{set_name:<9}{s['n']:>5}{100 * s['accuracy']:>7.1f}"
+                f"{s['refused']:>4}/{s['must_refuse']:<3}{s['latency_ms']['median']:>8.1f}"
+                f"{s['latency_ms']['p95']:>8.1f}{res['load_s']:>7.2f}  {cells}")
+    return "\n".join(lines)
+
+
+def plot(result: dict, path: str | Path) -> None:
+    """Grouped bars: accuracy per category for each backend and set (matplotlib, Agg)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [(f"{n} / {s}", d["per_category"], d["accuracy"])
+            for n, r in result["backends"].items() if "sets" in r
+            for s, d in r["sets"].items()]
+    cats = list(CATEGORIES) + ["all"]
+    fig, ax = plt.subplots(figsize=(11, 4.2))
+    width = 0.8 / max(1, len(rows))
+    for i, (label, pc, acc) in enumerate(rows):
+        vals = [100 * pc[c]["accuracy"] if c in pc else 0.0 for c in CATEGORIES] + [100 * acc]
+        ax.bar(np.arange(len(cats)) + i * width - 0.4 + width / 2, vals, width, label=label)
+    ax.set_xticks(np.arange(len(cats)), cats, rotation=20)
+    ax.set_ylabel("exact task-code match [%]")
+    ax.set_ylim(0, 105)
+    ax.axhline(97, color="grey", lw=0.8, ls="--")
+    ax.legend(fontsize=8, ncol=2, loc="lower left")
+    ax.set_title("multibot bench nlu")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,76 @@
+"""The ``tuned`` language backend: the semantic parser of this package behind ``LLMBackend``.
+
+It reads the operator's command from the planner's chat (the last user turn that is not a
+repair turn), parses it (``multibot.nlu.parser``: deterministic normalisation, slots and
+segmentation around a learned MiniLM clause classifier), checks the result against the
+competency library itself (so a value outside a limit becomes a refusal with the library's
+reason) and answers in the common reply format. The planner validates it again, like any
+backend's reply. Optional ``fallback``: the name of another backend that gets the command when
+a piece of it is not understood with at least ``min_confidence`` (off by default: measured, the
+packaged small LLM is less accurate than a refusal, see docs/nlu.md).
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+from multibot.core.competency import CompetencyLibrary
+from multibot.core.errors import RefusalError
+from multibot.core.rules import operator_command, reply_json
+from multibot.core.validate import validate_tasks
+from multibot.llm.base import LLMBackend, Message, make_backend
+from multibot.nlu.intent import ClauseClassifier
+from multibot.nlu.parser import SemanticParser
+
+
+class TunedBackend(LLMBackend):
+    """Semantic parser (MiniLM clause classifier + deterministic slots and resolution)."""
+
+    name: ClassVar[str] = "tuned"
+
+    def __init__(self, library: CompetencyLibrary, *, classifier_path: str | None = None,
+                 min_confidence: float = 0.0, fallback: str | None = None,
+                 **options: Any) -> None:
+        super().__init__(library)
+        classifier = ClauseClassifier.load(classifier_path)
+        self.parser = SemanticParser(library, classifier, min_confidence=min_confidence)
+        self.parser.classify([])  # nothing to do, but fails early if the artefact is broken
+        classifier.encoder.encode(["warm up"])
+        self._fallback_name = fallback
+        self._fallback: LLMBackend | None = None
+        self._options = options
+
+    def reply_for(self, command: str) -> str:
+        """The reply text for one command (what ``complete`` returns)."""
+        try:
+            tasks = validate_tasks(self.parser.parse(command), self.library)
+        except RefusalError as exc:
+            return reply_json((), exc.reason)
+        return reply_json(tasks)
+
+    def complete(self, messages: list[Message]) -> str:
+        command = operator_command(messages)
+        if self._fallback_name and self._needs_fallback(command):
+            if self._fallback is None:
+                self._fallback = make_backend(self._fallback_name, self.library, **self._options)
+            return self._fallback.complete(messages)
+        return self.reply_for(command)
+
+    def _needs_fallback(self, command: str) -> bool:
+        pieces = self.parser.pieces(command)
+        self.parser.classify(pieces)
+        return any(p.prob < self.parser.min_confidence for p in pieces)
+
+    def close(self) -> None:
+        if self._fallback is not None:
+            self._fallback.close()
+
+
+class ParserOnlyBackend(TunedBackend):
+    """The same parser with the classifier's low-confidence pieces refused (for the bench)."""
+
+    name: ClassVar[str] = "tuned-strict"
+
+    def __init__(self, library: CompetencyLibrary, **options: Any) -> None:
+        options.setdefault("min_confidence", 0.5)
+        super().__init__(library, **options)

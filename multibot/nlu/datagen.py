@@ -1,0 +1,349 @@
+"""Seeded template generator of commands with their task codes (training and dev data).
+
+Clauses are drawn from phrase templates per action (the six tasks, references such as "go
+there", pieces without an action, and capabilities the robots do not have), filled with robot
+names from the competency library's aliases and values in several notations (brackets, ``x =``
+labels, number words, negative signs, unicode minus, CJK punctuation), then joined into
+multi-step commands with sequence words, and perturbed with typos. ``training_clauses`` gives
+(piece text, label) pairs for the clause classifier; ``dev_records`` full commands for
+``multibot bench nlu``. Everything is drawn from an explicit ``numpy.random.Generator``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from multibot.core.competency import CompetencyLibrary
+
+Rng = np.random.Generator
+
+WORDS = ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+         "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
+         "eighteen", "nineteen", "twenty"]
+
+TAKEOFF = [
+    "{r} takes off", "{r} take off", "{r} lifts off", "{r} launches", "{r} gets airborne",
+    "{r} goes airborne", "{r} should take off", "{r} rises into the air", "{r} leaves the ground",
+    "{r} starts flying", "{r} does a takeoff", "{r} takeoff", "{r} ascends", "{r} goes up",
+    "take off", "lift off", "launch {r}", "take off {r}", "get {r} airborne", "get {r} in the air",
+    "get {r} off the ground", "make {r} take off", "have {r} take off", "let {r} take off",
+    "start the flight", "begin flying", "takeoff", "take-off", "{r}, up into the air",
+    "I want {r} to take off", "could {r} take off", "can you take off {r}", "{r} lift-off",
+    "get up in the air", "{r} get yourself into the air", "put {r} in the air",
+    "{r} has taken off", "{r} has lifted off", "{r} is airborne", "{r} is in the air",
+    "{r} took off", "taking off", "lifting off", "{r} is up in the air", "launch",
+    "lift off now", "{r} up", "up you go", "fly up", "{r} get going and take off",
+]
+TAKEOFF_ALT = [
+    "{r} takes off to {a}", "{r} takes off to an altitude of {a}", "take off to {a}",
+    "{r} lifts off to a height of {a}", "take off at {a}", "{r} climbs to {a} after takeoff",
+    "launch {r} to {a}", "{r} takes off up to {a}", "get {r} up to {a}",
+    "{r} take off and rise to {a}", "{r} takeoff {a}", "lift off to {a} of altitude",
+    "take off to a height of {a}", "{r} goes airborne at {a}", "{r} ascends to {a}",
+    "get {r} airborne at {a}", "{r} rises to {a}",
+]
+POINT = [
+    "{r} {go} to {p}", "{r} should {go0} to {p}", "{go0} to {p}", "{go0} {r} to {p}",
+    "send {r} to {p}", "move {r} to {p}", "take {r} to {p}", "get {r} to {p}",
+    "bring {r} over to {p}", "{r} to {p}", "I want {r} at {p}", "put {r} at {p}",
+    "{r} {go} over to {p}", "{r} {go} towards {p}", "{r} reaches {p}", "reach {p}",
+    "could {r} {go0} to {p}", "{r} needs to {go0} to {p}", "navigate {r} to {p}",
+    "{r} heads for {p}", "{r} makes its way to {p}", "have {r} {go0} to {p}",
+    "let {r} {go0} to {p}", "{r}, {go0} to {p}", "{r} {go} to {p} now",
+    "position {r} at {p}", "i need {r} at {p}",
+]
+GO_ANY = [("goes", "go"), ("moves", "move"), ("heads", "head"), ("travels", "travel"),
+          ("navigates", "navigate"), ("proceeds", "proceed"), ("gets", "get"),
+          ("returns", "return")]
+GO_AIR = [("flies", "fly"), ("hovers", "hover"), ("flies straight", "fly straight")]
+GO_GROUND = [("drives", "drive"), ("rolls", "roll"), ("rides", "ride")]
+POINT_Z_SUFFIX = [" at {a}", " at an altitude of {a}", " at a height of {a}", ", altitude {a}",
+                  " at {a} altitude", " at {a} high", " with altitude {a}"]
+SEARCH = [
+    "{r} searches for {n}", "{r} looks for {n}", "{r} finds {n}", "{r} locates {n}",
+    "{r} seeks {n}", "{r} scans for {n}", "{r} hunts for {n}", "{r} spots {n}",
+    "{r} tracks down {n}", "{r} finds out where {n} is", "{r} searches the arena for {n}",
+    "{r} looks for where {n} is", "search for {n}", "look for {n}", "find {n}", "locate {n}",
+    "find where {n} is", "where is {n}", "search {n}", "{r} search {n}",
+    "{r} detects {n}", "{r} identifies {n}", "scan the area for {n}", "{r} goes looking for {n}",
+    "{r} goes and finds {n}", "find {n} with {r}", "use {r} to find {n}",
+    "{r} tries to find {n}", "{r} discovers {n}", "{r} has to locate {n}",
+    "send {r} to search for {n}", "have {r} look for {n}", "{r} explores to find {n}",
+    "{r} determines the position of {n}", "{r} searches for the location of {n}",
+    "{r} has found {n}", "{r} found {n}", "{r} has located {n}",
+]
+SEARCH_IT = [  # subordinate clauses that refer to a search ("once it has found it")
+    "{r} has found it", "{r} has located it", "{r} finds it", "{r} has spotted it",
+    "{r} found it", "{r} has detected it", "{r} located it", "{r} has seen it",
+    "it is found", "{r} is done searching", "{r} has found the number",
+]
+NUMGO = [
+    "{r} {go} to {n}", "{r} {go} to the position of {n}", "{r} {go} to where {n} is",
+    "{r} {go} to the location of {n}", "{r} reaches {n}", "{go0} to {n}", "{go0} {r} to {n}",
+    "send {r} to {n}", "take {r} to {n}", "{r} heads for {n}", "{r} {go} over to {n}",
+    "{r} {go} to the place of {n}", "move {r} to where {n} is", "{r} {go} next to {n}",
+    "{r} should {go0} to {n}", "{r} {go} to the spot of {n}", "{r} to {n}",
+    "{r} {go} to the position where {n} was found", "bring {r} to {n}",
+]
+UNDER = [
+    "{r} {go} under {u}", "{r} {go} below {u}", "{r} {go} beneath {u}",
+    "{r} {go} underneath {u}", "{r} {go} to where {u} is", "{r} {go} to the position of {u}",
+    "{r} {go} to {u}", "{r} reaches below {u}", "{r} reaches {u}",
+    "{r} {go} to the spot under {u}", "{r} positions itself under {u}",
+    "{r} {go} to the location of {u}", "{r} {go} to the point below {u}",
+    "send {r} under {u}", "{go0} {r} below {u}", "{r} {go} to {u}'s position",
+    "{r} {go} right under {u}", "bring {r} to {u}", "{r} {go} to the place under {u}",
+    "{go0} under {u}", "{r} {go} to the point beneath {u}", "{r} catches up with {u}",
+    "{r} {go} to where {u} is hovering", "{r} {go} to the position of {u} now",
+]
+REF = [
+    "{r} {go} there", "{r} {go} to it", "{r} {go} to that position", "{r} {go} over there",
+    "{r} {go} to that spot", "{r} {go} there too", "{r} {go} to the same place",
+    "{r} {go} to that location", "send {r} there", "{r} {go} to that landmark",
+    "{r} {go} to that number", "{go0} there", "{r} {go} to it as well", "{r} follows there",
+    "{r} {go} to the found number", "{r} {go} to its position", "{r} {go} to that place",
+]
+NONE = [
+    "{r}", "hey {r}", "ok {r}", "okay", "please", "now", "thanks", "thank you", "first",
+    "{r} please", "listen {r}", "then", "too", "as well", "right away", "quickly", "hello",
+    "attention {r}", "you", "alright", "there", "once there", "go on", "go ahead",
+    "at {a}", "hold {a}", "stay at {a}", "altitude {a}", "and keep {a}", "at a height of {a}",
+    "climb to {a}", "keep an altitude of {a}", "{a} high", "hover at {a}", "rise to {a}",
+    "the {d}", "number {d}", "{d}", "the number {d} too", "and the {d}", "digit {d}",
+    "if you can", "when ready", "robots", "ok then", "good",
+]
+UNKNOWN = [
+    "{r} picks up the box", "{r} lands", "{r} takes a photo", "{r} takes a picture of the arena",
+    "{r} records a video", "{r} honks", "{r} opens the gate", "{r} charges its battery",
+    "{r} sprays water", "{r} does a flip", "{r} dances", "{r} sings a song",
+    "{r} rotates 90 degrees", "{r} spins around", "{r} follows {u}", "{r} returns home",
+    "{r} drops the package", "{r} delivers the parcel", "{r} grabs the ball", "{r} lands on {v}",
+    "{r} carries the box", "{r} pushes the crate", "{r} tows the trailer", "{r} parks",
+    "{r} patrols the arena", "{r} circles around", "{r} orbits the tower", "{r} beeps",
+    "{r} flashes its lights", "{r} measures the temperature", "{r} reads the QR code",
+    "{r} plays music", "{r} tells a joke", "what is the weather like", "how are you",
+    "what time is it", "{r} waits for ten seconds", "{r} shuts down", "{r} turns left",
+    "{r} reverses", "{r} counts the numbers", "{r} picks up {n}", "{r} lands at {p}",
+    "{r} takes a photo of {p}", "{r} drops the box at {p}", "{r} paints {n}",
+    "{r} erases {n}", "{r} moves {n} to {p}", "{r} destroys {n}", "{r} cleans the floor",
+    "{r} mows the lawn", "{r} scans the QR code", "{r} reports its battery level",
+    "{r} hovers in place for a minute", "{r} lowers the gripper", "{r} shoots the target",
+    "{r} attacks {v}", "{r} docks", "{r} opens its gripper", "{r} turns on the camera",
+    "{r} loads the cargo", "{r} digs a hole", "{r} recharges", "{r} lifts the box",
+    "{r} pick it up", "tell me a story", "{r} self-destructs", "{r} calls home",
+]
+
+
+@dataclass(frozen=True)
+class Clause:
+    text: str
+    label: str  # the clause classifier's class (multibot.nlu.intent.LABELS)
+    tasks: tuple[dict, ...]  # the task codes it stands for
+    refuse: bool = False  # the robots cannot carry it out
+
+
+class Generator:
+    """Draws clauses and commands; robot names come from the library's aliases."""
+
+    def __init__(self, library: CompetencyLibrary, rng: Rng) -> None:
+        self.lib = library
+        self.rng = rng
+        self.h = library.arena.half_extent
+        self.alt_max = library.robots["uav"].limits.altitude_max or 10.0
+        self.names = {r: [a for a in spec.aliases] + [r] for r, spec in library.robots.items()}
+
+    # -- small draws ---------------------------------------------------------------------------
+    def pick(self, items: list) -> object:
+        return items[int(self.rng.integers(len(items)))]
+
+    def p(self, prob: float) -> bool:
+        return bool(self.rng.random() < prob)
+
+    def robot(self, name: str) -> str:
+        alias = str(self.pick(self.names[name]))
+        if alias in ("uav", "ugv") and self.p(0.5):
+            alias = alias.upper()
+        det = self.pick(["the ", "the ", "the ", "", "our ", "your "])
+        return f"{det}{alias}"
+
+    def coord(self, valid: bool = True) -> float:
+        if valid:
+            v = float(self.rng.uniform(-self.h, self.h))
+        else:
+            v = float(self.rng.uniform(self.h + 0.3, 60)) * (1 if self.p(0.5) else -1)
+        kind = self.rng.random()
+        if kind < 0.6:
+            return float(int(round(v))) if abs(round(v)) <= self.h or not valid else float(int(v))
+        if kind < 0.85:
+            half = round(v * 2) / 2
+            return half if abs(half) <= self.h or not valid else float(int(v))
+        return round(v, 1) if abs(round(v, 1)) <= self.h or not valid else float(int(v))
+
+    def num_text(self, v: float, words_ok: bool = True) -> str:
+        whole = float(v).is_integer()
+        if whole and words_ok and abs(v) <= 20 and self.p(0.25):
+            w = WORDS[int(abs(v))]
+            return (str(self.pick(["minus ", "negative "])) + w) if v < 0 else w
+        s = str(int(v)) if whole else f"{v:g}"
+        if v < 0 and self.p(0.2):
+            s = "\u2212" + s[1:]
+        if v < 0 and self.p(0.15):
+            s = "minus " + s[1:]
+        return s
+
+    def point_text(self, x: float, y: float, z: float | None = None) -> str:
+        X, Y = self.num_text(x), self.num_text(y)
+        Z = self.num_text(z) if z is not None else None
+        forms = ["({X}, {Y})", "({X},{Y})", "{X}, {Y}", "[{X}, {Y}]", "x = {X}, y = {Y}",
+                 "x {X} y {Y}", "x: {X}, y: {Y}", "x={X} y={Y}", "（{X}，{Y}）", "( {X} , {Y} )",
+                 "x {X} and y {Y}", "x equals {X}, y equals {Y}", "{X},{Y}"]
+        if Z is not None and self.p(0.5):
+            form = str(self.pick(["({X}, {Y}, {Z})", "{X}, {Y}, {Z}", "x {X} y {Y} z {Z}",
+                                  "x = {X}, y = {Y}, z = {Z}"]))
+            return form.format(X=X, Y=Y, Z=Z)
+        return str(self.pick(forms)).format(X=X, Y=Y)
+
+    def point_phrase(self, pt: str) -> str:
+        head = str(self.pick(["", "", "the point ", "point ", "coordinates ", "the position ",
+                              "the location ", "the coordinate ", "position ", "the spot ",
+                              "location ", "the coordinates "]))
+        return head + pt
+
+    def alt_text(self, a: float) -> str:
+        unit = str(self.pick([" m", " meters", " metres", "m", " meter", " meters"]))
+        num = self.num_text(a)
+        return num + (unit if unit.startswith(" ") or num[-1].isdigit() else " m")
+
+    def digit_phrase(self, n: int) -> str:
+        d = self.num_text(n)
+        form = str(self.pick(["the number {d}", "number {d}", "digit {d}", "the digit {d}",
+                              "the {d}", "{d}", "landmark {d}", "the landmark {d}",
+                              "the landmark with the number {d}", "the number {d} landmark",
+                              "marker {d}", "the sticker with {d}", "landmark number {d}",
+                              "the number {d} sign", "the digit {d} on the ground"]))
+        return form.format(d=d)
+
+    def altitude(self, valid: bool = True) -> float:
+        if valid:
+            return float(self.pick([1, 1.5, 2, 2.5, 3, 3, 4, 5, 5, 6, 7, 8, 9, 10]))
+        return float(self.pick([11, 12, 15, 20, 25, 30, 50, 100]))
+
+    def digit(self, valid: bool = True) -> int:
+        if valid:
+            return int(self.rng.integers(1, 10))
+        return int(self.pick([0, 10, 11, 12, 13, 15, 20]))
+
+    # -- clauses -------------------------------------------------------------------------------
+    def _fill(self, template: str, robot: str | None, *, go: list | None = None,
+              **slots: str) -> str:
+        r = self.robot(robot) if robot else "it"
+        go_pair = self.pick(go or GO_ANY)
+        text = template.replace("{go0}", str(go_pair[1])).replace("{go}", str(go_pair[0]))
+        if "{r}" not in text and robot and self.p(0.0):
+            text = f"{r}, {text}"
+        return text.format(r=r, **slots)
+
+    def clause(self, kind: str, robot: str | None = None, *, valid: bool = True) -> Clause:
+        """One clause of ``kind`` (an action label); ``valid=False`` breaks one value."""
+        uav_tpl = self.robot("uav")
+        if kind == "takeoff":
+            if self.p(0.45):
+                a = self.altitude(valid)
+                bare = a.is_integer() and self.p(0.15)  # "take off to 6"
+                alt = self.num_text(a) if bare else self.alt_text(a)
+                text = self._fill(str(self.pick(TAKEOFF_ALT)), robot or "uav", a=alt)
+                return Clause(text, "TAKEOFF", ({"robot": "uav", "task": "takeoff",
+                                                 "params": {"altitude": a}},), not valid)
+            text = self._fill(str(self.pick(TAKEOFF)), robot or "uav")
+            return Clause(text, "TAKEOFF", ({"robot": "uav", "task": "takeoff", "params": {}},))
+        if kind in ("goToPoint", "goPosition"):
+            rname = "uav" if kind == "goToPoint" else "ugv"
+            x, y = self.coord(valid or self.p(0.5)), self.coord()
+            if not valid and abs(x) <= self.h:
+                y = self.coord(False)
+            if self.p(0.5):
+                x, y = y, x
+            z = None
+            if rname == "uav" and self.p(0.25):
+                z = self.altitude(valid or abs(x) > self.h or abs(y) > self.h)
+            go = GO_ANY + (GO_AIR if rname == "uav" else GO_GROUND) * 2
+            pt_text = self.point_text(x, y, z if self.p(0.4) else None)
+            tpl = str(self.pick(POINT))
+            text = self._fill(tpl, robot or rname, go=go, p=self.point_phrase(pt_text))
+            if z is not None and "{Z}" not in pt_text and str(z) not in pt_text.split(",")[-1]:
+                if text.count("(") <= 1 and not pt_text.count(",") >= 2 and " z " not in pt_text:
+                    text += self._fill(str(self.pick(POINT_Z_SUFFIX)), None, a=self.alt_text(z))
+            params: dict = {"x": x, "y": y}
+            if z is not None:
+                params["z"] = z
+            return Clause(text, "POINT", ({"robot": rname, "task": kind, "params": params},),
+                          not valid)
+        if kind == "searchNum":
+            n = self.digit(valid)
+            text = self._fill(str(self.pick(SEARCH)), robot or "uav", n=self.digit_phrase(n))
+            return Clause(text, "SEARCH", ({"robot": "uav", "task": "searchNum",
+                                            "params": {"number": n}},), not valid)
+        if kind == "goToNum":
+            n = self.digit(valid)
+            go = GO_ANY + GO_GROUND * 2
+            text = self._fill(str(self.pick(NUMGO)), robot or "ugv", go=go, n=self.digit_phrase(n))
+            return Clause(text, "NUMGO", ({"robot": "ugv", "task": "goToNum",
+                                           "params": {"number": n}},), not valid)
+        if kind == "goToUavLoc":
+            go = GO_ANY + GO_GROUND * 2
+            u = uav_tpl if self.p(0.85) else "it"
+            text = self._fill(str(self.pick(UNDER)), robot or "ugv", go=go, u=u)
+            return Clause(text, "UNDER", ({"robot": "ugv", "task": "goToUavLoc", "params": {}},))
+        if kind == "ref":
+            go = GO_ANY + GO_GROUND
+            return Clause(self._fill(str(self.pick(REF)), robot or "ugv", go=go), "REF", ())
+        if kind == "none":
+            text = self._fill(str(self.pick(NONE)), robot or str(self.pick(["uav", "ugv"])),
+                              a=self.alt_text(self.altitude()), d=self.num_text(self.digit()))
+            return Clause(text, "NONE", ())
+        if kind == "unknown":
+            r = robot or str(self.pick(["uav", "ugv"]))
+            tpl = str(self.pick(UNKNOWN))
+            if tpl.startswith("{r} ") and self.p(0.4):  # imperative: "pick up the box"
+                tpl = imperative(tpl[4:])
+            text = self._fill(tpl, r, u=uav_tpl, v=self.robot("ugv"),
+                              n=self.digit_phrase(self.digit()),
+                              p=self.point_phrase(self.point_text(self.coord(), self.coord())))
+            return Clause(text, "UNKNOWN", (), True)
+        raise ValueError(f"unknown clause kind {kind!r}")
+
+    def ground_flies(self) -> Clause:
+        """A ground robot asked to fly: refused."""
+        r = str(self.pick(["ugv"]))
+        if self.p(0.5):
+            c = self.clause("takeoff", r)
+            if not any(n in c.text.lower() for n in self.names[r]):
+                c = Clause(f"{self.robot(r)}, {c.text}", c.label, c.tasks)
+        else:
+            x, y = self.coord(), self.coord()
+            tpl = str(self.pick(["{r} flies to {p}", "{r} hovers over {p}", "fly {r} to {p}",
+                                 "{r} flies over to {p}", "{r} climbs to {a}",
+                                 "{r} flies up to {a}", "{r} soars to {p}"]))
+            c = Clause(tpl.format(r=self.robot(r), p=self.point_phrase(self.point_text(x, y)),
+                                  a=self.alt_text(self.altitude())), "POINT", ())
+        return Clause(c.text, c.label, (), True)
+
+
+def imperative(phrase: str) -> str:
+    """``picks up the box`` -> ``pick up the box`` (the first word to its base form)."""
+    verb, _, rest = phrase.partition(" ")
+    if verb == "does":
+        verb = "do"
+    elif verb.endswith("ies"):
+        verb = verb[:-3] + "y"
+    elif verb.endswith(("ches", "shes", "sses", "xes")):
+        verb = verb[:-2]
+    elif verb.endswith("s") and not verb.endswith("ss"):
+        verb = verb[:-1]
+    return f"{verb} {rest}".strip()
+
+
+Templater = Callable[[Generator], Clause]

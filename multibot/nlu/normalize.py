@@ -1,0 +1,180 @@
+"""Command text normalisation for the semantic parser (deterministic, no model).
+
+Steps, in order: Unicode NFKC plus the CJK / typographic punctuation table of the Clue Core
+(``multibot.core.preprocess.normalize_punctuation``), lower case, tokenisation into numbers,
+words and marks, spelling correction of domain words (Damerau-Levenshtein distance, Damerau
+1964, against a domain lexicon; only words that are not English words themselves), and number
+words to numerals (``minus three point five`` -> ``-3.5``, ``twenty five`` -> ``25``).
+"""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+
+from multibot.core.preprocess import normalize_punctuation
+
+_TOKEN = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?|\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[^\sa-z0-9]")
+
+UNITS = {
+    "zero": 0, "oh": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6,
+    "seven": 7, "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13,
+    "fourteen": 14, "fifteen": 15, "sixteen": 16, "seventeen": 17, "eighteen": 18,
+    "nineteen": 19,
+}
+TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70,
+        "eighty": 80, "ninety": 90, "hundred": 100}
+NEGATIVE = {"minus", "negative"}
+
+# Words of the domain that typos are corrected to (robot aliases are added from the library).
+LEXICON = frozenset("""
+take takes taking took off takeoff lift lifts launch launches airborne ascend climb climbs
+fly flies flying flew hover hovers soar go goes going head heads move moves drive drives driving
+travel travels navigate navigates reach reaches proceed proceeds return head
+search searches searching find finds finding look looks looking locate locates seek scan hunt
+number numbers digit digits landmark landmarks marker sticker
+point position location coordinate coordinates spot place target
+under underneath below beneath
+altitude height meter meters metre metres high
+then after before once finally first next afterwards please
+drone drones quadcopter quadrotor copter multicopter aircraft flyer uav
+car rover vehicle ground robot cart truck buggy ugv
+equals equal there where it
+""".split())
+
+# Words that the tokenizer knows as English words but are common typos here.
+_FORCED = {"tak": "take", "of": None, "flys": "flies", "dron": "drone", "numbr": "number"}
+
+
+@cache
+def _english_words() -> frozenset[str]:
+    """Whole words of the sentence encoder's WordPiece vocabulary (a proxy for English)."""
+    try:
+        from multibot.nlu.encoder import default_model_dir
+
+        text = (default_model_dir() / "vocab.txt").read_text(encoding="utf-8")
+    except Exception:  # noqa: BLE001 - the lexicon alone still corrects typos
+        return frozenset()
+    return frozenset(w for w in text.split() if w.isalpha())
+
+
+def damerau_levenshtein(a: str, b: str) -> int:
+    """Optimal string alignment distance (insert, delete, substitute, swap neighbours)."""
+    d = [[0] * (len(b) + 1) for _ in range(len(a) + 1)]
+    for i in range(len(a) + 1):
+        d[i][0] = i
+    for j in range(len(b) + 1):
+        d[0][j] = j
+    for i in range(1, len(a) + 1):
+        for j in range(1, len(b) + 1):
+            cost = 0 if a[i - 1] == b[j - 1] else 1
+            d[i][j] = min(d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost)
+            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
+                d[i][j] = min(d[i][j], d[i - 2][j - 2] + 1)
+    return d[len(a)][len(b)]
+
+
+class Normalizer:
+    """Text -> list of normalised tokens. ``lexicon`` is extended with the robot aliases."""
+
+    def __init__(self, extra_words: set[str] | frozenset[str] = frozenset()) -> None:
+        self.lexicon = frozenset(LEXICON | {w for a in extra_words for w in a.lower().split()})
+        self._english = _english_words()
+        self._cache: dict[str, str] = {}
+
+    def correct(self, word: str) -> str:
+        """The lexicon word ``word`` is a typo of, else ``word`` itself."""
+        if word in self.lexicon or not word.isalpha() or len(word) < 3:
+            return word
+        if word in _FORCED and _FORCED[word]:
+            return _FORCED[word]
+        if word in self._english or word in UNITS or word in TENS:
+            return word
+        if word in self._cache:
+            return self._cache[word]
+        limit = 1 if len(word) <= 5 else 2
+        best, best_d = word, limit + 1
+        for cand in sorted(self.lexicon):
+            if abs(len(cand) - len(word)) > limit:
+                continue
+            dist = damerau_levenshtein(word, cand)
+            if dist < best_d:
+                best, best_d = cand, dist
+        self._cache[word] = best
+        return best
+
+    def tokens(self, text: str) -> list[str]:
+        """Normalised tokens of ``text`` (see the module docstring)."""
+        text = normalize_punctuation(text).lower().replace("’", "'")
+        text = re.sub(r"(?<=[a-z])-(?=[a-z])", "", text)  # take-off -> takeoff
+        text = re.sub(r"\bgoto\b", "go to", text)
+        raw = _TOKEN.findall(text)
+        words: list[str] = []
+        for i, tok in enumerate(raw):
+            if tok.endswith("'s"):
+                tok = tok[:-2]
+            if tok == "of" and words and words[-1] in ("take", "takes", "took", "taking") and (
+                    i + 1 == len(raw) or not raw[i + 1].isalpha() or raw[i + 1] in
+                    ("then", "and", "to", "now", "please", "first")):
+                tok = "off"
+            words.append(self.correct(tok))
+        return numbers_from_words(words)
+
+
+def _is_num(tok: str) -> bool:
+    return bool(re.fullmatch(r"-?\d+(?:\.\d+)?", tok))
+
+
+def numbers_from_words(words: list[str]) -> list[str]:
+    """Number words to numerals: ``minus``/``negative`` signs, tens + units, ``point`` decimals."""
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        w = words[i]
+        sign = ""
+        j = i
+        if w in NEGATIVE and i + 1 < len(words) and (
+                words[i + 1] in UNITS or words[i + 1] in TENS or _is_num(words[i + 1])):
+            sign, j = "-", i + 1
+        value, j2 = _read_number(words, j)
+        if value is None:
+            out.append(w)
+            i += 1
+            continue
+        if sign and value.startswith("-"):
+            value = value[1:]
+        out.append(sign + value)
+        i = j2
+    return out
+
+
+def _read_number(words: list[str], i: int) -> tuple[str | None, int]:
+    """A number starting at ``words[i]`` (numeral or words): (text, index after it)."""
+    if i >= len(words):
+        return None, i
+    w = words[i]
+    if _is_num(w):
+        return w, i + 1
+    if w not in UNITS and w not in TENS:
+        return None, i
+    if w == "oh":  # only as a digit inside a number
+        return None, i
+    total = 0
+    if w in TENS:
+        total = TENS[w]
+        i += 1
+        if i < len(words) and words[i] in UNITS and 0 < UNITS[words[i]] < 10:
+            total += UNITS[words[i]]
+            i += 1
+    else:
+        total = UNITS[w]
+        i += 1
+    text = str(total)
+    if i + 1 < len(words) and words[i] == "point" and (words[i + 1] in UNITS):
+        digits = ""
+        i += 1
+        while i < len(words) and words[i] in UNITS and UNITS[words[i]] < 10:
+            digits += str(UNITS[words[i]])
+            i += 1
+        text = f"{text}.{digits}"
+    return text, i

@@ -1,0 +1,52 @@
+"""Text normalisation: punctuation, spelling, number words."""
+
+from __future__ import annotations
+
+import pytest
+
+from multibot.nlu.normalize import Normalizer, damerau_levenshtein, numbers_from_words
+
+
+@pytest.fixture(scope="module")
+def norm() -> Normalizer:
+    return Normalizer({"drone", "rover", "ground robot"})
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("Dron serch for nubmer 3", ["drone", "search", "for", "number", "3"]),
+    ("rovr drvie to the posiiton", ["rover", "drive", "to", "the", "position"]),
+    ("UAV go to （2，3）。", ["uav", "go", "to", "(", "2", ",", "3", ")", "."]),
+    ("x equals minus 3", ["x", "equals", "-3"]),
+    ("(\u22122.5, 4.0)", ["(", "-2.5", ",", "4.0", ")"]),
+    ("the drone takes of, then", ["the", "drone", "takes", "off", ",", "then"]),
+    ("drone take-off now", ["drone", "takeoff", "now"]),
+    ("ugv goto 2", ["ugv", "go", "to", "2"]),
+    ("the drone's position", ["the", "drone", "position"]),
+    ("uav takeoff 1.5m", ["uav", "takeoff", "1.5", "m"]),
+])
+def test_tokens(norm: Normalizer, text: str, expected: list[str]) -> None:
+    assert norm.tokens(text) == expected
+
+
+def test_english_words_are_not_corrected(norm: Normalizer) -> None:
+    # "cart" and "spot" are words of their own, not typos of "car" / "stop"
+    assert norm.tokens("the cart goes to the spot") == ["the", "cart", "goes", "to", "the", "spot"]
+
+
+@pytest.mark.parametrize(("words", "expected"), [
+    (["three", "point", "five"], ["3.5"]),
+    (["minus", "four"], ["-4"]),
+    (["negative", "2"], ["-2"]),
+    (["twenty", "five"], ["25"]),
+    (["thirteen"], ["13"]),
+    (["fly", "to", "point", "3"], ["fly", "to", "point", "3"]),
+    (["minus", "minus"], ["minus", "minus"]),
+])
+def test_number_words(words: list[str], expected: list[str]) -> None:
+    assert numbers_from_words(words) == expected
+
+
+def test_damerau_levenshtein_counts_a_swap_as_one() -> None:
+    assert damerau_levenshtein("nubmer", "number") == 1
+    assert damerau_levenshtein("dron", "drone") == 1
+    assert damerau_levenshtein("car", "rover") > 2

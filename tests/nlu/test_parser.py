@@ -1,0 +1,103 @@
+"""The semantic parser: deterministic resolution (labels set by hand) and end to end."""
+
+from __future__ import annotations
+
+import pytest
+
+from multibot.core.errors import RefusalError
+from multibot.core.tasks import Task
+from multibot.nlu.parser import Piece, SemanticParser
+
+
+@pytest.fixture(scope="module")
+def parser(library) -> SemanticParser:
+    return SemanticParser(library)
+
+
+def labelled(parser: SemanticParser, command: str, labels: list[str]) -> list[Piece]:
+    pieces = parser.pieces(command)
+    assert len(pieces) == len(labels), [p.text for p in pieces]
+    for p, lab in zip(pieces, labels, strict=True):
+        p.label = lab
+    return pieces
+
+
+def codes(tasks: list[Task]) -> list[tuple]:
+    return [(t.robot, t.task, t.params) for t in tasks]
+
+
+def test_reference_takes_the_searched_number(parser: SemanticParser) -> None:
+    pieces = labelled(parser, "the drone finds 5, then the car goes there", ["SEARCH", "REF"])
+    assert codes(parser.resolve(pieces)) == [("uav", "searchNum", {"number": 5}),
+                                             ("ugv", "goToNum", {"number": 5})]
+
+
+def test_subordinate_search_takes_the_number_of_the_main_clause(parser) -> None:
+    pieces = labelled(parser, "car go to number 8 after the drone has found it",
+                      ["SEARCH", "NUMGO"])
+    assert codes(parser.resolve(pieces)) == [("uav", "searchNum", {"number": 8}),
+                                             ("ugv", "goToNum", {"number": 8})]
+
+
+def test_restated_search_is_not_repeated(parser: SemanticParser) -> None:
+    pieces = labelled(parser, "search for 3, and once it has found it, drive the car to 3",
+                      ["SEARCH", "SEARCH", "NUMGO"])
+    assert [t.task for t in parser.resolve(pieces)] == ["searchNum", "goToNum"]
+
+
+def test_vocative_names_the_subject(parser: SemanticParser) -> None:
+    pieces = labelled(parser, "car, go to where the drone is", ["NONE", "UNDER"])
+    assert codes(parser.resolve(pieces)) == [("ugv", "goToUavLoc", {})]
+    pieces = labelled(parser, "take off to 2 m, fly to (4, 4), drone", ["TAKEOFF", "POINT", "NONE"])
+    assert codes(parser.resolve(pieces)) == [("uav", "takeoff", {"altitude": 2.0}),
+                                             ("uav", "goToPoint", {"x": 4.0, "y": 4.0})]
+
+
+def test_altitude_piece_joins_the_takeoff(parser: SemanticParser) -> None:
+    pieces = labelled(parser, "drone lift off and climb to 2.5 metres", ["TAKEOFF", "NONE"])
+    assert codes(parser.resolve(pieces)) == [("uav", "takeoff", {"altitude": 2.5})]
+
+
+def test_subject_is_inherited(parser: SemanticParser) -> None:
+    pieces = labelled(parser, "the rover drives to (1, 1) then goes under the drone",
+                      ["POINT", "UNDER"])
+    assert codes(parser.resolve(pieces)) == [("ugv", "goPosition", {"x": 1.0, "y": 1.0}),
+                                             ("ugv", "goToUavLoc", {})]
+
+
+@pytest.mark.parametrize(("command", "labels"), [
+    ("the car takes off", ["TAKEOFF"]),
+    ("rover, fly to (2, 3)", ["NONE", "POINT"]),
+    ("the drone picks up the box", ["UNKNOWN"]),
+    ("hello there", ["NONE"]),
+    ("the drone goes under the car", ["UNDER"]),
+])
+def test_refusals(parser: SemanticParser, command: str, labels: list[str]) -> None:
+    with pytest.raises(RefusalError):
+        parser.resolve(labelled(parser, command, labels))
+
+
+def test_library_examples_end_to_end(parser: SemanticParser, library) -> None:
+    """Every example of the competency library parses to its task codes."""
+    for ex in library.examples():
+        got = codes(parser.parse(ex.command))
+        want = [(t.robot, t.task, {k: float(v) if k != "number" else v
+                                   for k, v in t.params.items()}) for t in ex.tasks]
+        assert got == want, ex.command
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("Drone, find the 7 and the 3.", [("uav", "searchNum", {"number": 7}),
+                                      ("uav", "searchNum", {"number": 3})]),
+    ("Before the car moves to (5, 5), take off the drone.",
+     [("uav", "takeoff", {}), ("ugv", "goPosition", {"x": 5.0, "y": 5.0})]),
+    ("quadcopter fly to (-4, 4), after that the rover drives to (-4, 3)",
+     [("uav", "goToPoint", {"x": -4.0, "y": 4.0}), ("ugv", "goPosition", {"x": -4.0, "y": 3.0})]),
+])
+def test_end_to_end(parser: SemanticParser, command: str, expected: list[tuple]) -> None:
+    assert codes(parser.parse(command)) == expected
+
+
+def test_unknown_skill_refuses_the_whole_command(parser: SemanticParser) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse("UAV, find the number 4 and then pick it up.")
