@@ -130,7 +130,10 @@ class Session:
         if action is not None:  # stop / hold / land: at once, the model never sees it
             self.stop(source=source, action=action)
             return Submission("stopped", text)
+        if text:  # logged first, so that it comes before anything the plan says
+            self.events.append("command", text, source=source)
         refusal = self._refusal(text)
+        position = 0
         if refusal is None:
             with self._cond:
                 # the head of the queue is as good as running when the worker has not taken it
@@ -144,10 +147,8 @@ class Session:
                     position = waiting + 1 if busy else 0
                     self._cond.notify_all()
         if refusal is not None:
-            self.events.append("refused", f"Refused \"{text}\": {refusal}", level="warning",
-                               command=text)
+            self.events.append("refused", f"Refused: {refusal}.", level="warning", command=text)
             return Submission("refused", text, refusal)
-        self.events.append("command", text, source=source)
         if position:
             self.events.append("queued", f"Queued (position {position}): a plan is running; "
                                "this one runs after it. Type stop to cancel all.", command=text,

@@ -34,7 +34,9 @@ def test_commands_behind_a_running_one_are_queued_then_refused(make_session, gat
     assert s.state()["queue"] == ["UAV take off again", "and again"]
     texts = [e.text for e in s.events.since(0)]
     assert any(t.startswith("Queued (position 1)") for t in texts)
-    assert any(t.startswith('Refused "one too many"') for t in texts)
+    assert texts[-2:] == ["one too many",
+                          "Refused: 2 commands are already waiting: STOP, or wait for the "
+                          "running plan to finish."]
 
 
 def test_stop_drops_the_queue_and_the_plan_being_worked_out(make_session, gate):
