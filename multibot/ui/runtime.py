@@ -64,6 +64,7 @@ class Runtime:
 
     def close(self) -> None:
         self.stop()
+        self.dispatcher.close()
         self.sim.close()
 
     def now(self) -> float:

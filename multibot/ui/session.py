@@ -76,8 +76,16 @@ class Session:
 
     @property
     def backend_name(self) -> str:
-        backend = getattr(self._planner, "backend", None)
-        return getattr(backend, "name", None) or self._backend or "embedded default"
+        """The language backend's name (the configured one while it is still loading)."""
+        name = getattr(getattr(self._planner, "backend", None), "name", None) or self._backend
+        if name is None:
+            try:
+                from multibot.core.config import load_config
+
+                name = load_config().backend
+            except MultibotError:
+                name = "embedded default"
+        return str(name)
 
     # ------------------------------------------------------------------ life cycle
     def start(self) -> Session:
