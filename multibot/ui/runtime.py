@@ -51,7 +51,7 @@ class Runtime:
         self._path: list[list[float]] | None = None
         self._detector: Any = None
         self._detector_tried = False
-        self._camera_cache: tuple[float, bytes] | None = None
+        self._camera_cache: tuple[tuple[float, bool], bytes] | None = None
         self._camera_seen = False
         self._detections: tuple[float, list[dict[str, Any]]] = (0.0, [])
         self._last_detect = 0.0
@@ -163,20 +163,25 @@ class Runtime:
         stamp, found = self._detections
         return found if time.monotonic() - stamp < 2 * DETECT_PERIOD + 0.5 else []
 
-    def camera_jpeg(self) -> bytes | None:
-        """The UAV's latest downward frame, with the digit detector's findings drawn on it."""
+    def camera_jpeg(self, detect: bool = True) -> bytes | None:
+        """The UAV's latest downward frame, with the digit detector's findings drawn on it
+        (``detect``; off, the raw frame, as a participant flying by hand sees it)."""
         frame = self.team.uav.camera()
         if frame is None:
             return None
         with self._view_lock:
-            if self._camera_cache is not None and self._camera_cache[0] == frame.stamp:
+            key = (frame.stamp, detect)
+            if self._camera_cache is not None and self._camera_cache[0] == key:
                 return self._camera_cache[1]
             img = np.ascontiguousarray(frame.image).copy()
-            self._draw_detections(img)
+            if detect:
+                self._draw_detections(img)
+            else:
+                self._detections = (0.0, [])
             ok, jpg = cv2.imencode(".jpg", img, [cv2.IMWRITE_JPEG_QUALITY, JPEG_QUALITY])
             if not ok:
                 return None
-            self._camera_cache = (frame.stamp, jpg.tobytes())
+            self._camera_cache = (key, jpg.tobytes())
             return self._camera_cache[1]
 
     def _draw_detections(self, img: np.ndarray) -> None:

@@ -385,7 +385,9 @@ class Session:
         if job is not None and job.plan is not None and job.index:
             current = {"command": job.command, "task": job.task, "index": job.index,
                        "total": len(job.plan.tasks), "searching": job.searching,
-                       "progress": job.progress}
+                       "progress": job.progress,
+                       "route": job.route if job.searching else None,
+                       "route_next": job.route_next}
         for name, robot in robots.items():
             manual = self.manual.latest.get(name)
             if current and current["task"].startswith(name + "."):
@@ -405,7 +407,8 @@ class Session:
         }
 
     def camera_jpeg(self) -> bytes | None:
-        return self.runtime.camera_jpeg()
+        """The UAV camera view; in Participant Control without the detector's help."""
+        return self.runtime.camera_jpeg(detect=self.mode != "participant")
 
     def grid_png(self) -> bytes | None:
         return self.runtime.grid_png()

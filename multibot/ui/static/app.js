@@ -152,10 +152,11 @@ function draw() {
   }
   // arena walls
   ctx.strokeStyle = "#9fb0c0"; ctx.lineWidth = 2; ctx.strokeRect(X(-half), Y(half), size * scale, size * scale);
-  // true stickers, faintly (simulator truth)
+  // true stickers, faintly (simulator truth); hidden while a trial runs, not to give it away
   const sticker = 0.8 * scale;
+  const trialOn = ui.state && ui.state.trial && ui.state.trial.running;
   ctx.font = `${Math.max(9, sticker * 0.7)}px sans-serif`; ctx.textAlign = "center"; ctx.textBaseline = "middle";
-  for (const l of ui.world.landmarks) {
+  for (const l of ($("truth").checked && !trialOn) ? ui.world.landmarks : []) {
     ctx.save(); ctx.translate(X(l.x), Y(l.y)); ctx.rotate(-(l.yaw || 0));
     ctx.setLineDash([3, 3]); ctx.strokeStyle = "#ffffff40"; ctx.lineWidth = 1;
     ctx.strokeRect(-sticker / 2, -sticker / 2, sticker, sticker); ctx.setLineDash([]);
@@ -171,6 +172,18 @@ function draw() {
       ctx.setLineDash([]);
       const g = s.path[s.path.length - 1];
       ctx.fillStyle = "#ab47bc"; ctx.beginPath(); ctx.arc(X(g[0]), Y(g[1]), 5, 0, 2 * Math.PI); ctx.fill();
+    }
+    // the UAV's search route: passed legs dim, the rest dotted
+    const cur = s.current;
+    if (cur && cur.route && cur.route.length > 1) {
+      ctx.lineWidth = 1.5; ctx.setLineDash([2, 4]);
+      cur.route.forEach((p, i) => {
+        if (!i) return;
+        const q = cur.route[i - 1];
+        ctx.strokeStyle = i <= cur.route_next ? "#4fc3f733" : "#4fc3f7aa";
+        ctx.beginPath(); ctx.moveTo(X(q[0]), Y(q[1])); ctx.lineTo(X(p[0]), Y(p[1])); ctx.stroke();
+      });
+      ctx.setLineDash([]);
     }
     // trails
     for (const [name, color] of [["ugv", "#ffb74d66"], ["uav", "#4fc3f766"]]) {
@@ -244,6 +257,7 @@ async function stopAll() {
   if (res.status !== "stopped") localNote(`STOP failed: ${res.reason}`, "error");
 }
 $("stop").addEventListener("click", stopAll);
+$("truth").addEventListener("change", () => { ui.dirty = true; });
 $("mode").addEventListener("change", async (ev) => {
   const res = await api("/api/mode", { mode: ev.target.value });
   if (res.status !== "ok") localNote(`mode not changed: ${res.reason}`, "error");
