@@ -21,12 +21,10 @@ from typing import Any, TextIO
 
 from multibot.core.errors import RefusalError
 from multibot.ui.events import Event
-from multibot.ui.trials import CONDITIONS
 
 SPINNER = "⠋⠙⠹⠸⠼⠴⠦⠧⠇⠏"
 COLOURS = {"info": "", "success": "\x1b[32m", "warning": "\x1b[33m", "error": "\x1b[31m"}
 RESET = "\x1b[0m"
-STOP_WORDS = ("stop", "halt", "stop!", "abort")
 QUIT_WORDS = ("quit", "exit", "bye")
 
 HELP = """\
@@ -35,6 +33,7 @@ Type a command in plain language, e.g.
   The UGV arrives under the UAV
 Console commands:
   stop | Ctrl-C      halt every robot now (no language model involved)
+  hold | land        hover in place / the UAV lands (also at once)
   status             robots, running task, queue
   landmarks          landmarks found so far
   log [N]            the last N log lines (default 20)
@@ -129,9 +128,7 @@ class Console:
             return True
         word, _, rest = text.partition(" ")
         word = word.lower()
-        if text.lower() in STOP_WORDS:
-            self.session.stop(source="console")
-        elif word in QUIT_WORDS:
+        if word in QUIT_WORDS and not rest:
             return False
         elif word == "help" and not rest:
             self.say(HELP)
@@ -144,7 +141,7 @@ class Console:
         elif word == "log" and (not rest or rest.isdigit()):
             for event in self.session.events.since(0)[-int(rest or 20):]:
                 self.say(format_event(event, self.colour))
-        elif word == "mode" and (not rest or rest.lower() in CONDITIONS):
+        elif word == "mode" and len(rest.split()) <= 1:
             self._mode(rest.lower())
         elif word == "trial" and rest:
             self._trial(rest.split())
