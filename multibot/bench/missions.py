@@ -290,7 +290,9 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
                 flag = "ok  " if out.success else "FAIL"
                 progress.write(f"{sc.name:40s} seed {seed:4d} {flag} {out.sim_seconds:6.1f} s "
                                f"(oracle {oracle:5.1f}) wall {out.wall_seconds:5.2f} s "
-                               f"cpu {out.extra['cpu_seconds']:5.2f} s {out.reason}\n")
+                               f"cpu {out.extra['cpu_seconds']:5.2f} s"
+                               f"{f' COLLISIONS {out.collisions}' if out.collisions else ''} "
+                               f"{out.reason}\n")
                 progress.flush()
         report["scenarios"][sc.name] = _aggregate(rows)
     return report

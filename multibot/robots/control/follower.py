@@ -24,13 +24,12 @@ class FollowerConfig:
     lookahead: float = 0.6  # [m]
     speed_max: float = 1.5  # [m/s]
     yaw_rate_max: float = 2.0  # [rad/s]
-    accel: float = 1.0  # [m/s^2] braking used for the approach profile
+    accel: float = 0.8  # [m/s^2] braking used for the speed profiles (the UGV brakes at 1.0)
     heading_gain: float = 3.0  # [1/s] yaw rate per rad of heading error
     turn_in_place: float = 0.9  # [rad] larger heading errors turn on the spot
     goal_tolerance: float = 0.15  # [m]
     hull_radius: float = 0.35  # [m] disc containing the robot (for APF and the stop zone)
     stop_distance: float = 0.12  # [m] gap to the hull at which forward motion stops
-    slow_distance: float = 0.6  # [m] gap at which the speed starts to fall
 
 
 @dataclass(frozen=True)
@@ -122,8 +121,8 @@ class PathFollower:
         else:
             v *= math.cos(err) ** 2
         gap = _front_gap(points_body, cfg.hull_radius)
-        if gap < cfg.slow_distance:
-            v *= max(0.0, (gap - cfg.stop_distance) / (cfg.slow_distance - cfg.stop_distance))
+        # never faster than what can still brake (at ``accel``) before the stop distance
+        v = min(v, math.sqrt(2 * cfg.accel * max(gap - cfg.stop_distance, 0.0)))
         blocked = gap <= cfg.stop_distance and abs(err) <= cfg.turn_in_place
         return Command(max(0.0, v), w, blocked=blocked)
 
