@@ -26,6 +26,7 @@ from multibot.robots.interface import (
     UgvDriver,
 )
 from multibot.sim.camera import rotation_world_body
+from multibot.sim.config import SimEvent
 
 if TYPE_CHECKING:
     from multibot.sim.simulator import Simulator
@@ -61,8 +62,6 @@ class SimUav(UavDriver):
         self._sim = sim
 
     def _event(self, kind: str) -> None:
-        from multibot.sim.simulator import SimEvent
-
         q = self._sim.quad
         self._sim.events.append(SimEvent(self._sim.time, "uav", kind, q.pos[0], q.pos[1]))
 
