@@ -143,3 +143,23 @@ def test_manual_control_and_trial_questionnaire(dashboard, browser_page):
     assert (record["self_evaluation"], record["consumption"]) == (9, 3)
     assert record["completion_s"] > 0
     assert page.errors == []
+
+
+def test_with_a_token_the_page_works_and_without_it_nothing_does(tmp_path, browser_page):
+    session = Session(seed=2, realtime_factor=2.0, planner=object(),
+                      results_path=tmp_path / "trials.jsonl").start()
+    web = WebServer(session, "127.0.0.1", _free_port(), token="s3cret-token").start()
+    page = browser_page
+    try:
+        bare = web.url.split("?")[0]
+        assert page.goto(bare).status == 403
+        assert page.goto(web.url).status == 200
+        page.wait_for_function("document.getElementById('conn').textContent === 'live'")
+        page.goto(bare)  # the cookie from the first load carries the reads, JS the writes
+        page.wait_for_function("document.getElementById('conn').textContent === 'live'")
+        page.click("#stop")
+        _log_has(page, "STOP (web): robots halted", timeout=5_000)
+        assert page.errors == []
+    finally:
+        web.stop()
+        session.close()
