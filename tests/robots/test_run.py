@@ -6,7 +6,11 @@ import math
 import pytest
 
 from multibot.cli import main
+from multibot.robots.perception.detector import MODEL_PATH
 from multibot.sim.world import generate_world
+
+needs_model = pytest.mark.skipif(not MODEL_PATH.is_file(),
+                                 reason=f"the digit model {MODEL_PATH.name} is not built yet")
 
 
 def run_json(capsys, tasks, seed):
@@ -46,6 +50,7 @@ def test_go_to_uav_loc(capsys):
     assert math.dist((f["ugv"]["x"], f["ugv"]["y"]), (f["uav"]["x"], f["uav"]["y"])) < 0.4
 
 
+@needs_model
 @pytest.mark.parametrize("seed", [4, 5])
 def test_search_then_go_to_num(capsys, seed):
     world = generate_world(seed)
