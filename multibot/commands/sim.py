@@ -51,6 +51,24 @@ def _sim(args: argparse.Namespace) -> int:
         except OSError as exc:
             print(f"multibot sim: {exc}", file=sys.stderr)
             return 1
+    if args.camera:
+        from multibot.robots.interface import Pose
+        from multibot.sim.camera import render_downward
+        from multibot.sim.render import write_png
+
+        try:
+            values = [float(v) for v in args.pose.split(",")]
+            if len(values) not in (3, 4):
+                raise ValueError
+        except ValueError:
+            print("multibot sim: --pose takes X,Y,Z or X,Y,Z,YAW (m, m, m, rad)", file=sys.stderr)
+            return 2
+        pose = Pose(values[0], values[1], values[2], yaw=values[3] if len(values) == 4 else 0.0)
+        try:
+            write_png(args.camera, render_downward(world, pose))
+        except OSError as exc:
+            print(f"multibot sim: {exc}", file=sys.stderr)
+            return 1
     if args.json:
         out = world.to_dict()
         if final is not None:
@@ -69,8 +87,9 @@ def _sim(args: argparse.Namespace) -> int:
             print(f"after {args.run:g} s: " + ", ".join(
                 f"{k} ({v['x']:.2f}, {v['y']:.2f}, {v['z']:.2f})"
                 for k, v in final.items() if isinstance(v, dict)))
-        if args.render:
-            print(f"drawn to {args.render}")
+        for what, path in (("drawn", args.render), ("camera view", args.camera)):
+            if path:
+                print(f"{what} written to {path}")
     return 0
 
 
@@ -95,6 +114,10 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
     p.add_argument("--scale", type=float, default=40.0, help="pixels per metre of --render")
+    p.add_argument("--camera", metavar="FILE.png",
+                   help="write what the UAV's downward camera sees from --pose")
+    p.add_argument("--pose", default="0,0,5,1.5708", metavar="X,Y,Z[,YAW]",
+                   help="UAV pose for --camera (default 0,0,5,1.5708: 5 m up, facing north)")
     p.add_argument("--run", type=float, default=0.0, metavar="SECONDS",
                    help="fly and drive the demo mission for SECONDS (trails in --render)")
     p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",

@@ -47,3 +47,12 @@ def test_bench_sim_json_reports_the_real_time_factor(capsys):
     assert result["real_time_factor"] > 0
     assert result["all_sensors"]["produced"]["camera"] >= 59  # 30 Hz for 2 s
     assert result["no_cameras"]["produced"]["camera"] == 0
+
+
+def test_sim_camera_view_from_a_pose(tmp_path, capsys):
+    out = tmp_path / "view.png"
+    assert main(["sim", "--seed", "1", "--camera", str(out), "--pose", "0,0,6,0.5"]) == 0
+    img = cv2.imread(str(out))
+    assert img.shape == (480, 640, 3)
+    assert main(["sim", "--camera", str(out), "--pose", "1,2"]) == 2
+    assert "--pose takes" in capsys.readouterr().err
