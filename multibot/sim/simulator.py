@@ -358,6 +358,12 @@ class Simulator:
             return {"uav": Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2]),
                     "ugv": Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw)}
 
+    def events_since(self, index: int) -> list[dict[str, Any]]:
+        """Events from position ``index`` of ``events`` on, as dicts (for UIs that poll)."""
+        with self._lock:
+            return [{"time": e.time, "robot": e.robot, "kind": e.kind, "x": e.x, "y": e.y}
+                    for e in self.events[max(0, index):]]
+
     def snapshot(self) -> dict[str, Any]:
         """A consistent JSON-able copy of the state, safe to take while another thread steps."""
         with self._lock:

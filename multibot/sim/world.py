@@ -88,8 +88,10 @@ class RobotStart:
     yaw: float = 0.0
 
 
-def _default_robots() -> tuple[RobotStart, ...]:
-    return (RobotStart("uav", -8.0, -6.8, 0.0), RobotStart("ugv", -8.0, -8.0, 0.0))
+def _default_robots(size: float = DEFAULT_ARENA) -> tuple[RobotStart, ...]:
+    """Starts in the south-west corner: UGV at (-0.4, -0.4) x size, the UAV's pad 1.2 m north."""
+    c = round(-0.4 * size, 3)
+    return (RobotStart("uav", c, round(c + 1.2, 3), 0.0), RobotStart("ugv", c, c, 0.0))
 
 
 @dataclass(frozen=True, slots=True)
@@ -195,7 +197,7 @@ def from_dict(data: Any) -> WorldSpec:
         marks.append(Landmark(int(number), _num(d["x"], f"{where}.x"), _num(d["y"], f"{where}.y"),
                               _num(d.get("yaw", 0.0), f"{where}.yaw")))
     robots_data = data.get("robots")
-    robots = list(_default_robots())
+    robots = list(_default_robots(size))
     if robots_data is not None:
         if not isinstance(robots_data, dict):
             raise ConfigError("robots: expected a mapping robot name -> {x, y, yaw}")

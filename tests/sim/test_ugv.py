@@ -23,8 +23,8 @@ def test_driven_into_a_box_it_stops_and_reports_the_collision():
     ugv = sim.truth()["ugv"]
     assert 2.5 - 0.35 - 0.05 < ugv.x <= 2.5 - 0.35  # stopped at the box face, not inside
     assert status.extra["speed"] == 0.0
-    events = [e for e in sim.events if e.kind == "collision"]
-    assert len(events) == 1 and events[0].robot == "ugv"
+    events = [e for e in sim.events_since(0) if e["kind"] == "collision"]
+    assert len(events) == 1 and events[0]["robot"] == "ugv"
     team.clock.sleep(2.0)  # pushing on does not count again; backing off frees it
     assert team.ugv.status().collisions == 1
     team.ugv.cmd_vel(-0.5, 0.0)

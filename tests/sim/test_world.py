@@ -94,3 +94,8 @@ def test_box_distance_and_corners():
     assert box.distance(1.0, 4.0) == pytest.approx(1.0)  # long side now along y
     assert box.distance(3.0, 2.0) == pytest.approx(1.5)
     assert box.corners().shape == (4, 2)
+
+
+def test_default_starts_scale_with_the_arena():
+    world = from_dict({"arena": {"size": 8.0}})
+    assert world.start("ugv").x == -3.2 and world.start("uav").y == -2.0
