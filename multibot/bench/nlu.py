@@ -5,7 +5,9 @@ validation), with the conversation memory cleared before every command. A comman
 when the plan's tasks equal the expected ones exactly: same order, robots, task names and
 parameters (numbers within 1e-6); a must-refuse command (no expected tasks) is correct when the
 plan has no tasks. Reported per backend and set: accuracy, accuracy per category, refusals,
-median / p95 latency per command [ms] after the backend is loaded, and the load time [s].
+median / p95 latency per command [ms] after the backend is loaded, and the load time [s]
+(``cold_load_s``: a fresh interpreter to a ready planner, imports included; the table's
+``load s``).
 """
 
 from __future__ import annotations
@@ -13,6 +15,8 @@ from __future__ import annotations
 import json
 import math
 import platform
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from importlib import resources
@@ -91,15 +95,50 @@ def score(records: list[dict], plans: list[dict], latencies: list[float]) -> dic
     }
 
 
-def bench_backend(name: str, sets: dict[str, list[dict]], *,
+def parse_spec(spec: str) -> tuple[str, dict[str, Any]]:
+    """``NAME[:KEY=VALUE,...]`` -> (name, backend options); values are numbers where they can be."""
+    name, _, rest = spec.partition(":")
+    options: dict[str, Any] = {}
+    for item in filter(None, rest.split(",")):
+        key, _, value = item.partition("=")
+        try:
+            options[key] = float(value) if "." in value else int(value)
+        except ValueError:
+            options[key] = value
+    return name, options
+
+
+_COLD = """
+import json, sys, time
+t0 = time.perf_counter()
+from multibot.core.planner import make_planner
+p = make_planner(sys.argv[1], **json.loads(sys.argv[2]))
+print(time.perf_counter() - t0)
+p.close()
+"""
+
+
+def cold_load_seconds(name: str, options: dict[str, Any]) -> float:
+    """Seconds from a fresh interpreter to a ready planner (imports + model load)."""
+    try:
+        out = subprocess.run([sys.executable, "-c", _COLD, name, json.dumps(options)],
+                             capture_output=True, text=True, timeout=600, check=True)
+        return float(out.stdout.strip().splitlines()[-1])
+    except (subprocess.SubprocessError, ValueError, IndexError):
+        return float("nan")
+
+
+def bench_backend(spec: str, sets: dict[str, list[dict]], *,
                   progress: Callable[[str], None] | None = None) -> dict:
-    """Load backend ``name`` once, then plan every command of every set."""
+    """Load backend ``spec`` (``NAME[:KEY=VALUE,...]``) once, then plan every command."""
     from multibot.core.planner import make_planner
 
+    name, options = parse_spec(spec)
     t0 = time.perf_counter()
-    planner = make_planner(name)
+    planner = make_planner(name, **options)
     load_s = time.perf_counter() - t0
-    out: dict[str, Any] = {"load_s": load_s, "sets": {}}
+    out: dict[str, Any] = {"load_s": load_s, "cold_load_s": cold_load_seconds(name, options),
+                           "sets": {}}
     try:
         for set_name, records in sets.items():
             plans, lat = [], []
@@ -135,21 +174,21 @@ def run(backends: list[str], set_names: list[str], *, limit: int | None = None,
 def table(result: dict) -> str:
     """A plain-text table of the figures."""
     cats = [c for c in CATEGORIES]
-    head = (f"{'backend':<14}{'set':<9}{'n':>5}{'acc%':>7}{'refuse':>8}{'med ms':>8}"
+    head = (f"{'backend':<16}{'set':<9}{'n':>5}{'acc%':>7}{'refuse':>8}{'med ms':>8}"
             f"{'p95 ms':>8}{'load s':>7}  " + " ".join(f"{c[:7]:>7}" for c in cats))
     lines = [head, "-" * len(head)]
     for name, res in result["backends"].items():
         if "error" in res:
-            lines.append(f"{name:<14}error: {res['error']}")
+            lines.append(f"{name:<16}error: {res['error']}")
             continue
         for set_name, s in res["sets"].items():
             pc = s["per_category"]
             cells = " ".join(f"{100 * pc[c]['accuracy']:>7.1f}" if c in pc else f"{'-':>7}"
                              for c in cats)
             lines.append(
-                f"{name:<14}{set_name:<9}{s['n']:>5}{100 * s['accuracy']:>7.1f}"
+                f"{name[:15]:<16}{set_name[:8]:<9}{s['n']:>5}{100 * s['accuracy']:>7.1f}"
                 f"{s['refused']:>4}/{s['must_refuse']:<3}{s['latency_ms']['median']:>8.1f}"
-                f"{s['latency_ms']['p95']:>8.1f}{res['load_s']:>7.2f}  {cells}")
+                f"{s['latency_ms']['p95']:>8.1f}{res['cold_load_s']:>7.2f}  {cells}")
     return "\n".join(lines)
 
 

@@ -12,7 +12,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     b = bench.add_parser("nlu", help="task-code accuracy and latency of language backends")
     b.add_argument("--backend", action="append", metavar="NAME",
-                   help="backend to measure (repeatable; default: tuned and similarity)")
+                   help="backend to measure, NAME[:KEY=VALUE,...] (repeatable; "
+                        "default: tuned, similarity)")
     b.add_argument("--set", choices=("dev", "heldout", "both"), default="both")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
     b.add_argument("--limit", type=int, metavar="N", help="first N commands of each set")

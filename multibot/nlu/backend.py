@@ -66,11 +66,26 @@ class TunedBackend(LLMBackend):
             self._fallback.close()
 
 
-class ParserOnlyBackend(TunedBackend):
-    """The same parser with the classifier's low-confidence pieces refused (for the bench)."""
+class StrictBackend(TunedBackend):
+    """The same parser, refusing a command with a piece classified below 0.5 (for the bench)."""
 
     name: ClassVar[str] = "tuned-strict"
 
     def __init__(self, library: CompetencyLibrary, **options: Any) -> None:
         options.setdefault("min_confidence", 0.5)
         super().__init__(library, **options)
+
+
+class KeywordBackend(TunedBackend):
+    """Ablation: the same pipeline with keyword rules instead of the learned classifier."""
+
+    name: ClassVar[str] = "tuned-keywords"
+
+    def __init__(self, library: CompetencyLibrary, **options: Any) -> None:
+        LLMBackend.__init__(self, library)
+        from multibot.nlu.keywords import KeywordClassifier
+
+        self.parser = SemanticParser(library, KeywordClassifier())  # type: ignore[arg-type]
+        self._fallback_name = None
+        self._fallback = None
+        self._options = options

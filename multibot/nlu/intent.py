@@ -18,7 +18,6 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import minimize
 
 from multibot.core.errors import ConfigError
 from multibot.nlu.encoder import SentenceEncoder, shared_encoder
@@ -109,6 +108,8 @@ def fit(features: np.ndarray, targets: np.ndarray, n_labels: int, *, l2: float =
 
     Deterministic (zero start, no sampling). Returns (weights (d, k), bias (k,)).
     """
+    from scipy.optimize import minimize  # training only: keeps scipy off the load path
+
     n, d = features.shape
     x = features.astype(np.float64)
     onehot = np.zeros((n, n_labels))
