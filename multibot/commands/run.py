@@ -77,8 +77,6 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:
-        if plan.error is not None:
-            print(f"MultiBotGPT: Refused: {plan.error}")
         for name, p in outcome.final.items():
             print(f"  {name}: x={p['x']:.2f} y={p['y']:.2f} z={p['z']:.2f} yaw={p['yaw']:.2f}")
         print(f"  {'success' if outcome.success else 'failure'} in {outcome.sim_seconds:.1f} s "
