@@ -20,6 +20,7 @@ shared: the CPU-time factor is the steadier figure.
 from __future__ import annotations
 
 import math
+import os
 import time
 from collections.abc import Callable
 from typing import Any
@@ -105,6 +106,45 @@ def _measure(seed: int, seconds: float, *, eager: bool, cameras: bool) -> dict[s
             "collisions": sim.ugv.collisions, **counts}
 
 
+def _cpu_ms(fn: Callable[[], object], repeat: int) -> float:
+    """CPU milliseconds per call (``time.process_time``; steadier on a shared machine)."""
+    fn()
+    t0 = time.process_time()
+    for _ in range(repeat):
+        fn()
+    return round(1e3 * (time.process_time() - t0) / repeat, 4)
+
+
+def components(seed: int = 0) -> dict[str, float]:
+    """CPU cost of each part in isolation [ms per call]."""
+    from multibot.robots.interface import Pose
+    from multibot.sim.camera import add_noise, render
+    from multibot.sim.config import SimConfig as Config
+
+    world = generate_world(seed)
+    sim = Simulator(world, seed=seed)
+    team = sim.team()
+    team.uav.arm()
+    team.uav.takeoff(5.0)
+    team.ugv.cmd_vel(0.5, 0.2)
+    sim.step(240)
+    team.uav.set_position(3.0, 2.0, 5.0)
+    cfg = Config()
+    rng = np.random.default_rng(0)
+    pose = Pose(1.0, 1.0, 5.0, 0.03, -0.02, 0.7)
+    ugv = world.start("ugv")
+    front = Pose(ugv.x, ugv.y, 0.0, yaw=ugv.yaw)
+    frame = render(world, pose, cfg.camera_info)
+    return {
+        "world_generation": _cpu_ms(lambda: generate_world(seed + 1), 5),
+        "physics_step": _cpu_ms(lambda: sim.step(1), 2000),
+        "lidar_scan": _cpu_ms(lambda: sim.lidar.scan(ugv.x, ugv.y, ugv.yaw, rng), 200),
+        "downward_render": _cpu_ms(lambda: render(world, pose, cfg.camera_info), 60),
+        "downward_noise": _cpu_ms(lambda: add_noise(frame, cfg.camera_noise, rng), 60),
+        "front_render": _cpu_ms(lambda: render(world, front, cfg.front_info), 60),
+    }
+
+
 def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
     """All three measurements; the top-level ``real_time_factor`` is ``all_sensors``'."""
     threads = cv2.getNumThreads()
@@ -115,6 +155,7 @@ def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
         all_sensors = _measure(seed, seconds, eager=True, cameras=True)
         on_demand = _measure(seed, seconds, eager=False, cameras=True)
         no_cameras = _measure(seed, seconds, eager=False, cameras=False)
+        parts = components(seed)
     finally:
         cv2.setNumThreads(threads)
     cfg = SimConfig()
@@ -130,7 +171,17 @@ def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
         "all_sensors": all_sensors,
         "on_demand": on_demand,
         "no_cameras": no_cameras,
+        "components_cpu_ms": parts,
+        "load_average": _load(),
     }
+
+
+def _load() -> list[float] | None:
+    """The machine's 1, 5, 15 min load averages (a shared machine slows every figure)."""
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except OSError:
+        return None
 
 
 def format_table(result: dict[str, Any]) -> str:
@@ -147,7 +198,10 @@ def format_table(result: dict[str, Any]) -> str:
     lines = ["  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)) for row in rows]
     a = result["all_sensors"]
     per = ", ".join(f"{k} {v:.3f} ms" for k, v in a["ms_per_call"].items())
+    parts = ", ".join(f"{k} {v:.3f}" for k, v in result["components_cpu_ms"].items())
     lines += ["", f"per call (physics per step): {per}",
+              f"CPU ms per call in isolation: {parts}",
+              f"load average during the run: {result['load_average']}",
               f"simulated {a['sim_seconds']:.0f} s per mode, seed {result['seed']}; "
               f"real_time_factor (all sensors at default rates) = {result['real_time_factor']}x "
               f"(target {result['target']:.0f}x)"]
