@@ -133,3 +133,29 @@ def test_a_sighting_not_confirmed_on_a_second_look_is_dropped(fake, library):
         d.close()
     assert r.success, r.reason
     assert math.dist((r.data["x"], r.data["y"]), MARKS[6]) < 0.3
+
+
+def test_ugv_replans_when_the_map_shows_a_hidden_box(library):
+    from multibot.core.dispatch import Dispatcher
+    from multibot.core.landmarks import LandmarkLibrary
+    from tests.robots.fakes import FakeTeam, FakeWorld
+
+    # the second box hides behind the first as seen from the start
+    world = FakeWorld(boxes=[(-6.0, -8.6, -5.4, -7.4), (-1.0, -9.6, 0.0, -6.4)])
+    fake = FakeTeam(world, ugv_start=(-8.0, -8.0, 0.0))
+    events = []
+    d = Dispatcher(fake.team(), library, LandmarkLibrary(), on_event=events.append)
+    try:
+        first = []
+        d.layer.ugv.update()
+        hidden = d.layer.ugv.costmap().clearance_at(-1.0, -8.0)
+        first.append(hidden)
+        [r] = d.execute(Plan((Task("ugv", "goPosition", {"x": 4.0, "y": -8.0}),)))
+    finally:
+        d.close()
+    assert first[0] > 1.0  # not in the map at the start
+    assert r.success, r.reason
+    assert math.dist((fake.ugv.x, fake.ugv.y), (4.0, -8.0)) < 0.35
+    assert fake.ugv.collisions == 0
+    replans = [e.data.get("replans", 0) for e in events if e.kind == "path"]
+    assert max(replans) >= 1
