@@ -244,6 +244,8 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
             if i >= len(route):
                 raise TaskFailed(f"number {number} was not found in the arena")
             wx, wy = route[i]
+            layer.emit("progress", robot="uav", task="searchNum", waypoint=i,
+                       waypoints=len(route), frames=searcher.frames)
             last = i == len(route) - 1  # corners are cut: no stop at inner waypoints
             seen = _fly(layer, searcher, number, wx, wy, alt, deadline,
                         within=0.0 if last else cfg.corner_radius)

@@ -32,10 +32,16 @@ class _Drive(TaskHandler):
             raise TaskFailed(f"cannot drive to {label}: {plan.reason}")
         layer.emit("path", robot="ugv", task=self.code.task, path=[list(p) for p in plan.path])
         shown = plan.path
+        next_report = layer.now()
 
         def step() -> NavState:
-            nonlocal shown
+            nonlocal shown, next_report
             state = nav.step(layer.now())
+            if layer.now() >= next_report:  # progress for operator interfaces, 2 Hz
+                next_report = layer.now() + 0.5
+                p = nav.pose
+                layer.emit("progress", robot="ugv", task=self.code.task, x=p.x, y=p.y,
+                           yaw=p.yaw, remaining=math.hypot(goal[0] - p.x, goal[1] - p.y))
             if nav.path is not None and nav.path is not shown:
                 shown = nav.path
                 layer.emit("path", robot="ugv", task=self.code.task,
