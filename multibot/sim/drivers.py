@@ -138,7 +138,9 @@ class SimUav(UavDriver):
             if q.mode is FlightMode.LANDED:
                 return
             q.hold()
-            if q.mode in (FlightMode.LANDING, FlightMode.TAKING_OFF):
+            if q.on_ground:  # braking on the ground: stay landed (armed, idle)
+                q.mode = FlightMode.LANDED
+            elif q.mode in (FlightMode.LANDING, FlightMode.TAKING_OFF):
                 q.mode = FlightMode.FLYING
 
     def odometry(self) -> Odometry:

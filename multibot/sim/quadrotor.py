@@ -231,9 +231,12 @@ class Quadrotor:
 
     def _update_mode(self) -> None:
         z = self.pos[2]
-        if self.mode is FlightMode.TAKING_OFF and self.pos_sp is not None and \
-                abs(z - self.pos_sp[2]) < 0.15:
-            self.mode = FlightMode.FLYING
+        if self.mode is FlightMode.TAKING_OFF:
+            if self.pos_sp is None:  # velocity control took over: flying once off the ground
+                if z > 0.15:
+                    self.mode = FlightMode.FLYING
+            elif abs(z - self.pos_sp[2]) < 0.15:
+                self.mode = FlightMode.FLYING
         elif self.mode is FlightMode.LANDED and z > 0.15:
             self.mode = FlightMode.FLYING
         elif self.mode is FlightMode.LANDING and z <= 1e-6:

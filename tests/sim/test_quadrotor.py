@@ -130,3 +130,27 @@ def test_a_landed_uav_is_not_blown_away():
     sim.team().clock.sleep(5.0)
     pose = sim.truth()["uav"]
     assert (pose.x, pose.y, pose.z) == (0.0, 0.0, 0.0)
+
+
+def test_velocity_control_during_takeoff_ends_flying(sim):
+    team = sim.team()
+    team.uav.arm()
+    team.uav.takeoff(5.0)
+    team.clock.sleep(0.5)
+    team.uav.set_velocity(0.5, 0.0, 1.0)
+    team.clock.sleep(3.0)
+    assert team.uav.status().mode is FlightMode.FLYING
+    team.uav.hold()
+    team.clock.sleep(3.0)
+    assert team.uav.status().mode is FlightMode.FLYING
+    assert math.hypot(*sim.quad.vel) < 0.1  # braked
+
+
+def test_hold_on_the_ground_stays_landed(sim):
+    team = sim.team()
+    team.uav.arm()
+    team.uav.hold()
+    team.clock.sleep(1.0)
+    status = team.uav.status()
+    assert status.mode is FlightMode.LANDED and status.armed
+    assert sim.truth()["uav"].z == 0.0
