@@ -49,8 +49,9 @@ class LocalSettings(_Strict):
     n_threads: int = Field(default=2, ge=1, le=64)
     n_ctx: int = Field(default=4096, ge=512)
     max_tokens: int = Field(default=160, ge=16)
-    few_shot: bool = True  # the library's examples as chat turns
+    few_shot: bool = False  # examples as chat turns, not inline (measured: worse on SmolLM2)
     grammar: bool = True  # constrain decoding with the library's grammar
+    command_numbers: bool = True  # parameter values only from the numbers the operator said
     prefix_cache: bool = True  # keep the prompt prefix's KV cache in a file between processes
 
 

@@ -24,6 +24,7 @@ from multibot.core.competency import CompetencyLibrary, default_library
 from multibot.core.config import Config, load_config
 from multibot.core.errors import MultibotError, ParseError, RefusalError, ValidationError
 from multibot.core.parse import ModelRefusal, parse_reply
+from multibot.core.preprocess import normalize_punctuation
 from multibot.core.rules import repair_message, reply_json, rule_text
 from multibot.core.tasks import Plan, Task
 from multibot.core.validate import LimitError, validate_tasks
@@ -80,7 +81,7 @@ class Planner:
         self.last_replies = []
         if not isinstance(command, str) or not command.strip():
             return Plan(error="empty command")
-        command = " ".join(command.split())
+        command = " ".join(normalize_punctuation(command).split())  # full-width, CJK marks
         if len(command) > MAX_COMMAND_CHARS:
             return Plan(error=f"the command is longer than {MAX_COMMAND_CHARS} characters")
         messages = self.messages(command)

@@ -20,7 +20,9 @@ instead of being forced into a digit that would move a robot on a guess.
 from __future__ import annotations
 
 import itertools
+import math
 import re
+from collections.abc import Iterable
 from typing import Any
 
 from multibot.core.competency import CompetencyLibrary, ParamSpec
@@ -38,8 +40,28 @@ def _rule_name(*parts: str) -> str:
     return "-".join(re.sub(r"[^a-zA-Z0-9]", "-", p) for p in parts).lower()
 
 
-def number_rule(spec: ParamSpec) -> str:
-    """The GBNF body for one parameter's value."""
+def number_literals(spec: ParamSpec, numbers: Iterable[float]) -> list[str]:
+    """The JSON literals of ``numbers`` that fit the parameter's type (``int``: whole ones)."""
+    out: list[str] = []
+    for v in numbers:
+        if not math.isfinite(v):
+            continue
+        if float(v).is_integer():
+            forms = [str(int(v))] + ([] if spec.type == "int" else [f"{int(v)}.0"])
+        elif spec.type == "int":
+            continue
+        else:
+            forms = [repr(float(v))]
+        out += [f for f in forms if f not in out]
+    return out
+
+
+def number_rule(spec: ParamSpec, numbers: Iterable[float] | None = None) -> str | None:
+    """The GBNF body for one parameter's value; with ``numbers``, only those literals (None
+    when none of them fits)."""
+    if numbers is not None:
+        literals = number_literals(spec, numbers)
+        return " | ".join(_lit(x) for x in literals) if literals else None
     if spec.type == "int":
         bound = max(abs(spec.min or 0), abs(spec.max or 0)) if spec.max is not None else 999
         width = len(str(int(bound))) + 1  # one digit more than the range, see the docstring
@@ -57,8 +79,16 @@ def _param_subsets(params: dict[str, ParamSpec]) -> list[list[str]]:
     return out
 
 
-def plan_grammar(library: CompetencyLibrary, *, max_tasks: int = MAX_TASKS) -> str:
-    """GBNF for a reply of the library's task codes (root rule ``root``)."""
+def plan_grammar(library: CompetencyLibrary, *, max_tasks: int = MAX_TASKS,
+                 numbers: Iterable[float] | None = None) -> str:
+    """GBNF for a reply of the library's task codes (root rule ``root``).
+
+    ``numbers``: the numbers of the operator's command. Given, a parameter value can only be one
+    of them, so the model cannot invent a coordinate or a digit; a task whose required
+    parameters none of them fits is left out of the grammar (with nothing left: only the
+    refusal branch).
+    """
+    nums = None if numbers is None else list(numbers)
     rules: dict[str, str] = {}
     colon, comma = 'ws ":" ws', 'ws "," ws'
     robot_alts = []
@@ -67,31 +97,43 @@ def plan_grammar(library: CompetencyLibrary, *, max_tasks: int = MAX_TASKS) -> s
         for tname, task in robot.tasks.items():
             value_rules = {}
             for pname, pspec in task.params.items():
+                body = number_rule(pspec, nums)
+                if body is None:
+                    continue
                 vr = _rule_name("v", rname, tname, pname)
-                rules[vr] = number_rule(pspec)
+                rules[vr] = body
                 value_rules[pname] = vr
             subsets = []
             for names in _param_subsets(task.params):
+                if any(n not in value_rules for n in names):
+                    continue
                 body = f" {comma} ".join(f"{_lit(_json(n))} {colon} {value_rules[n]}"
                                          for n in names)
                 subsets.append(f'"{{" ws {body} ws "}}"' if body else '"{" ws "}"')
+            if not subsets:
+                continue
             pr = _rule_name("p", rname, tname)
             rules[pr] = " | ".join(subsets)
             tr = _rule_name("t", rname, tname)
             rules[tr] = f'{_lit(_json(tname))} {comma} {_lit(_json("params"))} {colon} {pr}'
             task_alts.append(tr)
+        if not task_alts:
+            continue
         rr = _rule_name("r", rname)
         rules[rr] = (f'{_lit(_json(rname))} {comma} {_lit(_json("task"))} {colon} '
                      f'({" | ".join(task_alts)})')
         robot_alts.append(rr)
     head = {
-        "root": f'"{{" ws {_lit(_json("tasks"))} {colon} (plan | refusal) ws "}}"',
+        "root": f'"{{" ws {_lit(_json("tasks"))} {colon} '
+                f'({"plan | refusal" if robot_alts else "refusal"}) ws "}}"',
         "plan": f'"[" ws task ({comma} task){{0,{max_tasks - 1}}} ws "]"',
         "refusal": f'"[" ws "]" {comma} {_lit(_json("error"))} {colon} reason',
         "reason": f'"\\"" [^"\\\\\\x00-\\x1f]{{1,{MAX_REASON_CHARS}}} "\\""',
         "task": f'"{{" ws {_lit(_json("robot"))} {colon} ({" | ".join(robot_alts)}) ws "}}"',
         "ws": '" "?',
     }
+    if not robot_alts:
+        del head["plan"], head["task"]
     return "\n".join(f"{name} ::= {body}" for name, body in {**head, **rules}.items()) + "\n"
 
 

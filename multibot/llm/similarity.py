@@ -35,9 +35,9 @@ from multibot.llm.base import LLMBackend, Message
 _WORDS = {w: i for i, w in enumerate(
     "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen "
     "fifteen sixteen seventeen eighteen nineteen twenty".split())}
-_NUMBER = re.compile(r"(?<![\w.])(?:(minus|negative)\s+)?([-+]?\d+(?:\.\d+)?|"
-                     + "|".join(sorted(_WORDS, key=len, reverse=True)) + r")(?![\w])",
-                     re.IGNORECASE)
+_NUMBER = re.compile(r"(?<![\w.])(?:(minus|negative)\s+)?([-+]?\d+(?:\.\d+)?(?![\d.]\d)|(?:"
+                     + "|".join(sorted(_WORDS, key=len, reverse=True)) + r")\b)",
+                     re.IGNORECASE)  # digits may carry a unit ("5m"); words are whole words
 _SPLIT = re.compile(r"\s*(?:;|,?\s*\band then\b|,?\s*\bthen\b|,?\s*\bafter that\b|"
                     r",?\s*\bafterwards\b|,?\s*\bnext\b|,?\s*\bfinally\b)\s*", re.IGNORECASE)
 

@@ -16,11 +16,11 @@ def planner(library, *replies, **kw):
 
 def test_a_good_reply_is_a_plan(library):
     p = planner(library, SEARCH3)
-    plan = p.plan("  Drone,   look for 3 ")
+    plan = p.plan("  Drone，\t look for ３ ")
     assert plan.ok and plan.tasks == (Task("uav", "searchNum", {"number": 3}),)
     (chat,) = p.backend.calls
     assert chat[0].role == "system" and chat[0].content == rule_text(library)
-    assert chat[-1].content == "Drone, look for 3"  # whitespace noise removed
+    assert chat[-1].content == "Drone, look for 3"  # whitespace and full-width noise removed
 
 
 def test_a_bad_reply_is_repaired_with_the_reason(library):

@@ -50,3 +50,26 @@ def test_json_schema(library):
     params = goto["properties"]["params"]
     assert params["required"] == ["x", "y"] and params["additionalProperties"] is False
     assert params["properties"]["x"]["maximum"] == library.arena.half_extent
+
+
+def test_command_numbers_narrow_the_values(library):
+    g = rules(plan_grammar(library, numbers=[3, -4.5]))
+    assert g["v-uav-searchnum-number"] == '"3"'  # int: whole numbers only
+    assert g["v-ugv-goposition-x"] == '"3" | "3.0" | "-4.5"'
+    none = rules(plan_grammar(library, numbers=[]))
+    # tasks that need a value are gone; takeoff (altitude optional) and goToUavLoc stay
+    assert "t-uav-searchnum" not in none and "t-ugv-goposition" not in none
+    assert none["p-uav-takeoff"] == '"{" ws "}"' and "t-ugv-gotouavloc" in none
+    assert "plan | refusal" in none["root"]
+
+
+def test_nothing_fits_leaves_only_the_refusal(library):
+    data = library.to_dict()
+    for robot in data["robots"].values():  # every task needs a number
+        for task in robot["tasks"].values():
+            task["params"]["n"] = {"type": "int", "min": 1, "max": 9}
+            task["examples"] = []
+    from multibot.core.competency import parse_library
+
+    g = rules(plan_grammar(parse_library(data), numbers=[2.5]))
+    assert g["root"].count("refusal") == 1 and "plan" not in g and "task" not in g

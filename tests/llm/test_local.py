@@ -92,3 +92,12 @@ def test_a_corrupt_cache_file_is_ignored(library, short_rules, tmp_path, monkeyp
     reply = b.complete(chat)
     assert b.restored_tokens == 0 and reply.startswith("{")
     b.close()
+
+
+def test_values_come_only_from_the_command(backend, library, short_rules):
+    planner = Planner(library, backend, system_text=short_rules, memory_turns=0,
+                      repair_attempts=0)
+    plan = planner.plan("the car drives to the point 2, 7")
+    values = {float(v) for t in plan.tasks for v in t.params.values()}
+    assert values <= {2.0, 7.0}
+    assert json.loads(planner.last_replies[0])  # still the grammar's JSON

@@ -19,7 +19,8 @@ def planner(library):
 
 def test_numbers_in_digits_and_words():
     assert extract_numbers("go to (3, -4.5) at five m, minus two") == [3, -4.5, 5, -2]
-    assert extract_numbers("uav2 x1 no numbers") == []
+    assert extract_numbers("uav2 x1 no numbers, someone") == []
+    assert extract_numbers("climb to 5m, x=-3") == [5, -3]
 
 
 def test_clauses_split_at_sequence_words():
