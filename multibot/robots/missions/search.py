@@ -45,6 +45,7 @@ class SearchConfig:
     max_false_sightings: int = 3
     clear_height: float = 1.8  # [m] above the highest box: horizontal flight may begin
     corner_radius: float = 1.0  # [m] head for the next waypoint this close to the current one
+    gate: float = 1.0  # [m] sightings of one digit farther apart than this conflict
     timeout: float = 180.0  # [s]
 
 
@@ -155,7 +156,14 @@ class Searcher:
             # near-nadir, low looks count more (less tilt and pixel error on the floor)
             off = math.hypot(det.u - info.cx, det.v - info.cy) / (0.25 * info.width)
             weight = float(det.confidence) / (max(frame.pose.z, 1.0) ** 2 * (1.0 + off * off))
-            mark = self.layer.landmarks.add(int(det.number), x, y, "uav", weight=weight)
+            old = self.layer.landmarks.get(int(det.number))
+            replace = False
+            if old is not None and math.hypot(old.x - x, old.y - y) > self.cfg.gate:
+                if weight <= old.weight:  # a conflicting, weaker sighting: not merged
+                    continue
+                replace = True  # a conflicting, better sighting: it replaces the old fix
+            mark = self.layer.landmarks.add(int(det.number), x, y, "uav", weight=weight,
+                                            replace=replace)
             if mark.sightings == 1:
                 self.layer.emit("landmark", f"Saw number {mark.number} at "
                                 f"({mark.x:.2f}, {mark.y:.2f}).", robot="uav", **mark.to_dict())
