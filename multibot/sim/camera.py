@@ -200,7 +200,7 @@ def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
     a, b, c = r_wc[2] @ kinv  # ray_z(u, v) = a u + b v + c
     w, h = info.width, info.height
     rect = np.array([[0, 0], [w, 0], [w, h], [0, h]], float) - 0.5
-    # sky where a u + b v + c >= -eps  <=>  (-a, -b) . (u, v) <= c + eps
+    # keep the part of the image where a u + b v >= -c - eps, i.e. ray_z >= -eps
     sky = _clip_poly(rect, np.array([a, b]), -c - 1e-9)
     if len(sky) >= 3:
         cv2.fillConvexPoly(img, np.round(sky * 16).astype(np.int32), SKY, cv2.LINE_AA, 4)
@@ -221,12 +221,17 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     k = intrinsics(info)
     r_cw = r_wc.T
     ext = np.column_stack([r_cw[:, 0], r_cw[:, 1], -r_cw @ t_wc])
-    # ground sample distance at the image centre picks the texture level
-    ray = r_wc[:, 2]
-    depth = t_wc[2] / max(-ray[2], 1e-3) if t_wc[2] > 0 else 1.0
-    gsd = max(depth, 0.05) / info.fx * max(1.0, 1.0 / max(-ray[2], 0.2))
-    pyramid = floor_pyramid(world)
-    level = floor_level(pyramid, gsd)
+    # the finer ground sample distance of two rays (image centre, centre of the lower half)
+    # picks the texture level
+    kinv = np.linalg.inv(k)
+    gsd = math.inf
+    for v in (info.cy, info.cy + info.height / 4):
+        ray = r_wc @ kinv @ np.array([info.cx, v, 1.0])
+        ray /= np.linalg.norm(ray)
+        if ray[2] < -0.05:  # reaches the floor
+            depth = t_wc[2] / -ray[2]
+            gsd = min(gsd, depth / info.fx / max(-ray[2], 0.2))
+    level = floor_level(floor_pyramid(world), gsd if math.isfinite(gsd) else 1.0)
     texture, tex_from_world = level.image, level.tex_from_world
     m = k @ ext @ np.linalg.inv(tex_from_world)
     img = cv2.warpPerspective(texture, m, (info.width, info.height), flags=cv2.INTER_LINEAR,
