@@ -23,8 +23,9 @@ from multibot.robots.mapping.grid import GridGeometry
 @dataclass(frozen=True)
 class MatchConfig:
     sigma: float = 0.12  # [m] width of the likelihood field
-    window_xy: float = 0.15  # [m] half-width of the translation search
-    window_yaw: float = 0.06  # [rad] half-width of the heading search
+    window_xy: float = 0.1  # [m] half-width of the translation search (drift between scans
+    # at 5 Hz is millimetres; the window also absorbs a few missed corrections)
+    window_yaw: float = 0.03  # [rad] half-width of the heading search
     coarse_xy: float = 0.05  # [m] coarse translation step
     coarse_yaw: float = 0.015  # [rad] coarse heading step
     fine_xy: float = 0.0125  # [m]
