@@ -4,7 +4,8 @@ A command is answered at once (``Submission``: accepted, queued, refused, or an 
 stopped the robots), then lives as a ``Job``: planning, then each task of its plan in turn. The
 job follows the dispatcher's events to tell the operator which task runs and how far it got: the
 share of the search route's waypoints the UAV has passed (``searchNum``), or of the distance to
-its goal the UGV has covered (``goPosition``, ``goToUavLoc``, ``goToNum``).
+its goal the UGV has covered (``goPosition``, ``goToUavLoc``, ``goToNum``), from the robot
+layer's ``progress`` events where it sends them, else from the robots' poses.
 """
 
 from __future__ import annotations
@@ -75,12 +76,20 @@ class Job:
                 + ")"
             self.searching = task == "searchNum"
             self.progress, self.route, self.route_next, self.goal = None, None, 0, None
-        elif kind == "message" and data.get("waypoints"):
+        elif kind == "message" and isinstance(data.get("waypoints"), list):
             self.route, self.route_next, self.progress = data["waypoints"], 0, 0.0
+        elif kind == "progress" and isinstance(data.get("waypoints"), int):
+            self.route_next = max(self.route_next, int(data.get("waypoint", 0)))
+            self.progress = max(self.progress or 0.0, self.route_next / max(1, data["waypoints"]))
+        elif kind == "progress" and isinstance(data.get("remaining"), int | float):
+            left = float(data["remaining"])  # [m] the robot layer's own estimate
+            if self.goal is None:
+                self.goal = (math.nan, math.nan, max(left, 1e-3))
+            self.progress = max(self.progress or 0.0, min(1.0, 1.0 - left / self.goal[2]))
         elif kind == "path" and data.get("path"):
             end = data["path"][-1]
-            if self.goal is None or math.hypot(end[0] - self.goal[0],
-                                               end[1] - self.goal[1]) > NEW_GOAL:
+            if self.goal is None or not math.hypot(end[0] - self.goal[0],
+                                                   end[1] - self.goal[1]) <= NEW_GOAL:
                 dist = math.hypot(end[0] - ugv["x"], end[1] - ugv["y"])
                 self.goal = (float(end[0]), float(end[1]), max(dist, 1e-3))
                 self.progress = 0.0
@@ -94,7 +103,7 @@ class Job:
                     self.route[self.route_next][1] - uav["y"]) < ROUTE_REACHED:
                 self.route_next += 1
             self.progress = self.route_next / len(self.route)
-        elif self.goal is not None:
+        elif self.goal is not None and not math.isnan(self.goal[0]):
             ugv = robots["ugv"]
             left = math.hypot(self.goal[0] - ugv["x"], self.goal[1] - ugv["y"])
             self.progress = max(self.progress or 0.0, min(1.0, 1.0 - left / self.goal[2]))

@@ -45,3 +45,15 @@ def test_summary_names_the_found_landmark_or_the_failure():
     ok, text = summary(plan, [found, {"task": "goToNum", "success": False,
                                       "reason": "stopped by the operator"}], 5.0)
     assert not ok and "stopped by the operator" in text
+
+
+def test_the_robot_layers_progress_events_drive_the_indicator():
+    job = Job("find", "test")
+    job.on_event("task", "uav", "searchNum", {"params": {"number": 2}}, {"x": 0, "y": 0})
+    job.on_event("progress", "uav", "searchNum", {"waypoint": 3, "waypoints": 12}, {})
+    assert job.progress == 0.25
+    job.on_event("task", "ugv", "goToNum", {"params": {"number": 2}}, {"x": 0, "y": 0})
+    assert job.progress is None
+    job.on_event("progress", "ugv", "goToNum", {"remaining": 8.0}, {})
+    job.on_event("progress", "ugv", "goToNum", {"remaining": 2.0}, {})
+    assert job.progress == pytest.approx(0.75)
