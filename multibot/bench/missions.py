@@ -50,7 +50,8 @@ class Outcome:
 def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None = None,
                realtime_factor: float | None = None,
                setup: Callable[[Any, Any], None] | None = None,
-               score: Callable[[Any, Any], dict[str, Any]] | None = None) -> Outcome:
+               score: Callable[[Any, Any], dict[str, Any]] | None = None,
+               detector: Any = None) -> Outcome:
     """Execute ``plan`` on the generated world of ``seed``; ``setup(sim, dispatcher)`` before,
     ``score(sim, dispatcher)`` after (bench only)."""
     from multibot.core.dispatch import Dispatcher
@@ -60,7 +61,8 @@ def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None 
     wall, cpu = time.perf_counter(), time.process_time()
     sim = Simulator(generate_world(seed), seed=seed, realtime_factor=realtime_factor)
     landmarks = LandmarkLibrary()
-    dispatcher = Dispatcher(sim.team(), default_library(), landmarks, on_event=on_event)
+    dispatcher = Dispatcher(sim.team(), default_library(), landmarks, on_event=on_event,
+                            detector=detector)
     try:
         if setup is not None:
             setup(sim, dispatcher)
@@ -267,10 +269,16 @@ def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
 
 
 def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
-                  progress: TextIO | None = None) -> dict[str, Any]:
-    """Every scenario on every seed; per-scenario aggregates (see module docstring)."""
+                  progress: TextIO | None = None, model: str | None = None) -> dict[str, Any]:
+    """Every scenario on every seed; per-scenario aggregates (see module docstring).
+    ``model``: a digit model file other than the packaged one."""
     from multibot.sim.world import generate_world
 
+    detector = None
+    if model is not None:
+        from multibot.robots.perception import DigitDetector
+
+        detector = DigitDetector(model)
     names = None if not only else {n.strip() for n in only.split(",")}
     seeds = list(seeds)
     report: dict[str, Any] = {"seeds": len(seeds), "scenarios": {}}
@@ -281,7 +289,7 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
         for seed in seeds:
             world = generate_world(seed)
             plan, oracle, setup = sc.build(world, np.random.default_rng([seed, k]))
-            out = run_in_sim(plan, seed, setup=setup, score=_score(plan))
+            out = run_in_sim(plan, seed, setup=setup, score=_score(plan), detector=detector)
             rows.append({"seed": seed, "success": out.success, "reason": out.reason,
                          "sim_seconds": out.sim_seconds, "oracle_seconds": oracle,
                          "wall_seconds": out.wall_seconds, "collisions": out.collisions,

@@ -88,7 +88,8 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
-                           only=args.only, progress=None if args.json else sys.stderr)
+                           only=args.only, progress=None if args.json else sys.stderr,
+                           model=args.model)
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
@@ -112,4 +113,6 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--only", default=None,
                    help="comma-separated scenario names (default: all)")
     b.add_argument("--json", action="store_true")
+    b.add_argument("--model", default=None, metavar="ONNX",
+                   help="digit model file (default: the packaged multibot/data/digits.onnx)")
     b.set_defaults(func=cmd_bench_missions)
