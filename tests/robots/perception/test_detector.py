@@ -1,0 +1,104 @@
+"""The digit detector on frames rendered by the simulator's downward camera."""
+
+import math
+
+import numpy as np
+import pytest
+
+from multibot.robots.interface import Pose
+from multibot.robots.perception import DigitDetector, pixel_to_floor
+from multibot.robots.perception.frames import visible_stickers
+from multibot.sim.camera import default_camera_info, render_downward
+from multibot.sim.world import Box, Landmark, WorldSpec, generate_world
+
+INFO = default_camera_info()
+
+
+@pytest.fixture(scope="module")
+def detector():
+    return DigitDetector()
+
+
+@pytest.fixture(scope="module")
+def world():
+    return generate_world(4242)
+
+
+def _views(mark, altitude, yaw, rng):
+    """A pose that sees ``mark`` off-centre, small tilt."""
+    off = rng.uniform(-0.35, 0.35, 2) * altitude
+    roll, pitch = rng.normal(0, 0.04, 2)
+    return Pose(mark.x + off[0], mark.y + off[1], altitude, float(roll), float(pitch), yaw)
+
+
+def test_finds_each_digit_at_several_rotations_and_altitudes(detector, world):
+    rng = np.random.default_rng(11)
+    seen = {n: 0 for n in range(1, 10)}
+    shown = 0
+    for mark in world.landmarks:
+        for altitude in (2.5, 5.0, 8.5):
+            for yaw in (0.3, 2.1, -1.9):  # the sticker's rotation in the image changes with yaw
+                pose = _views(mark, altitude, yaw, rng)
+                vis = [v for v in visible_stickers(world, INFO, pose) if v.mark == mark]
+                if not vis or not vis[0].full:
+                    continue
+                shown += 1
+                dets = detector.detect(render_downward(world, pose, INFO))
+                assert all(any(v.mark.number == d.number and
+                               math.hypot(d.u - v.u, d.v - v.v) < 0.3 * v.size_px
+                               for v in visible_stickers(world, INFO, pose)) for d in dets), \
+                    f"a wrong detection seen from {pose}: {dets}"
+                seen[mark.number] += any(d.number == mark.number for d in dets)
+    assert shown >= 70
+    assert all(count >= 7 for count in seen.values()), seen
+    assert sum(seen.values()) >= shown - 2
+
+
+@pytest.mark.parametrize("altitude", [3.0, 6.0, 9.0])
+def test_six_and_nine_half_a_turn_apart_are_told_apart(detector, altitude):
+    # a 9 turned by 180 deg looks like a 6 but for the underline bar
+    world = WorldSpec(landmarks=(Landmark(6, -1.2, 0.0, 0.0), Landmark(9, 1.2, 0.0, math.pi),
+                                 Landmark(5, 0.0, 1.5, 0.0)))
+    for yaw in np.linspace(-math.pi, math.pi, 6, endpoint=False):
+        pose = Pose(0.0, 0.0, altitude, 0.0, 0.0, float(yaw))
+        dets = detector.detect(render_downward(world, pose, INFO))
+        where = {d.number: pixel_to_floor(d.u, d.v, INFO, pose) for d in dets}
+        assert set(where) == {5, 6, 9}, (yaw, dets)
+        assert where[6][0] < -0.9 and where[9][0] > 0.9
+
+
+def test_empty_floor_and_box_tops_give_no_detection(detector):
+    world = WorldSpec(obstacles=(Box(1.0, 1.0, 0.9, 0.9, 0.3, 1.0), Box(-2.0, 0.5, 3.0, 0.8, 1.0),
+                                 Box(0.0, -2.5, 0.8, 0.8, 0.0, 0.5)))
+    rng = np.random.default_rng(5)
+    for _ in range(12):
+        pose = Pose(*rng.uniform(-3, 3, 2), float(rng.uniform(2, 9)), 0.03, -0.02,
+                    float(rng.uniform(-3, 3)))
+        assert detector.detect(render_downward(world, pose, INFO, noise=3.0, rng=rng)) == []
+
+
+def test_detection_is_placed_on_the_floor_within_a_tenth_of_a_metre(detector):
+    world = WorldSpec(landmarks=(Landmark(3, 2.0, -1.0, 0.8),))
+    for pose in (Pose(1.0, 0.0, 4.0, 0.05, -0.07, 0.4), Pose(3.5, -2.0, 8.0, -0.1, 0.05, 2.9)):
+        (det,) = detector.detect(render_downward(world, pose, INFO))
+        assert det.number == 3
+        x, y = pixel_to_floor(det.u, det.v, INFO, pose)
+        assert math.hypot(x - 2.0, y + 1.0) < 0.1
+
+
+def test_yaw_in_image_follows_the_sticker(detector):
+    world = WorldSpec(landmarks=(Landmark(7, 0.0, 0.0, 0.0),))  # "up" of the sticker = north
+    for uav_yaw in (0.0, 1.0, 2.5, -2.0):
+        pose = Pose(0.3, 0.2, 5.0, 0.0, 0.0, uav_yaw)
+        (det,) = detector.detect(render_downward(world, pose, INFO))
+        # image up = body forward, image right = body right: north is at pi - yaw from +u
+        expected = math.pi - uav_yaw
+        diff = (det.yaw_image - expected + math.pi) % (2 * math.pi) - math.pi
+        assert abs(diff) < 0.15, (uav_yaw, det.yaw_image)
+
+
+def test_refuses_a_bad_image_and_a_missing_model(detector, tmp_path):
+    with pytest.raises(ValueError, match="uint8"):
+        detector.detect(np.zeros((48, 64, 3), np.float32))
+    with pytest.raises(FileNotFoundError, match="train perception"):
+        DigitDetector(tmp_path / "none.onnx")
