@@ -117,6 +117,9 @@ class Composer:
                 if last and last["task"] in ("searchNum", "goToNum"):
                     step_tasks = [{"robot": "ugv", "task": "goToNum",
                                    "params": {"number": last["params"]["number"]}}]
+                elif last and last["task"] == "goToPoint" and (
+                        " it" in c.text or " its " in c.text):
+                    step_tasks = [{"robot": "ugv", "task": "goToUavLoc", "params": {}}]
                 elif last and last["task"] in ("goToPoint", "goPosition"):
                     p = last["params"]
                     step_tasks = [{"robot": "ugv", "task": "goPosition",

@@ -103,7 +103,7 @@ REF = [
     "{r} {go} there", "{r} {go} to it", "{r} {go} to that position", "{r} {go} over there",
     "{r} {go} to that spot", "{r} {go} there too", "{r} {go} to the same place",
     "{r} {go} to that location", "send {r} there", "{r} {go} to that landmark",
-    "{r} {go} to that number", "{go0} there", "{r} {go} to it as well", "{r} follows there",
+    "{r} {go} to that number", "{go0} there", "{r} {go} to it as well",
     "{r} {go} to the found number", "{r} {go} to its position", "{r} {go} to that place",
 ]
 NONE = [
@@ -134,6 +134,8 @@ UNKNOWN = [
     "{r} attacks {v}", "{r} docks", "{r} opens its gripper", "{r} turns on the camera",
     "{r} loads the cargo", "{r} digs a hole", "{r} recharges", "{r} lifts the box",
     "{r} pick it up", "tell me a story", "{r} self-destructs", "{r} calls home",
+    "{r} waits", "wait there", "{r} stops", "stop", "{r} stays there", "{r} follows it",
+    "{r} hovers in place", "{r} goes home", "{r} comes back home", "{r} turns around",
 ]
 
 

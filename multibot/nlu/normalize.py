@@ -39,7 +39,7 @@ altitude height meter meters metre metres high
 then after before once finally first next afterwards please
 drone drones quadcopter quadrotor copter multicopter aircraft flyer uav
 car rover vehicle ground robot cart truck buggy ugv
-equals equal there where it
+equals equal there where it your our the my
 """.split())
 
 # Words that the tokenizer knows as English words but are common typos here.
@@ -78,7 +78,8 @@ class Normalizer:
     """Text -> list of normalised tokens. ``lexicon`` is extended with the robot aliases."""
 
     def __init__(self, extra_words: set[str] | frozenset[str] = frozenset()) -> None:
-        self.lexicon = frozenset(LEXICON | {w for a in extra_words for w in a.lower().split()})
+        self.lexicon = frozenset(LEXICON | {w for a in extra_words for w in a.lower().split()}
+                                 | set(UNITS) | set(TENS) | NEGATIVE)
         self._english = _english_words()
         self._cache: dict[str, str] = {}
 

@@ -27,6 +27,9 @@ AERIAL_WORDS = frozenset({"fly", "flies", "flying", "flew", "hover", "hovers", "
 LIFT_VERBS = frozenset({"take", "takes", "taking", "took", "lift", "lifts", "lifting"})
 OBJECT_CUES = frozenset({"under", "underneath", "below", "beneath", "to", "where", "of", "reach",
                          "reaches", "with", "meet", "meets", "toward", "towards", "near"})
+VOCATIVE_WORDS = frozenset({"drone", "car", "the", "our", "your", "my", "hey", "hi", "ok", "okay",
+                            "hello", "dear", "you", "please", "now", "too", "also", "robot"})
+PRONOUNS = frozenset({"it", "its", "itself"})
 DEFAULT_ROBOT = {"TAKEOFF": "uav", "POINT": "uav", "SEARCH": "uav", "NUMGO": "ugv",
                  "UNDER": "ugv", "REF": "ugv"}
 CANON_NAME = {"uav": "drone", "ugv": "car"}
@@ -109,9 +112,12 @@ class SemanticParser:
 
     # -- stage 2: learned clause classes -------------------------------------------------------
     def classify(self, pieces: list[Piece]) -> None:
+        """Labels from the learned classifier; a piece that only names a robot is a vocative."""
         for piece, (label, prob) in zip(pieces, self.classifier.predict([p.text for p in pieces]),
                                         strict=True):
             piece.label, piece.prob = label, prob
+            if piece.robots and set(piece.text.split()) <= VOCATIVE_WORDS:
+                piece.label, piece.prob = "NONE", 1.0
 
     # -- stage 3: deterministic resolution -----------------------------------------------------
     def parse(self, command: str) -> list[Task]:
@@ -175,7 +181,7 @@ class SemanticParser:
             prev = merged[-1] if merged else None
             if (prev is not None and not a.points and not a.numbers and a.altitudes
                     and a.label in ("TAKEOFF", "POINT")
-                    and (not a.robots or a.robots == prev.robots)
+                    and (not a.robots or not prev.robots or a.robots == prev.robots)
                     and prev.label in ("TAKEOFF", "POINT") and not prev.altitudes
                     and not (prev.points and prev.points[0][2] is not None)):
                 prev.altitudes += a.altitudes
@@ -271,6 +277,8 @@ class SemanticParser:
             for t in reversed(done):
                 if t.task in ("searchNum", "goToNum"):
                     return [Task(robot, "goToNum", dict(t.params))]
+                if ground and t.task == "goToPoint" and PRONOUNS & set(a.tokens):
+                    return [Task(robot, "goToUavLoc", {})]  # "the car goes to it": the UAV
                 if t.task in ("goToPoint", "goPosition"):
                     p = {"x": t.params["x"], "y": t.params["y"]}
                     return [Task(robot, "goPosition" if ground else "goToPoint", p)]

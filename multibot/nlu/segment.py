@@ -74,9 +74,9 @@ def order_subordinates(step: list[str]) -> list[list[str]]:
         if not found:
             continue
         kind, length = found
-        if i == 0 or step[i - 1] in (",", "and", ";"):
+        rest = step[i + length:]
+        if i == 0 or (step[i - 1] in (",", "and", ";") and "," in rest):
             head = _strip(step[:i])
-            rest = step[i + length:]
             if "," in rest:  # "once B, A"
                 c = rest.index(",")
                 sub, main = _strip(rest[:c]), _strip(rest[c + 1:])

@@ -113,9 +113,15 @@ def _bracketed(toks: list[str], i: int) -> tuple[list[str], int] | None:
     return None
 
 
+NUMBER_WORDS = frozenset({"number", "numbers", "digit", "digits", "landmark", "landmarks",
+                          "markers", "marker"})
+
+
 def _bare(toks: list[str], i: int) -> tuple[list[str], int] | None:
     """``NUM , NUM [, NUM]``; with ``and`` or a space only right after a point word."""
     if not is_num(toks[i]) or _unit_after(toks, i + 1):
+        return None
+    if i > 0 and toks[i - 1] in NUMBER_WORDS:  # "numbers 1, 2 and 3": digits, not a point
         return None
     after_point_word = i > 0 and (toks[i - 1] in POINT_WORDS or
                                   (i > 1 and toks[i - 2] in POINT_WORDS and toks[i - 1] == "the"))
