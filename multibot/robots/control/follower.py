@@ -1,6 +1,6 @@
 """Path follower for the differential-drive UGV: a look-ahead ("carrot") point on the path
 (pure pursuit, Coulter 1992), steered through the APF heading, with a trapezoidal speed profile
-and a hard stop when the LiDAR sees something inside the swept safety zone ahead.
+and a hard stop when the LiDAR sees something the robot's disc would sweep along its arc.
 
 ``step`` is a pure function of the pose estimate, the path and the scan; it returns the body
 velocity to command, kept within the robot's speed and yaw-rate limits.
@@ -29,7 +29,7 @@ class FollowerConfig:
     turn_in_place: float = 0.9  # [rad] larger heading errors turn on the spot
     goal_tolerance: float = 0.15  # [m]
     hull_radius: float = 0.35  # [m] disc containing the robot (for APF and the stop zone)
-    stop_distance: float = 0.12  # [m] gap to the hull at which forward motion stops
+    stop_distance: float = 0.1  # [m] free travel below which forward motion stops
 
 
 @dataclass(frozen=True)
@@ -101,8 +101,9 @@ class PathFollower:
         rest = sum(self._seg_len[self.segment + 1:])
         return math.hypot(gx - x, gy - y) + rest
 
-    def step(self, pose: Pose, points_body: np.ndarray) -> Command:
-        """Velocity command for this control step; ``points_body`` are LiDAR returns (n, 2) [m]."""
+    def step(self, pose: Pose, points_body: np.ndarray, speed: float = 0.0) -> Command:
+        """Velocity command for this control step; ``points_body`` are LiDAR returns (n, 2) [m],
+        ``speed`` the robot's present forward speed [m/s] (it cannot stop at once)."""
         cfg = self.config
         gx, gy = self.goal
         if math.hypot(gx - pose.x, gy - pose.y) < cfg.goal_tolerance:
@@ -113,25 +114,46 @@ class PathFollower:
         tx, ty = c * (cx - pose.x) + s * (cy - pose.y), -s * (cx - pose.x) + c * (cy - pose.y)
         heading, _push = apf_heading((tx, ty), points_body, cfg.hull_radius, self.apf)
         err = _wrap(heading)
-        w = max(-cfg.yaw_rate_max, min(cfg.yaw_rate_max, cfg.heading_gain * err))
+        w_want = max(-cfg.yaw_rate_max, min(cfg.yaw_rate_max, cfg.heading_gain * err))
         remaining = self.distance_to_goal(pose.x, pose.y)
         v = min(cfg.speed_max, math.sqrt(2 * cfg.accel * max(remaining - 0.05, 0.0)) + 0.05)
         if abs(err) > cfg.turn_in_place:
             v = 0.0
         else:
             v *= math.cos(err) ** 2
-        gap = _front_gap(points_body, cfg.hull_radius)
-        # never faster than what can still brake (at ``accel``) before the stop distance
+        # the disc keeps rolling while it brakes: pick the sharpest turn whose swept arc stays
+        # clear for the braking distance, then a speed that can still stop before the stop gap
+        speed = max(speed, 0.0)
+        braking = speed * speed / (2 * cfg.accel)
+        ref = max(v, speed, 0.1)
+        w, gap = 0.0, 0.0
+        for w in (w_want, 0.5 * w_want, 0.0):
+            gap = arc_gap(points_body, w / ref, cfg.hull_radius)
+            if gap - cfg.stop_distance >= braking:
+                break
         v = min(v, math.sqrt(2 * cfg.accel * max(gap - cfg.stop_distance, 0.0)))
         blocked = gap <= cfg.stop_distance and abs(err) <= cfg.turn_in_place
         return Command(max(0.0, v), w, blocked=blocked)
 
 
-def _front_gap(points: np.ndarray, hull: float) -> float:
-    """Free distance [m] ahead of the hull within a corridor as wide as the robot."""
+def arc_gap(points: np.ndarray, curvature: float, hull: float, horizon: float = 2.0,
+            step: float = 0.05) -> float:
+    """Free travel [m] along the arc of ``curvature`` [1/m] before the robot's disc of radius
+    ``hull`` [m] would touch one of the LiDAR ``points`` (n, 2) [m] (body frame); inf if none
+    within ``horizon``. The disc sweeps the arc, so obstacles beside a turn count too."""
     if points.size == 0:
         return math.inf
-    ahead = (points[:, 0] > 0) & (np.abs(points[:, 1]) < hull + 0.05)
-    if not ahead.any():
+    near = np.hypot(points[:, 0], points[:, 1]) < horizon + hull
+    pts = points[near]
+    if pts.size == 0:
         return math.inf
-    return float(points[ahead, 0].min() - hull)
+    s = np.arange(0.0, horizon + 1e-9, step)
+    if abs(curvature) < 1e-6:
+        px, py = s, np.zeros_like(s)
+    else:
+        px, py = np.sin(curvature * s) / curvature, (1 - np.cos(curvature * s)) / curvature
+    d2 = (pts[None, :, 0] - px[:, None]) ** 2 + (pts[None, :, 1] - py[:, None]) ** 2
+    hit = np.flatnonzero(d2.min(axis=1) < hull * hull)
+    if hit.size == 0:
+        return math.inf
+    return float(max(s[hit[0]] - step, 0.0))

@@ -52,6 +52,7 @@ class UgvNavigator:
         self.pose: Pose = self.slam.pose(driver.odometry())
         self.points_body = np.zeros((0, 2))
         self._idle_pose: Pose | None = None
+        self.speed = 0.0  # [m/s] forward speed from the wheel odometry
         self.path: list[Point] | None = None
         self.goal: Point | None = None
         self.target: Point | None = None  # the goal planned to (moved off an obstacle's berth)
@@ -69,6 +70,7 @@ class UgvNavigator:
     def update(self) -> Pose:
         """Read odometry and LiDAR, update the map and the pose estimate."""
         odom = self.driver.odometry()
+        self.speed = odom.twist.vx
         idle = self._follower is None and self.slam.scans > 0 and odom.pose == self._idle_pose
         self._idle_pose = odom.pose
         if idle:  # standing still, nothing to follow: no new scan is needed
@@ -179,7 +181,7 @@ class UgvNavigator:
                 if self._replan(now, "the map changed") is NavState.FAILED:
                     self.driver.stop()
                     return NavState.FAILED
-        cmd = self._follower.step(self.pose, self.points_body)
+        cmd = self._follower.step(self.pose, self.points_body, self.speed)
         if cmd.done:
             self.driver.stop()
             return NavState.ARRIVED
