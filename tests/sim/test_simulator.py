@@ -174,3 +174,30 @@ def test_downward_camera_sees_the_ugv_drive_under_a_hovering_uav():
     team.clock.sleep(1.0)
     assert abs(sim.truth()["ugv"].x - 3.0) < 1.0
     assert green(team.uav.camera()) > 500  # the UGV's top, seen from 4 m
+
+
+_HASH_SCRIPT = """
+import hashlib, sys
+from multibot.sim.simulator import Simulator
+sim = Simulator.from_seed(8)
+team = sim.team()
+team.uav.arm(); team.uav.takeoff(3.0); team.ugv.cmd_vel(1.0, 0.4)
+h = hashlib.sha256(sim.world.to_json().encode())
+for _ in range(40):
+    team.clock.sleep(0.05)
+    h.update(repr((sim.truth(), team.uav.odometry(), team.ugv.odometry())).encode())
+    h.update(team.ugv.scan().ranges.tobytes())
+h.update(team.uav.camera().image.tobytes())
+print(h.hexdigest())
+"""
+
+
+def test_byte_identical_across_processes():
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "PYTHONHASHSEED": "random"}
+    runs = {subprocess.run([sys.executable, "-c", _HASH_SCRIPT], capture_output=True, text=True,
+                           check=True, env=env, timeout=120).stdout for _ in range(2)}
+    assert len(runs) == 1 and len(runs.pop().strip()) == 64
