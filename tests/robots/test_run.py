@@ -86,3 +86,17 @@ def test_readable_log_has_the_operator_messages(capsys):
     assert code == 0
     assert "MultiBotGPT: Obtained the task, executing." in text
     assert "success" in text
+
+
+@needs_model
+def test_go_to_num_of_an_unknown_digit_searches_first(capsys):
+    world = generate_world(8)
+    mark = world.landmarks[2]
+    out = run_json(capsys, [{"robot": "ugv", "task": "goToNum",
+                             "params": {"number": mark.number}}], seed=8)
+    assert out["success"], out["reason"]
+    [r] = out["results"]
+    assert r["searched"] is True
+    assert str(mark.number) in out["landmarks"]
+    f = out["final"]["ugv"]
+    assert math.dist((f["x"], f["y"]), (mark.x, mark.y)) < 0.5
