@@ -79,12 +79,17 @@ def test_command_moves_the_robots_and_stop_halts_them(dashboard, browser_page):
     map_before = page.evaluate("document.getElementById('map').toDataURL()")
     uav0 = _pose(page, "uav")
 
-    page.fill("#command", "UAV take off and fly to (3, 3)")
+    page.fill("#command", "UAV looking for where number 5 is.")  # paper, Table 1
     page.press("#command", "Enter")
     _log_has(page, "Obtained the task, executing.")
+    _log_has(page, "Searching for target with coordinates (")
     _log_has(page, "Mission complete")
+    mark = session.world.landmark(5)
     uav = _pose(page, "uav")
-    assert math.dist(uav, (3.0, 3.0)) < 0.7 and math.dist(uav, uav0) > 3.0
+    assert math.dist(uav, (mark.x, mark.y)) < 1.0 and math.dist(uav, uav0) > 3.0
+    found = page.evaluate("window.multibot.state.landmarks.find(l => l.number === 5)")
+    assert math.dist((found["x"], found["y"]), (mark.x, mark.y)) < 0.5
+    assert "5 at (" in page.locator("#found").inner_text()
     assert page.evaluate("window.multibot.trails.uav.length") > 5  # drawn on the map
     assert page.evaluate("document.getElementById('map').toDataURL()") != map_before
     page.wait_for_selector("#camera.live", timeout=10_000)  # the UAV camera view streams
@@ -104,7 +109,7 @@ def test_command_moves_the_robots_and_stop_halts_them(dashboard, browser_page):
     page.wait_for_timeout(2000)  # 12 s of simulated time at x6
     assert math.dist(_pose(page, "ugv"), halted) < 0.05
     assert session.runtime.sim.snapshot()["robots"]["ugv"]["v"] == pytest.approx(0.0, abs=1e-3)
-    assert math.dist(halted, (3.0, 3.0)) > 1.0  # it never got there
+    assert math.dist(halted, uav) > 1.0  # it never got there
     _log_has(page, "Mission not completed", timeout=10_000)
     page.screenshot(path=str(ARTIFACTS / "dashboard-stopped.png"), full_page=True)
     assert page.errors == []

@@ -1,6 +1,7 @@
 """The console: scripted lines, the prompt_toolkit loop (pipe input), and the command line."""
 
 import io
+import math
 import os
 import socket
 import subprocess
@@ -165,3 +166,26 @@ def test_console_and_dashboard_share_one_session(tmp_path):
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+
+
+def test_table_1_session_on_the_real_pipeline(tmp_path):
+    """The paper's Table 1 exchange: the operator types "UAV looking for where number 5 is.",
+    the console answers "Obtained the task, executing." and "Searching for target with
+    coordinates (x, y)" and the found coordinates lie on the real sticker."""
+    from multibot.ui.session import Session
+
+    session = Session(seed=2, realtime_factor=10.0, backend="similarity",
+                      results_path=tmp_path / "t.jsonl").start()
+    try:
+        out = io.StringIO()
+        Console(session, out=out, colour=False).run_lines(["UAV looking for where number 5 is."])
+        text = out.getvalue()
+    finally:
+        session.close()
+    assert "Plan: 1. uav.searchNum(number=5)" in text
+    assert "MultiBotGPT: Obtained the task, executing." in text
+    line = next(t for t in text.splitlines() if "Searching for target with coordinates (" in t)
+    x, y = (float(v) for v in line.split("coordinates (")[1].split(")")[0].split(","))
+    mark = session.world.landmark(5)
+    assert math.hypot(x - mark.x, y - mark.y) < 0.5
+    assert "Mission complete" in text and "found number 5 at" in text
