@@ -115,7 +115,8 @@ class Console:
 
     def banner(self) -> None:
         self.say("MultiBotGPT console. Type a command in plain language; 'help' lists the rest.")
-        self.say(f"World seed {self.session.seed}, simulator at x{self.session.realtime_factor:g} "
+        self.say(f"World: {self.session.world_label}; simulator at x"
+                 f"{self.session.realtime_factor:g} "
                  f"real time, language backend: {self.session.backend_name}.")
         if self.web_url:
             self.say(f"Dashboard: {self.web_url}")

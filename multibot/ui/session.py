@@ -24,6 +24,7 @@ import numpy as np
 
 from multibot.core.competency import CompetencyLibrary, default_library
 from multibot.core.errors import MultibotError, RefusalError
+from multibot.sim.world import WorldSpec
 from multibot.ui.events import EventLog
 from multibot.ui.manual import ManualControl
 from multibot.ui.mission import STOP_TEXT, Job, Submission, override_action, summary
@@ -50,13 +51,16 @@ class Session:
     def __init__(self, *, seed: int = 0, realtime_factor: float = 1.0,
                  backend: str | None = None, library: CompetencyLibrary | None = None,
                  results_path: str | Path = DEFAULT_RESULTS, queue_limit: int = QUEUE_LIMIT,
-                 planner: Any = None, runtime: Runtime | None = None) -> None:
+                 planner: Any = None, runtime: Runtime | None = None,
+                 world: WorldSpec | None = None, world_label: str | None = None) -> None:
         self.seed = seed
+        self.world_label = world_label or f"seed {seed}"
         self.realtime_factor = realtime_factor
         self.library = library or default_library()
         self.events = EventLog()
         self.runtime = runtime or Runtime(seed=seed, realtime_factor=realtime_factor,
-                                          library=self.library, on_event=self._on_robot_event)
+                                          library=self.library, on_event=self._on_robot_event,
+                                          world=world)
         self._current: Job | None = None
         self.world = self.runtime.world
         self.manual = ManualControl(self.runtime.team, self.library)
