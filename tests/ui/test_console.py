@@ -189,3 +189,43 @@ def test_table_1_session_on_the_real_pipeline(tmp_path):
     mark = session.world.landmark(5)
     assert math.hypot(x - mark.x, y - mark.y) < 0.5
     assert "Mission complete" in text and "found number 5 at" in text
+
+
+def test_a_bad_world_file_is_refused_with_its_reason(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "multibot.cli", "console", "--no-web",
+                           "--world", str(tmp_path / "missing.yaml")],
+                          input="", capture_output=True, text=True, timeout=60)
+    assert proc.returncode != 0 and "cannot read world file" in proc.stderr
+
+
+def test_multibot_serve_with_a_token(tmp_path):
+    import signal
+
+    import httpx
+
+    port = _free_port()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "multibot.cli", "serve", "--backend", "similarity", "--port",
+         str(port), "--token", "tok-123", "--results", str(tmp_path / "t.jsonl")],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        first = proc.stdout.readline()
+        assert first.strip() == f"MultiBotGPT dashboard: http://127.0.0.1:{port}/?token=tok-123"
+        base = f"http://127.0.0.1:{port}"
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                bare = httpx.get(base + "/api/health", timeout=2)
+                break
+            except httpx.TransportError:
+                assert time.monotonic() < deadline, "the dashboard never answered"
+                time.sleep(0.2)
+        assert bare.status_code == 403
+        ok = httpx.get(base + "/api/state", headers={"X-Multibot-Token": "tok-123"}, timeout=5)
+        assert ok.status_code == 200 and ok.json()["mode"] == "multibotgpt"
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=20) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
