@@ -28,7 +28,8 @@ def _bench(args: argparse.Namespace) -> int:
     print(f"  localisation error [m]: mean {loc['mean']:.3f}  p95 {loc['p95']:.3f}  "
           f"max {loc['max']:.3f}")
     ms = report["ms_per_frame"]
-    print(f"  time per 640x480 frame [ms]: mean {ms['mean']:.2f}  p95 {ms['p95']:.2f}")
+    print(f"  time per 640x480 frame [ms]: mean {ms['mean']:.2f}  p95 {ms['p95']:.2f} wall, "
+          f"{report['cpu_ms_per_frame']:.2f} CPU (one thread)")
     return 0
 
 

@@ -39,14 +39,16 @@ def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = 
     by_alt = {b: [0, 0] for b in ALTITUDE_BINS}
     errors: list[float] = []
     times: list[float] = []
+    cpu: list[float] = []  # process CPU time: less sensitive to a loaded machine than wall time
     done = 0
     for frame in render_frames(range(n_worlds), FRAMES_PER_WORLD, rng, info):
         if done >= frames:
             break
         done += 1
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         dets = detector.detect(frame.image)
         times.append((time.perf_counter() - t0) * 1000)
+        cpu.append((time.process_time() - c0) * 1000)
         hit = set()
         for det in dets:
             vis = match(det.u, det.v, det.size_px, frame.visible)
@@ -87,5 +89,6 @@ def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = 
         "localisation_m": {"mean": float(err.mean()), "p95": float(np.percentile(err, 95)),
                            "max": float(err.max())},
         "ms_per_frame": {"mean": float(ms.mean()), "p95": float(np.percentile(ms, 95))},
+        "cpu_ms_per_frame": float(np.mean(cpu)) if cpu else 0.0,
         "model": detector.metadata.get("command", "unknown"),
     }

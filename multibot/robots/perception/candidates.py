@@ -20,6 +20,8 @@ CROP = 32  # [px] side of a rectified crop
 MARGIN = 2  # [px] crop border left around the quad (shows the sticker's black edge)
 MIN_SIDE = 9.0  # [px] shortest quad side considered
 MAX_AREA_FRACTION = 0.25  # of the frame: larger bright quads are floor or box tops
+SOLIDITY = 0.5  # bright area / hull area: blur can open the white ring under the bar
+SMALL = 48  # [px] below this a blob's tightest rectangle stands in for a failed polygon fit
 EDGE = 2  # [px] quads touching the frame's edge are partial views and are skipped
 
 
@@ -72,13 +74,20 @@ def _quad_of(contour: np.ndarray, shape: tuple[int, int]) -> np.ndarray | None:
         return None
     hull = cv2.convexHull(contour)
     hull_area = cv2.contourArea(hull)
-    if hull_area <= 0 or area / hull_area < 0.9:
+    if hull_area <= 0 or area / hull_area < SOLIDITY:
         return None
     peri = cv2.arcLength(hull, True)
-    approx = cv2.approxPolyDP(hull, 0.04 * peri, True)
-    if len(approx) != 4 or not cv2.isContourConvex(approx):
+    quad = None
+    for eps in (0.04, 0.07):
+        approx = cv2.approxPolyDP(hull, eps * peri, True)
+        if len(approx) == 4 and cv2.isContourConvex(approx):
+            quad = approx.reshape(4, 2).astype(np.float32)
+            break
+    if quad is None and max(bw, bh) < SMALL:
+        # a small, blurred sticker: its hull is a rounded square; take the tightest rectangle
+        quad = cv2.boxPoints(cv2.minAreaRect(hull)).astype(np.float32)
+    if quad is None:
         return None
-    quad = approx.reshape(4, 2).astype(np.float32)
     sides = np.linalg.norm(quad - np.roll(quad, -1, axis=0), axis=1)
     if sides.min() < MIN_SIDE or sides.max() > 2.5 * sides.min():
         return None

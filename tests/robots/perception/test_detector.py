@@ -102,3 +102,23 @@ def test_refuses_a_bad_image_and_a_missing_model(detector, tmp_path):
         detector.detect(np.zeros((48, 64, 3), np.float32))
     with pytest.raises(FileNotFoundError, match="train perception"):
         DigitDetector(tmp_path / "none.onnx")
+
+
+def test_sticker_found_and_placed_from_the_simulators_uav_camera(detector):
+    from multibot.sim.simulator import Simulator
+    from multibot.sim.world import RobotStart
+
+    world = WorldSpec(landmarks=(Landmark(8, 1.0, 1.5, 2.0), Landmark(2, -1.5, -0.5, -0.7)),
+                      robots=(RobotStart("uav", 0.0, 0.0, 0.4), RobotStart("ugv", -4.0, -4.0)))
+    sim = Simulator(world, seed=3)
+    team = sim.team()
+    team.uav.arm()
+    team.uav.takeoff(6.0)
+    team.clock.sleep(8.0)
+    frame = team.uav.camera()
+    assert frame is not None and frame.pose.z > 5.0
+    found = {d.number: pixel_to_floor(d.u, d.v, frame.info, frame.pose)
+             for d in detector.detect(frame.image)}
+    assert set(found) == {2, 8}
+    for mark in world.landmarks:  # from the estimated pose: a few cm of estimate error
+        assert math.dist(found[mark.number], (mark.x, mark.y)) < 0.2
