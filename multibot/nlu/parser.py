@@ -29,6 +29,7 @@ OBJECT_CUES = frozenset({"under", "underneath", "below", "beneath", "to", "where
                          "reaches", "with", "meet", "meets", "toward", "towards", "near"})
 VOCATIVE_WORDS = frozenset({"drone", "car", "the", "our", "your", "my", "hey", "hi", "ok", "okay",
                             "hello", "dear", "you", "please", "now", "too", "also", "robot"})
+NEGATIONS = frozenset({"not", "never", "dont", "without"})
 PRONOUNS = frozenset({"it", "its", "itself"})
 DEFAULT_ROBOT = {"TAKEOFF": "uav", "POINT": "uav", "SEARCH": "uav", "NUMGO": "ugv",
                  "UNDER": "ugv", "REF": "ugv"}
@@ -118,6 +119,8 @@ class SemanticParser:
             piece.label, piece.prob = label, prob
             if piece.robots and set(piece.text.split()) <= VOCATIVE_WORDS:
                 piece.label, piece.prob = "NONE", 1.0
+            if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
+                piece.label, piece.prob = "NEGATED", 1.0
 
     # -- stage 3: deterministic resolution -----------------------------------------------------
     def parse(self, command: str) -> list[Task]:
@@ -144,6 +147,7 @@ class SemanticParser:
         actions: list[Piece] = []
         pending: list[Piece] = []
         vocative_back: list[tuple[int, str]] = []
+        pieces = [p for p in pieces if p.label != "NEGATED"]
         for idx, p in enumerate(pieces):
             if p.label != "NONE":
                 for q in pending:  # values and names said before the action
@@ -211,7 +215,10 @@ class SemanticParser:
         tasks: list[Task] = []
         for i, a in enumerate(actions):
             later = actions[i + 1:]
-            tasks.extend(self._action_tasks(a, tasks, later))
+            new = self._action_tasks(a, tasks, later)
+            if a.label == "REF" and new and tasks and new == tasks[-1:]:
+                continue  # "the car to ... drive to it": one reference, said twice
+            tasks.extend(new)
         if not tasks:
             raise RefusalError("the command asks for no task the robots know")
         return tasks
@@ -256,6 +263,8 @@ class SemanticParser:
             if not a.numbers:
                 if done and done[-1].task == "searchNum":
                     return []  # "once it has found it": the search already asked for
+                if later and later[0].label == "SEARCH" and later[0].numbers:
+                    return []  # "scout the area and locate digit 6": one search
                 nxt = next((q.numbers for q in later if q.numbers), None)
                 if not nxt:
                     raise RefusalError("which number should be searched for?")

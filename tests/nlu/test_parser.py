@@ -101,3 +101,17 @@ def test_end_to_end(parser: SemanticParser, command: str, expected: list[tuple])
 def test_unknown_skill_refuses_the_whole_command(parser: SemanticParser) -> None:
     with pytest.raises(RefusalError):
         parser.parse("UAV, find the number 4 and then pick it up.")
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("don't take off, just fly to (2, 3)", [("uav", "goToPoint", {"x": 2.0, "y": 3.0})]),
+    ("The drone shouldn't take off; the car goes to (1, 1)",
+     [("ugv", "goPosition", {"x": 1.0, "y": 1.0})]),
+    ("Drone, search for No. 4", [("uav", "searchNum", {"number": 4})]),
+    ("drone search numbers 1, 2 and 3", [("uav", "searchNum", {"number": n}) for n in (1, 2, 3)]),
+    ("drone: takeoff to 6", [("uav", "takeoff", {"altitude": 6.0})]),
+    ("the drone flies to (4, -4), after that the car moves to it",
+     [("uav", "goToPoint", {"x": 4.0, "y": -4.0}), ("ugv", "goToUavLoc", {})]),
+])
+def test_negation_and_notations(parser: SemanticParser, command: str, expected: list) -> None:
+    assert codes(parser.parse(command)) == expected
