@@ -159,3 +159,19 @@ def test_ugv_replans_when_the_map_shows_a_hidden_box(library):
     assert fake.ugv.collisions == 0
     replans = [e.data.get("replans", 0) for e in events if e.kind == "path"]
     assert max(replans) >= 1
+
+
+def test_search_with_detection_not_awaited_real_time_mode(fake, library):
+    from multibot.core.dispatch import Dispatcher
+    from multibot.core.landmarks import LandmarkLibrary
+    from multibot.robots.layer import LayerConfig
+    from tests.robots.fakes import fake_pixel_to_floor
+
+    d = Dispatcher(fake.team(), library, LandmarkLibrary(), detector=fake.detector(),
+                   pixel_to_floor=fake_pixel_to_floor, config=LayerConfig(sync_detection=False))
+    try:
+        [r] = d.execute(Plan((Task("uav", "searchNum", {"number": 3}),)))
+    finally:
+        d.close()
+    assert r.success, r.reason
+    assert math.dist((r.data["x"], r.data["y"]), MARKS[3]) < 0.4
