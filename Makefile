@@ -11,7 +11,7 @@ STAMP := $(VENV)/.installed
 export CMAKE_ARGS ?= -DLLAVA_BUILD=OFF -DGGML_NATIVE=OFF -DGGML_AVX2=ON -DGGML_FMA=ON -DGGML_F16C=ON
 export OMP_WAIT_POLICY ?= PASSIVE
 
-.PHONY: venv demo test lint train-nlu train-perception bench clean
+.PHONY: venv demo test lint train-nlu train-perception clean
 
 venv: $(STAMP)
 
@@ -31,6 +31,7 @@ demo: $(STAMP)
 	@$(BIN)/multibot console
 
 test: $(STAMP)
+	@bash scripts/install-browser.sh || echo "(no chromium: the browser tests will skip)"
 	@$(BIN)/python -m pytest -q -ra
 
 lint: $(STAMP)
