@@ -31,7 +31,9 @@ Conventions and defaults (all in ``SimConfig`` and the parameter dataclasses)
          scale errors (1 % linear, 3 % turn) + a random walk per metre rolled
     determinism: one seed -> byte-identical worlds, trajectories and sensor data
 
-Cost. A downward frame (floor warp, boxes, noise) takes about 3 ms on this machine's cores, so a
-camera read at 30 Hz bounds the real-time factor near 10; without cameras the simulator runs far
-faster (``multibot bench sim`` prints both, measured).
+Cost (measured by ``multibot bench sim`` on this 2-core machine, shared, CPU time): a physics
+step 10-20 us, a LiDAR scan 0.15 ms, a downward frame 2.5-3.5 ms (floor warp ~2 ms, noise
+0.3 ms, boxes 0.3 ms), a front frame 1.5 ms. Frames at 30 Hz thus bound the real-time factor
+near 10; without cameras it runs about 130x real time. Frames are rendered only when asked for
+(or at their tick with ``eager_sensors``), and reused while nothing in view moves.
 """
