@@ -115,10 +115,12 @@ class OccupancyGrid:
         r = np.asarray(scan.ranges, dtype=np.float64)
         a = scan.angle_min + scan.angle_increment * np.arange(r.size) + pose.yaw
         valid = ~np.isnan(r) & (r >= scan.range_min)
+        free_valid = valid.copy()
+        free_valid[1::2] = False  # every other beam clears free space (hits use all beams)
         hit = valid & np.isfinite(r) & (r < scan.range_max)
         free_len = np.where(hit, r, min(scan.range_max, m.max_free_range))
-        free_len = np.minimum(free_len, m.max_free_range)[valid]
-        av = a[valid]
+        free_len = np.minimum(free_len, m.max_free_range)[free_valid]
+        av = a[free_valid]
         c, s = np.cos(av), np.sin(av)
         step = g.resolution * 0.8
         k = int(math.ceil(free_len.max() / step)) if free_len.size else 0

@@ -43,6 +43,7 @@ class SlamConfig:
     resolution: float = 0.1  # [m]
     half_extent: float = 10.5  # [m] the grid covers [-h, h]^2
     scan_period: float = 0.2  # [s] at most this often (5 Hz)
+    field_period: float = 0.4  # [s] the matcher's field is rebuilt from the map this often
     linear_update: float = 0.05  # [m] travel before a new scan is used
     angular_update: float = 0.05  # [rad]
     match_points: int = 90  # scan end points used for matching
@@ -63,6 +64,7 @@ class GridSlam:
         self._odom_ref = start.pose  # odometry at the last correction
         self._pose_ref = start.pose  # corrected pose at the last correction
         self._last_scan_stamp = -math.inf
+        self._field_stamp = -math.inf
         self._scans = 0
         self.matches = 0
         self.last_score = 0.0
@@ -89,7 +91,9 @@ class GridSlam:
         self._last_scan_stamp = scan.stamp
         pose = predicted
         if self._scans > 0:
-            self.field.update(self.grid.occupied(), self.grid.version, self.grid.hit_means())
+            if scan.stamp - self._field_stamp >= self.config.field_period - 1e-9:
+                self.field.update(self.grid.occupied(), self.grid.version, self.grid.hit_means())
+                self._field_stamp = scan.stamp
             angles, ranges = scan_points(scan, self.config.match_points)
             result = match(self.field, angles, ranges, predicted, self.match_config)
             self.last_score = result.score
