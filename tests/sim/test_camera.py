@@ -116,3 +116,20 @@ def test_front_camera_sees_sky_above_and_a_box_ahead():
     assert centre[2] > centre[0] + 40  # the box's brown face straight ahead
     side = render(world, Pose(0.0, 0.0, 0.0, yaw=math.pi / 2), info)
     assert not (side[int(info.cy), int(info.cx)].astype(int)[2] > 150)  # not when facing away
+
+
+@pytest.mark.parametrize(("roll", "pitch"), [(0.0, 0.1), (0.12, 0.0), (-0.08, -0.05)])
+def test_tilt_moves_the_nadir_as_a_pinhole_predicts(roll, pitch):
+    """Nose down (pitch > 0) tips the belly camera backward, so the point below slides toward
+    the image top (= body forward); right side down (roll > 0) tips it left, so the point
+    slides to the right."""
+    mark = Landmark(4, 0.0, 0.0, 0.0)
+    world = WorldSpec(20.0, (), (mark,))
+    pose = Pose(0.0, 0.0, 6.0, roll=roll, pitch=pitch, yaw=0.9)
+    grey = cv2.cvtColor(render_downward(world, pose, INFO), cv2.COLOR_BGR2GRAY)
+    ys, xs = np.nonzero(grey > 230)
+    # R = Rz Ry Rx; the nadir ray in the body frame is R^T (0, 0, -1); in the camera (x = -y_b,
+    # y = -x_b, z = -z_b): ray_c = (sin(roll) cos(pitch), -sin(pitch), cos(roll) cos(pitch))
+    u = INFO.cx + INFO.fx * math.sin(roll) * math.cos(pitch) / (math.cos(roll) * math.cos(pitch))
+    v = INFO.cy + INFO.fy * -math.sin(pitch) / (math.cos(roll) * math.cos(pitch))
+    assert abs(xs.mean() - u) < 2.0 and abs(ys.mean() - v) < 2.0
