@@ -91,6 +91,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         planner = _make_planner(args)
     except MultibotError as exc:
         plan = Plan(error=f"language backend failed: {exc}")
+    except Exception as exc:  # noqa: BLE001 - a broken backend module: still a refusal
+        plan = Plan(error=f"language backend failed: {type(exc).__name__}: {exc}")
     else:
         try:
             plan = planner.plan(command)

@@ -116,9 +116,11 @@ class Planner:
 
 
 def make_planner(backend: str | None = None, library: CompetencyLibrary | None = None, *,
-                 config: Config | None = None, **options: Any) -> Planner:
+                 config: Config | None = None, repair_attempts: int | None = None,
+                 memory_turns: int | None = None, **options: Any) -> Planner:
     """A planner with the named backend (default: the configuration's, see ``core/config.py``).
 
+    ``repair_attempts`` and ``memory_turns`` override the configuration's ``planner`` section;
     ``options`` go to the backend's constructor, over those of the configuration. Raises
     ``ConfigError`` for an unknown backend or a bad configuration, ``LLMError`` when the
     backend cannot start (e.g. its model file is missing).
@@ -128,5 +130,8 @@ def make_planner(backend: str | None = None, library: CompetencyLibrary | None =
     name = backend or config.backend
     opts = {**config.backend_options(name), **options}
     llm = make_backend(name, library, **opts)
-    return Planner(library, llm, repair_attempts=config.planner.repair_attempts,
-                   memory_turns=config.planner.memory_turns)
+    return Planner(
+        library, llm,
+        repair_attempts=config.planner.repair_attempts if repair_attempts is None
+        else repair_attempts,
+        memory_turns=config.planner.memory_turns if memory_turns is None else memory_turns)

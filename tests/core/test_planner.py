@@ -94,5 +94,7 @@ def test_make_planner_uses_the_configuration(library, tmp_path):
     p = make_planner(config=load_config(cfg, env={}))
     assert p.backend.name == "scripted" and p.repair_attempts == 1 and p.memory_turns == 0
     assert p.plan("find 3").ok
+    p = make_planner(config=load_config(cfg, env={}), repair_attempts=0, memory_turns=3)
+    assert (p.repair_attempts, p.memory_turns) == (0, 3)
     with pytest.raises(ConfigError, match="did you mean 'scripted'"):
         make_planner("scripted2", library, config=load_config(cfg, env={}))

@@ -101,3 +101,14 @@ def test_values_come_only_from_the_command(backend, library, short_rules):
     values = {float(v) for t in plan.tasks for v in t.params.values()}
     assert values <= {2.0, 7.0}
     assert json.loads(planner.last_replies[0])  # still the grammar's JSON
+
+
+def test_the_closing_prior(backend):
+    llm = backend._llm
+    bias = backend._logit_bias
+    assert backend.close_bias > 0 and bias
+    closing = llm.tokenize(b"]}", add_bos=False)
+    going_on = llm.tokenize(b"},", add_bos=False)
+    assert len(closing) == len(going_on) == 1  # single tokens in this vocabulary
+    assert bias[closing[0]] > 0 > bias[going_on[0]]
+    assert llm.tokenize(b" {", add_bos=False)[0] not in bias
