@@ -61,7 +61,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.set_defaults(func=_bench)
     t = train.add_parser("perception", help="retrain multibot/data/digits.onnx (needs torch)")
     t.add_argument("--frames-per-world", type=int, default=40)
-    t.add_argument("--epochs", type=int, default=14)
+    t.add_argument("--epochs", type=int, default=10)
     t.add_argument("--seed", type=int, default=0)
     t.add_argument("--threads", type=int, default=1)
     t.add_argument("--out", default=None, help="where to write the model")

@@ -22,7 +22,7 @@ from multibot.robots.perception.frames import match, render_frames
 from multibot.robots.perception.geometry import pixel_to_floor
 
 FRAMES_PER_WORLD = 16
-ALTITUDE_BINS = ((2.0, 4.0), (4.0, 6.0), (6.0, 8.0), (8.0, 9.5))
+ALTITUDE_BINS = ((1.5, 4.0), (4.0, 6.0), (6.0, 8.0), (8.0, 9.5), (9.5, 11.0))
 
 
 def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = None

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import cv2
 import numpy as np
@@ -115,10 +116,18 @@ def frame_crops(frame: Frame, rng: np.random.Generator, out: CropSet) -> None:
                     "random_background")
 
 
-def build(seeds: range | list[int], frames_per_world: int, seed: int = 0) -> CropSet:
-    """Crops from ``frames_per_world`` random frames over each world of ``seeds``."""
+# wider than the benchmark's conditions: higher, more tilted, noisier and blurrier frames
+TRAIN_RENDER: dict[str, Any] = {"altitude": (1.5, 12.0), "tilt": 0.08,
+                                "noise": (0.0, 2.0, 4.0, 6.0, 8.0), "blur": (0.0, 1.5)}
+
+
+def build(seeds: range | list[int], frames_per_world: int, seed: int = 0,
+          render: dict[str, Any] | None = None) -> CropSet:
+    """Crops from ``frames_per_world`` random frames over each world of ``seeds``, rendered with
+    ``render`` options (``render_frames``; default ``TRAIN_RENDER``)."""
     rng = np.random.default_rng(seed)
     out = CropSet()
-    for frame in render_frames(seeds, frames_per_world, rng):
+    options = TRAIN_RENDER if render is None else render
+    for frame in render_frames(seeds, frames_per_world, rng, **options):
         frame_crops(frame, rng, out)
     return out

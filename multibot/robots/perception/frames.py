@@ -21,7 +21,7 @@ from multibot.robots.perception.geometry import project_points
 from multibot.sim.stickers import STICKER_SIZE
 from multibot.sim.world import Landmark, WorldSpec
 
-ALTITUDE = (2.0, 9.5)  # [m] range of UAV altitudes sampled
+ALTITUDE = (1.5, 11.0)  # [m] range of UAV altitudes sampled
 TILT_STD = 0.06  # [rad] std of roll and pitch (clipped at 3 std)
 
 
@@ -46,11 +46,12 @@ class Frame:
     visible: tuple[Visible, ...]
 
 
-def sample_pose(world: WorldSpec, rng: np.random.Generator, near: float = 0.75) -> Pose:
-    """A UAV pose: altitude in ``ALTITUDE``, small tilt, any yaw; over a sticker with probability
-    ``near`` (anywhere in its footprint), else anywhere over the arena."""
-    z = float(rng.uniform(*ALTITUDE))
-    roll, pitch = np.clip(rng.normal(0.0, TILT_STD, 2), -3 * TILT_STD, 3 * TILT_STD)
+def sample_pose(world: WorldSpec, rng: np.random.Generator, near: float = 0.75,
+                altitude: tuple[float, float] = ALTITUDE, tilt: float = TILT_STD) -> Pose:
+    """A UAV pose: altitude [m] uniform in ``altitude``, roll and pitch of std ``tilt`` [rad], any
+    yaw; over a sticker with probability ``near`` (anywhere in its footprint), else anywhere."""
+    z = float(rng.uniform(*altitude))
+    roll, pitch = np.clip(rng.normal(0.0, tilt, 2), -3 * tilt, 3 * tilt)
     yaw = float(rng.uniform(-math.pi, math.pi))
     if world.landmarks and rng.random() < near:
         mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
@@ -127,9 +128,11 @@ def crop_rotation(candidate: Candidate, vis: Visible) -> int:
 def render_frames(seeds: range | list[int], frames_per_world: int, rng: np.random.Generator,
                   info: CameraInfo | None = None, *,
                   noise: tuple[float, ...] = (0.0, 2.0, 4.0, 6.0),
-                  blur: tuple[float, float] = (0.0, 1.0)) -> Iterator[Frame]:
+                  blur: tuple[float, float] = (0.0, 1.0), altitude: tuple[float, float] = ALTITUDE,
+                  tilt: float = TILT_STD) -> Iterator[Frame]:
     """Frames from the simulator's downward camera over the worlds of ``seeds``, with pixel noise
-    std [grey levels] drawn from ``noise`` and blur sigma [px] uniform in ``blur``."""
+    std [grey levels] drawn from ``noise``, blur sigma [px] uniform in ``blur`` (none below
+    0.3 px), poses as ``sample_pose``."""
     from multibot.sim.camera import default_camera_info, render_downward
     from multibot.sim.world import generate_world
 
@@ -137,7 +140,7 @@ def render_frames(seeds: range | list[int], frames_per_world: int, rng: np.rando
     for seed in seeds:
         world = generate_world(int(seed))
         for _ in range(frames_per_world):
-            pose = sample_pose(world, rng)
+            pose = sample_pose(world, rng, altitude=altitude, tilt=tilt)
             sigma = float(noise[int(rng.integers(len(noise)))])
             b = float(rng.uniform(*blur))
             image = render_downward(world, pose, info, noise=sigma, blur=b if b > 0.3 else 0.0,

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from multibot.robots.perception.candidates import CROP, normalise
-from multibot.robots.perception.dataset import build
+from multibot.robots.perception.dataset import TRAIN_RENDER, build
 from multibot.robots.perception.detector import MODEL_PATH, N_CLASSES
 
 TRAIN_SEEDS = range(10_000, 10_100)  # worlds used for training (benchmarks use others)
@@ -67,7 +67,7 @@ def _accuracy(torch: Any, model: Any, x: np.ndarray, y: np.ndarray) -> dict[str,
             "background_accuracy": float((pred[~pos] == 0).mean()) if (~pos).any() else 0.0}
 
 
-def train(out: Path = MODEL_PATH, *, frames_per_world: int = 40, epochs: int = 14,
+def train(out: Path = MODEL_PATH, *, frames_per_world: int = 40, epochs: int = 10,
           seed: int = 0, threads: int = 1, train_seeds: range = TRAIN_SEEDS,
           val_seeds: range = VAL_SEEDS, log: Callable[[str], None] = print) -> dict[str, Any]:
     """Render, train, export ``out`` (ONNX) and ``out.json`` (metadata); returns the metadata."""
@@ -119,7 +119,8 @@ def train(out: Path = MODEL_PATH, *, frames_per_world: int = 40, epochs: int = 1
     meta = {"classes": "0 background; 1 + (digit - 1) * 4 + rotation",
             "crop": CROP, "train_worlds": [train_seeds.start, train_seeds.stop],
             "val_worlds": [val_seeds.start, val_seeds.stop], "frames_per_world": frames_per_world,
-            "epochs": epochs, "seed": seed, "train_crops": len(xs), "kinds": train_set.kinds,
+            "epochs": epochs, "seed": seed, "render": TRAIN_RENDER,
+            "train_crops": len(xs), "kinds": train_set.kinds,
             "val": _accuracy(torch, model, x_val, yv), "torch": torch.__version__,
             "seconds": round(time.perf_counter() - t0, 1),
             "command": "multibot train perception"}
