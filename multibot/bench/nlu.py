@@ -42,6 +42,14 @@ def load_set(name_or_path: str) -> list[dict]:
         return [json.loads(line) for line in f if line.strip()]
 
 
+def subset(records: list[dict], limit: int | None) -> list[dict]:
+    """``limit`` records spread evenly over the set (every k-th), so every category is in it."""
+    if not limit or limit >= len(records):
+        return records
+    step = len(records) / limit
+    return [records[int(i * step)] for i in range(limit)]
+
+
 def _same_value(a: Any, b: Any) -> bool:
     try:
         return math.isclose(float(a), float(b), rel_tol=0.0, abs_tol=TOLERANCE)
@@ -158,7 +166,7 @@ def bench_backend(spec: str, sets: dict[str, list[dict]], *,
 
 def run(backends: list[str], set_names: list[str], *, limit: int | None = None,
         progress: Callable[[str], None] | None = None) -> dict:
-    sets = {s: load_set(s)[:limit] if limit else load_set(s) for s in set_names}
+    sets = {s: subset(load_set(s), limit) for s in set_names}
     result: dict[str, Any] = {
         "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
         "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),

@@ -16,7 +16,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                         "default: tuned, similarity)")
     b.add_argument("--set", choices=("dev", "heldout", "both"), default="both")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
-    b.add_argument("--limit", type=int, metavar="N", help="first N commands of each set")
+    b.add_argument("--limit", type=int, metavar="N",
+                   help="N commands of each set, spread evenly over it")
     b.add_argument("--json", metavar="FILE", default="results/nlu.json",
                    help="write the figures here (default: results/nlu.json)")
     b.add_argument("--plot", metavar="FILE.png", help="also draw accuracy per category")

@@ -70,8 +70,9 @@ class Composer:
             voc = g.robot(robot)
             return f"{voc}, {text}" if g.p(0.6) else f"{text}, {voc}"
         first = text.split(" ", 1)[0].lower().strip(",")
+        two = " ".join(text.split(" ", 2)[:2]).lower().strip(",")
         declarative = first in ("the", "our", "your", "it", "where", "i") or any(
-            first in names for names in g.names.values())
+            first in names or two in names for names in g.names.values())
         pre = str(g.pick(WRAP_PRE[:4] + ["ok, ", "hey, ", "now "] if declarative else WRAP_PRE))
         return pre + text + str(g.pick(WRAP_POST))
 

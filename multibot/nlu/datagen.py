@@ -136,6 +136,9 @@ UNKNOWN = [
     "{r} pick it up", "tell me a story", "{r} self-destructs", "{r} calls home",
     "{r} waits", "wait there", "{r} stops", "stop", "{r} stays there", "{r} follows it",
     "{r} hovers in place", "{r} goes home", "{r} comes back home", "{r} turns around",
+    "{r} photographs {n}", "{r} films {n}", "{r} records {n}", "{r} marks {n}",
+    "{r} covers {n}", "{r} lands on {n}", "{r} delivers {n} to {v}", "{r} brings {n} to {v}",
+    "{r} carries {n} to {p}", "{r} repaints {n}", "{r} lifts {n}", "{r} flips {n} over",
 ]
 
 

@@ -30,6 +30,7 @@ OBJECT_CUES = frozenset({"under", "underneath", "below", "beneath", "to", "where
 VOCATIVE_WORDS = frozenset({"drone", "car", "the", "our", "your", "my", "hey", "hi", "ok", "okay",
                             "hello", "dear", "you", "please", "now", "too", "also", "robot"})
 NEGATIONS = frozenset({"not", "never", "dont", "without"})
+DETERMINERS = frozenset({"the", "our", "your", "my", "a", "this", "that"})
 PRONOUNS = frozenset({"it", "its", "itself"})
 DEFAULT_ROBOT = {"TAKEOFF": "uav", "POINT": "uav", "SEARCH": "uav", "NUMGO": "ugv",
                  "UNDER": "ugv", "REF": "ugv"}
@@ -90,7 +91,9 @@ class SemanticParser:
                             for t in toks[i:i + n])
                 if len(key) == n and key in self._alias:
                     piece.robots.append(self._alias[key])
-                    if set(words[-2:]) & OBJECT_CUES:
+                    if words and (words[-1] in OBJECT_CUES or (
+                            len(words) > 1 and words[-1] in DETERMINERS
+                            and words[-2] in OBJECT_CUES)):
                         piece.objects.append(self._alias[key])
                     words.append(CANON_NAME.get(self._alias[key], self._alias[key]))
                     i += n
@@ -197,16 +200,16 @@ class SemanticParser:
         current: str | None = None
         for a in actions:
             robot = None
-            subjects = [r for r in a.robots if r not in a.objects] or a.robots
+            subjects = [r for r in a.robots if r not in a.objects]
             if a.label == "UNDER":  # the aerial robot named is the object: "under the drone"
-                robot = next((r for r in a.robots if self._kind(r) == "ground"), None)
-                if subjects and self._kind(subjects[0]) != "ground" and (
-                        subjects[0] not in a.objects):
-                    robot = subjects[0]  # "the drone goes under the car": refused below
-                if robot is None and current and self._kind(current) == "ground":
+                if subjects:  # "the car goes under the drone"; "the drone goes under the car"
+                    robot = next((r for r in subjects if self._kind(r) == "ground"), subjects[0])
+                elif any(self._kind(r) == "ground" for r in a.robots):
+                    robot = current or "uav"  # "bring it to the car": not the car that moves
+                elif current and self._kind(current) == "ground":
                     robot = current
             elif a.robots:
-                robot = a.robots[0]
+                robot = (subjects or a.robots)[0]
             a.explicit = robot is not None
             a.robot = robot or current or DEFAULT_ROBOT.get(a.label, "uav")
             current = a.robot

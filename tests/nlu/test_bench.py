@@ -62,6 +62,6 @@ def test_cli_writes_figures(tmp_path, capsys) -> None:
                  "--plot", str(tmp_path / "nlu.png"), "--quiet"]) == 0
     data = json.loads(out.read_text())
     res = data["backends"]["tuned"]["sets"]
-    assert set(res) == {"dev", "heldout"} and res["dev"]["n"] == 6
+    assert set(res) == {"dev", "heldout"} and res["dev"]["n"] == 6 and res["heldout"]["n"] == 6
     assert "tuned" in capsys.readouterr().out
     assert (tmp_path / "nlu.png").stat().st_size > 1000
