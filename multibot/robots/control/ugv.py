@@ -119,6 +119,19 @@ class UgvNavigator:
         occ = grid.occupied().ravel().tolist()
         return not line_of_sight(occ, geo.nx, ca, cb)
 
+    def enclosed(self, goal: Point) -> bool:
+        """Whether the mapped obstacles wall ``goal`` off from the robot entirely (the goal is
+        inside a box, say), whatever the robot's size."""
+        from scipy import ndimage
+
+        cm = self.costmap()
+        geo = cm.geometry
+        labels, _ = ndimage.label(~cm.obstacles)
+        g, r = geo.to_cell(*goal), geo.to_cell(self.pose.x, self.pose.y)
+        if not (geo.inside(*g) and geo.inside(*r)):
+            return True
+        return labels[g] == 0 or labels[g] != labels[r]
+
     def start(self, goal: Point) -> PlanResult:
         """Plan from the current pose estimate to ``goal``; the path is kept for following."""
         self.goal = goal

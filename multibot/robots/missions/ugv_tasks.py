@@ -51,6 +51,9 @@ class _Drive(TaskHandler):
         try:
             run_until(layer, step, self.deadline(), f"driving to {label}")
         except TaskFailed as exc:
+            if nav.enclosed(goal):
+                raise TaskFailed(f"{label} is inside an obstacle: the map shows it walled off "
+                                 "from the UGV") from None
             raise TaskFailed(f"{exc.reason}: {nav.reason}" if nav.reason else exc.reason) from None
         target = nav.target or goal
         pose = nav.pose
