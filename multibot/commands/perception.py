@@ -20,8 +20,13 @@ def _bench(args: argparse.Namespace) -> int:
     print(f"  precision {report['precision']:.4f}  recall {report['recall']:.4f}  "
           f"({report['true_positives']} found, {report['false_positives']} false, "
           f"{report['missed']} missed of {report['stickers']} stickers in full view)")
+    wp = report["with_pose"]
+    print(f"  with the pose (floor-square check): precision {wp['precision']:.4f}  "
+          f"recall {wp['recall']:.4f}  ({wp['false_positives']} false)")
     print("  recall by altitude: " + ", ".join(f"{k} m {v:.3f}" for k, v in
                                                   report["recall_by_altitude"].items()))
+    print("  recall by digit: " + ", ".join(f"{k}: {v:.3f}" for k, v in
+                                               report["recall_by_digit"].items()))
     print(f"  6/9 confusions: {report['six_nine_confusions']}  "
           f"wrong digits: {report['confusion'] or 'none'}")
     loc = report["localisation_m"]

@@ -5,7 +5,8 @@ sticker's projected centre. A detection is a true positive when the digit is rig
 positive when the digit is wrong or there is no sticker. Recall counts the stickers wholly in
 view and not hidden by a box; a right detection of a partly hidden sticker is neither. Each
 detection is placed on the floor with ``pixel_to_floor`` from the true pose and compared with
-the sticker's position.
+the sticker's position. ``with_pose`` scores the detections that also pass
+``on_floor_square`` (the frame's pose known, as the UAV knows it).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from multibot.robots.perception.detector import DigitDetector
+from multibot.robots.perception.detector import DigitDetector, on_floor_square
 from multibot.robots.perception.frames import match, render_frames
 from multibot.robots.perception.geometry import pixel_to_floor
 
@@ -35,8 +36,10 @@ def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = 
     n_worlds = max(1, math.ceil(frames / FRAMES_PER_WORLD))
     rng = np.random.default_rng(seed)
     tp = fp = stickers = found = 0
+    posed_tp = posed_fp = posed_found = 0  # detections that also pass the floor-square check
     confusion: dict[str, int] = {}
     by_alt = {b: [0, 0] for b in ALTITUDE_BINS}
+    by_digit = {n: [0, 0] for n in range(1, 10)}
     errors: list[float] = []
     times: list[float] = []
     cpu: list[float] = []  # process CPU time: less sensitive to a loaded machine than wall time
@@ -49,7 +52,16 @@ def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = 
         dets = detector.detect(frame.image)
         times.append((time.perf_counter() - t0) * 1000)
         cpu.append((time.process_time() - c0) * 1000)
-        hit = set()
+        hit: set[int] = set()
+        posed = [d for d in dets if on_floor_square(d, info, frame.pose)]
+        for det in posed:
+            vis = match(det.u, det.v, det.size_px, frame.visible)
+            if vis is not None and vis.mark.number == det.number:
+                posed_tp += 1
+                if vis.full:
+                    posed_found += 1
+            else:
+                posed_fp += 1
         for det in dets:
             vis = match(det.u, det.v, det.size_px, frame.visible)
             if vis is None:
@@ -70,6 +82,8 @@ def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = 
             stickers += 1
             ok = vis.mark.number in hit
             found += ok
+            by_digit[vis.mark.number][0] += ok
+            by_digit[vis.mark.number][1] += 1
             for lo, hi in ALTITUDE_BINS:
                 if lo <= frame.pose.z < hi:
                     by_alt[(lo, hi)][0] += ok
@@ -84,7 +98,11 @@ def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = 
         "recall": found / stickers if stickers else 0.0,
         "recall_by_altitude": {f"{lo:g}-{hi:g}": (k / n if n else 0.0)
                                for (lo, hi), (k, n) in by_alt.items()},
+        "recall_by_digit": {str(n): (k / m if m else 0.0) for n, (k, m) in by_digit.items()},
         "confusion": confusion,
+        "with_pose": {"precision": posed_tp / (posed_tp + posed_fp) if posed_tp + posed_fp
+                      else 1.0, "recall": posed_found / stickers if stickers else 0.0,
+                      "false_positives": posed_fp},
         "six_nine_confusions": confusion.get("6->9", 0) + confusion.get("9->6", 0),
         "localisation_m": {"mean": float(err.mean()), "p95": float(np.percentile(err, 95)),
                            "max": float(err.max())},

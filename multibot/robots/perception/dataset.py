@@ -6,8 +6,10 @@ Three kinds of example per frame (``multibot.robots.perception.frames``):
    sticker it lies on and the crop rotation that makes it upright, or background;
 2. hard positives: the projected outline of each wholly visible sticker with its corners jittered
    by a few per cent (segmentation error the front end may make on other frames);
-3. hard negatives: quads at random places, and quads shifted, shrunk or grown far off a sticker
-   (a misaligned crop must not read as a digit).
+3. hard negatives: quads at random places, quads shifted, shrunk or grown far off a sticker (a
+   misaligned crop must not read as a digit), and the quads the front end finds on a sticker
+   half hidden by a straight-edged occluder or by a box in the frame (a fragment of a 4 can
+   look like a 7).
 
 Labels come from the world description; the pixels only from the renderer.
 """
@@ -32,6 +34,7 @@ from multibot.robots.perception.frames import Frame, Visible, crop_rotation, mat
 
 JITTER = 0.05  # corner jitter of hard positives, fraction of the sticker's image size
 OFFSET = (0.4, 0.8)  # centre shift of hard negatives, fraction of the sticker's image size
+OCCLUDED = 1.0  # share of visible stickers also shown half hidden (as background)
 
 
 @dataclass
@@ -72,6 +75,35 @@ def _random_quad(rng: np.random.Generator, centre: np.ndarray, size: float) -> n
     return quad + rng.normal(0, 0.04 * size, (4, 2))
 
 
+def _whole(cand: Candidate, corners: np.ndarray, size_px: float) -> bool:
+    """Whether every corner of ``cand`` lies near a corner of the sticker's outline."""
+    d = np.linalg.norm(cand.corners[:, None, :] - corners[None, :, :], axis=2)
+    return bool((d.min(axis=1) < 0.2 * size_px).all())
+
+
+def _occluded(gray: np.ndarray, corners: np.ndarray, vis: Visible, rng: np.random.Generator,
+              out: CropSet) -> None:
+    """Hard negatives: a straight-edged occluder (a box's image) over 35-65 % of the sticker; the
+    front end's quads of what stays visible must not read as any digit."""
+    h, w = gray.shape
+    r = int(1.6 * vis.size_px)
+    x0, y0 = max(int(vis.u) - r, 0), max(int(vis.v) - r, 0)
+    x1, y1 = min(int(vis.u) + r, w), min(int(vis.v) + r, h)
+    roi = gray[y0:y1, x0:x1].copy()
+    phi = rng.uniform(0, 2 * math.pi)
+    normal = np.array([math.cos(phi), math.sin(phi)])
+    proj = (corners - (x0, y0)) @ normal
+    cut = proj.min() + rng.uniform(0.35, 0.65) * (proj.max() - proj.min())
+    yy, xx = np.mgrid[0:y1 - y0, 0:x1 - x0]
+    mask = xx * normal[0] + yy * normal[1] < cut
+    shade = float(rng.uniform(50, 165))
+    roi[mask] = np.clip(shade + rng.normal(0, 2, int(mask.sum())), 0, 255).astype(np.uint8)
+    for cand in find_candidates(roi):
+        cu, cv_ = cand.centre
+        if math.hypot(cu + x0 - vis.u, cv_ + y0 - vis.v) < 0.8 * vis.size_px:
+            out.add(rectify(roi, cand), 0, "occluded")
+
+
 def frame_crops(frame: Frame, rng: np.random.Generator, out: CropSet) -> None:
     """Add the labelled crops of one frame to ``out``."""
     gray = cv2.cvtColor(frame.image, cv2.COLOR_BGR2GRAY)
@@ -82,6 +114,8 @@ def frame_crops(frame: Frame, rng: np.random.Generator, out: CropSet) -> None:
         elif vis.full:
             out.add(rectify(gray, cand), class_index(vis.mark.number, crop_rotation(cand, vis)),
                     "candidate_digit")
+        elif not _whole(cand, _sticker_corners(frame, vis), vis.size_px):
+            out.add(rectify(gray, cand), 0, "partial_background")  # a fragment of a hidden one
     h, w = gray.shape
     for vis in frame.visible:
         if not vis.full:
@@ -92,6 +126,8 @@ def frame_crops(frame: Frame, rng: np.random.Generator, out: CropSet) -> None:
             cand = Candidate(order_clockwise(quad))
             out.add(rectify(gray, cand), class_index(vis.mark.number, crop_rotation(cand, vis)),
                     "jittered_digit")
+        if rng.random() < OCCLUDED:
+            _occluded(gray, corners, vis, rng, out)
         kind = rng.integers(3)
         centre = np.array([vis.u, vis.v])
         if kind == 0:  # shifted

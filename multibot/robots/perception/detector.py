@@ -18,6 +18,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from multibot.robots.interface import CameraInfo, Pose
 from multibot.robots.perception.candidates import (
     CROP,
     Candidate,
@@ -26,10 +27,12 @@ from multibot.robots.perception.candidates import (
     normalise,
     rectify,
 )
+from multibot.robots.perception.geometry import pixels_to_plane
 
 MODEL_PATH = Path(__file__).resolve().parents[2] / "data" / "digits.onnx"
 N_CLASSES = 37  # background + 9 digits x 4 rotations
 MIN_CONFIDENCE = 0.9  # summed softmax probability of the best digit
+STICKER_SIZE = 0.8  # [m] side of a landmark sign (as multibot/sim/stickers.py draws it)
 
 
 def class_index(number: int, rotation: int) -> int:
@@ -107,8 +110,13 @@ class DigitDetector:
         logits = self._session.run(None, {self._input: normalise(crops)})[0]
         return softmax(logits.astype(np.float64))
 
-    def detect(self, image: np.ndarray) -> list[Detection]:
-        """The digit stickers in ``image`` (BGR uint8, or grey), most confident first."""
+    def detect(self, image: np.ndarray, info: CameraInfo | None = None,
+               pose: Pose | None = None) -> list[Detection]:
+        """The digit stickers in ``image`` (BGR uint8, or grey), most confident first.
+
+        Given the frame's camera ``info`` and ``pose``, detections whose outline is not a sticker
+        sized square on the floor (``on_floor_square``) are dropped too.
+        """
         if image.ndim not in (2, 3) or image.dtype != np.uint8:
             raise ValueError("expected a uint8 grey or BGR image")
         gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
@@ -130,6 +138,23 @@ class DigitDetector:
             if any(math.hypot(u - o.u, v - o.v) < 0.5 * max(size, o.size_px) for o in found):
                 continue  # the same sticker seen at another threshold
             rotation = int(digit_probs[i, d].argmax())
-            found.append(Detection(d + 1, conf, u, v, size, up_direction(cand, rotation),
-                                   tuple((float(x), float(y)) for x, y in cand.corners)))
+            det = Detection(d + 1, conf, u, v, size, up_direction(cand, rotation),
+                            tuple((float(x), float(y)) for x, y in cand.corners))
+            if info is not None and pose is not None and not on_floor_square(det, info, pose):
+                continue
+            found.append(det)
         return found
+
+
+def on_floor_square(det: Detection, info: CameraInfo, pose: Pose, side: float = STICKER_SIZE,
+                    tolerance: float = 0.25) -> bool:
+    """Whether the detection's outline, back-projected on the floor, is a square of ``side`` [m]
+    within ``tolerance`` (relative): a fragment of a half-hidden sticker is not."""
+    corners = np.asarray(det.corners, float)
+    floor = pixels_to_plane(corners[:, 0], corners[:, 1], info, pose)
+    if not np.isfinite(floor).all():
+        return False
+    sides = np.linalg.norm(floor - np.roll(floor, -1, axis=0), axis=1)
+    diagonals = np.linalg.norm(floor[:2] - floor[2:], axis=1)
+    return bool(np.all(np.abs(sides / side - 1.0) < tolerance)
+                and np.all(np.abs(diagonals / (side * math.sqrt(2)) - 1.0) < tolerance))

@@ -122,3 +122,21 @@ def test_sticker_found_and_placed_from_the_simulators_uav_camera(detector):
     assert set(found) == {2, 8}
     for mark in world.landmarks:  # from the estimated pose: a few cm of estimate error
         assert math.dist(found[mark.number], (mark.x, mark.y)) < 0.2
+
+
+def test_with_the_pose_a_fragment_of_a_sticker_is_not_a_sticker(detector):
+    from dataclasses import replace
+
+    from multibot.robots.perception.detector import on_floor_square
+
+    world = WorldSpec(landmarks=(Landmark(4, 0.5, 0.5, 0.3),))
+    pose = Pose(0.0, 0.0, 5.0, 0.04, -0.03, 1.0)
+    image = render_downward(world, pose, INFO)
+    (det,) = detector.detect(image, INFO, pose)
+    assert on_floor_square(det, INFO, pose)
+    corners = np.asarray(det.corners)
+    half = corners.copy()  # the outline of the sticker's one half
+    half[1], half[2] = (corners[0] + corners[1]) / 2, (corners[3] + corners[2]) / 2
+    assert not on_floor_square(replace(det, corners=tuple(map(tuple, half))), INFO, pose)
+    higher = Pose(0.0, 0.0, 9.0, 0.04, -0.03, 1.0)  # the same pixels seen from the wrong height
+    assert not on_floor_square(det, INFO, higher)
