@@ -132,6 +132,9 @@ class Dispatcher:
         except RefusalError as exc:
             status, reason = TaskStatus.FAILED, f"refused: {exc.reason}"
             layer.halt()
+        except Exception as exc:  # noqa: BLE001 - a fault in a handler stops the robots too
+            status, reason = TaskStatus.FAILED, f"internal error: {type(exc).__name__}: {exc}"
+            layer.halt()
         finally:
             self.running = None
         result = TaskResult(code, status, reason, data, start, layer.now())

@@ -142,3 +142,20 @@ def test_a_second_handler_for_the_same_task_is_rejected():
 
             def run(self):
                 return {}
+
+
+def test_a_fault_in_the_detector_fails_the_task_and_halts(library):
+    class Broken:
+        def detect(self, image):
+            raise RuntimeError("model file unreadable")
+
+    fake = FakeTeam(FakeWorld(landmarks={5: (6.0, 6.0)}))
+    d = Dispatcher(fake.team(), library, LandmarkLibrary(), detector=Broken(),
+                   pixel_to_floor=fake_pixel_to_floor)
+    try:
+        results = d.execute(Plan((Task("uav", "searchNum", {"number": 5}),
+                                  Task("ugv", "goToUavLoc", {}))))
+    finally:
+        d.close()
+    assert len(results) == 1 and results[0].status is TaskStatus.FAILED
+    assert "model file unreadable" in results[0].reason
