@@ -151,7 +151,8 @@ def parse_library(data: Any, source: str = "<data>") -> CompetencyLibrary:
             path = ".".join(str(p) for p in err["loc"]) or "<root>"
             hint = _hint(err["loc"]) if err["type"] == "extra_forbidden" else ""
             lines.append(f"{path}: {err['msg']}{hint}")
-        raise ConfigError(f"{source}: invalid competency library:\n  " + "\n  ".join(lines)) from None
+        detail = "\n  ".join(lines)
+        raise ConfigError(f"{source}: invalid competency library:\n  {detail}") from None
 
 
 def load_library(path: str | Path | None = None) -> CompetencyLibrary:

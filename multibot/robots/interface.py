@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 
@@ -56,14 +56,15 @@ class Imu:
 
 @dataclass(frozen=True, slots=True)
 class LaserScan:
-    """A planar scan in the sensor (= body) frame; beam i points at angle_min + i*angle_increment."""
+    """A planar scan in the sensor (= body) frame; beam i is at angle_min + i * angle_increment."""
 
     stamp: float  # [s]
     angle_min: float  # [rad]
     angle_increment: float  # [rad]
     range_min: float  # [m]
     range_max: float  # [m]
-    ranges: np.ndarray  # [m] float32, shape (n,); range_max + 1 or inf where nothing was hit
+    # [m] float32, shape (n,); range_max + 1 or inf where nothing was hit
+    ranges: np.ndarray
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,7 +91,7 @@ class CameraImage:
     pose: Pose  # the robot's estimated pose when the frame was taken
 
 
-class FlightMode(str, Enum):
+class FlightMode(StrEnum):
     LANDED = "landed"
     TAKING_OFF = "taking_off"
     FLYING = "flying"
