@@ -52,6 +52,7 @@ class LocalSettings(_Strict):
     few_shot: bool = False  # examples as chat turns, not inline (measured: worse on SmolLM2)
     grammar: bool = True  # constrain decoding with the library's grammar
     command_numbers: bool = True  # parameter values only from the numbers the operator said
+    command_robots: bool = True  # only the robots the command names (all if it names none)
     close_bias: float = 6.0  # logit prior for closing the task list (local.py, measured)
     prefix_cache: bool = True  # keep the prompt prefix's KV cache in a file between processes
 

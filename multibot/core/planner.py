@@ -22,7 +22,7 @@ from typing import Any
 
 from multibot.core.competency import CompetencyLibrary, default_library
 from multibot.core.config import Config, load_config
-from multibot.core.errors import MultibotError, ParseError, RefusalError, ValidationError
+from multibot.core.errors import MultibotError, ParseError, RefusalError
 from multibot.core.parse import ModelRefusal, parse_reply
 from multibot.core.preprocess import normalize_punctuation
 from multibot.core.rules import repair_message, reply_json, rule_text
@@ -103,9 +103,7 @@ class Planner:
                 return Plan(tasks=self._interpret(reply))
             except (ModelRefusal, LimitError) as exc:
                 return Plan(error=exc.reason)
-            except (ParseError, ValidationError) as exc:
-                reason = exc.reason
-            except RefusalError as exc:  # any other refusal from the checks
+            except RefusalError as exc:  # ParseError, ValidationError: worth a repair turn
                 reason = exc.reason
             if attempt < self.repair_attempts:
                 messages = [*messages, Message("assistant", reply), repair_message(reason)]

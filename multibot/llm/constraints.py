@@ -80,19 +80,23 @@ def _param_subsets(params: dict[str, ParamSpec]) -> list[list[str]]:
 
 
 def plan_grammar(library: CompetencyLibrary, *, max_tasks: int = MAX_TASKS,
-                 numbers: Iterable[float] | None = None) -> str:
+                 numbers: Iterable[float] | None = None,
+                 robots: Iterable[str] | None = None) -> str:
     """GBNF for a reply of the library's task codes (root rule ``root``).
 
     ``numbers``: the numbers of the operator's command. Given, a parameter value can only be one
     of them, so the model cannot invent a coordinate or a digit; a task whose required
     parameters none of them fits is left out of the grammar (with nothing left: only the
-    refusal branch).
+    refusal branch). ``robots``: only these robots (e.g. those the command names).
     """
+    keep = None if robots is None else set(robots)
     nums = None if numbers is None else list(numbers)
     rules: dict[str, str] = {}
     colon, comma = 'ws ":" ws', 'ws "," ws'
     robot_alts = []
     for rname, robot in library.robots.items():
+        if keep is not None and rname not in keep:
+            continue
         task_alts = []
         for tname, task in robot.tasks.items():
             value_rules = {}

@@ -54,6 +54,14 @@ def extract_numbers(text: str) -> list[float | int]:
     return out
 
 
+def mentioned_robots(text: str, library: CompetencyLibrary) -> set[str]:
+    """The robots that ``text`` names, by name or alias (whole words, a plural "s" allowed)."""
+    words = text.lower()
+    return {rname for rname, robot in library.robots.items()
+            if any(re.search(rf"\b{re.escape(a.lower())}s?\b", words)
+                   for a in {rname, *robot.aliases})}
+
+
 def split_clauses(command: str) -> list[str]:
     parts = [p.strip(" ,.") for p in _SPLIT.split(command)]
     return [p for p in parts if p]
@@ -90,10 +98,7 @@ class SimilarityBackend(LLMBackend):
 
     def mentioned_robot(self, clause: str) -> str | None:
         """The robot named in ``clause`` (by name or alias), if exactly one is."""
-        words = clause.lower()
-        found = {rname for rname, robot in self.library.robots.items()
-                 if any(re.search(rf"\b{re.escape(a.lower())}s?\b", words)
-                        for a in {rname, *robot.aliases})}
+        found = mentioned_robots(clause, self.library)
         return found.pop() if len(found) == 1 else None
 
     def fill(self, clause: str, template: list[Task]) -> list[Task]:

@@ -73,3 +73,8 @@ def test_nothing_fits_leaves_only_the_refusal(library):
 
     g = rules(plan_grammar(parse_library(data), numbers=[2.5]))
     assert g["root"].count("refusal") == 1 and "plan" not in g and "task" not in g
+
+
+def test_robots_narrow_the_grammar(library):
+    g = rules(plan_grammar(library, robots={"ugv"}))
+    assert "r-uav" not in g and g["task"].count("r-ugv") == 1

@@ -112,3 +112,11 @@ def test_the_closing_prior(backend):
     assert len(closing) == len(going_on) == 1  # single tokens in this vocabulary
     assert bias[closing[0]] > 0 > bias[going_on[0]]
     assert llm.tokenize(b" {", add_bos=False)[0] not in bias
+
+
+def test_only_the_named_robot(backend, library, short_rules):
+    planner = Planner(library, backend, system_text=short_rules, memory_turns=0,
+                      repair_attempts=0)
+    plan = planner.plan("the rover drives to the number 4")
+    assert all(t.robot == "ugv" for t in plan.tasks)
+    assert '"uav"' not in planner.last_replies[0]

@@ -8,7 +8,7 @@ import pytest
 from multibot.core.planner import Planner
 from multibot.core.tasks import Task
 from multibot.llm import Message, make_backend
-from multibot.llm.similarity import extract_numbers, split_clauses
+from multibot.llm.similarity import extract_numbers, mentioned_robots, split_clauses
 
 
 @pytest.fixture(scope="module")
@@ -21,6 +21,12 @@ def test_numbers_in_digits_and_words():
     assert extract_numbers("go to (3, -4.5) at five m, minus two") == [3, -4.5, 5, -2]
     assert extract_numbers("uav2 x1 no numbers, someone") == []
     assert extract_numbers("climb to 5m, x=-3") == [5, -3]
+
+
+def test_robots_named_by_alias(library):
+    assert mentioned_robots("the Drones and the car", library) == {"uav", "ugv"}
+    assert mentioned_robots("ground vehicle, go", library) == {"ugv"}
+    assert mentioned_robots("scary cartoon", library) == set()  # whole words only
 
 
 def test_clauses_split_at_sequence_words():
