@@ -207,11 +207,16 @@ def plot(result: dict, path: str | Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = [(f"{n} / {s}", d["per_category"], d["accuracy"])
+    def short(spec: str) -> str:  # "tuned:classifier_path=/tmp/x.npz" -> "tuned[x.npz]"
+        name, options = parse_spec(spec)
+        vals = ",".join(Path(str(v)).name for v in options.values())
+        return f"{name}[{vals}]" if vals else name
+
+    rows = [(f"{short(n)} / {s}", d["per_category"], d["accuracy"])
             for n, r in result["backends"].items() if "sets" in r
             for s, d in r["sets"].items()]
     cats = list(CATEGORIES) + ["all"]
-    fig, ax = plt.subplots(figsize=(11, 4.2))
+    fig, ax = plt.subplots(figsize=(12, 4.2))
     width = 0.8 / max(1, len(rows))
     for i, (label, pc, acc) in enumerate(rows):
         vals = [100 * pc[c]["accuracy"] if c in pc else 0.0 for c in CATEGORIES] + [100 * acc]
@@ -220,7 +225,7 @@ def plot(result: dict, path: str | Path) -> None:
     ax.set_ylabel("exact task-code match [%]")
     ax.set_ylim(0, 105)
     ax.axhline(97, color="grey", lw=0.8, ls="--")
-    ax.legend(fontsize=8, ncol=2, loc="lower left")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title("multibot bench nlu")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)

@@ -65,3 +65,14 @@ def test_cli_writes_figures(tmp_path, capsys) -> None:
     assert set(res) == {"dev", "heldout"} and res["dev"]["n"] == 6 and res["heldout"]["n"] == 6
     assert "tuned" in capsys.readouterr().out
     assert (tmp_path / "nlu.png").stat().st_size > 1000
+
+
+def test_subset_spreads_over_the_set() -> None:
+    from multibot.bench.nlu import parse_spec, subset
+
+    records = [{"i": i} for i in range(100)]
+    picked = subset(records, 10)
+    assert [r["i"] for r in picked] == list(range(0, 100, 10))
+    assert subset(records, None) == records and subset(records, 500) == records
+    assert parse_spec("openai:base_url=http://127.0.0.1:8/v1,timeout=60") == (
+        "openai", {"base_url": "http://127.0.0.1:8/v1", "timeout": 60})
