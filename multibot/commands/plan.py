@@ -146,6 +146,6 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     group = q.add_mutually_exclusive_group()
     group.add_argument("--json", action="store_true", help="as a chat message list")
     group.add_argument("--few-shot", action="store_true",
-                       help="as the local backend sends it (examples as chat turns)")
+                       help="with the examples as chat turns (the local backend's few_shot)")
     _common(q)
     q.set_defaults(func=cmd_prompt)

@@ -120,3 +120,25 @@ def test_only_the_named_robot(backend, library, short_rules):
     plan = planner.plan("the rover drives to the number 4")
     assert all(t.robot == "ugv" for t in plan.tasks)
     assert '"uav"' not in planner.last_replies[0]
+
+
+def test_plan_jsonl_with_the_default_local_backend(tmp_path):
+    """The real default path end to end: rule text, grammar, validation, one line per line."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("llama_cpp")
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("local: {max_tokens: 64}\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "multibot.cli", "plan", "--jsonl", "--backend", "local",
+         "--config", str(cfg)],
+        input="drone look for the number 12\n\n", capture_output=True, text=True, timeout=240,
+        check=True)
+    objs = [json.loads(line) for line in proc.stdout.splitlines()]
+    assert len(objs) == 2 and objs[1] == {"tasks": [], "error": "empty command"}
+    first = objs[0]
+    # the grammar allows only the uav (named) and only the value 12 (said), which no uav
+    # parameter accepts: a refusal, or a uav task without parameters (takeoff)
+    assert (first["tasks"] == [] and first["error"]) or all(
+        t["robot"] == "uav" and not t["params"] for t in first["tasks"])
