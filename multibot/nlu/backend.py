@@ -7,7 +7,8 @@ competency library itself (so a value outside a limit becomes a refusal with the
 reason) and answers in the common reply format. The planner validates it again, like any
 backend's reply. Optional ``fallback``: the name of another backend that gets the command when
 a piece of it is not understood with at least ``min_confidence`` (off by default: measured, the
-packaged small LLM is less accurate than a refusal, see docs/nlu.md).
+parser is right on most of the pieces it is unsure of, and the packaged small LLM is right on
+40-50 % of all commands, see docs/nlu.md).
 """
 
 from __future__ import annotations
