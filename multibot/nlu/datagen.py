@@ -35,6 +35,8 @@ TAKEOFF = [
     "get up in the air", "{r} get yourself into the air", "put {r} in the air",
     "{r} has taken off", "{r} has lifted off", "{r} is airborne", "{r} is in the air",
     "{r} took off", "taking off", "lifting off", "{r} is up in the air", "launch",
+    "{r} becomes airborne", "{r} lifts up", "{r} heads up into the sky", "{r} climbs into the air",
+    "{r} gets off the ground",
     "lift off now", "{r} up", "up you go", "fly up", "{r} get going and take off",
 ]
 TAKEOFF_ALT = [
@@ -57,7 +59,9 @@ POINT = [
 ]
 GO_ANY = [("goes", "go"), ("moves", "move"), ("heads", "head"), ("travels", "travel"),
           ("navigates", "navigate"), ("proceeds", "proceed"), ("gets", "get"),
-          ("returns", "return")]
+          ("returns", "return"), ("cruises", "cruise"), ("zooms", "zoom"), ("hurries", "hurry"),
+          ("rushes", "rush"), ("comes", "come"), ("runs", "run"),
+          ("makes its way", "make your way")]
 GO_AIR = [("flies", "fly"), ("hovers", "hover"), ("flies straight", "fly straight")]
 GO_GROUND = [("drives", "drive"), ("rolls", "roll"), ("rides", "ride")]
 POINT_Z_SUFFIX = [" at {a}", " at an altitude of {a}", " at a height of {a}", ", altitude {a}",
@@ -73,6 +77,10 @@ SEARCH = [
     "{r} tries to find {n}", "{r} discovers {n}", "{r} has to locate {n}",
     "send {r} to search for {n}", "have {r} look for {n}", "{r} explores to find {n}",
     "{r} determines the position of {n}", "{r} searches for the location of {n}",
+    "{r} pinpoints {n}", "{r} surveys the arena for {n}", "{r} checks where {n} is",
+    "{r} looks around for {n}", "{r} scouts for {n}", "{r} tries to locate {n}",
+    "{r} figures out where {n} is", "{r} works out the location of {n}",
+    "{r} searches around for {n}", "{r} goes and finds {n}",
     "{r} has found {n}", "{r} found {n}", "{r} has located {n}",
 ]
 SEARCH_IT = [  # subordinate clauses that refer to a search ("once it has found it")
@@ -87,6 +95,7 @@ NUMGO = [
     "{r} {go} to the place of {n}", "move {r} to where {n} is", "{r} {go} next to {n}",
     "{r} should {go0} to {n}", "{r} {go} to the spot of {n}", "{r} to {n}",
     "{r} {go} to the position where {n} was found", "bring {r} to {n}",
+    "{r} approaches {n}", "{r} {go} up to {n}", "{r} {go} toward {n}", "{r} makes its way to {n}",
 ]
 UNDER = [
     "{r} {go} under {u}", "{r} {go} below {u}", "{r} {go} beneath {u}",
@@ -98,6 +107,8 @@ UNDER = [
     "{r} {go} right under {u}", "bring {r} to {u}", "{r} {go} to the place under {u}",
     "{go0} under {u}", "{r} {go} to the point beneath {u}", "{r} catches up with {u}",
     "{r} {go} to where {u} is hovering", "{r} {go} to the position of {u} now",
+    "{r} parks under {u}", "{r} waits below {u}", "{r} sits beneath {u}",
+    "{r} stops underneath {u}", "{r} gets below {u}", "{r} moves itself under {u}",
 ]
 REF = [
     "{r} {go} there", "{r} {go} to it", "{r} {go} to that position", "{r} {go} over there",

@@ -29,6 +29,9 @@ OBJECT_CUES = frozenset({"under", "underneath", "below", "beneath", "to", "where
                          "reaches", "with", "meet", "meets", "toward", "towards", "near"})
 VOCATIVE_WORDS = frozenset({"drone", "car", "the", "our", "your", "my", "hey", "hi", "ok", "okay",
                             "hello", "dear", "you", "please", "now", "too", "also", "robot"})
+MOTION_WORDS = frozenset({"go", "goes", "drive", "drives", "move", "moves", "head", "heads",
+                          "travel", "travels", "navigate", "navigates", "reach", "reaches",
+                          "proceed", "proceeds", "roll", "rolls", "ride", "rides"})
 NEGATIONS = frozenset({"not", "never", "dont", "without"})
 DETERMINERS = frozenset({"the", "our", "your", "my", "a", "this", "that"})
 PRONOUNS = frozenset({"it", "its", "itself"})
@@ -43,6 +46,7 @@ class Piece:
     text: str = ""
     label: str = "NONE"
     prob: float = 1.0
+    scores: dict[str, float] = field(default_factory=dict)  # every label's probability
     robots: list[str] = field(default_factory=list)  # robot names mentioned, in order
     objects: list[str] = field(default_factory=list)  # those after a preposition ("under it")
     points: list[tuple[float, float, float | None]] = field(default_factory=list)
@@ -117,9 +121,18 @@ class SemanticParser:
     # -- stage 2: learned clause classes -------------------------------------------------------
     def classify(self, pieces: list[Piece]) -> None:
         """Labels from the learned classifier; a piece that only names a robot is a vocative."""
-        for piece, (label, prob) in zip(pieces, self.classifier.predict([p.text for p in pieces]),
-                                        strict=True):
-            piece.label, piece.prob = label, prob
+        texts = [p.text for p in pieces]
+        full = getattr(self.classifier, "probabilities", None)
+        if full is not None and texts:
+            labels = self.classifier.labels
+            for piece, row in zip(pieces, full(texts), strict=True):
+                piece.scores = {lab: float(v) for lab, v in zip(labels, row, strict=True)}
+                piece.label = max(piece.scores, key=piece.scores.__getitem__)
+                piece.prob = piece.scores[piece.label]
+        else:
+            for piece, (label, prob) in zip(pieces, self.classifier.predict(texts), strict=True):
+                piece.label, piece.prob, piece.scores = label, prob, {label: prob}
+        for piece in pieces:
             if piece.robots and set(piece.text.split()) <= VOCATIVE_WORDS:
                 piece.label, piece.prob = "NONE", 1.0
             if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
@@ -192,6 +205,7 @@ class SemanticParser:
                     and prev.label in ("TAKEOFF", "POINT") and not prev.altitudes
                     and not (prev.points and prev.points[0][2] is not None)):
                 prev.altitudes += a.altitudes
+                prev.robots = prev.robots or a.robots  # "the rover climbs to 8 m after takeoff"
                 continue
             merged.append(a)
         return merged
@@ -237,6 +251,9 @@ class SemanticParser:
                                                  and "uav" not in a.robots)):
             raise RefusalError(f"the {robot} is a ground robot and cannot fly")
         label = a.label
+        if ground and label == "SEARCH" and MOTION_WORDS & set(a.tokens) and a.scores.get(
+                "NUMGO", 0.0) >= 0.2:
+            label = "NUMGO"  # "car, go to the location of digit 3": the ground robot's reading
         if label == "POINT" and not a.points:
             if len(a.numbers) >= 2:
                 a.points = [(float(a.numbers[0]), float(a.numbers[1]), None)]
