@@ -27,7 +27,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from multibot.core.errors import ConfigError
 
-DEFAULT_BACKEND = "local"  # the embedded, offline backend (shared/CONTRACT.md)
+# The embedded, offline default (shared/CONTRACT.md): the trained semantic parser of
+# multibot/nlu (docs/nlu.md), measured best on the held-out set; `local` runs the LLM.
+DEFAULT_BACKEND = "tuned"
 
 
 class _Strict(BaseModel):

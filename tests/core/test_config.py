@@ -6,7 +6,7 @@ from multibot.core.errors import ConfigError
 
 def test_defaults_without_file_or_environment(tmp_path):
     cfg = load_config(env={"HOME": str(tmp_path)})
-    assert cfg.backend == DEFAULT_BACKEND == "local"
+    assert cfg.backend == DEFAULT_BACKEND == "tuned"
     assert cfg.openai.timeout == 15.0 and cfg.local.n_threads == 2
 
 
