@@ -9,7 +9,8 @@ Rendering is vectorised (OpenCV), never per pixel in Python:
    unaliased from 1 m to 10 m altitude;
 2. above the horizon (front camera) the sky is filled;
 3. boxes and walls are drawn face by face (painter's order, far to near, back faces culled,
-   faces clipped at the near plane) with ``cv2.fillConvexPoly``.
+   faces clipped in 3D at the near plane, then in the image to a rectangle a little larger
+   than the image, Sutherland-Hodgman) with ``cv2.fillConvexPoly``.
 
 Camera conventions follow ``CameraInfo`` (multibot/robots/interface.py): camera x right, y down,
 z along the optical axis; ``rotation_body`` maps camera axes into the body frame. The default
@@ -38,6 +39,8 @@ BOX_TOP = (70, 120, 185)
 WALL_TOP = (150, 150, 150)
 NEAR = 0.05  # [m] near clipping plane
 MIN_LENS_HEIGHT = 0.1  # [m]
+SCREEN_MARGIN = 64.0  # [px] faces are clipped to the image grown by this margin on each side
+FAST_LIMIT = 8.0  # faces within this many image sizes of the origin are filled unclipped
 
 
 def default_camera_info(width: int = 640, height: int = 480, hfov_deg: float = 90.0
@@ -105,6 +108,19 @@ def _clip_poly(poly: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarra
             t = d[i] / (d[i] - d[j])
             out.append(poly[i] + t * (poly[j] - poly[i]))
     return np.array(out)
+
+
+_UNIT_X, _UNIT_Y = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+
+
+def _clip_screen(pix: np.ndarray, lo_u: float, hi_u: float, lo_v: float, hi_v: float
+                 ) -> np.ndarray:
+    """Clip a convex image polygon (n, 2) [px] to the rectangle [lo_u, hi_u] x [lo_v, hi_v]."""
+    for normal, offset in ((_UNIT_X, lo_u), (-_UNIT_X, -hi_u), (_UNIT_Y, lo_v), (-_UNIT_Y, -hi_v)):
+        pix = _clip_poly(pix, normal, offset)
+        if len(pix) < 3:
+            return pix[:0]
+    return pix
 
 
 _FACES = np.array([(4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)])
@@ -177,20 +193,32 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
                        (v.max(axis=(1, 2)) < -1) | (v.min(axis=(1, 2)) > info.height))
     keep = visible & ~out[:, None] & front.any(axis=2)
     dist = np.linalg.norm(centres - t_wc, axis=1)
-    uv16 = np.round(np.stack([u, v], -1).clip(-8 * info.width, 8 * info.width) * 16)
-    uv16 = uv16.astype(np.int32)
+    # faces with every vertex in front and within +-FAST_LIMIT of the image are drawn from the
+    # one projection (exact: OpenCV fills them as they are); the others are clipped exactly
+    # (near plane in 3D, then the image grown by SCREEN_MARGIN) instead of clamping vertices
+    lo_u, hi_u = -SCREEN_MARGIN, info.width + SCREEN_MARGIN
+    lo_v, hi_v = -SCREEN_MARGIN, info.height + SCREEN_MARGIN
+    lim = FAST_LIMIT * max(info.width, info.height)
+    all_in = front.all(axis=2)
+    inside = all_in & ((np.abs(u) <= lim) & (np.abs(v) <= lim)).all(axis=2)
+    keep &= ~(all_in & ((u.max(axis=2) < lo_u) | (u.min(axis=2) > hi_u) |
+                        (v.max(axis=2) < lo_v) | (v.min(axis=2) > hi_v)))
+    uv16 = np.round(np.stack([np.where(inside[..., None], u, 0.0),
+                              np.where(inside[..., None], v, 0.0)], -1) * 16).astype(np.int32)
     z_axis = np.array([0.0, 0.0, 1.0])
     for i in np.argsort(-dist, kind="stable"):
         for f in np.flatnonzero(keep[i]):
             col = tuple(int(c) for c in colours[i, f])
-            if front[i, f].all():
+            if inside[i, f]:
                 pts = uv16[i, f]
             else:
-                poly = _clip_poly(cam[i, f], z_axis, NEAR)
+                poly = cam[i, f] if front[i, f].all() else _clip_poly(cam[i, f], z_axis, NEAR)
                 if len(poly) < 3:
                     continue
-                pix = (poly @ k.T)[:, :2] / poly[:, 2:3]
-                pts = np.round(pix.clip(-8 * info.width, 8 * info.width) * 16).astype(np.int32)
+                pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
+                if len(pix) < 3:
+                    continue
+                pts = np.round(pix * 16).astype(np.int32)
             cv2.fillConvexPoly(img, pts, col, cv2.LINE_AA, 4)
 
 
