@@ -27,7 +27,7 @@ class FollowerConfig:
     accel: float = 0.8  # [m/s^2] braking used for the speed profiles (the UGV brakes at 1.0)
     heading_gain: float = 3.0  # [1/s] yaw rate per rad of heading error
     turn_in_place: float = 0.9  # [rad] larger heading errors turn on the spot
-    goal_tolerance: float = 0.15  # [m]
+    goal_tolerance: float = 0.22  # [m] (the tasks accept <= 0.3 m: no crawl to the last cm)
     hull_radius: float = 0.35  # [m] disc containing the robot (for APF and the stop zone)
     stop_distance: float = 0.1  # [m] free travel below which forward motion stops
 

@@ -20,7 +20,7 @@ from multibot.robots.interface import FlightMode, Odometry, UavDriver
 class UavConfig:
     speed_max: float = 4.0  # [m/s] horizontal cruise (<= the safety limit)
     climb_max: float = 1.5  # [m/s] vertical
-    brake: float = 2.5  # [m/s^2] deceleration of the approach profile
+    brake: float = 4.0  # [m/s^2] deceleration of the approach profile (35 deg tilt gives ~7)
     gain: float = 1.5  # [1/s] speed per metre of remaining distance near the goal
     settle_radius: float = 0.25  # [m] switch to a position set-point inside this distance
     tolerance: float = 0.15  # [m] arrived when this close ...

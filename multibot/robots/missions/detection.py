@@ -12,6 +12,7 @@ kept, as a camera driver would.
 
 from __future__ import annotations
 
+import inspect
 import queue
 import threading
 from concurrent.futures import Future
@@ -22,11 +23,29 @@ from multibot.robots.interface import CameraImage
 _STOP = object()
 
 
+def _takes_pose(detector: Any) -> bool:
+    """Whether ``detector.detect`` accepts ``(image, info, pose)``."""
+    try:
+        params = inspect.signature(detector.detect).parameters.values()
+    except (TypeError, ValueError):
+        return False
+    if any(p.kind is inspect.Parameter.VAR_POSITIONAL for p in params):
+        return True
+    positional = [p for p in params if p.kind in (inspect.Parameter.POSITIONAL_ONLY,
+                                                  inspect.Parameter.POSITIONAL_OR_KEYWORD)]
+    return len(positional) >= 3
+
+
 class DetectionWorker:
-    """Runs ``detector.detect(frame.image)`` on a dedicated thread."""
+    """Runs ``detector.detect(frame.image, frame.info, frame.pose)`` on a dedicated thread.
+
+    With the frame's camera model and pose the detector also checks that a detection's outline
+    is a sticker-sized square on the floor (rejects fragments of stickers a box hides); a
+    detector whose ``detect`` takes the image only is called with the image only."""
 
     def __init__(self, detector: Any, *, max_pending: int = 2) -> None:
         self.detector = detector
+        self._with_pose = _takes_pose(detector)
         self._queue: queue.Queue[Any] = queue.Queue()
         self._max_pending = max_pending
         self._thread = threading.Thread(target=self._loop, name="digit-detection", daemon=True)
@@ -56,7 +75,11 @@ class DetectionWorker:
             if not fut.set_running_or_notify_cancel():
                 continue
             try:
-                fut.set_result(list(self.detector.detect(frame.image)))
+                if self._with_pose:
+                    dets = self.detector.detect(frame.image, frame.info, frame.pose)
+                else:
+                    dets = self.detector.detect(frame.image)
+                fut.set_result(list(dets))
             except Exception as exc:  # handed to the waiting mission
                 fut.set_exception(exc)
 

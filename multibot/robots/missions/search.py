@@ -34,19 +34,24 @@ STICKER_SIZE = 0.8  # [m] side of a landmark sticker (the robot layer's knowledg
 
 @dataclass(frozen=True)
 class SearchConfig:
-    min_sticker_px: float = 36.0  # [px] smallest sticker image the detector is trusted with
+    min_sticker_px: float = 28.0  # [px] smallest sticker image the detector is trusted with
+    # (perception: recall 1.0 down to ~27 px, i.e. up to 9.5 m; 28 px flies at ~9.1 m)
     margin: float = 0.4  # [m] extra overlap between neighbouring footprints
-    frame_period: float = 0.8  # [s] camera frames sent to detection (4 m/s: 3.2 m per frame)
+    frame_period: float = 0.4  # [s] camera frames sent to detection (4 m/s: 1.6 m per frame)
     min_confidence: float = 0.6
     edge_px: float = 6.0  # [px] detections whose box touches the border are partial: skipped
     confirm_altitude: float = 4.0  # [m] altitude over a digit the library already knows
-    confirm_radius: float = 0.5  # [m] the refining looks start this close above the digit
+    confirm_radius: float = 0.5  # [m] looks at a known digit start this close above it
+    resight_radius: float = 30.0  # [m] second looks at a digit just seen start this close to
+    # it: at once, on the way (the detector's floor-square check makes false sightings rare)
     confirm_looks: int = 3  # looks over a sighting before it counts as false
     max_false_sightings: int = 3
     clear_height: float = 1.8  # [m] above the highest box: horizontal flight may begin
     corner_radius: float = 1.0  # [m] head for the next waypoint this close to the current one
     gate: float = 1.0  # [m] sightings of one digit farther apart than this conflict
     timeout: float = 180.0  # [s]
+    hover_where_seen: bool = True  # confirm and hover at the altitude of the sighting, not
+    # climbing on to the search altitude (a digit seen during the climb)
 
 
 def footprint(info: CameraInfo, altitude: float) -> tuple[float, float]:
@@ -194,12 +199,23 @@ def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: fl
         layer.sleep()
 
 
+def _hover_altitude(layer: RobotLayer, alt: float, cfg: SearchConfig) -> float:
+    """Altitude [m] to look again and hover at once a digit is seen: where the UAV is now (plus
+    its stopping distance while climbing), clear of the boxes, at most the search altitude."""
+    odom = layer.uav.odometry()
+    climb = max(odom.twist.vz, 0.0)
+    z = odom.pose.z + climb * climb / (2 * layer.config.uav.brake)
+    floor = max(layer.limits.altitude_min, cfg.clear_height)
+    return max(floor, min(alt, z))
+
+
 def _confirm(layer: RobotLayer, searcher: Searcher, number: int, z: float, deadline: float,
-             cfg: SearchConfig) -> bool:
+             cfg: SearchConfig, within: float | None = None) -> bool:
     """Fly over the stored fix of ``number`` and look again; whether the digit is there."""
     mark = layer.landmarks.get(number)
     assert mark is not None
-    _fly(layer, searcher, None, mark.x, mark.y, z, deadline, within=cfg.confirm_radius)
+    _fly(layer, searcher, None, mark.x, mark.y, z, deadline,
+         within=cfg.confirm_radius if within is None else within)
     for _ in range(cfg.confirm_looks):
         before, seen = searcher.frames, None
         while searcher.frames == before or searcher.pending:
@@ -260,7 +276,9 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
             if seen is None:
                 i += 1
                 continue
-            if _confirm(layer, searcher, number, alt, deadline, cfg):
+            z_look = _hover_altitude(layer, alt, cfg) if cfg.hover_where_seen else alt
+            if _confirm(layer, searcher, number, z_look, deadline, cfg, cfg.resight_radius):
+                z = z_look
                 break
             false_sightings += 1  # not there on a second look: forget it, fly on
             layer.landmarks.remove(number)

@@ -1,0 +1,95 @@
+"""UAV search details: the detector gets the frame's camera model and pose, a digit seen during
+the climb is confirmed and hovered over where it was seen, and the search altitude follows the
+detector's trusted sticker size."""
+
+import math
+
+import numpy as np
+
+from multibot.core.dispatch import Dispatcher
+from multibot.core.landmarks import LandmarkLibrary
+from multibot.core.tasks import Plan, Task
+from multibot.robots.interface import CameraImage, Pose
+from multibot.robots.missions.detection import DetectionWorker
+from multibot.robots.missions.search import SearchConfig, search_altitude
+from tests.robots.fakes import FakeTeam, FakeUav, FakeWorld, fake_pixel_to_floor
+
+
+def _frame(z: float = 5.0) -> CameraImage:
+    return CameraImage(1.0, np.zeros((2, 2, 3), np.uint8), FakeUav.info, Pose(1.0, 2.0, z))
+
+
+class _PoseDetector:
+    def __init__(self) -> None:
+        self.args: list[tuple] = []
+
+    def detect(self, image, info=None, pose=None):
+        self.args.append((info, pose))
+        return []
+
+
+class _ImageOnlyDetector:
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def detect(self, image):
+        self.calls += 1
+        return []
+
+
+def test_the_worker_hands_camera_model_and_pose_to_a_detector_that_takes_them():
+    det = _PoseDetector()
+    worker = DetectionWorker(det)
+    try:
+        frame = _frame()
+        assert worker.submit(frame).result(timeout=5.0) == []
+    finally:
+        worker.close()
+    assert det.args == [(frame.info, frame.pose)]
+
+
+def test_the_worker_calls_an_image_only_detector_with_the_image():
+    det = _ImageOnlyDetector()
+    worker = DetectionWorker(det)
+    try:
+        assert worker.submit(_frame()).result(timeout=5.0) == []
+    finally:
+        worker.close()
+    assert det.calls == 1
+
+
+def test_search_altitude_rises_as_the_trusted_sticker_size_falls():
+    info = FakeUav.info
+    low = search_altitude(info, SearchConfig(min_sticker_px=36.0), 0.5, 10.0)
+    high = search_altitude(info, SearchConfig(min_sticker_px=28.0), 0.5, 10.0)
+    assert math.isclose(low, 320.0 * 0.8 / 36.0) and math.isclose(high, 320.0 * 0.8 / 28.0)
+    assert search_altitude(info, SearchConfig(min_sticker_px=10.0), 0.5, 10.0) == 9.5  # ceiling
+
+
+def _search(library, mark: tuple[float, float]):
+    fake = FakeTeam(FakeWorld(boxes=[], landmarks={5: mark}))
+    d = Dispatcher(fake.team(), library, LandmarkLibrary(), detector=fake.detector(),
+                   pixel_to_floor=fake_pixel_to_floor)
+    try:
+        [r] = d.execute(Plan((Task("uav", "searchNum", {"number": 5}),)))
+    finally:
+        d.close()
+    return fake, r
+
+
+def test_a_digit_seen_during_the_climb_is_hovered_over_below_the_search_altitude(library):
+    start = FakeTeam(FakeWorld(boxes=[], landmarks={})).uav.pos[:2]
+    mark = (start[0] + 1.0, start[1] + 0.5)  # in view soon after lift-off
+    fake, r = _search(library, mark)
+    assert r.success, r.reason
+    assert math.dist(fake.uav.pos[:2], mark) < 0.3
+    cruise = search_altitude(FakeUav.info, SearchConfig(), 0.5, 10.0)
+    assert SearchConfig().clear_height - 0.2 <= fake.uav.pos[2] < cruise - 1.0
+
+
+def test_a_digit_far_from_the_start_is_found_at_the_search_altitude(library):
+    fake, r = _search(library, (7.0, -7.5))
+    assert r.success, r.reason
+    assert math.dist((r.data["x"], r.data["y"]), (7.0, -7.5)) < 0.3
+    cruise = search_altitude(FakeUav.info, SearchConfig(), 0.5, 10.0)
+    assert abs(fake.uav.pos[2] - cruise) < 0.3
