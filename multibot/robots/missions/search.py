@@ -50,6 +50,8 @@ class SearchConfig:
     corner_radius: float = 1.0  # [m] head for the next waypoint this close to the current one
     gate: float = 1.0  # [m] sightings of one digit farther apart than this conflict
     timeout: float = 180.0  # [s]
+    passes: int = 2  # over the pattern; the first climbs as it flies (a smaller footprint on
+    # its first lane), so a digit missed there is looked for again on the way back
     hover_where_seen: bool = True  # confirm and hover at the altitude of the sighting, not
     # climbing on to the search altitude (a digit seen during the climb)
 
@@ -263,8 +265,12 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
         route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
         layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
                   altitude=round(alt, 2), waypoints=[list(w) for w in route])
-        i, false_sightings = 0, 0
+        i, false_sightings, passes = 0, 0, 1
         while True:
+            if i >= len(route) and passes < cfg.passes:  # back along the pattern, at altitude
+                route, i, passes = route[::-1], 1, passes + 1
+                layer.say(f"Number {number} not seen yet; searching again on the way back.",
+                          robot="uav", task="searchNum", number=number)
             if i >= len(route):
                 raise TaskFailed(f"number {number} was not found in the arena")
             wx, wy = route[i]
