@@ -339,7 +339,7 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
 def format_report(report: dict[str, Any]) -> str:
     lines = [f"bench missions: {report['seeds']} seeds per scenario",
              f"{'scenario':40s} {'success':>8s} {'time':>7s} {'oracle':>7s} {'ratio':>6s} "
-             f"{'lm err':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s} {'cpu':>6s} "
+             f"{'lm err':>7s} {'lm max':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s} {'cpu':>6s} "
              f"{'cpumax':>6s}"]
     for name, a in report["scenarios"].items():
         def f(v: Any, spec: str = ".2f") -> str:
@@ -347,7 +347,8 @@ def format_report(report: dict[str, Any]) -> str:
         lines.append(f"{name:40s} {a['success_rate']:8.1%} {f(a['sim_seconds_mean'], '.1f'):>7s} "
                      f"{f(a['oracle_seconds_mean'], '.1f'):>7s} "
                      f"{f(a['time_over_oracle_mean']):>6s} "
-                     f"{f(a.get('landmark_error_mean'), '.3f'):>7s} {a['collisions']:5d} "
+                     f"{f(a.get('landmark_error_mean'), '.3f'):>7s} "
+                     f"{f(a.get('landmark_error_max'), '.3f'):>7s} {a['collisions']:5d} "
                      f"{f(a['wall_seconds_mean']):>6s} {f(a['wall_seconds_max']):>7s} "
                      f"{f(a['cpu_seconds_mean']):>6s} {f(a['cpu_seconds_max']):>6s}")
         for fail in a["failures"]:
