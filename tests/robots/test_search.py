@@ -93,3 +93,19 @@ def test_a_digit_far_from_the_start_is_found_at_the_search_altitude(library):
     assert math.dist((r.data["x"], r.data["y"]), (7.0, -7.5)) < 0.3
     cruise = search_altitude(FakeUav.info, SearchConfig(), 0.5, 10.0)
     assert abs(fake.uav.pos[2] - cruise) < 0.3
+
+
+def test_a_goto_brakes_on_the_profile_it_is_given():
+    from multibot.robots.control.uav import UavConfig, UavPilot
+    from multibot.robots.interface import FlightMode
+
+    drone = FakeUav(0.0, 0.0)
+    drone.mode, drone.pos = FlightMode.FLYING, [0.0, 0.0, 3.0]
+    pilot = UavPilot(drone, UavConfig())
+    pilot.begin_goto(3.0, 0.0, 3.0)
+    pilot.step_goto()
+    gentle = drone.sp[1][0]
+    pilot.begin_goto(3.0, 0.0, 3.0, brake=4.0)
+    pilot.step_goto()
+    hard = drone.sp[1][0]
+    assert math.isclose(gentle, math.sqrt(2 * 2.5 * 3.0)) and math.isclose(hard, 4.0)

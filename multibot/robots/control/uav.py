@@ -20,7 +20,7 @@ from multibot.robots.interface import FlightMode, Odometry, UavDriver
 class UavConfig:
     speed_max: float = 4.0  # [m/s] horizontal cruise (<= the safety limit)
     climb_max: float = 1.5  # [m/s] vertical
-    brake: float = 4.0  # [m/s^2] deceleration of the approach profile (35 deg tilt gives ~7)
+    brake: float = 2.5  # [m/s^2] deceleration of the approach profile (35 deg tilt gives ~7)
     gain: float = 1.5  # [1/s] speed per metre of remaining distance near the goal
     settle_radius: float = 0.25  # [m] switch to a position set-point inside this distance
     tolerance: float = 0.15  # [m] arrived when this close ...
@@ -40,6 +40,7 @@ class UavPilot:
         self.speed = self.config.speed_max
         self.yaw: float | None = None
         self._settling = False
+        self.brake = self.config.brake
 
     def odometry(self) -> Odometry:
         return self.driver.odometry()
@@ -78,9 +79,11 @@ class UavPilot:
 
     # ------------------------------------------------------------------ go to
     def begin_goto(self, x: float, y: float, z: float, speed: float | None = None,
-                   yaw: float | None = None) -> None:
-        """Fly to (x, y, z) [m] at up to ``speed`` [m/s], turning to ``yaw`` [rad] if given."""
+                   yaw: float | None = None, brake: float | None = None) -> None:
+        """Fly to (x, y, z) [m] at up to ``speed`` [m/s], turning to ``yaw`` [rad] if given,
+        braking at ``brake`` [m/s^2] (default: the configured profile)."""
         self.target = (x, y, z)
+        self.brake = self.config.brake if brake is None or brake <= 0 else brake
         self.yaw = yaw
         self.speed = min(speed or self.config.speed_max, self.config.speed_max)
         self._settling = False
@@ -105,7 +108,7 @@ class UavPilot:
             self._settling = d < 2 * cfg.settle_radius
             self.driver.set_position(*t, yaw=self.yaw)
             return NavState.RUNNING
-        vh = min(self.speed, math.sqrt(2 * cfg.brake * dxy), cfg.gain * dxy)
+        vh = min(self.speed, math.sqrt(2 * self.brake * dxy), cfg.gain * dxy)
         vz = max(-cfg.climb_max, min(cfg.climb_max, cfg.gain * dz))
         vx, vy = (vh * dx / dxy, vh * dy / dxy) if dxy > 1e-6 else (0.0, 0.0)
         self.driver.set_velocity(vx, vy, vz, max(-cfg.yaw_rate_max,

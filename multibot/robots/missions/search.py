@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -36,6 +37,8 @@ STICKER_SIZE = 0.8  # [m] side of a landmark sticker (the robot layer's knowledg
 class SearchConfig:
     min_sticker_px: float = 28.0  # [px] smallest sticker image the detector is trusted with
     # (perception: recall 1.0 down to ~27 px, i.e. up to 9.5 m; 28 px flies at ~9.1 m)
+    brake: float = 4.0  # [m/s^2] the search's approach profile: a later, harder stop over a
+    # digit (the 35 deg tilt limit allows ~7; goToPoint keeps the gentler default)
     margin: float = 0.4  # [m] extra overlap between neighbouring footprints
     frame_period: float = 0.4  # [s] camera frames sent to detection (4 m/s: 1.6 m per frame)
     min_confidence: float = 0.6
@@ -124,7 +127,9 @@ class Searcher:
         """Send a frame if one is due, collect finished detections; the wanted digit's floor
         position if it was seen in this step."""
         layer, now = self.layer, self.layer.now()
-        if now >= self._next_frame:
+        # real-time mode: no new frame while two wait, so none is dropped unseen
+        busy = not layer.config.sync_detection and len(self._pending) >= 2
+        if now >= self._next_frame and not busy:
             frame = layer.team.uav.camera()
             if frame is not None and frame.stamp > self._last_stamp:
                 self._last_stamp = frame.stamp
@@ -143,6 +148,8 @@ class Searcher:
             else:
                 still.append((frame, fut))
         self._pending = still
+        if still:  # real-time mode: let the detection thread run (it shares the interpreter)
+            time.sleep(0)
         return found
 
     def _floor_fixes(self, frame: CameraImage,
@@ -179,11 +186,15 @@ class Searcher:
 
 
 def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: float, y: float,
-         z: float, deadline: float, within: float = 0.0) -> tuple[float, float] | None:
+         z: float, deadline: float, within: float = 0.0,
+         brake: float | None = None) -> tuple[float, float] | None:
     """Fly to (x, y, z); with a ``searcher``, stop early when ``wanted`` is seen; with
-    ``within`` [m], return once that close horizontally."""
+    ``within`` [m], return once that close horizontally; ``brake`` [m/s^2]: the approach
+    profile's deceleration (default: the searcher's)."""
     uav = layer.uav
-    uav.begin_goto(x, y, z, yaw=0.0)
+    if brake is None and searcher is not None:
+        brake = searcher.cfg.brake
+    uav.begin_goto(x, y, z, yaw=0.0, brake=brake)
     while True:
         with layer.control():
             state = uav.step_goto()
@@ -193,8 +204,8 @@ def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: fl
             seen = searcher.poll(wanted) if searcher is not None else None
             if seen is not None:
                 return seen
-            if state is NavState.ARRIVED:
-                return None
+            if state is NavState.ARRIVED and (searcher is None or not searcher.pending):
+                return None  # (and every frame sent on the way has been looked at)
             if layer.now() > deadline:
                 layer.halt()
                 raise TaskFailed("the search timed out")
@@ -293,7 +304,7 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
                                  "confirmed on a second look")
     mark = layer.landmarks.get(number)
     assert mark is not None
-    _fly(layer, None, None, mark.x, mark.y, z, deadline)
+    _fly(layer, None, None, mark.x, mark.y, z, deadline, brake=cfg.brake)
     layer.say(f"Searching for target with coordinates ({mark.x:.2f},{mark.y:.2f}).",
               robot="uav", task="searchNum", number=number, x=mark.x, y=mark.y)
     return {"x": round(mark.x, 3), "y": round(mark.y, 3), "number": number}
