@@ -144,7 +144,7 @@ class RobotLayer:
 
         alt = altitude if altitude is not None else self.config.uav.default_altitude
         self.limits.check_altitude(alt)
-        self.say(f"The UAV is on the ground; taking off to {alt:g} m first.", robot="uav")
+        self.say(f"The UAV is on the ground; taking off to {alt:.1f} m first.", robot="uav")
         with self.control():
             self.uav.begin_takeoff(alt)
 
