@@ -158,17 +158,11 @@ def create_app(session: Any, *, token: str | None = None,
 
     @app.get("/api/camera.jpg")
     def camera() -> Response:
-        data = session.camera_jpeg()
-        if data is None:
-            return Response(status_code=204)
-        return Response(data, media_type="image/jpeg", headers={"Cache-Control": "no-store"})
+        return _image_response(session.camera_jpeg(), "image/jpeg")
 
     @app.get("/api/grid.png")
     def grid() -> Response:
-        data = session.grid_png()
-        if data is None:
-            return Response(status_code=204)
-        return Response(data, media_type="image/png", headers={"Cache-Control": "no-store"})
+        return _image_response(session.grid_png(), "image/png")
 
     @app.websocket("/ws")
     async def live(ws: WebSocket) -> None:
@@ -244,3 +238,10 @@ class WebServer:
         self._server.should_exit = True
         if self._thread is not None:
             self._thread.join(timeout=5)
+
+
+def _image_response(data: bytes | None, media_type: str) -> Response:
+    """A live image, never cached; 204 while there is none yet."""
+    if data is None:
+        return Response(status_code=204)
+    return Response(data, media_type=media_type, headers={"Cache-Control": "no-store"})
