@@ -23,6 +23,8 @@ def _sim(args: argparse.Namespace) -> int:
     except (ConfigError, ValueError) as exc:
         print(f"multibot sim: {exc}", file=sys.stderr)
         return 2
+    if args.serve:
+        return _serve(args, world)
     poses = trails = None
     final = None
     if args.run:
@@ -93,6 +95,24 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _serve(args: argparse.Namespace, world) -> int:
+    try:
+        from multibot.ros.serve import parse_protocols, serve
+
+        protocols = parse_protocols(args.serve)
+        if not args.rtf > 0 or (args.camera_rate is not None and not args.camera_rate > 0):
+            raise ValueError("--rtf and --camera-rate must be positive")
+    except ImportError as exc:
+        print(f"multibot sim: --serve needs the [ros] extra ({exc.name} is missing)",
+              file=sys.stderr)
+        return 2
+    except ValueError as exc:
+        print(f"multibot sim: {exc}", file=sys.stderr)
+        return 2
+    return serve(world, seed=args.seed, protocols=protocols, rtf=args.rtf,
+                 camera_rate=args.camera_rate, summary=args.json)
+
+
 def _bench(args: argparse.Namespace) -> int:
     from multibot.bench.sim import format_table, run_benchmark
 
@@ -122,6 +142,13 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="fly and drive the demo mission for SECONDS (trails in --render)")
     p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
                    help="with --run: pace at FACTOR x real time (default: as fast as it can)")
+    p.add_argument("--serve", default=None, metavar="ros2,mavlink",
+                   help="run the world as its own process and serve its robots over these "
+                        "protocols until interrupted (--json: a summary on exit)")
+    p.add_argument("--rtf", type=float, default=1.0, metavar="R",
+                   help="with --serve: R x real time (default 1)")
+    p.add_argument("--camera-rate", type=float, default=None, metavar="HZ",
+                   help="with --serve: camera frame rate [Hz of sim time] (default: the sim's)")
     p.set_defaults(func=_sim)
     b = bench.add_parser("sim", help="simulator real-time factor with every sensor on")
     b.add_argument("--json", action="store_true")

@@ -35,3 +35,8 @@ class LLMTimeout(LLMError):
 
 class SafetyError(RefusalError):
     """A robot-layer limit (geofence, altitude ceiling, speed) refused a command."""
+
+
+class RobotLostError(RefusalError):
+    """A robot that is not there: its link fell silent (watchdog) or never came up. Commands to
+    it are refused with this reason; a running task fails with it."""

@@ -1,0 +1,105 @@
+"""Settings of the ``ros2`` robot backend: topic names, namespaces, QoS, frames, the MAVLink
+connection and the watchdog. The defaults are the contract (shared/CONTRACT.md, "Robots beyond
+the built-in simulator"), i.e. what ``multibot sim --serve ros2,mavlink`` offers; a user points
+them at their own robots with the ``robots: {ros2: ...}`` section of the configuration file
+(README, "Your own robots").
+
+QoS by kind (STYLE.md §15): commands and state (``cmd_vel``, ``odom``, ``/clock``) are reliable;
+``scan`` is ``sensor_data`` (best effort, keep last 5); images are reliable, keep last 1
+(measured here: best effort lost 13-38 % of 640x480 frames on loopback). A reliable subscriber
+never connects to a best-effort publisher, so set ``qos`` to match what the robot publishes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field
+
+from multibot.core.errors import ConfigError
+
+QosName = Literal["reliable", "sensor_data"]
+
+# The sim's downward camera: x_cam = -y_body, y_cam = -x_body, z_cam = -z_body (looking down).
+DOWNWARD = (0.0, -1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0)
+FORWARD = (0.0, 0.0, 1.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class CameraSettings(_Strict):
+    image: str  # sensor_msgs/Image topic
+    info: str  # sensor_msgs/CameraInfo topic
+    # camera-to-body rotation (row-major 3x3, camera axes x right, y down, z optical) and offset
+    # [m]: the mounting a URDF / TF would give (no tf2 wheels exist for pip installs)
+    rotation_body: tuple[float, float, float, float, float, float, float, float, float]
+    offset_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    qos: QosName = "reliable"
+    idle_unsubscribe: float = Field(default=2.0, gt=0)  # [s wall] drop the stream when unread
+
+
+class UgvSettings(_Strict):
+    namespace: str = "/ugv"
+    cmd_vel: str = "cmd_vel"
+    odom: str = "odom"
+    scan: str = "scan"
+    bumper: str | None = "bumper"  # std_msgs/Bool contact; None if the robot has none
+    camera: CameraSettings | None = CameraSettings(
+        image="camera/image_raw", info="camera/camera_info", rotation_body=FORWARD,
+        offset_body=(0.2, 0.0, 0.3))
+    scan_qos: QosName = "sensor_data"
+    # where the odometry frame's origin lies in the arena frame (x [m], y [m], yaw [rad]):
+    # (0, 0, 0) for the simulator, the robot's start pose for a robot whose odom starts at zero
+    odom_origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    # a TurtleBot 4 / Create 3 accepts up to ~0.3 m/s; the robot layer's limits apply below this
+    speed_max: float = Field(default=1.5, gt=0)  # [m/s]
+
+    def topic(self, name: str) -> str:
+        return name if name.startswith("/") else f"{self.namespace.rstrip('/')}/{name}"
+
+
+class UavSettings(_Strict):
+    # pymavlink connection string: listen where PX4 SITL sends its offboard-API stream
+    mavlink_url: str = "udpin:127.0.0.1:14540"
+    system_id: int = Field(default=1, ge=1, le=255)  # the vehicle's MAVLink system id
+    source_system: int = Field(default=255, ge=1, le=255)  # ours, as a ground station
+    # where PX4's local NED origin lies in the arena frame (x east [m], y north [m])
+    local_origin: tuple[float, float] = (0.0, 0.0)
+    setpoint_period: float = Field(default=0.1, gt=0, le=0.4)  # [s clock] re-send (>= 2.5 Hz)
+    ack_timeout: float = Field(default=1.0, gt=0)  # [s wall] for COMMAND_ACK
+    camera: CameraSettings | None = CameraSettings(
+        image="/uav/camera/image_raw", info="/uav/camera/camera_info", rotation_body=DOWNWARD)
+
+
+class Ros2Settings(_Strict):
+    """``robots: {ros2: ...}`` in the configuration file."""
+
+    ugv: UgvSettings = UgvSettings()
+    uav: UavSettings = UavSettings()
+    use_sim_time: bool = True  # follow /clock (a simulator); False: the host's clock (hardware)
+    clock_topic: str = "/clock"
+    watchdog: float = Field(default=0.6, gt=0, le=5.0)  # [s wall] silence that means "lost"
+    connect_timeout: float = Field(default=15.0, gt=0)  # [s wall] to find the robots at start
+    node_name: str = "multibot_robots"
+
+    @classmethod
+    def load(cls, path: str | Path | None = None) -> Ros2Settings:
+        """The ``robots.ros2`` section of ``path`` (YAML), or the defaults."""
+        if path is None:
+            return cls()
+        try:
+            data = yaml.safe_load(Path(path).read_text()) or {}
+        except (OSError, yaml.YAMLError) as exc:
+            raise ConfigError(f"{path}: {exc}") from None
+        section: Any = (data.get("robots") or {}).get("ros2", {}) if isinstance(data, dict) \
+            else None
+        if not isinstance(section, dict):
+            raise ConfigError(f"{path}: robots.ros2 must be a mapping")
+        try:
+            return cls.model_validate(section)
+        except ValueError as exc:
+            raise ConfigError(f"{path}: robots.ros2: {exc}") from None

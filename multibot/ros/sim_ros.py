@@ -1,0 +1,151 @@
+"""The simulator's UGV, cameras and clock as ROS 2 topics (what ``ros_gz_bridge`` is to Gazebo).
+
+Published (names as shared/CONTRACT.md; all reliable, so subscribers of either QoS connect):
+
+    /clock                     rosgraph_msgs/Clock     every 10 ms of sim time
+    /ugv/odom                  nav_msgs/Odometry       50 Hz, frame ugv/odom -> ugv/base_link,
+                                                       drifting wheel odometry (REP-105)
+    /ugv/scan                  sensor_msgs/LaserScan   each LiDAR tick (10 Hz), frame ugv/laser
+    /ugv/bumper                std_msgs/Bool           with odom: touching something now
+    /ugv/camera/image_raw      sensor_msgs/Image bgr8  + camera_info, only while subscribed
+    /uav/camera/image_raw      sensor_msgs/Image bgr8  + camera_info, only while subscribed
+
+Subscribed: /ugv/cmd_vel (geometry_msgs/Twist, body frame). Non-finite commands are dropped.
+Stamps are simulated time. ``ugv_up`` switches the UGV's half off and on (a killed bridge).
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from typing import Any
+
+from multibot.ros import conversions as conv
+from multibot.sim.simulator import Simulator
+
+ODOM_RATE = 50.0  # [Hz]
+CLOCK_PERIOD = 0.01  # [s]
+
+
+def _reliable(depth: int) -> Any:
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    return QoSProfile(depth=depth, history=HistoryPolicy.KEEP_LAST,
+                      reliability=ReliabilityPolicy.RELIABLE)
+
+
+class SimRosBridge:
+    """Publishes the world's ROS side from a thread that follows simulated time."""
+
+    def __init__(self, sim: Simulator, node: Any, *, camera_rate: float | None = None) -> None:
+        from geometry_msgs.msg import Twist
+        from nav_msgs.msg import Odometry
+        from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import CameraInfo, Image, LaserScan
+        from std_msgs.msg import Bool
+
+        self.sim = sim
+        self.node = node
+        team = sim.team()
+        self._ugv = team.ugv
+        self.ugv_up = threading.Event()
+        self.ugv_up.set()
+        self._stop = threading.Event()
+        self._threads: list[threading.Thread] = []
+        self.commands = 0  # cmd_vel messages applied
+        self.last_command: tuple[float, float] | None = None
+        self._clock = node.create_publisher(Clock, "/clock", _reliable(10))
+        self._odom = node.create_publisher(Odometry, "/ugv/odom", _reliable(10))
+        self._scan = node.create_publisher(LaserScan, "/ugv/scan", _reliable(5))
+        self._bumper = node.create_publisher(Bool, "/ugv/bumper", _reliable(10))
+        cfg = sim.config
+        self._cameras = {
+            name: (node.create_publisher(Image, f"/{robot}/camera/image_raw", _reliable(2)),
+                   node.create_publisher(CameraInfo, f"/{robot}/camera/camera_info",
+                                         _reliable(2)),
+                   f"{robot}/camera_optical", 1.0 / (camera_rate or rate))
+            for name, robot, rate in (("camera", "uav", cfg.camera_rate),
+                                      ("front", "ugv", cfg.front_camera_rate))}
+        node.create_subscription(Twist, "/ugv/cmd_vel", self._on_cmd_vel, _reliable(10))
+        self._msg_types = (Clock, Bool)
+
+    # ------------------------------------------------------------------ in
+    def _on_cmd_vel(self, msg: Any) -> None:
+        if not self.ugv_up.is_set():
+            return
+        linear, angular = conv.twist_from_ros(msg)
+        if not (math.isfinite(linear) and math.isfinite(angular)):
+            self.node.get_logger().warning("cmd_vel with a non-finite value dropped")
+            return
+        self._ugv.cmd_vel(linear, angular)
+        self.commands += 1
+        self.last_command = (linear, angular)
+
+    # ------------------------------------------------------------------ out
+    def start(self) -> None:
+        for name in self._cameras:  # the first frame builds the floor texture: not while serving
+            self.sim.camera_frame(name)
+        self._threads = [threading.Thread(target=self._run_state, name="sim-ros", daemon=True),
+                         threading.Thread(target=self._run_cameras, name="sim-ros-cameras",
+                                          daemon=True)]
+        for thread in self._threads:
+            thread.start()
+
+    def close(self) -> None:
+        self._stop.set()
+        for thread in self._threads:
+            thread.join(timeout=2.0)
+
+    def _wait(self, due: dict[str, float]) -> None:
+        wait = min(due.values()) - self.sim.time
+        if wait > 0:
+            self.sim.sleep(wait)
+
+    def _run_state(self) -> None:
+        """/clock, odometry, bumper and scans: small messages, never behind a camera frame."""
+        clock_cls, bool_cls = self._msg_types
+        sim = self.sim
+        due = {"clock": 0.0, "odom": 0.0}
+        last_scan = -1.0
+        was_up = True
+        while not self._stop.is_set():
+            now = sim.time
+            if now >= due["clock"]:
+                msg = clock_cls()
+                msg.clock = conv.stamp_to_ros(now)
+                self._clock.publish(msg)
+                due["clock"] = now + CLOCK_PERIOD
+            up = self.ugv_up.is_set()
+            if was_up and not up:
+                self._ugv.stop()  # the bridge is gone: the robot's own driver times out
+            was_up = up
+            if up and now >= due["odom"]:
+                odo = self._ugv.odometry()
+                self._odom.publish(conv.odometry_to_ros(odo, "ugv/odom", "ugv/base_link"))
+                bumper = bool_cls()
+                bumper.data = bool(self._ugv.status().collision)
+                self._bumper.publish(bumper)
+                due["odom"] = now + 1.0 / ODOM_RATE
+                scan = self._ugv.scan()
+                if scan is not None and scan.stamp > last_scan:
+                    last_scan = scan.stamp
+                    self._scan.publish(conv.scan_to_ros(scan, "ugv/laser"))
+            self._wait(due)
+
+    def _run_cameras(self) -> None:
+        sim = self.sim
+        due = dict.fromkeys(self._cameras, 0.0)
+        while not self._stop.is_set():
+            now = sim.time
+            for name, (image_pub, info_pub, frame_id, period) in self._cameras.items():
+                if now < due[name]:
+                    continue
+                due[name] = now + period
+                if (name == "front" and not self.ugv_up.is_set()) or (
+                        image_pub.get_subscription_count() == 0
+                        and info_pub.get_subscription_count() == 0):
+                    continue  # as Gazebo: no subscriber, no rendering
+                frame = sim.camera_frame(name)
+                image_pub.publish(conv.image_to_ros(frame.image, frame.stamp, frame_id))
+                info_pub.publish(conv.camera_info_to_ros(frame.info, frame.stamp, frame_id))
+            self._wait(due)
