@@ -72,8 +72,16 @@ def cmd_run(args: argparse.Namespace) -> int:
     plan = _plan(args)
     if not args.json:
         print(f"Mission: {args.text or args.plan_json}")
-    outcome = run_in_sim(plan, args.seed, on_event=None if args.json else _log_event,
-                         realtime_factor=args.realtime)
+    on_event = None if args.json else _log_event
+    if args.robots == "ros2":
+        outcome = _run_ros2(args, plan, on_event)
+        if outcome is None:
+            return 2
+    elif args.record:
+        print("multibot run: --record needs --robots ros2", file=sys.stderr)
+        return 2
+    else:
+        outcome = run_in_sim(plan, args.seed, on_event=on_event, realtime_factor=args.realtime)
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:
@@ -82,6 +90,24 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"  {'success' if outcome.success else 'failure'} in {outcome.sim_seconds:.1f} s "
               f"of simulated time ({outcome.wall_seconds:.2f} s wall)")
     return 0 if outcome.success else 1
+
+
+def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
+    from multibot.core.errors import ConfigError
+
+    try:
+        from multibot.ros.config import Ros2Settings
+        from multibot.ros.mission import run_over_ros
+    except ImportError as exc:
+        print(f"multibot run: --robots ros2 needs the [ros] extra ({exc.name} is missing)",
+              file=sys.stderr)
+        return None
+    try:
+        settings = Ros2Settings.load(args.config)
+    except ConfigError as exc:
+        print(f"multibot run: {exc}", file=sys.stderr)
+        return None
+    return run_over_ros(plan, settings=settings, on_event=on_event, record=args.record)
 
 
 def cmd_bench_missions(args: argparse.Namespace) -> int:
@@ -106,6 +132,14 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help='run these task codes without the language model: {"tasks": [...]}')
     p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
+    p.add_argument("--robots", choices=("sim", "ros2"), default="sim",
+                   help="robot backend: the built-in simulator (default) or robots over "
+                        "ROS 2 + MAVLink (e.g. `multibot sim --serve ros2,mavlink`)")
+    p.add_argument("--config", default=None, metavar="FILE.yaml",
+                   help="configuration file (robots.ros2: topics, QoS, MAVLink URL)")
+    p.add_argument("--record", default=None, metavar="FILE.mcap",
+                   help="with --robots ros2: record every topic and the mission events "
+                        "as a rosbag2 bag")
     p.set_defaults(func=cmd_run)
     b = bench.add_parser("missions", help="task and mission success, time, accuracy over seeds")
     b.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")

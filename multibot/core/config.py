@@ -9,6 +9,7 @@ Sources, later ones win: the defaults below; a YAML file (``--config PATH``, els
     local: {model_path: /path/to/model.gguf, n_threads: 2}
     planner: {repair_attempts: 2, memory_turns: 4}
     backends: {tuned: {any: option}}   # options for backends registered by other areas
+    robots: {ros2: {ugv: {namespace: /tb4}, uav: {mavlink_url: "udpin:127.0.0.1:14540"}}}
 
 Environment: ``MULTIBOT_BACKEND``, ``MULTIBOT_OPENAI_BASE_URL``, ``MULTIBOT_OPENAI_MODEL``,
 ``OPENAI_API_KEY`` (or ``MULTIBOT_OPENAI_API_KEY``), ``MULTIBOT_LOCAL_MODEL`` (a GGUF path).
@@ -70,6 +71,8 @@ class Config(_Strict):
     local: LocalSettings = LocalSettings()
     planner: PlannerSettings = PlannerSettings()
     backends: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    # robot backends' settings by name, validated by each backend (multibot/ros/config.py)
+    robots: dict[str, dict[str, Any]] = Field(default_factory=dict)
 
     def backend_options(self, name: str) -> dict[str, Any]:
         """The constructor options that this configuration gives backend ``name``."""

@@ -13,11 +13,11 @@ never connects to a best-effort publisher, so set ``qos`` to match what the robo
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Literal
+from typing import Literal
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field
 
+from multibot.core.config import load_config
 from multibot.core.errors import ConfigError
 
 QosName = Literal["reliable", "sensor_data"]
@@ -88,18 +88,10 @@ class Ros2Settings(_Strict):
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> Ros2Settings:
-        """The ``robots.ros2`` section of ``path`` (YAML), or the defaults."""
-        if path is None:
-            return cls()
-        try:
-            data = yaml.safe_load(Path(path).read_text()) or {}
-        except (OSError, yaml.YAMLError) as exc:
-            raise ConfigError(f"{path}: {exc}") from None
-        section: Any = (data.get("robots") or {}).get("ros2", {}) if isinstance(data, dict) \
-            else None
-        if not isinstance(section, dict):
-            raise ConfigError(f"{path}: robots.ros2 must be a mapping")
+        """The ``robots.ros2`` section of the configuration (``path``, else the file that
+        multibot/core/config.py finds), or the defaults."""
+        section = load_config(path).robots.get("ros2", {})
         try:
             return cls.model_validate(section)
         except ValueError as exc:
-            raise ConfigError(f"{path}: robots.ros2: {exc}") from None
+            raise ConfigError(f"robots.ros2: {exc}") from None

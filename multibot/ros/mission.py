@@ -1,0 +1,102 @@
+"""``multibot run ... --robots ros2``: the same robot layer and dispatcher as in the built-in
+simulator, on the ``ros2`` backend; the outcome is the same JSON object (``final`` holds the
+robots' own estimates, since real robots have no ground truth; ``collisions`` counts bumper
+contacts)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from multibot.bench.missions import Outcome
+from multibot.core.competency import default_library
+from multibot.core.landmarks import LandmarkLibrary
+from multibot.core.tasks import Plan
+from multibot.robots.layer import LayerConfig
+from multibot.ros.backend import Ros2Backend
+from multibot.ros.config import Ros2Settings
+
+
+def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
+                 on_event: Callable[[Any], None] | None = None,
+                 record: str | Path | None = None) -> Outcome:
+    """Execute ``plan`` on the robots found over ROS 2 / MAVLink. A team that is not there
+    (or falls silent) gives a failed outcome with the reason, never a hang."""
+    from multibot.core.dispatch import Dispatcher
+    from multibot.core.errors import RobotLostError
+
+    wall = time.perf_counter()
+    backend = Ros2Backend(settings)
+    recorder = None
+    landmarks = LandmarkLibrary()
+    results: list[Any] = []
+    t0 = t1 = 0.0
+    reason = ""
+    try:
+        try:
+            backend.start()
+        except RobotLostError as exc:
+            reason = f"robots not found: {exc.reason}"
+        if not reason:
+            events = on_event
+            if record is not None:
+                from multibot.ros.record import Recorder
+
+                recorder = Recorder(backend.runtime, record)
+
+                def events(event: Any) -> None:
+                    recorder.event(event, backend.clock.now())
+                    if on_event is not None:
+                        on_event(event)
+
+            dispatcher = Dispatcher(backend.team, default_library(), landmarks, on_event=events,
+                                    config=LayerConfig(sync_detection=False))
+            try:
+                t0 = backend.clock.now()
+                results = dispatcher.execute(plan)
+                t1 = _now(backend, t0)
+                final = _final(backend, dispatcher)
+            finally:
+                dispatcher.close()
+        else:
+            final = {}
+        collisions = backend.ugv.collisions
+    finally:
+        if recorder is not None:
+            recorder.close()
+        backend.close()
+    out = [r.to_dict() for r in results]
+    for task in plan.tasks[len(results):]:
+        out.append({"robot": task.robot, "task": task.task, "success": False,
+                    "status": "skipped", "reason": "not run: an earlier task did not succeed"})
+    ok = not reason and plan.error is None and bool(plan.tasks) and \
+        len(results) == len(plan.tasks) and all(r.success for r in results)
+    reason = reason or plan.error or next((r.reason for r in results if not r.success), "")
+    if not plan.tasks and not reason:
+        reason = "the plan has no tasks"
+    return Outcome(plan, ok, reason, out, t1 - t0, time.perf_counter() - wall, final,
+                   collisions, landmarks.to_dict(), {})
+
+
+def _now(backend: Ros2Backend, fallback: float) -> float:
+    try:
+        return backend.clock.now()
+    except Exception:  # noqa: BLE001 - the clock's source is gone: the last time known
+        return fallback
+
+
+def _final(backend: Ros2Backend, dispatcher: Any) -> dict[str, dict[str, float]]:
+    """The robots' own estimates (the UGV's SLAM pose, the UAV's state estimate)."""
+    out = {}
+    try:
+        p = backend.uav.odometry().pose
+        out["uav"] = {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
+                      "yaw": round(p.yaw, 4)}
+    except Exception:  # noqa: BLE001 - never heard from: left out
+        pass
+    q = dispatcher.layer.ugv.pose
+    if q is not None:
+        out["ugv"] = {"x": round(q.x, 3), "y": round(q.y, 3), "z": 0.0, "yaw": round(q.yaw, 4)}
+    return out
