@@ -1,0 +1,76 @@
+"""End to end, two processes: ``multibot sim --serve ros2,mavlink`` and ``multibot run ...
+--robots ros2 --json``: the paper's mission from plain language, then all six tasks."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tests.ros.conftest import ROOT, SimServer, ros_env
+
+pytest.importorskip("rclpy")
+pytest.importorskip("pymavlink")
+pytestmark = pytest.mark.netns
+SEED = 3
+
+
+def _run(*args: str, timeout: float = 120) -> dict:
+    proc = subprocess.run([sys.executable, "-m", "multibot.cli", "run", *args, "--robots", "ros2",
+                           "--json"], cwd=ROOT, env=ros_env(), capture_output=True, text=True,
+                          timeout=timeout)
+    assert proc.stdout.strip(), proc.stderr[-3000:]
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def test_language_mission_then_the_six_tasks_over_ros2_and_mavlink():
+    from multibot.bench.missions import _free_point
+    from multibot.sim.world import generate_world
+
+    world = generate_world(SEED)
+    server = SimServer(seed=SEED, rtf=4.0)
+    try:
+        out = _run("The UAV searches for number 6, then the UGV goes to number 6.")
+        assert out["success"], out["reason"]
+        assert [r["task"] for r in out["results"]] == ["searchNum", "goToNum"]
+        six = world.landmark(6)
+        found = out["results"][0]
+        assert math.hypot(found["x"] - six.x, found["y"] - six.y) < 0.3
+        ugv = out["final"]["ugv"]
+        assert math.hypot(ugv["x"] - six.x, ugv["y"] - six.y) < 0.6
+
+        gx, gy = _free_point(world, np.random.default_rng(7))
+        three = world.landmark(3)
+        plan = {"tasks": [
+            {"robot": "uav", "task": "takeoff", "params": {"altitude": 4.0}},
+            {"robot": "uav", "task": "goToPoint", "params": {"x": 2.0, "y": 1.0, "z": 4.0}},
+            {"robot": "uav", "task": "searchNum", "params": {"number": 3}},
+            {"robot": "ugv", "task": "goPosition", "params": {"x": gx, "y": gy}},
+            {"robot": "ugv", "task": "goToUavLoc", "params": {}},
+            {"robot": "ugv", "task": "goToNum", "params": {"number": 3}}]}
+        out = _run("--plan-json", json.dumps(plan), timeout=180)
+        assert out["success"], out["reason"]
+        assert [r["success"] for r in out["results"]] == [True] * 6
+        found = out["results"][2]
+        assert math.hypot(found["x"] - three.x, found["y"] - three.y) < 0.3
+    finally:
+        summary = server.stop()
+    assert summary["collisions"] == 0
+    truth = summary["final"]["ugv"]
+    assert math.hypot(truth["x"] - three.x, truth["y"] - three.y) < 0.6
+    assert summary["cmd_vel_received"] > 50
+
+
+def test_a_run_without_robots_fails_with_a_reason_and_does_not_hang():
+    proc = subprocess.run([sys.executable, "-m", "multibot.cli", "run", "--plan-json",
+                           '{"tasks":[{"robot":"ugv","task":"goPosition","params":{"x":1,"y":1}}]}',
+                           "--robots", "ros2", "--json", "--config", str(ROOT / "tests/ros/quick.yaml")],
+                          cwd=ROOT, env=ros_env(), capture_output=True, text=True, timeout=60)
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert proc.returncode == 1 and not out["success"]
+    assert out["reason"].startswith("robots not found")
+    assert "/clock" in out["reason"] and "UGV" in out["reason"] and "UAV" in out["reason"]
