@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     if IN_NETNS:
         return
-    skip = pytest.mark.skip(reason="runs in the private network namespace (tests/ros/test_netns.py)")
+    skip = pytest.mark.skip(reason="runs in a private network namespace (tests/ros/test_netns.py)")
     for item in items:
         if item.get_closest_marker("netns") is not None:
             item.add_marker(skip)

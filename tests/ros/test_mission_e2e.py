@@ -66,10 +66,11 @@ def test_language_mission_then_the_six_tasks_over_ros2_and_mavlink():
 
 
 def test_a_run_without_robots_fails_with_a_reason_and_does_not_hang():
-    proc = subprocess.run([sys.executable, "-m", "multibot.cli", "run", "--plan-json",
-                           '{"tasks":[{"robot":"ugv","task":"goPosition","params":{"x":1,"y":1}}]}',
-                           "--robots", "ros2", "--json", "--config", str(ROOT / "tests/ros/quick.yaml")],
-                          cwd=ROOT, env=ros_env(), capture_output=True, text=True, timeout=60)
+    plan = '{"tasks":[{"robot":"ugv","task":"goPosition","params":{"x":1,"y":1}}]}'
+    proc = subprocess.run([sys.executable, "-m", "multibot.cli", "run", "--plan-json", plan,
+                           "--robots", "ros2", "--json", "--config",
+                           str(ROOT / "tests/ros/quick.yaml")], cwd=ROOT, env=ros_env(),
+                          capture_output=True, text=True, timeout=60)
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     assert proc.returncode == 1 and not out["success"]
     assert out["reason"].startswith("robots not found")
