@@ -12,6 +12,7 @@ from typing import Any
 
 from multibot.bench.missions import Outcome
 from multibot.core.competency import default_library
+from multibot.core.errors import RobotLostError
 from multibot.core.landmarks import LandmarkLibrary
 from multibot.core.tasks import Plan
 from multibot.robots.layer import LayerConfig
@@ -25,7 +26,6 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
     """Execute ``plan`` on the robots found over ROS 2 / MAVLink. A team that is not there
     (or falls silent) gives a failed outcome with the reason, never a hang."""
     from multibot.core.dispatch import Dispatcher
-    from multibot.core.errors import RobotLostError
 
     wall = time.perf_counter()
     backend = Ros2Backend(settings)
@@ -44,7 +44,8 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
             if record is not None:
                 from multibot.ros.record import Recorder
 
-                recorder = Recorder(backend.runtime, record)
+                recorder = Recorder(backend.runtime, record, uav_odometry=backend.uav.odometry,
+                                    now=backend.clock.now)
 
                 def events(event: Any) -> None:
                     recorder.event(event, backend.clock.now())
@@ -83,7 +84,7 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
 def _now(backend: Ros2Backend, fallback: float) -> float:
     try:
         return backend.clock.now()
-    except Exception:  # noqa: BLE001 - the clock's source is gone: the last time known
+    except RobotLostError:  # the clock's source is gone: the last time known
         return fallback
 
 
@@ -94,7 +95,7 @@ def _final(backend: Ros2Backend, dispatcher: Any) -> dict[str, dict[str, float]]
         p = backend.uav.odometry().pose
         out["uav"] = {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
                       "yaw": round(p.yaw, 4)}
-    except Exception:  # noqa: BLE001 - never heard from: left out
+    except RobotLostError:  # never heard from: left out
         pass
     q = dispatcher.layer.ugv.pose
     if q is not None:

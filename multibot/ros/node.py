@@ -9,6 +9,7 @@ watchdogs, which must notice a silent robot whatever its clock does.
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from collections import deque
@@ -169,9 +170,9 @@ class LazyCamera:
     seconds without one (Gazebo renders only subscribed cameras; so does our simulator)."""
 
     def __init__(self, runtime: RosRuntime, settings: CameraSettings,
-                 pose_at: Callable[[float], Pose], clamp: Callable[[float], float]) -> None:
+                 history: PoseHistory, clamp: Callable[[float], float]) -> None:
         self._runtime, self._settings = runtime, settings
-        self._pose_at, self._clamp = pose_at, clamp
+        self._pose_at, self._newest, self._clamp = history.at, history.newest, clamp
         self._lock = threading.Lock()
         self._subs: list[Any] = []
         self._image: Any = None
@@ -190,6 +191,8 @@ class LazyCamera:
                 return None
             stamp = conv.stamp_from_ros(image.header.stamp)
             if self._frame is not None and self._frame.stamp == stamp:
+                return self._frame
+            if self._newest() < stamp:  # the pose at the frame's time has not arrived yet
                 return self._frame
         s = self._settings
         frame = CameraImage(self._clamp(stamp), conv.image_from_ros(image),
@@ -252,6 +255,11 @@ class PoseHistory:
             self._items.append((stamp, pose))
             while self._items and self._items[0][0] < stamp - self._seconds:
                 self._items.popleft()
+
+    def newest(self) -> float:
+        """The stamp of the latest pose [s] (-inf before the first)."""
+        with self._lock:
+            return self._items[-1][0] if self._items else -math.inf
 
     def at(self, stamp: float) -> Pose:
         with self._lock:

@@ -79,7 +79,7 @@ class MavlinkUav(UavDriver):
         for t in self._threads:
             t.start()
         self._camera = None if runtime is None or s.camera is None else LazyCamera(
-            runtime, s.camera, self.history.at, self._clamp)
+            runtime, s.camera, self.history, self._clamp)
 
     # ------------------------------------------------------------------ receiving
     def _receive(self) -> None:

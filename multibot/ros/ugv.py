@@ -66,7 +66,7 @@ class RosUgv(UgvDriver):
         self._camera = None if s.camera is None else LazyCamera(
             runtime, s.camera.model_copy(update={"image": s.topic(s.camera.image),
                                                  "info": s.topic(s.camera.info)}),
-            self.history.at, self._clamp)
+            self.history, self._clamp)
 
     # ------------------------------------------------------------------ in
     def _on_odom(self, msg: Any) -> None:

@@ -27,14 +27,15 @@ def _run(*args: str, timeout: float = 120) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def test_language_mission_then_the_six_tasks_over_ros2_and_mavlink():
+def test_language_mission_then_the_six_tasks_over_ros2_and_mavlink(tmp_path):
     from multibot.bench.missions import _free_point
     from multibot.sim.world import generate_world
 
     world = generate_world(SEED)
     server = SimServer(seed=SEED, rtf=4.0)
     try:
-        out = _run("The UAV searches for number 6, then the UGV goes to number 6.")
+        out = _run("The UAV searches for number 6, then the UGV goes to number 6.",
+                   "--record", str(tmp_path / "mission.mcap"))
         assert out["success"], out["reason"]
         assert [r["task"] for r in out["results"]] == ["searchNum", "goToNum"]
         six = world.landmark(6)
@@ -63,6 +64,28 @@ def test_language_mission_then_the_six_tasks_over_ros2_and_mavlink():
     truth = summary["final"]["ugv"]
     assert math.hypot(truth["x"] - three.x, truth["y"] - three.y) < 0.6
     assert summary["cmd_vel_received"] > 50
+    _check_bag(tmp_path / "mission")
+
+
+def _check_bag(path):
+    """The bag opens with rosbags' reader and holds every topic and the mission events."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    assert (path / "metadata.yaml").is_file() and (path / "mission.mcap").is_file()
+    with AnyReader([path], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        for topic in ("/clock", "/ugv/odom", "/ugv/scan", "/ugv/cmd_vel", "/ugv/bumper",
+                      "/uav/pose", "/uav/camera/camera_info", "/multibot/events"):
+            assert counts.get(topic, 0) > 0, (topic, counts)
+        events = [json.loads(reader.deserialize(raw, c.msgtype).data)
+                  for c, _, raw in reader.messages([c for c in reader.connections
+                                                    if c.topic == "/multibot/events"])]
+        odom = next(reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(
+            [c for c in reader.connections if c.topic == "/ugv/odom"]))
+    assert odom.header.frame_id == "ugv/odom"
+    kinds = [e["kind"] for e in events]
+    assert kinds[0] == "plan" and kinds[-1] == "done" and events[-1]["data"]["success"]
 
 
 def test_a_run_without_robots_fails_with_a_reason_and_does_not_hang():
