@@ -98,3 +98,30 @@ def test_a_run_without_robots_fails_with_a_reason_and_does_not_hang():
     assert proc.returncode == 1 and not out["success"]
     assert out["reason"].startswith("robots not found")
     assert "/clock" in out["reason"] and "UGV" in out["reason"] and "UAV" in out["reason"]
+
+
+def test_the_simulator_killed_mid_mission_ends_the_run_at_once_with_the_reason():
+    import time
+
+    from multibot.sim.world import generate_world
+
+    start = generate_world(SEED).start("ugv")
+    plan = json.dumps({"tasks": [{"robot": "ugv", "task": "goPosition",
+                                  "params": {"x": -start.x * 0.6, "y": -start.y * 0.6}}]})
+    server = SimServer(seed=SEED, rtf=2.0)
+    try:
+        run = subprocess.Popen([sys.executable, "-m", "multibot.cli", "run", "--plan-json", plan,
+                                "--robots", "ros2", "--json"], cwd=ROOT, env=ros_env(),
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(5.0)
+        assert run.poll() is None, "the run ended before the fault"
+        server.proc.kill()  # SIGKILL: no goodbye from either robot or the clock
+        t_kill = time.monotonic()
+        stdout, stderr = run.communicate(timeout=20)
+        ended = time.monotonic() - t_kill
+    finally:
+        server.stop()
+    out = json.loads(stdout.strip().splitlines()[-1])
+    assert not out["success"] and run.returncode == 1
+    assert "clock stopped" in out["reason"] or "lost" in out["reason"], out["reason"]
+    assert ended < 5.0, f"the run took {ended:.1f} s to give up"

@@ -1,0 +1,49 @@
+"""The ros2 backend's settings: defaults are the contract; a user's file points them elsewhere."""
+
+from __future__ import annotations
+
+import pytest
+
+from multibot.core.errors import ConfigError
+from multibot.ros.config import Ros2Settings
+
+
+def test_defaults_are_the_contracts_topics_and_px4_sitl_port():
+    s = Ros2Settings()
+    ugv = s.ugv
+    assert [ugv.topic(t) for t in (ugv.cmd_vel, ugv.odom, ugv.scan)] == [
+        "/ugv/cmd_vel", "/ugv/odom", "/ugv/scan"]
+    assert ugv.topic(ugv.camera.image) == "/ugv/camera/image_raw"
+    assert s.uav.camera.image == "/uav/camera/image_raw"
+    assert s.uav.mavlink_url == "udpin:127.0.0.1:14540"
+    assert s.clock_topic == "/clock" and s.use_sim_time and s.watchdog < 1.0
+
+
+def test_a_users_file_renames_topics_and_rejects_unknown_keys(tmp_path):
+    good = tmp_path / "robots.yaml"
+    good.write_text("robots:\n  ros2:\n    use_sim_time: false\n"
+                    "    ugv: {namespace: /tb4, scan_qos: reliable, camera: null}\n"
+                    "    uav: {mavlink_url: 'udpin:127.0.0.1:14541', local_origin: [2, -3]}\n")
+    s = Ros2Settings.load(good)
+    assert s.ugv.topic(s.ugv.odom) == "/tb4/odom" and s.ugv.camera is None
+    assert s.uav.local_origin == (2.0, -3.0) and not s.use_sim_time
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robots:\n  ros2:\n    ugv: {namespase: /tb4}\n")
+    with pytest.raises(ConfigError, match="namespase"):
+        Ros2Settings.load(bad)
+    bad.write_text("robots:\n  ros2:\n    watchdog: -1\n")
+    with pytest.raises(ConfigError, match="watchdog"):
+        Ros2Settings.load(bad)
+
+
+def test_the_robot_side_modules_do_not_import_the_simulator():
+    """The adapter's robot side stays behind the seam (STYLE.md §6): no multibot.sim."""
+    import ast
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2] / "multibot" / "ros"
+    for name in ("config", "conversions", "node", "px4", "ugv", "uav", "backend", "record"):
+        tree = ast.parse((root / f"{name}.py").read_text())
+        imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)} | {
+            a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        assert not any(m and m.startswith("multibot.sim") for m in imported), name
