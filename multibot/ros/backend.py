@@ -56,11 +56,8 @@ class Ros2Backend:
         for link in (self.ugv.link, self.uav.link):
             if not link.present():
                 out.append(link.why_absent())
-        if self.uav.link.present():
-            try:
-                self.uav.odometry()
-            except RobotLostError:
-                out.append("the UAV sends no position yet")
+        if self.uav.link.present() and self.uav.missing():
+            out.append(f"the UAV has not sent {', '.join(self.uav.missing())} yet")
         return out
 
     def start(self, realtime_factor: float | None = None) -> None:

@@ -285,6 +285,12 @@ class MavlinkUav(UavDriver):
                                   "px4_mode": float(self._custom),
                                   "link_age": min(self.link.age(), 1e9)})
 
+    def missing(self) -> list[str]:
+        """The telemetry not heard yet that the seam's answers need (empty: ready)."""
+        with self._lock:
+            return [k for k in ("HEARTBEAT", "EXTENDED_SYS_STATE", "LOCAL_POSITION_NED",
+                                "ATTITUDE", "HOME_POSITION") if k not in self._msgs]
+
     @property
     def px4_mode(self) -> str:
         return px4.mode_name(self._custom)
