@@ -113,9 +113,18 @@ def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
 def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
-    report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
-                           only=args.only, progress=None if args.json else sys.stderr,
-                           model=args.model)
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    progress = None if args.json else sys.stderr
+    if args.robots == "ros2":
+        try:
+            from multibot.ros.bench import run_benchmark as run_ros2
+        except ImportError as exc:
+            print(f"multibot bench missions: --robots ros2 needs the [ros] extra ({exc.name} is "
+                  "missing)", file=sys.stderr)
+            return 2
+        report = run_ros2(seeds, only=args.only, rtf=args.rtf, progress=progress)
+    else:
+        report = run_benchmark(seeds, only=args.only, progress=progress, model=args.model)
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
@@ -149,4 +158,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--json", action="store_true")
     b.add_argument("--model", default=None, metavar="ONNX",
                    help="digit model file (default: the packaged multibot/data/digits.onnx)")
+    b.add_argument("--robots", choices=("sim", "ros2"), default="sim",
+                   help="in-process simulator (default) or each robot in its own process over "
+                        "ROS 2 + MAVLink (starts `multibot sim --serve` per run)")
+    b.add_argument("--rtf", type=float, default=4.0, metavar="R",
+                   help="with --robots ros2: the served simulator's real-time factor")
     b.set_defaults(func=cmd_bench_missions)

@@ -250,7 +250,10 @@ class PoseHistory:
 
     def add(self, stamp: float, pose: Pose) -> None:
         with self._lock:
-            if self._items and stamp < self._items[-1][0]:
+            if self._items and stamp <= self._items[-1][0]:
+                if stamp == self._items[-1][0]:
+                    self._items[-1] = (stamp, pose)  # a better pose for the same time
+                    return
                 self._items.clear()  # time went backwards: the far side restarted
             self._items.append((stamp, pose))
             while self._items and self._items[0][0] < stamp - self._seconds:

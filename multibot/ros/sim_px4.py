@@ -6,6 +6,9 @@ of a PX4 autopilot (found by removing one message at a time; issue 10): HEARTBEA
 quadrotor, PX4 mode in ``custom_mode``), COMMAND_ACK for every command, SYS_STATUS with sensor
 health, HOME_POSITION, EXTENDED_SYS_STATE, GLOBAL_POSITION_INT, LOCAL_POSITION_NED, ATTITUDE,
 HIGHRES_IMU, AUTOPILOT_VERSION, the parameter protocol, an empty mission list, TIMESYNC.
+Position and attitude go out with every state estimate (60 Hz of sim time, as PX4 streams
+ATTITUDE at 100+ Hz): a camera frame's pose must be known at its own tick, since the attitude
+can turn at several rad/s and 30 Hz samples put a floor fix metres off at 9 m altitude.
 
 PX4's offboard rules (STYLE.md §17): OFFBOARD is accepted only while SET_POSITION_TARGET_LOCAL_NED
 streams (a setpoint within ``offboard_timeout`` of simulated time, i.e. >= 2 Hz); when the stream
@@ -41,7 +44,7 @@ CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT
 PX4_VERSION = (1 << 24) | (15 << 16) | (0 << 8) | 255  # v1.15.0 release
 # (sim period [s], wall period [s]): sent when either has passed
 RATES = {"heartbeat": (1.0, 0.25), "sys_status": (1.0, 0.5), "extended": (0.1, 0.5),
-         "home": (2.0, 1.0), "gps": (1.0, 1.0), "position": (1 / 30, 0.25)}
+         "home": (2.0, 1.0), "gps": (1.0, 1.0)}
 ACCEPTED, DENIED = mavlink.MAV_RESULT_ACCEPTED, mavlink.MAV_RESULT_DENIED
 REJECTED, UNSUPPORTED = mavlink.MAV_RESULT_TEMPORARILY_REJECTED, mavlink.MAV_RESULT_UNSUPPORTED
 
@@ -70,6 +73,7 @@ class Px4Vehicle:
         self._failsafe_since: float | None = None
         self._links: list[Any] = []
         self._sent: dict[str, tuple[float, float]] = {}
+        self._estimate_sent = -1.0
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self.log: list[tuple[float, str]] = []  # (sim time, text): mode changes, failsafes
@@ -101,7 +105,7 @@ class Px4Vehicle:
     # ------------------------------------------------------------------ loop
     def _run(self) -> None:
         while not self._stop.is_set():
-            ready, _, _ = select.select([link.port for link in self._links], [], [], 0.002)
+            ready, _, _ = select.select([link.port for link in self._links], [], [], 0.001)
             for link in self._links:
                 if link.port in ready:
                     for _ in range(64):
@@ -372,7 +376,9 @@ class Px4Vehicle:
             lat, lon, alt = self.geo.to_global(*self._arena_xyz())
             self._each("gps_raw_int_send", int(self.sim.time * 1e6), 3, int(lat * 1e7),
                        int(lon * 1e7), int(alt * 1000), 80, 120, 0, 0, 12)
-        if self._due("position"):
+        stamp = self.sim.uav_estimate()[0]
+        if stamp != self._estimate_sent:  # every state estimate (60 Hz), so that a camera
+            self._estimate_sent = stamp  # frame's tick has the exact attitude it was taken at
             self._position()
 
     def _position(self) -> None:

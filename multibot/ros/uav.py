@@ -106,9 +106,19 @@ class MavlinkUav(UavDriver):
                     self._acks[msg.command] = msg.result
                     self._ack_event.notify_all()
             if kind in ("LOCAL_POSITION_NED", "ATTITUDE"):
-                odo = self._odometry_now()
-                if odo is not None:
-                    self.history.add(odo.stamp, odo.pose)
+                self._remember_pose(kind)
+
+    def _remember_pose(self, kind: str) -> None:
+        """A pose for the camera's history at each ATTITUDE's time (the attitude decides where
+        a pixel lands; it can turn at several rad/s): never a position with an older attitude."""
+        with self._lock:
+            pos, att = self._msgs.get("LOCAL_POSITION_NED"), self._msgs.get("ATTITUDE")
+        if pos is None or att is None or (kind == "LOCAL_POSITION_NED"
+                                          and pos.time_boot_ms != att.time_boot_ms):
+            return
+        odo = self._odometry_now()
+        if odo is not None:
+            self.history.add(att.time_boot_ms / 1000.0, odo.pose)
 
     # ------------------------------------------------------------------ sending
     def _stream(self) -> None:
