@@ -60,10 +60,9 @@ class Ros2Backend:
             out.append(f"the UAV has not sent {', '.join(self.uav.missing())} yet")
         return out
 
-    def start(self, realtime_factor: float | None = None) -> None:
+    def connect(self) -> None:
         """Wait (up to ``connect_timeout`` s) until the clock ticks and both robots report;
-        ``RobotLostError`` naming what is missing otherwise. ``realtime_factor`` is ignored:
-        remote robots keep their own pace."""
+        ``RobotLostError`` naming what is missing otherwise."""
         deadline = time.monotonic() + self.settings.connect_timeout
         while True:
             missing = self.missing()
@@ -72,6 +71,10 @@ class Ros2Backend:
             if time.monotonic() > deadline:
                 raise RobotLostError("; ".join(missing))
             time.sleep(0.05)
+
+    def start(self, realtime_factor: float | None = None) -> None:
+        """Remote robots keep their own pace (``realtime_factor`` is ignored): wait for them."""
+        self.connect()
 
     def truth(self) -> dict[str, Pose] | None:
         return None
@@ -87,3 +90,17 @@ class Ros2Backend:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def open_ros2(world: object = None, *, seed: int = 0,
+              realtime_factor: float | None = None) -> Ros2Backend:
+    """The backend registry's factory: settings from the configuration file (``robots.ros2``),
+    connected (``RobotLostError`` if the robots do not answer). ``world``, ``seed`` and
+    ``realtime_factor`` belong to simulators: the robots are wherever they are."""
+    backend = Ros2Backend(Ros2Settings.load())
+    try:
+        backend.connect()
+    except Exception:
+        backend.close()
+        raise
+    return backend

@@ -89,7 +89,7 @@ def run_one(plan: Any, seed: int, setup: Any, *, rtf: float,
     backend = None
     try:
         backend = Ros2Backend()
-        backend.start()
+        backend.connect()
         landmarks = LandmarkLibrary()
         dispatcher = Dispatcher(backend.team, default_library(), landmarks,
                                 config=LayerConfig(sync_detection=False))

@@ -36,7 +36,7 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
     reason = ""
     try:
         try:
-            backend.start()
+            backend.connect()
         except RobotLostError as exc:
             reason = f"robots not found: {exc.reason}"
         if not reason:
