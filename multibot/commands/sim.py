@@ -124,6 +124,22 @@ def _bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bench_ros(args: argparse.Namespace) -> int:
+    try:
+        from multibot.ros.latency import format_latency, run_latency
+    except ImportError as exc:
+        print(f"multibot bench ros: needs the [ros] extra ({exc.name} is missing)",
+              file=sys.stderr)
+        return 2
+    if not args.rtf > 0 or args.trials < 1:
+        print("multibot bench ros: --rtf must be positive and --trials at least 1",
+              file=sys.stderr)
+        return 2
+    result = run_latency(rtf=args.rtf, trials=args.trials)
+    print(json.dumps(result) if args.json else format_latency(result))
+    return 0
+
+
 def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAction,
              train: argparse._SubParsersAction) -> None:
     p = commands.add_parser("sim", help="the simulated world a seed makes (print, draw, run)")
@@ -155,3 +171,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--seed", type=int, default=0)
     b.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per mode")
     b.set_defaults(func=_bench)
+    r = bench.add_parser("ros", help="latency and CPU of the robots over ROS 2 and MAVLink")
+    r.add_argument("--json", action="store_true")
+    r.add_argument("--rtf", type=float, default=1.0, help="the served simulator's pace")
+    r.add_argument("--trials", type=int, default=10)
+    r.set_defaults(func=_bench_ros)

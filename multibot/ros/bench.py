@@ -38,9 +38,10 @@ def _cpu_seconds(pid: int) -> float:
 class _Server:
     """One simulator process; ``stop()`` returns its summary."""
 
-    def __init__(self, seed: int, rtf: float, camera_rate: float | None) -> None:
+    def __init__(self, seed: int, rtf: float, camera_rate: float | None,
+                 serve: str = "ros2,mavlink") -> None:
         args = [sys.executable, "-m", "multibot.cli", "sim", "--seed", str(seed), "--serve",
-                "ros2,mavlink", "--rtf", str(rtf), "--json"]
+                serve, "--rtf", str(rtf), "--json"]
         if camera_rate is not None:
             args += ["--camera-rate", str(camera_rate)]
         self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
