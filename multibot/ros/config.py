@@ -13,14 +13,21 @@ never connects to a best-effort publisher, so set ``qos`` to match what the robo
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints
 
 from multibot.core.config import load_config
 from multibot.core.errors import ConfigError
 
 QosName = Literal["reliable", "sensor_data"]
+# ROS 2 names (topics relative or absolute; namespaces absolute), checked here so that a typo is a
+# one-line configuration error, not an exception from rclpy
+_NAME = r"[A-Za-z][A-Za-z0-9_]*"
+TopicName = Annotated[str, StringConstraints(pattern=rf"^/?{_NAME}(/{_NAME})*$")]
+Namespace = Annotated[str, StringConstraints(pattern=r"^(/[A-Za-z][A-Za-z0-9_]*)+/?$|^/$")]
+MavlinkUrl = Annotated[str, StringConstraints(
+    pattern=r"^(udpin|udpout|udp|tcp|tcpin):[A-Za-z0-9.\-]+:\d{1,5}$|^/dev/[A-Za-z0-9_/.\-]+(,\d+)?$")]
 
 # The sim's downward camera: x_cam = -y_body, y_cam = -x_body, z_cam = -z_body (looking down).
 DOWNWARD = (0.0, -1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0)
@@ -32,8 +39,8 @@ class _Strict(BaseModel):
 
 
 class CameraSettings(_Strict):
-    image: str  # sensor_msgs/Image topic
-    info: str  # sensor_msgs/CameraInfo topic
+    image: TopicName  # sensor_msgs/Image topic
+    info: TopicName  # sensor_msgs/CameraInfo topic
     # camera-to-body rotation (row-major 3x3, camera axes x right, y down, z optical) and offset
     # [m]: the mounting a URDF / TF would give (no tf2 wheels exist for pip installs)
     rotation_body: tuple[float, float, float, float, float, float, float, float, float]
@@ -43,11 +50,11 @@ class CameraSettings(_Strict):
 
 
 class UgvSettings(_Strict):
-    namespace: str = "/ugv"
-    cmd_vel: str = "cmd_vel"
-    odom: str = "odom"
-    scan: str = "scan"
-    bumper: str | None = "bumper"  # std_msgs/Bool contact; None if the robot has none
+    namespace: Namespace = "/ugv"
+    cmd_vel: TopicName = "cmd_vel"
+    odom: TopicName = "odom"
+    scan: TopicName = "scan"
+    bumper: TopicName | None = "bumper"  # std_msgs/Bool contact; None if the robot has none
     camera: CameraSettings | None = CameraSettings(
         image="camera/image_raw", info="camera/camera_info", rotation_body=FORWARD,
         offset_body=(0.2, 0.0, 0.3))
@@ -64,7 +71,7 @@ class UgvSettings(_Strict):
 
 class UavSettings(_Strict):
     # pymavlink connection string: listen where PX4 SITL sends its offboard-API stream
-    mavlink_url: str = "udpin:127.0.0.1:14540"
+    mavlink_url: MavlinkUrl = "udpin:127.0.0.1:14540"
     system_id: int = Field(default=1, ge=1, le=255)  # the vehicle's MAVLink system id
     source_system: int = Field(default=255, ge=1, le=255)  # ours, as a ground station
     # where PX4's local NED origin lies in the arena frame (x east [m], y north [m])
@@ -81,10 +88,11 @@ class Ros2Settings(_Strict):
     ugv: UgvSettings = UgvSettings()
     uav: UavSettings = UavSettings()
     use_sim_time: bool = True  # follow /clock (a simulator); False: the host's clock (hardware)
-    clock_topic: str = "/clock"
+    clock_topic: TopicName = "/clock"
     watchdog: float = Field(default=0.6, gt=0, le=5.0)  # [s wall] silence that means "lost"
     connect_timeout: float = Field(default=15.0, gt=0)  # [s wall] to find the robots at start
-    node_name: str = "multibot_robots"
+    node_name: Annotated[str, StringConstraints(pattern=r"^[A-Za-z][A-Za-z0-9_]*$")] = \
+        "multibot_robots"
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> Ros2Settings:

@@ -28,7 +28,11 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
     from multibot.core.dispatch import Dispatcher
 
     wall = time.perf_counter()
-    backend = Ros2Backend(settings)
+    try:
+        backend = Ros2Backend(settings)
+    except OSError as exc:  # e.g. the MAVLink port is taken by another client
+        return Outcome(plan, False, f"robots not reachable: {exc}", [], 0.0,
+                       time.perf_counter() - wall, {}, 0, {}, {})
     recorder = None
     landmarks = LandmarkLibrary()
     results: list[Any] = []

@@ -31,9 +31,12 @@ def test_a_users_file_renames_topics_and_rejects_unknown_keys(tmp_path):
     bad.write_text("robots:\n  ros2:\n    ugv: {namespase: /tb4}\n")
     with pytest.raises(ConfigError, match="namespase"):
         Ros2Settings.load(bad)
-    bad.write_text("robots:\n  ros2:\n    watchdog: -1\n")
-    with pytest.raises(ConfigError, match="watchdog"):
-        Ros2Settings.load(bad)
+    for text, field in (("watchdog: -1", "watchdog"), ("ugv: {odom: 'od om'}", "odom"),
+                        ("ugv: {namespace: ugv}", "namespace"), ("node_name: 9x", "node_name"),
+                        ("uav: {mavlink_url: 'http://x'}", "mavlink_url")):
+        bad.write_text(f"robots:\n  ros2:\n    {text}\n")
+        with pytest.raises(ConfigError, match=field):
+            Ros2Settings.load(bad)
 
 
 def test_the_robot_side_modules_do_not_import_the_simulator():

@@ -54,7 +54,7 @@ def test_language_mission_then_the_six_tasks_over_ros2_and_mavlink(tmp_path):
             {"robot": "ugv", "task": "goToUavLoc", "params": {}},
             {"robot": "ugv", "task": "goToNum", "params": {"number": 3}}]}
         out = _run("--plan-json", json.dumps(plan), timeout=180)
-        assert out["success"], out["results"]
+        assert out["success"], [(r["task"], r["reason"]) for r in out["results"]]
         assert [r["success"] for r in out["results"]] == [True] * 6
         found = out["results"][2]
         assert math.hypot(found["x"] - three.x, found["y"] - three.y) < 0.3
