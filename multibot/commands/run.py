@@ -107,7 +107,10 @@ def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
     except ConfigError as exc:
         print(f"multibot run: {exc}", file=sys.stderr)
         return None
-    return run_over_ros(plan, settings=settings, on_event=on_event, record=args.record)
+    outcome = run_over_ros(plan, settings=settings, on_event=on_event, record=args.record)
+    if on_event is not None and not outcome.results and outcome.reason:
+        print(f"MultiBotGPT: {outcome.reason}")  # the robots were not there: nothing ran
+    return outcome
 
 
 def cmd_bench_missions(args: argparse.Namespace) -> int:

@@ -15,6 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
+import pydantic
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints
 
 from multibot.core.config import load_config
@@ -101,5 +102,7 @@ class Ros2Settings(_Strict):
         section = load_config(path).robots.get("ros2", {})
         try:
             return cls.model_validate(section)
-        except ValueError as exc:
-            raise ConfigError(f"robots.ros2: {exc}") from None
+        except pydantic.ValidationError as exc:
+            why = "; ".join(f"robots.ros2.{'.'.join(map(str, e['loc']))}: {e['msg']}"
+                            for e in exc.errors())
+            raise ConfigError(why) from None
