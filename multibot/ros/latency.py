@@ -77,9 +77,10 @@ def _uav_trials(backend: Any, trials: int) -> tuple[list[float], list[float]]:
 
     for i in range(trials):
         sign = 1.0 if i % 2 == 0 else -1.0
-        uav.hold()
+        uav.hold()  # Hold brakes back to where it was told: wait until it is still again
         _first(lambda: speed() < 0.05, 5.0)
-        clock.sleep(1.0)
+        clock.sleep(2.0)
+        _first(lambda: speed() < 0.05, 5.0)
         uav.set_velocity(2.0 * sign, 0.0, 0.0)
         dt = _first(lambda s=sign: along(s) > 0.1, 2.0)
         if dt is not None:
@@ -96,6 +97,21 @@ def _uav_trials(backend: Any, trials: int) -> tuple[list[float], list[float]]:
     uav.land()
     clock.sleep(6.0)
     return go, stop
+
+
+def _ack_round_trips(backend: Any, trials: int) -> list[float]:
+    """COMMAND_LONG -> COMMAND_ACK: MAVLink transport and the vehicle's handling alone."""
+    from multibot.ros import px4
+    from multibot.ros.px4 import mavlink
+
+    out = []
+    for _ in range(trials):
+        t0 = time.monotonic()
+        backend.uav._command(mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED,
+                             px4.MAIN_AUTO, px4.AUTO_LOITER)
+        out.append(time.monotonic() - t0)
+        time.sleep(0.05)
+    return out
 
 
 def _idle_cpu(serve: str | None, seconds: float) -> float:
@@ -140,6 +156,7 @@ def run_latency(*, rtf: float = 1.0, trials: int = 10, cpu_seconds: float = 10.0
             progress.write("UAV trials...\n")
             go, stop = _uav_trials(backend, trials)
             out["uav_setpoint_to_motion"], out["uav_hold"] = _stats(go), _stats(stop)
+            out["uav_command_ack"] = _stats(_ack_round_trips(backend, trials))
         finally:
             backend.close()
     finally:
@@ -155,7 +172,8 @@ def format_latency(r: dict[str, Any]) -> str:
     for key, label in (("ugv_cmd_vel_to_motion", "UGV cmd_vel -> moving (ROS 2)"),
                        ("ugv_stop", "UGV stop -> slowing (ROS 2)"),
                        ("uav_setpoint_to_motion", "UAV velocity setpoint -> moving (MAVLink)"),
-                       ("uav_hold", "UAV hold -> slowing (MAVLink)")):
+                       ("uav_hold", "UAV hold -> slowing (MAVLink)"),
+                       ("uav_command_ack", "UAV COMMAND_LONG -> COMMAND_ACK (MAVLink)")):
         s = r[key]
         lines.append(f"  {label:45s} {s['median_ms']:7.1f} / {s['max_ms']:7.1f} ms  (n={s['n']})")
     lines.append("  CPU [s per s] of the simulator process, robots idle:")
