@@ -12,13 +12,16 @@ import typing
 from functools import cache
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import pydantic
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from multibot.core.errors import ConfigError
+
+if TYPE_CHECKING:
+    from multibot.robots.site import Site
 
 DEFAULT_PATH = Path(str(resources.files("multibot") / "data" / "competency.yaml"))
 
@@ -76,6 +79,9 @@ class RobotSpec(_Strict):
 
 
 class ArenaSpec(_Strict):
+    """The arena that coordinates are checked and described against. The library's own is the
+    default site's; a real one comes from the site (``CompetencyLibrary.for_site``)."""
+
     size: float = Field(gt=0)  # [m] side of the square, origin at the centre
     margin: float = Field(default=0.0, ge=0)  # [m]
 
@@ -113,6 +119,12 @@ class CompetencyLibrary(_Strict):
                         if code.task not in self.robots[code.robot].tasks:
                             raise ValueError(f"{where}: unknown task {code.task!r}")
         return self
+
+    def for_site(self, site: Site) -> CompetencyLibrary:
+        """This library with the arena of ``site``: the site, not the library, decides where
+        coordinates may lie (the robots' capabilities stay the library's)."""
+        arena = ArenaSpec(size=site.size, margin=site.margin)
+        return self if arena == self.arena else self.model_copy(update={"arena": arena})
 
     def task_spec(self, robot: str, task: str) -> TaskSpec | None:
         spec = self.robots.get(robot)

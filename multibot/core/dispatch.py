@@ -31,6 +31,7 @@ from multibot.robots.missions.base import (
     TaskStatus,
     handler_for,
 )
+from multibot.robots.site import Site
 
 __all__ = ["Dispatcher", "Event", "TaskResult", "TaskStatus"]
 
@@ -46,12 +47,13 @@ class Dispatcher:
     def __init__(self, team: RobotTeam, library: CompetencyLibrary, landmarks: LandmarkLibrary,
                  *, on_event: Callable[[Event], None] | None = None,
                  detector: Detector | None = None, config: LayerConfig | None = None,
-                 pixel_to_floor: Callable[..., tuple[float, float]] | None = None) -> None:
+                 pixel_to_floor: Callable[..., tuple[float, float]] | None = None,
+                 site: Site | None = None) -> None:
         self.library = library
         self.landmarks = landmarks
         self._on_event = on_event
         self.layer = RobotLayer(team, library, landmarks, detector=detector, config=config,
-                                emit=self._emit, pixel_to_floor=pixel_to_floor)
+                                emit=self._emit, pixel_to_floor=pixel_to_floor, site=site)
         self._run_lock = threading.Lock()
         self.running: Task | None = None
         self.events: list[Event] = []

@@ -22,6 +22,7 @@ from multibot.robots.control.uav import UavConfig, UavPilot
 from multibot.robots.control.ugv import UgvConfig, UgvNavigator
 from multibot.robots.interface import RobotTeam
 from multibot.robots.missions.detection import DetectionWorker
+from multibot.robots.site import Site
 
 
 class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
@@ -62,18 +63,21 @@ class RobotLayer:
     def __init__(self, team: RobotTeam, library: CompetencyLibrary, landmarks: LandmarkLibrary,
                  *, detector: Detector | None = None, config: LayerConfig | None = None,
                  emit: Callable[[Event], None] | None = None,
-                 pixel_to_floor: Callable[..., tuple[float, float]] | None = None) -> None:
+                 pixel_to_floor: Callable[..., tuple[float, float]] | None = None,
+                 site: Site | None = None) -> None:
         self.team = team
         self.clock = team.clock
         self.library = library
         self.landmarks = landmarks
-        self.limits = SafetyLimits.from_library(library)
+        self.site = site or Site()  # where the robots are: geofence, map and planner extent
+        self.limits = SafetyLimits.from_library(library, self.site)
         cfg = config or LayerConfig()
         lim = self.limits
         follower = replace(cfg.ugv.follower, speed_max=min(cfg.ugv.follower.speed_max,
                                                            lim.ugv_speed_max),
                            yaw_rate_max=min(cfg.ugv.follower.yaw_rate_max, lim.ugv_yaw_rate_max))
-        ugv_cfg = replace(cfg.ugv, follower=follower, arena_half=library.arena.size / 2)
+        ugv_cfg = replace(cfg.ugv, follower=follower, arena_half=self.site.half,
+                          slam=cfg.ugv.slam.for_arena(self.site.half))
         uav_cfg = replace(cfg.uav, speed_max=min(cfg.uav.speed_max, lim.uav_speed_max),
                           climb_max=min(cfg.uav.climb_max, lim.uav_climb_max))
         self.config = replace(cfg, ugv=ugv_cfg, uav=uav_cfg)

@@ -24,6 +24,7 @@ import numpy as np
 import yaml
 
 from multibot.core.errors import ConfigError
+from multibot.robots.site import Site, check_size
 from multibot.sim.stickers import DIGITS, STICKER_SIZE
 
 WALL_HEIGHT = 0.6  # [m] height of the arena's walls (drawn by the cameras, seen by the LiDAR)
@@ -108,6 +109,11 @@ class WorldSpec:
     def half(self) -> float:
         return self.size / 2
 
+    @property
+    def site(self) -> Site:
+        """The site this world is: what the robot layer and the planner are sized from."""
+        return Site(self.size)
+
     def start(self, name: str) -> RobotStart:
         for robot in self.robots:
             if robot.name == name:
@@ -172,9 +178,7 @@ def from_dict(data: Any) -> WorldSpec:
     """Build and check a world from its dict form; unknown keys are refused with a hint."""
     data = _check_keys(data, _TOP_KEYS, "world")
     arena = _check_keys(data.get("arena", {}), _ARENA_KEYS, "arena")
-    size = _num(arena.get("size", DEFAULT_ARENA), "arena.size")
-    if not 2.0 <= size <= 1000.0:
-        raise ConfigError(f"arena.size: {size} m is outside 2-1000 m")
+    size = check_size(arena.get("size", DEFAULT_ARENA), "arena.size")
     boxes = []
     for i, item in enumerate(data.get("obstacles") or []):
         where = f"obstacles[{i}]"

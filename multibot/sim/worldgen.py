@@ -10,6 +10,9 @@ it, values rounded to millimetres and milliradians). A generated world is solvab
   start on the free grid, where the grid is the floor minus boxes and walls inflated by
   ``PLAN_RADIUS`` (the footprint radius plus a planner's safety margin; a 4-connected flood
   fill, ``scipy.ndimage.label``).
+
+Any arena size the site allows (``multibot.robots.site``); the number of boxes scales with the
+floor area unless given: ``DEFAULT_BOXES`` per 20 m x 20 m (``default_boxes``).
 """
 
 from __future__ import annotations
@@ -19,8 +22,10 @@ import math
 import numpy as np
 from scipy import ndimage
 
+from multibot.core.errors import ConfigError
+from multibot.robots.site import check_size
 from multibot.sim.stickers import DIGITS, STICKER_SIZE
-from multibot.sim.world import Box, Landmark, RobotStart, WorldSpec
+from multibot.sim.world import DEFAULT_ARENA, Box, Landmark, RobotStart, WorldSpec
 
 UGV_RADIUS = 0.35  # [m] the UGV's footprint radius
 PLAN_RADIUS = 0.6  # [m] generated worlds: stickers reachable with this much clearance, so a
@@ -29,6 +34,26 @@ GRID = 0.1  # [m] cell size of the reachability grid
 START_CLEARANCE = 1.6  # [m] no box within this distance of a start pose
 STICKER_GAP = 0.5  # [m] free floor between two stickers
 BOX_STICKER_GAP = 0.3  # [m] free floor between a sticker and a box
+DEFAULT_BOXES = (6, 10)  # (min, max) boxes in a 20 m x 20 m arena: the default density
+MAX_BOX_DENSITY = 0.1  # [1/m^2] more boxes than this per square metre of floor are refused
+
+
+def default_boxes(size: float) -> tuple[int, int]:
+    """(min, max) box count of an arena of side ``size`` [m] at the default density."""
+    scale = (size / DEFAULT_ARENA) ** 2
+    return (int(round(DEFAULT_BOXES[0] * scale)), int(round(DEFAULT_BOXES[1] * scale)))
+
+
+def check_boxes(boxes: tuple[int, int], size: float) -> tuple[int, int]:
+    """A (min, max) box count an arena of side ``size`` [m] can hold, else ConfigError."""
+    lo, hi = boxes
+    cap = int(MAX_BOX_DENSITY * size * size)
+    if not 0 <= lo <= hi:
+        raise ConfigError(f"boxes: {lo},{hi} must be 0 <= MIN <= MAX")
+    if hi > cap:
+        raise ConfigError(f"boxes: at most {cap} fit a {size:g} m arena "
+                          f"({MAX_BOX_DENSITY:g} per square metre), got {hi}")
+    return lo, hi
 
 
 def _r(value: float, digits: int = 3) -> float:
@@ -53,11 +78,14 @@ def free_grid(world: WorldSpec, radius: float = UGV_RADIUS, cell: float = GRID) 
     centres = -world.half + (np.arange(n) + 0.5) * cell
     xx, yy = np.meshgrid(centres, centres)
     free = (np.abs(xx) < world.half - radius) & (np.abs(yy) < world.half - radius)
-    for box in world.obstacles:
-        near = (np.abs(xx - box.x) < box.radius + radius + cell) & \
-               (np.abs(yy - box.y) < box.radius + radius + cell)
+    for box in world.obstacles:  # only the window of cells near each box
+        reach = box.radius + radius + cell
+        j0, j1 = np.searchsorted(centres, (box.x - reach, box.x + reach), side="right")
+        i0, i1 = np.searchsorted(centres, (box.y - reach, box.y + reach), side="right")
+        win_x, win_y = xx[i0:i1, j0:j1], yy[i0:i1, j0:j1]
+        near = (np.abs(win_x - box.x) < reach) & (np.abs(win_y - box.y) < reach)
         if near.any():
-            free[near] &= box.distance(xx[near], yy[near]) > radius
+            free[i0:i1, j0:j1][near] &= box.distance(win_x[near], win_y[near]) > radius
     return free
 
 
@@ -84,7 +112,7 @@ def _place_boxes(rng: np.random.Generator, half: float, starts: tuple[RobotStart
                  count: int) -> list[Box]:
     boxes: list[Box] = []
     tries = 0
-    while len(boxes) < count and tries < 500:
+    while len(boxes) < count and tries < max(500, 50 * count):
         tries += 1
         w, h = rng.uniform(0.8, 3.2), rng.uniform(0.8, 2.4)
         lim = half - 1.5
@@ -122,11 +150,14 @@ def _place_stickers(rng: np.random.Generator, world: WorldSpec,
     return marks
 
 
-def generate(seed: int, *, size: float = 20.0, obstacles: tuple[int, int] = (6, 10),
+def generate(seed: int, *, size: float = DEFAULT_ARENA, obstacles: tuple[int, int] | None = None,
              wall_margin: float = 0.5) -> WorldSpec:
-    """A solvable random world from ``seed``: ``obstacles`` = (min, max) box count."""
+    """A solvable random world from ``seed``: ``obstacles`` = (min, max) box count (default:
+    ``default_boxes(size)``). A size or count outside the bounds is a ConfigError."""
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    size = check_size(size)
+    obstacles = check_boxes(obstacles if obstacles is not None else default_boxes(size), size)
     rng = np.random.default_rng(int(seed))
     half = size / 2
     for _ in range(50):

@@ -41,13 +41,13 @@ class Runtime:
     def __init__(self, *, seed: int, realtime_factor: float, library: CompetencyLibrary,
                  on_event: EventSink, world: WorldSpec | None = None) -> None:
         self.world = world or generate_world(seed)
-        self.library = library
+        self.library = library.for_site(self.world.site)
         self.sim = Simulator(self.world, seed=seed, realtime_factor=realtime_factor)
         self.team = self.sim.team()
         self.landmarks = LandmarkLibrary()
         self._on_event = on_event
-        self.dispatcher = Dispatcher(self.team, library, self.landmarks,
-                                     on_event=self._dispatch_event)
+        self.dispatcher = Dispatcher(self.team, self.library, self.landmarks,
+                                     on_event=self._dispatch_event, site=self.world.site)
         self._path: list[list[float]] | None = None
         self._detector: Any = None
         self._detector_tried = False

@@ -63,6 +63,7 @@ class Session:
                                           world=world)
         self._current: Job | None = None
         self.world = self.runtime.world
+        self.library = self.library.for_site(self.world.site)  # the world decides the arena
         self.manual = ManualControl(self.runtime.team, self.library)
         self.trials = TrialRecorder(results_path, seed=seed)
         self.queue_limit = queue_limit

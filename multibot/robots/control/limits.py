@@ -2,8 +2,9 @@
 
 Enforced here, in code, whatever the planner said (STYLE.md §5): a task whose parameters fall
 outside a limit is refused with a :class:`~multibot.core.errors.SafetyError` before any robot
-moves, never clamped. The limits come from the competency library (``robots.*.limits``,
-``arena``); the controllers keep their own set-points within the same numbers.
+moves, never clamped. The robots' limits come from the competency library (``robots.*.limits``),
+the geofence from the site the robots work in (``multibot.robots.site``, passed in by whoever
+opens the robots); the controllers keep their own set-points within the same numbers.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import Any
 
 from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import SafetyError
+from multibot.robots.site import Site
 
 
 @dataclass(frozen=True)
@@ -27,9 +29,10 @@ class SafetyLimits:
     uav_climb_max: float = 1.5  # [m/s] vertical
 
     @classmethod
-    def from_library(cls, library: CompetencyLibrary) -> SafetyLimits:
+    def from_library(cls, library: CompetencyLibrary, site: Site) -> SafetyLimits:
+        """The robots' limits of ``library``, the geofence of ``site``."""
         uav, ugv = library.robots["uav"].limits, library.robots["ugv"].limits
-        return cls(half_extent=library.arena.half_extent,
+        return cls(half_extent=site.half_extent,
                    altitude_min=uav.altitude_min if uav.altitude_min is not None else 0.5,
                    altitude_max=uav.altitude_max if uav.altitude_max is not None else 10.0,
                    uav_speed_max=uav.speed_max, ugv_speed_max=ugv.speed_max,

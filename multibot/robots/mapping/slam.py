@@ -10,7 +10,7 @@ against the map built so far, and the scan is then folded into the map at the co
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -41,13 +41,19 @@ def relative(a: Pose, b: Pose) -> tuple[float, float, float]:
 @dataclass(frozen=True)
 class SlamConfig:
     resolution: float = 0.1  # [m]
-    half_extent: float = 10.5  # [m] the grid covers [-h, h]^2
+    half_extent: float = 10.5  # [m] the grid covers [-h, h]^2 (``for_arena`` sets it)
+    border: float = 0.5  # [m] map beyond the walls (``for_arena``)
     scan_period: float = 0.2  # [s] at most this often (5 Hz)
     field_period: float = 0.4  # [s] the matcher's field is rebuilt from the map this often
     linear_update: float = 0.05  # [m] travel before a new scan is used
     angular_update: float = 0.05  # [rad]
     match_points: int = 90  # scan end points used for matching
     map_beams: int | None = None  # beams used for mapping (None: all)
+
+    def for_arena(self, half: float) -> SlamConfig:
+        """This configuration with the grid sized for an arena whose walls are at |x|, |y| =
+        ``half`` [m]: the arena and ``border`` beyond it (a 20 m arena: +-10.5 m)."""
+        return replace(self, half_extent=half + self.border)
 
 
 class GridSlam:
