@@ -51,18 +51,20 @@ def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None 
                realtime_factor: float | None = None,
                setup: Callable[[Any, Any], None] | None = None,
                score: Callable[[Any, Any], dict[str, Any]] | None = None,
-               detector: Any = None) -> Outcome:
-    """Execute ``plan`` on the generated world of ``seed``; ``setup(sim, dispatcher)`` before,
-    ``score(sim, dispatcher)`` after (bench only)."""
+               detector: Any = None, world: Any = None) -> Outcome:
+    """Execute ``plan`` on ``world`` (default: the generated world of ``seed``), simulated with
+    ``seed``; ``setup(sim, dispatcher)`` before, ``score(sim, dispatcher)`` after (bench only).
+    The robot layer and the checks are sized from the world's site."""
     from multibot.core.dispatch import Dispatcher
     from multibot.sim.simulator import Simulator
     from multibot.sim.world import generate_world
 
     wall, cpu = time.perf_counter(), time.process_time()
-    sim = Simulator(generate_world(seed), seed=seed, realtime_factor=realtime_factor)
+    world = world if world is not None else generate_world(seed)
+    sim = Simulator(world, seed=seed, realtime_factor=realtime_factor)
     landmarks = LandmarkLibrary()
-    dispatcher = Dispatcher(sim.team(), default_library(), landmarks, on_event=on_event,
-                            detector=detector)
+    dispatcher = Dispatcher(sim.team(), default_library().for_site(world.site), landmarks,
+                            on_event=on_event, detector=detector, site=world.site)
     try:
         if setup is not None:
             setup(sim, dispatcher)
@@ -162,8 +164,9 @@ def _free_point(world: Any, rng: np.random.Generator) -> tuple[float, float]:
     """A random point the UGV can reach with room to spare."""
     from multibot.sim.worldgen import reachable
 
+    lim = world.half - 1.5
     for _ in range(200):
-        x, y = (float(v) for v in np.round(rng.uniform(-8.5, 8.5, 2), 2))
+        x, y = (float(v) for v in np.round(rng.uniform(-lim, lim, 2), 2))
         if all(b.distance(x, y) > 0.9 for b in world.obstacles) and reachable(world, [(x, y)])[0]:
             return x, y
     raise RuntimeError("no free point found")
@@ -179,7 +182,8 @@ def _takeoff(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
 
 
 def _goto_point(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
-    x, y = (float(v) for v in np.round(rng.uniform(-8.0, 8.0, 2), 2))
+    lim = world.half - 2.0
+    x, y = (float(v) for v in np.round(rng.uniform(-lim, lim, 2), 2))
     z = float(np.round(rng.uniform(3.0, 6.0), 1))
     s = world.start("uav")
     oracle = z / CLIMB + math.hypot(x - s.x, y - s.y) / 4.0
@@ -220,14 +224,15 @@ def _go_num(world: Any, rng: np.random.Generator) -> tuple[Plan, float, Callable
     return Plan((Task("ugv", "goToNum", {"number": mark.number}),)), oracle, setup
 
 
-def _mission(steps: int) -> Callable[[Any, np.random.Generator], tuple[Plan, float, None]]:
+def _mission(steps: int, then: str = "goToUavLoc"
+             ) -> Callable[[Any, np.random.Generator], tuple[Plan, float, None]]:
     def build(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
         mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
         su, sg = world.start("uav"), world.start("ugv")
         fly = DEFAULT_ALT / CLIMB + math.hypot(mark.x - su.x, mark.y - su.y) / 4.0
         drive = shortest_ugv_path(world, (sg.x, sg.y), (mark.x, mark.y)) / 1.5
-        tasks = [Task("uav", "searchNum", {"number": mark.number}),
-                 Task("ugv", "goToUavLoc", {})]
+        params = {"number": mark.number} if then == "goToNum" else {}
+        tasks = [Task("uav", "searchNum", {"number": mark.number}), Task("ugv", then, params)]
         if steps == 3:
             tasks[1] = Task("ugv", "goToNum", {"number": mark.number})
             tasks.insert(0, Task("uav", "takeoff", {"altitude": 5.0}))
@@ -246,12 +251,36 @@ SCENARIOS = (
     Scenario("goToNum", _go_num),
     Scenario("mission2_search_then_below_uav", _mission(2)),
     Scenario("mission3_takeoff_search_then_goToNum", _mission(3)),
+    # the paper's two-step mission as the operator says it: "the UAV searches for N, then the
+    # UGV goes to N" (appended: each scenario's random stream is keyed by its index)
+    Scenario("mission2_search_then_goToNum", _mission(2, "goToNum")),
 )
 
 
-def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
+def _timed_planning(setup: Callable | None, times: list[float]) -> Callable[[Any, Any], None]:
+    """``setup``, and the UGV navigator's planning calls timed into ``times`` [s] (CPU time of
+    the costmap and Lazy Theta* on the map the UGV has built by then)."""
+    def wrapped(sim: Any, dispatcher: Any) -> None:
+        nav = dispatcher.layer.ugv
+        inner = nav._plan
+
+        def timed_plan() -> Any:
+            t0 = time.process_time()
+            try:
+                return inner()
+            finally:
+                times.append(time.process_time() - t0)
+
+        nav._plan = timed_plan
+        if setup is not None:
+            setup(sim, dispatcher)
+
+    return wrapped
+
+
+def _score(plan: Plan, plan_times: list[float]) -> Callable[[Any, Any], dict[str, Any]]:
     def score(sim: Any, dispatcher: Any) -> dict[str, Any]:
-        out: dict[str, Any] = {}
+        out: dict[str, Any] = {"plan_seconds": list(plan_times)}
         if any(t.robot == "ugv" for t in plan.tasks):
             out.update(map_quality(sim, dispatcher))
         errors = []
@@ -269,10 +298,15 @@ def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
 
 
 def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
-                  progress: TextIO | None = None, model: str | None = None) -> dict[str, Any]:
+                  progress: TextIO | None = None, model: str | None = None,
+                  arena: float | None = None,
+                  boxes: tuple[int, int] | None = None) -> dict[str, Any]:
     """Every scenario on every seed; per-scenario aggregates (see module docstring).
-    ``model``: a digit model file other than the packaged one."""
-    from multibot.sim.world import generate_world
+    ``model``: a digit model file other than the packaged one; ``arena`` [m] and ``boxes``
+    (min, max): the generated worlds' size and box count (default 20 m, the default density)."""
+    from multibot.sim.world import DEFAULT_ARENA, generate_world
+
+    size = DEFAULT_ARENA if arena is None else arena
 
     detector = None
     if model is not None:
@@ -281,15 +315,17 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
         detector = DigitDetector(model)
     names = None if not only else {n.strip() for n in only.split(",")}
     seeds = list(seeds)
-    report: dict[str, Any] = {"seeds": len(seeds), "scenarios": {}}
+    report: dict[str, Any] = {"seeds": len(seeds), "arena": size, "scenarios": {}}
     for k, sc in enumerate(SCENARIOS):
         if names is not None and sc.name not in names:
             continue
         rows = []
         for seed in seeds:
-            world = generate_world(seed)
+            world = generate_world(seed, size=size, obstacles=boxes)
             plan, oracle, setup = sc.build(world, np.random.default_rng([seed, k]))
-            out = run_in_sim(plan, seed, setup=setup, score=_score(plan), detector=detector)
+            plan_times: list[float] = []
+            out = run_in_sim(plan, seed, setup=_timed_planning(setup, plan_times),
+                             score=_score(plan, plan_times), detector=detector, world=world)
             rows.append({"seed": seed, "success": out.success, "reason": out.reason,
                          "sim_seconds": out.sim_seconds, "oracle_seconds": oracle,
                          "wall_seconds": out.wall_seconds, "collisions": out.collisions,
@@ -325,6 +361,12 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "cpu_seconds_mean": _mean([r["cpu_seconds"] for r in rows]),
         "cpu_seconds_max": round(max(r["cpu_seconds"] for r in rows), 3) if rows else None,
     }
+    plans = [t for r in rows for t in r.get("plan_seconds", [])]
+    if plans:
+        agg["plans"] = len(plans)
+        agg["plan_ms_median"] = round(1e3 * float(np.median(plans)), 2)
+        agg["plan_ms_p95"] = round(1e3 * float(np.percentile(plans, 95)), 2)
+        agg["plan_ms_max"] = round(1e3 * max(plans), 2)
     for key in ("landmark_error", "map_precision", "map_agreement", "map_iou", "pose_error",
                 "yaw_error"):
         vals = [r[key] for r in rows if key in r]
@@ -337,10 +379,11 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def format_report(report: dict[str, Any]) -> str:
-    lines = [f"bench missions: {report['seeds']} seeds per scenario",
+    lines = [f"bench missions: {report['seeds']} seeds per scenario, "
+             f"{report.get('arena', 20.0):g} m arena",
              f"{'scenario':40s} {'success':>8s} {'time':>7s} {'oracle':>7s} {'ratio':>6s} "
              f"{'lm err':>7s} {'lm max':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s} {'cpu':>6s} "
-             f"{'cpumax':>6s}"]
+             f"{'cpumax':>6s} {'plan ms':>7s} {'p95':>6s}"]
     for name, a in report["scenarios"].items():
         def f(v: Any, spec: str = ".2f") -> str:
             return "-" if v is None else format(v, spec)
@@ -350,7 +393,9 @@ def format_report(report: dict[str, Any]) -> str:
                      f"{f(a.get('landmark_error_mean'), '.3f'):>7s} "
                      f"{f(a.get('landmark_error_max'), '.3f'):>7s} {a['collisions']:5d} "
                      f"{f(a['wall_seconds_mean']):>6s} {f(a['wall_seconds_max']):>7s} "
-                     f"{f(a['cpu_seconds_mean']):>6s} {f(a['cpu_seconds_max']):>6s}")
+                     f"{f(a['cpu_seconds_mean']):>6s} {f(a['cpu_seconds_max']):>6s} "
+                     f"{f(a.get('plan_ms_median'), '.1f'):>7s} "
+                     f"{f(a.get('plan_ms_p95'), '.1f'):>6s}")
         for fail in a["failures"]:
             lines.append(f"    seed {fail['seed']}: {fail['reason']}")
     return "\n".join(lines)
