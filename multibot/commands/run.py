@@ -4,6 +4,7 @@
                                               print one JSON object
     multibot run --plan-json '{"tasks":[...]}'  execute given task codes, no language model
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
+                            [--arena SIZE]    ... on generated worlds of that size
 
 Headless and faster than real time unless ``--realtime FACTOR``. Without ``--json`` a readable
 log with the operator messages of the paper's Table 1.
@@ -16,6 +17,8 @@ import json
 import sys
 from typing import Any
 
+from multibot.commands.world_args import add_arena_args, generated_options, world_from_args
+from multibot.core.errors import ConfigError
 from multibot.core.tasks import Plan, Task
 
 
@@ -37,16 +40,17 @@ def _plan_from_json(text: str) -> Plan:
     return Plan(tasks)
 
 
-def _plan(args: argparse.Namespace) -> Plan:
+def _plan(args: argparse.Namespace, site: Any) -> Plan:
     if args.plan_json is not None:
         return _plan_from_json(args.plan_json)
     if not args.text:
         return Plan(error="no command given (a COMMAND or --plan-json)")
+    from multibot.core.competency import default_library
     from multibot.core.errors import MultibotError
     from multibot.core.planner import make_planner
 
-    try:
-        planner = make_planner(args.backend)
+    try:  # coordinates are checked against the world's arena
+        planner = make_planner(args.backend, default_library().for_site(site))
     except MultibotError as exc:
         return Plan(error=f"language backend failed: {exc}")
     try:
@@ -69,11 +73,16 @@ def _log_event(event: Any) -> None:
 def cmd_run(args: argparse.Namespace) -> int:
     from multibot.bench.missions import run_in_sim
 
-    plan = _plan(args)
+    try:
+        world = world_from_args(args)
+    except ConfigError as exc:
+        print(f"multibot run: {exc}", file=sys.stderr)
+        return 2
+    plan = _plan(args, world.site)
     if not args.json:
         print(f"Mission: {args.text or args.plan_json}")
     outcome = run_in_sim(plan, args.seed, on_event=None if args.json else _log_event,
-                         realtime_factor=args.realtime)
+                         realtime_factor=args.realtime, world=world)
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:
@@ -87,9 +96,14 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
+    try:
+        options = generated_options(args)
+    except ConfigError as exc:
+        print(f"multibot bench missions: {exc}", file=sys.stderr)
+        return 2
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
-                           model=args.model)
+                           model=args.model, arena=options["size"], boxes=options["obstacles"])
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
@@ -100,6 +114,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p = commands.add_parser("run", help="plan a command and carry it out in the simulator")
     p.add_argument("text", nargs="?", metavar="COMMAND", help="the operator's command")
     p.add_argument("--seed", type=int, default=0, help="world and simulation seed")
+    p.add_argument("--world", default=None, metavar="FILE.yaml",
+                   help="a world file instead of the seed's generated world")
+    add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--backend", default=None, help="language backend (default: configured)")
     p.add_argument("--plan-json", default=None, metavar="JSON",
@@ -115,4 +132,5 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--json", action="store_true")
     b.add_argument("--model", default=None, metavar="ONNX",
                    help="digit model file (default: the packaged multibot/data/digits.onnx)")
+    add_arena_args(b)
     b.set_defaults(func=cmd_bench_missions)

@@ -6,20 +6,13 @@ import argparse
 import json
 import sys
 
+from multibot.commands.world_args import add_arena_args, world_from_args
 from multibot.core.errors import ConfigError
-
-
-def _world(args: argparse.Namespace):
-    from multibot.sim.world import generate_world, load_world
-
-    if args.world:
-        return load_world(args.world)
-    return generate_world(args.seed)
 
 
 def _sim(args: argparse.Namespace) -> int:
     try:
-        world = _world(args)
+        world = world_from_args(args)
     except (ConfigError, ValueError) as exc:
         print(f"multibot sim: {exc}", file=sys.stderr)
         return 2
@@ -110,6 +103,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     src = p.add_mutually_exclusive_group()
     src.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
     src.add_argument("--world", metavar="FILE.yaml", help="load the world from YAML instead")
+    add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print the world as JSON")
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")

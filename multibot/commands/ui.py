@@ -14,6 +14,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from multibot.commands.world_args import add_arena_args, world_from_args, world_label
+
 if TYPE_CHECKING:  # the session imports the simulator and the robot layer: only when run
     from multibot.ui.session import Session
 
@@ -25,6 +27,7 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
     p.add_argument("--world", default=None, metavar="FILE.yaml",
                    help="a world file instead of the seed's generated world")
+    add_arena_args(p)
     p.add_argument("--speed", type=float, default=1.0, metavar="N",
                    help="simulator speed: N times real time (default 1)")
     p.add_argument("--backend", default=None, help="language backend (default: embedded)")
@@ -59,18 +62,14 @@ def _session(args: argparse.Namespace) -> Session:
 
     if args.speed <= 0:
         raise SystemExit("multibot: --speed must be positive")
-    world = None
-    if args.world:
-        from multibot.core.errors import ConfigError
-        from multibot.sim.world import load_world
+    from multibot.core.errors import ConfigError
 
-        try:
-            world = load_world(args.world)
-        except ConfigError as exc:
-            raise SystemExit(f"multibot: {exc}") from None
+    try:
+        world = world_from_args(args)
+    except ConfigError as exc:
+        raise SystemExit(f"multibot: {exc}") from None
     return Session(seed=args.seed, realtime_factor=args.speed, backend=args.backend,
-                   results_path=args.results, world=world,
-                   world_label=args.world or f"seed {args.seed}")
+                   results_path=args.results, world=world, world_label=world_label(args))
 
 
 def run_console(args: argparse.Namespace) -> int:
