@@ -2,11 +2,12 @@
 
 Rendering is vectorised (OpenCV), never per pixel in Python:
 
-1. the floor (texture, grid, stickers; ``floor.py``) is the plane z = 0, so its image is one
-   homography of a pre-rendered floor texture: ``H = K [r1 r2 t] A^-1`` (Hartley & Zisserman,
-   *Multiple View Geometry*, §8.1.1), applied with ``cv2.warpPerspective``; the texture level is
-   picked from a mipmap pyramid by the ground sample distance, so stickers stay crisp and
-   unaliased from 1 m to 10 m altitude;
+1. the floor (``floor.py``: a periodic concrete-and-grid tile and one patch per sticker) is the
+   plane z = 0, so its image is one homography ``H = K [r1 r2 t]`` of the arena plane (Hartley
+   & Zisserman, *Multiple View Geometry*, §8.1.1), applied in grey with ``cv2.warpPerspective``
+   to the tile and to the stickers in view; the texture level is picked from a mipmap pyramid by
+   the ground sample distance, so stickers stay crisp and unaliased from 1 m to 10 m altitude;
+   the grey floor becomes the BGR frame, and what lies beyond the walls is painted over it;
 2. above the horizon (front camera) the sky is filled;
 3. boxes and walls are drawn face by face (painter's order, far to near, back faces culled,
    faces clipped in 3D at the near plane, then in the image to a rectangle a little larger
@@ -29,7 +30,7 @@ import cv2
 import numpy as np
 
 from multibot.robots.interface import CameraInfo, Pose
-from multibot.sim.floor import floor_level, floor_pyramid
+from multibot.sim.floor import OUTSIDE, draw_floor
 from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 
 DOWNWARD_ROTATION = (0, -1, 0, -1, 0, 0, 0, 0, -1)  # cam x = body -y, cam y = body -x, z = -z
@@ -142,6 +143,7 @@ class BoxSet:
     normals: np.ndarray  # (n, 5, 3) outward face normals
     centres: np.ndarray  # (n, 3) [m]
     colours: np.ndarray  # (n, 5, 3) BGR per face, shaded
+    colour_tuples: tuple[tuple[tuple[int, int, int], ...], ...] = ()  # the same, as ints
 
 
 def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
@@ -158,7 +160,9 @@ def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
         return BoxSet(np.zeros((0, 5, 4, 3)), empty, np.zeros((0, 3)), empty)
     f = np.array(faces)
     normals = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])
-    return BoxSet(f, normals, np.array(centres, float), np.array(colours))
+    shaded = np.array(colours)
+    ints = tuple(tuple(tuple(int(c) for c in face) for face in box) for box in shaded)
+    return BoxSet(f, normals, np.array(centres, float), shaded, ints)
 
 
 @lru_cache(maxsize=8)
@@ -178,7 +182,7 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
     faces = np.concatenate([b.faces for b in sets]) if len(sets) > 1 else sets[0].faces
     normals = np.concatenate([b.normals for b in sets]) if len(sets) > 1 else sets[0].normals
     centres = np.concatenate([b.centres for b in sets]) if len(sets) > 1 else sets[0].centres
-    colours = np.concatenate([b.colours for b in sets]) if len(sets) > 1 else sets[0].colours
+    colours = [c for b in sets for c in b.colour_tuples]
     k = intrinsics(info)
     cam = (faces - t_wc) @ r_wc  # (n, 5, 4, 3) camera coordinates
     visible = np.einsum("nfk,nfk->nf", normals, faces[:, :, 0] - t_wc) < 0
@@ -206,20 +210,79 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
     uv16 = np.round(np.stack([np.where(inside[..., None], u, 0.0),
                               np.where(inside[..., None], v, 0.0)], -1) * 16).astype(np.int32)
     z_axis = np.array([0.0, 0.0, 1.0])
-    for i in np.argsort(-dist, kind="stable"):
-        for f in np.flatnonzero(keep[i]):
-            col = tuple(int(c) for c in colours[i, f])
-            if inside[i, f]:
-                pts = uv16[i, f]
-            else:
-                poly = cam[i, f] if front[i, f].all() else _clip_poly(cam[i, f], z_axis, NEAR)
-                if len(poly) < 3:
-                    continue
-                pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
-                if len(pix) < 3:
-                    continue
-                pts = np.round(pix * 16).astype(np.int32)
-            cv2.fillConvexPoly(img, pts, col, cv2.LINE_AA, 4)
+    order = np.argsort(-dist, kind="stable")
+    rows, cols = np.nonzero(keep[order])  # far to near, faces in their order within a box
+    boxes = order[rows]
+    for i, f, fast in zip(boxes.tolist(), cols.tolist(), inside[boxes, cols].tolist(),
+                          strict=True):
+        if fast:
+            pts = uv16[i, f]
+        else:
+            poly = cam[i, f] if front[i, f].all() else _clip_poly(cam[i, f], z_axis, NEAR)
+            if len(poly) < 3:
+                continue
+            pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
+            if len(pix) < 3:
+                continue
+            pts = np.round(pix * 16).astype(np.int32)
+        cv2.fillConvexPoly(img, pts, colours[i][f], cv2.LINE_AA, 4)
+
+
+def _floor_centre(r_wc: np.ndarray, t_wc: np.ndarray, kinv: np.ndarray,
+                  info: CameraInfo) -> tuple[float, float]:
+    """The floor point seen at the image centre, or under the lens if that ray misses it."""
+    ray = r_wc @ kinv @ np.array([info.cx, info.cy, 1.0])
+    if ray[2] < -1e-3:
+        t = t_wc[2] / -ray[2]
+        return float(t_wc[0] + t * ray[0]), float(t_wc[1] + t * ray[1])
+    return float(t_wc[0]), float(t_wc[1])
+
+
+OUTSIDE_REACH = 1e4  # [m] the plane beyond the walls, as far as any camera sees
+
+
+def _fill_outside(img: np.ndarray, world: WorldSpec, r_wc: np.ndarray, t_wc: np.ndarray,
+                  kinv: np.ndarray, info: CameraInfo) -> None:
+    """Paint the floor beyond the walls (four bands around the arena square) in ``OUTSIDE``,
+    each clipped to the image grown by SCREEN_MARGIN. Looking down (every image corner sees the
+    floor), the bands are cut to the view's footprint on the floor, all in front of the lens;
+    otherwise they reach ``OUTSIDE_REACH`` and are clipped in 3D at the near plane first."""
+    h = world.half
+    if t_wc[2] < WALL_HEIGHT and abs(t_wc[0]) < h and abs(t_wc[1]) < h:
+        return  # a lens inside the arena below the walls' top never sees past them
+    w_px, h_px = info.width, info.height
+    rays = np.array([[-0.5, -0.5, 1], [w_px - 0.5, -0.5, 1], [w_px - 0.5, h_px - 0.5, 1],
+                     [-0.5, h_px - 0.5, 1]]) @ (r_wc @ kinv).T
+    r = OUTSIDE_REACH
+    lo = np.array([-r, -r])
+    hi = np.array([r, r])
+    if (rays[:, 2] < -1e-6).all():
+        hits = t_wc[:2] + (t_wc[2] / -rays[:, 2])[:, None] * rays[:, :2]
+        if (np.abs(hits) < h).all():  # the footprint is convex, and so is the arena
+            return
+        lo, hi = np.maximum(lo, hits.min(axis=0) - 1.0), np.minimum(hi, hits.max(axis=0) + 1.0)
+    bands = ((lo[0], h, hi[0], hi[1]), (lo[0], lo[1], hi[0], -h),
+             (h, -h, hi[0], h), (lo[0], -h, -h, h))
+    k = intrinsics(info)
+    z_axis = np.array([0.0, 0.0, 1.0])
+    for x0, y0, x1, y1 in bands:
+        if x1 <= x0 or y1 <= y0:
+            continue  # the footprint does not reach this band
+        quad = np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
+        cam = (quad - t_wc) @ r_wc
+        if (cam[:, 2] > NEAR).all():  # in front: fill as projected while near the image
+            pix = (cam @ k.T)[:, :2] / cam[:, 2:3]
+            if (np.abs(pix) > FAST_LIMIT * max(w_px, h_px)).any():
+                pix = _clip_screen(pix, -SCREEN_MARGIN, w_px + SCREEN_MARGIN, -SCREEN_MARGIN,
+                                   h_px + SCREEN_MARGIN)
+        else:
+            poly = _clip_poly(cam, z_axis, NEAR)
+            if len(poly) < 3:
+                continue
+            pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], -SCREEN_MARGIN,
+                               w_px + SCREEN_MARGIN, -SCREEN_MARGIN, h_px + SCREEN_MARGIN)
+        if len(pix) >= 3:
+            cv2.fillConvexPoly(img, np.round(pix * 16).astype(np.int32), OUTSIDE, cv2.LINE_AA, 4)
 
 
 def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
@@ -251,19 +314,20 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     ext = np.column_stack([r_cw[:, 0], r_cw[:, 1], -r_cw @ t_wc])
     # the finer ground sample distance of two rays (image centre, centre of the lower half)
     # picks the texture level
-    kinv = np.linalg.inv(k)
+    kinv = np.array([[1 / info.fx, 0.0, -info.cx / info.fx], [0.0, 1 / info.fy, -info.cy / info.fy],
+                     [0.0, 0.0, 1.0]])
     gsd = math.inf
-    for v in (info.cy, info.cy + info.height / 4):
-        ray = r_wc @ kinv @ np.array([info.cx, v, 1.0])
-        ray /= np.linalg.norm(ray)
+    for ray in (np.array([[info.cx, info.cy, 1.0], [info.cx, info.cy + info.height / 4, 1.0]])
+                @ (r_wc @ kinv).T):
+        ray /= math.sqrt(ray @ ray)
         if ray[2] < -0.05:  # reaches the floor
             depth = t_wc[2] / -ray[2]
             gsd = min(gsd, depth / info.fx / max(-ray[2], 0.2))
-    level = floor_level(floor_pyramid(world), gsd if math.isfinite(gsd) else 1.0)
-    texture, tex_from_world = level.image, level.tex_from_world
-    m = k @ ext @ np.linalg.inv(tex_from_world)
-    img = cv2.warpPerspective(texture, m, (info.width, info.height), flags=cv2.INTER_LINEAR,
-                              borderMode=cv2.BORDER_CONSTANT, borderValue=level.outside)
+    centre = _floor_centre(r_wc, t_wc, kinv, info)
+    grey = draw_floor(world, k @ ext, (info.width, info.height),
+                      gsd if math.isfinite(gsd) else 1.0, centre)
+    img = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR)
+    _fill_outside(img, world, r_wc, t_wc, kinv, info)
     _fill_sky(img, r_wc, info)
     extra = list(extra_boxes)
     _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
@@ -314,4 +378,5 @@ def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.nda
     k, dy, dx = (int(v) for v in rng.integers(0, (NOISE_FIELDS, NOISE_SHIFT, NOISE_SHIFT)))
     h, w = img.shape[:2]
     pos, neg = bank[k]
-    return cv2.subtract(cv2.add(img, pos[dy:dy + h, dx:dx + w]), neg[dy:dy + h, dx:dx + w])
+    out = cv2.add(img, pos[dy:dy + h, dx:dx + w])
+    return cv2.subtract(out, neg[dy:dy + h, dx:dx + w], dst=out)

@@ -1,9 +1,24 @@
-"""The floor texture of a world: concrete, a 1 m grid and the digit stickers, as a mipmap pyramid.
+"""The floor of a world as cameras see it: concrete, a 1 m grid and the digit stickers.
 
-Built once per world (cached; ``WorldSpec`` is frozen and hashable) at ``BASE_RES`` = 1 cm per
-pixel, so a 0.8 m sticker is 80 texture pixels; coarser levels (2, 4, 8 cm) come from
-``cv2.pyrDown``. Stickers are pasted 4x supersampled and area-averaged down (anti-aliased
-edges). The camera picks the coarsest level still finer than its ground sample distance.
+Neither memory nor rendering cost grows with the arena:
+
+* the concrete (a faint fixed mottle) and the 1 m grid lines are one periodic tile, ``TILE`` m
+  square, sampled with wrap-around wherever the floor is seen; grey, as a mipmap pyramid at 1, 2,
+  4, 8 cm per pixel (``cv2.pyrDown`` on the wrapped tile, so every level stays periodic);
+* each sticker is a small patch in its own frame (the sticker, 4x supersampled and
+  area-averaged, inside a ring of ``RING`` texels of the floor it lies on), with its own pyramid,
+  warped over the floor with ``BORDER_TRANSPARENT``: only the texels of the patch are written,
+  and the ring blends the sticker's edge into the floor as a single texture would.
+
+``draw_floor`` renders the floor for any homography (arena plane -> image) in grey: one warp of
+the tile level the ground sample distance asks for (at half resolution, doubled by
+``cv2.pyrUp``), then the patches that fall in the image (at full resolution). The
+parts of the plane beyond the walls are the callers' (a constant ``OUTSIDE`` colour). OpenCV
+samples through 16-bit fixed-point maps, so the tile is shifted by whole periods to lie under
+the view before each warp (texel coordinates stay small whatever the arena); two by two periods
+are stored, so a downward view always lies inside them (no border handling: OpenCV's wrapped
+border would cost half again), and what lies beyond them -- only near a front camera's horizon,
+10 m away and more -- is the floor's mean grey, as a coarse enough mip level would give.
 """
 
 from __future__ import annotations
@@ -20,106 +35,121 @@ from multibot.sim.world import WorldSpec
 
 BASE_RES = 0.01  # [m/px] finest texture level
 LEVELS = 4
-BORDER = 0.3  # [m] texture beyond the walls (then the constant ``OUTSIDE`` colour)
-FLOOR = (168, 176, 180)  # BGR light concrete
-GRID_LINE = (140, 148, 152)
-OUTSIDE = (80, 90, 95)
+TILE = 20.0  # [m] period of the concrete and grid pattern (whole metres, a multiple of 8 texels)
+FLOOR_GREY = 176  # light concrete
+GRID_GREY = 148
+OUTSIDE = (80, 90, 95)  # BGR, beyond the walls
 SUPERSAMPLE = 4
+RING = 3  # [texels] floor around a sticker in its patch
+
+
+@dataclass(frozen=True)
+class Patch:
+    """One sticker's texture at one level: ``image`` grey, ``world_from_tex`` 3x3 maps a texel
+    (col, row, 1) to the arena plane (x, y, 1)."""
+
+    image: np.ndarray
+    world_from_tex: np.ndarray
 
 
 @dataclass(frozen=True)
 class FloorLevel:
-    image: np.ndarray  # BGR uint8
+    """The periodic tile at one level: texel (col, row) centre at arena
+    (x, y) = (-TILE/2 + (col + off) res, TILE/2 - (row + off) res), ``off`` = 0.5 / 2**level."""
+
+    image: np.ndarray  # grey uint8, 2 x 2 periods (2 TILE / res texels square)
     res: float  # [m/px]
-    tex_from_world: np.ndarray  # 3x3: arena (x, y, 1) -> texture pixel (col, row, 1)
-    outside: tuple[int, int, int]
+    off: float
+    patches: tuple[Patch, ...]
+    corners: np.ndarray  # (patches, 4, 3) each patch's outline on the arena plane (x, y, 1)
+    mean: int  # the floor's mean grey: what lies beyond the stored periods (near a horizon)
+
+    @property
+    def period(self) -> int:
+        """Texels in one period of the pattern."""
+        return self.image.shape[0] // 2
 
 
-def _tex_from_world(half: float, res: float, off: float = 0.5) -> np.ndarray:
-    """Pixel centres at integer coordinates: col = (x + half)/res - off, row = (half - y)/res - off
-    (``off`` = 0.5 at the base level; pyrDown keeps pixel 2i's centre, so level L has
-    ``off = 0.5 / 2**L``)."""
-    return np.array([[1 / res, 0, half / res - off], [0, -1 / res, half / res - off], [0, 0, 1]])
-
-
-def _paste_sticker(img: np.ndarray, number: int, x: float, y: float, yaw: float,
-                   half: float, res: float) -> None:
-    """Paste sticker ``number`` centred at (x, y), its "up" along ``yaw`` + 90 deg."""
-    ss = SUPERSAMPLE
-    n = int(round(STICKER_SIZE / res)) * ss  # texture px at the supersampled scale
-    tex = sticker_texture(number, n)
-    c, s = math.cos(yaw), math.sin(yaw)
-    # sticker texture pixel (col, row) -> sticker frame (sx, sy) [m]
-    k = STICKER_SIZE / n
-    t_local = np.array([[k, 0, k / 2 - STICKER_SIZE / 2], [0, -k, STICKER_SIZE / 2 - k / 2],
-                        [0, 0, 1]])
-    t_world = np.array([[c, -s, x], [s, c, y], [0, 0, 1]]) @ t_local
-    t_tex = _tex_from_world(half, res) @ t_world  # -> floor px at base scale
-    corners = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * STICKER_SIZE / 2
-    world_c = corners @ np.array([[c, s], [-s, c]]) + (x, y)
-    px = np.column_stack([(world_c[:, 0] + half) / res - 0.5, (half - world_c[:, 1]) / res - 0.5])
-    x0, y0 = np.floor(px.min(0)).astype(int) - 2
-    x1, y1 = np.ceil(px.max(0)).astype(int) + 3
-    x0, y0 = max(x0, 0), max(y0, 0)
-    x1, y1 = min(x1, img.shape[1]), min(y1, img.shape[0])
-    if x1 <= x0 or y1 <= y0:
-        return
-    # ROI at ss x: roi pixel (i, j) centre  <->  base px ((j + 0.5)/ss - 0.5 + x0, ...)
-    shift = np.array([[ss, 0, ss * (0.5 - x0) - 0.5], [0, ss, ss * (0.5 - y0) - 0.5], [0, 0, 1]])
-    m = (shift @ t_tex)[:2]
-    size = ((x1 - x0) * ss, (y1 - y0) * ss)
-    warped = cv2.warpAffine(tex, m, size, flags=cv2.INTER_LINEAR, borderValue=(0, 0, 0))
-    mask = cv2.warpAffine(np.full(tex.shape[:2], 255, np.uint8), m, size, flags=cv2.INTER_LINEAR)
-    small = cv2.resize(warped, (x1 - x0, y1 - y0), interpolation=cv2.INTER_AREA).astype(np.float32)
-    alpha = cv2.resize(mask, (x1 - x0, y1 - y0), interpolation=cv2.INTER_AREA)
-    alpha = (alpha.astype(np.float32) / 255.0)[:, :, None]
-    roi = img[y0:y1, x0:x1].astype(np.float32)
-    img[y0:y1, x0:x1] = np.clip(roi * (1 - alpha) + small * alpha + 0.5, 0, 255).astype(np.uint8)
-
-
-def _texture_half(world: WorldSpec) -> float:
-    """Half side [m] of the texture: arena plus border, rounded to a multiple of 8 pixels."""
-    n = int(math.ceil(2 * (world.half + BORDER) / BASE_RES / 8)) * 8
-    return n * BASE_RES / 2
-
-
-def _base_texture(world: WorldSpec, res: float) -> np.ndarray:
-    half = _texture_half(world)
-    n = int(round(2 * half / res))
-    img = np.empty((n, n, 3), np.uint8)
-    img[:] = FLOOR
-    # faint concrete mottling, fixed pattern (not part of any run's randomness)
-    gen = np.random.default_rng(7)
-    coarse = gen.normal(0.0, 6.0, (n // 32 + 2, n // 32 + 2)).astype(np.float32)
-    mottle = cv2.resize(coarse, (n, n), interpolation=cv2.INTER_CUBIC)
-    img[:] = np.clip(img.astype(np.float32) + mottle[:, :, None], 0, 255).astype(np.uint8)
-    # 1 m grid lines (2 cm wide)
-    width = max(1, int(round(0.02 / res)))
-    for k in range(-int(world.half), int(world.half) + 1):
-        p = int(round((k + half) / res))
-        img[:, max(p - width // 2, 0):p + (width + 1) // 2] = GRID_LINE
-        img[max(p - width // 2, 0):p + (width + 1) // 2, :] = GRID_LINE
-    # outside the walls
-    inner0 = int(round((half - world.half) / res))
-    inner1 = n - inner0
-    img[:inner0], img[inner1:], img[:, :inner0], img[:, inner1:] = (OUTSIDE,) * 4
-    for mark in world.landmarks:
-        _paste_sticker(img, mark.number, mark.x, mark.y, mark.yaw, half, res)
+def _mottled_tile(n: int) -> np.ndarray:
+    """Light concrete with a faint periodic mottle (fixed pattern, 40 cm features) and the 1 m
+    grid lines (2 cm wide, centred on whole metres), ``n`` x ``n`` texels at ``BASE_RES``."""
+    coarse_n = int(round(TILE / 0.4))
+    scale = n // coarse_n
+    gen = np.random.default_rng(7)  # a fixed pattern, not part of any run's randomness
+    coarse = gen.normal(0.0, 5.0, (coarse_n, coarse_n)).astype(np.float32)
+    padded = np.pad(coarse, 2, mode="wrap")
+    up = cv2.resize(padded, (padded.shape[1] * scale, padded.shape[0] * scale),
+                    interpolation=cv2.INTER_CUBIC)
+    mottle = up[2 * scale:2 * scale + n, 2 * scale:2 * scale + n]
+    img = np.clip(FLOOR_GREY + mottle + 0.5, 0, 255).astype(np.uint8)
+    per_m = int(round(1.0 / BASE_RES))
+    width = max(1, int(round(0.02 / BASE_RES)))
+    lines = np.concatenate([(np.arange(0, n, per_m) + d) % n
+                            for d in range(-(width // 2), (width + 1) // 2)])
+    img[:, lines] = GRID_GREY
+    img[lines, :] = GRID_GREY
     return img
+
+
+def _down(img: np.ndarray) -> np.ndarray:
+    """``cv2.pyrDown`` of a periodic image, kept periodic (wrapped border)."""
+    pad = 4
+    return cv2.pyrDown(cv2.copyMakeBorder(img, pad, pad, pad, pad, cv2.BORDER_WRAP))[
+        pad // 2:-pad // 2, pad // 2:-pad // 2]
+
+
+def tile_from_world(res: float, off: float) -> np.ndarray:
+    """3x3: arena (x, y, 1) -> tile texel (col, row, 1), before any shift by whole periods."""
+    h = TILE / 2
+    return np.array([[1 / res, 0, h / res - off], [0, -1 / res, h / res - off], [0, 0, 1]])
+
+
+def _patch(tile: np.ndarray, res: float, off: float, number: int, x: float, y: float,
+           yaw: float) -> Patch:
+    """Sticker ``number`` at (x, y), its "up" along ``yaw`` + 90 deg, on the floor texels of
+    ``tile`` (one level) around it."""
+    side = int(round(STICKER_SIZE / res))
+    n = side + 2 * RING
+    c, s = math.cos(yaw), math.sin(yaw)
+    # patch texel (i, j) centre -> sticker frame (sx, sy) -> arena (x, y)
+    local = np.array([[res, 0, (0.5 - n / 2) * res], [0, -res, (n / 2 - 0.5) * res], [0, 0, 1]])
+    world_from_tex = np.array([[c, -s, x], [s, c, y], [0, 0, 1]]) @ local
+    # the floor under the patch: tile texels resampled (wrapped) into the patch frame
+    t = tile_from_world(res, off) @ world_from_tex
+    shift = np.floor(t[:2, 2] / tile.shape[0]) * tile.shape[0]
+    t[:2, 2] -= shift
+    img = cv2.warpAffine(tile, t[:2], (n, n), flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                         borderMode=cv2.BORDER_WRAP)
+    ink = cv2.cvtColor(sticker_texture(number, side * SUPERSAMPLE), cv2.COLOR_BGR2GRAY)
+    img[RING:RING + side, RING:RING + side] = cv2.resize(ink, (side, side),
+                                                         interpolation=cv2.INTER_AREA)
+    img.setflags(write=False)
+    return Patch(img, world_from_tex)
+
+
+def _outline(patch: Patch) -> np.ndarray:
+    k = patch.image.shape[0] - 0.5
+    tex = np.array([[-0.5, -0.5, 1], [k, -0.5, 1], [k, k, 1], [-0.5, k, 1]])
+    return tex @ patch.world_from_tex.T
 
 
 @lru_cache(maxsize=8)
 def floor_pyramid(world: WorldSpec) -> tuple[FloorLevel, ...]:
-    """The floor texture of ``world`` at 1, 2, 4, 8 cm per pixel (read-only arrays)."""
-    half = _texture_half(world)
-    img = _base_texture(world, BASE_RES)
+    """The floor of ``world`` at 1, 2, 4, 8 cm per texel (read-only arrays; a few MB whatever
+    the arena's size)."""
+    n = int(round(TILE / BASE_RES))
+    tile = _mottled_tile(n)
     levels = []
     for i in range(LEVELS):
         if i:
-            img = cv2.pyrDown(img)
-        img.setflags(write=False)
-        res = BASE_RES * 2**i
-        levels.append(FloorLevel(img, res, _tex_from_world(half, res, 0.5 / 2**i), OUTSIDE))
+            tile = _down(tile)
+        tile.setflags(write=False)
+        res, off = BASE_RES * 2**i, 0.5 / 2**i
+        patches = tuple(_patch(tile, res, off, m.number, m.x, m.y, m.yaw) for m in world.landmarks)
+        twice = np.tile(tile, (2, 2))  # 2 x 2 periods: a downward view always fits
+        twice.setflags(write=False)
+        corners = np.array([_outline(p) for p in patches]).reshape(-1, 4, 3)
+        levels.append(FloorLevel(twice, res, off, patches, corners, int(round(tile.mean()))))
     return tuple(levels)
 
 
@@ -131,3 +161,66 @@ def floor_level(pyramid: tuple[FloorLevel, ...], gsd: float) -> FloorLevel:
         if level.res <= gsd * 1.25:
             chosen = level
     return chosen
+
+
+def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, int],
+               gsd: float, centre: tuple[float, float]) -> np.ndarray:
+    """The floor (grey uint8, ``size`` = (width, height)) under the homography
+    ``img_from_world`` (arena plane -> pixels), ground sample distance ``gsd`` [m/px]; ``centre``
+    [m] is a floor point in view (the tile is shifted by whole periods to lie there). Every pixel
+    is drawn as floor: the caller paints what lies beyond the walls or the horizon.
+
+    The concrete and the grid hold nothing finer than the grid's 2 cm lines, so they are warped
+    at half the resolution and doubled with ``cv2.pyrUp`` (a quarter of the pixels to sample);
+    the stickers are then warped at full resolution over them."""
+    w, h = size
+    pyramid = floor_pyramid(world)
+    half = np.diag([0.5, 0.5, 1.0])  # pyrUp puts source pixel i at output pixel 2 i
+    small = _tile_view(floor_level(pyramid, 2 * gsd), half @ img_from_world,
+                       ((w + 1) // 2, (h + 1) // 2), centre)
+    img = cv2.pyrUp(small, dstsize=(w, h))
+    level = floor_level(pyramid, gsd)
+    if level.patches:
+        _draw_patches(img, level, img_from_world)
+    return img
+
+
+def _tile_view(level: FloorLevel, img_from_world: np.ndarray, size: tuple[int, int],
+               centre: tuple[float, float]) -> np.ndarray:
+    tex = tile_from_world(level.res, level.off)
+    n = level.period
+    # shift by whole periods so that ``centre`` lies in the middle period of the stored 2 x 2
+    col, row = tex[0, 0] * centre[0] + tex[0, 2], tex[1, 1] * centre[1] + tex[1, 2]
+    tex[0, 2] -= math.floor(col / n - 0.5) * n
+    tex[1, 2] -= math.floor(row / n - 0.5) * n
+    return cv2.warpPerspective(level.image, img_from_world @ np.linalg.inv(tex), size,
+                               flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                               borderValue=level.mean)
+
+
+def _draw_patches(img: np.ndarray, level: FloorLevel, img_from_world: np.ndarray) -> None:
+    """Warp the sticker patches that fall in ``img`` over it (texels outside a patch are left
+    untouched), each into the bounding box of its outline."""
+    h, w = img.shape[:2]
+    p = level.corners @ img_from_world.T  # (k, 4, 3) homogeneous pixels
+    z = p[..., 2]
+    front = z > 1e-9
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u, v = p[..., 0] / z, p[..., 1] / z
+    lo_u, hi_u = np.floor(u.min(axis=1)), np.ceil(u.max(axis=1)) + 1
+    lo_v, hi_v = np.floor(v.min(axis=1)), np.ceil(v.max(axis=1)) + 1
+    all_front = front.all(axis=1)
+    seen = all_front & (hi_u > 0) & (lo_u < w) & (hi_v > 0) & (lo_v < h)
+    straddle = front.any(axis=1) & ~all_front  # across the camera's plane: the whole image
+    for i in np.flatnonzero(seen | straddle).tolist():
+        if straddle[i]:
+            x0, x1, y0, y1 = 0, w, 0, h
+        else:
+            x0, x1 = max(0, int(lo_u[i])), min(w, int(hi_u[i]))
+            y0, y1 = max(0, int(lo_v[i])), min(h, int(hi_v[i]))
+        patch = level.patches[i]
+        m = img_from_world @ patch.world_from_tex
+        m[0] -= x0 * m[2]
+        m[1] -= y0 * m[2]
+        cv2.warpPerspective(patch.image, m, (x1 - x0, y1 - y0), dst=img[y0:y1, x0:x1],
+                            flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_TRANSPARENT)

@@ -13,7 +13,7 @@ import cv2
 import numpy as np
 
 from multibot.robots.interface import Pose
-from multibot.sim.floor import floor_level, floor_pyramid
+from multibot.sim.floor import OUTSIDE, draw_floor
 from multibot.sim.world import WorldSpec
 
 BOX_FILL = (70, 120, 185)
@@ -41,15 +41,26 @@ class TopView:
         return np.round(out).astype(np.int32)
 
 
+OUTSIDE_BAND = 0.3  # [m] of the floor beyond the walls drawn (then white)
+
+
 def _background(view: TopView) -> np.ndarray:
-    """The floor texture level just finer than the output, resampled (inverse map)."""
-    level = floor_level(floor_pyramid(view.world), 1.0 / view.scale)
-    out_to_world = np.array([[1 / view.scale, 0, -view.half], [0, -1 / view.scale, view.half],
-                             [0, 0, 1]])
-    m = (level.tex_from_world @ out_to_world)[:2]
-    return cv2.warpAffine(level.image, m, (view.size, view.size),
-                          flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
-                          borderValue=(255, 255, 255))
+    """The floor at the texture level just finer than the output, with a band beyond the
+    walls in the outside colour and white further out."""
+    img_from_world = np.array([[view.scale, 0, view.half * view.scale - 0.5],
+                               [0, -view.scale, view.half * view.scale - 0.5], [0, 0, 1]])
+    grey = draw_floor(view.world, img_from_world, (view.size, view.size), 1.0 / view.scale,
+                      (0.0, 0.0))
+    img = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR)
+    outer = np.full_like(img, 255)
+    h = view.world.half
+    for half, colour in ((h + OUTSIDE_BAND, OUTSIDE), (h, None)):
+        (u0, v0), (u1, v1) = view.px(-half, half), view.px(half, -half)
+        if colour is None:
+            outer[v0:v1, u0:u1] = img[v0:v1, u0:u1]
+        else:
+            cv2.rectangle(outer, (u0, v0), (u1 - 1, v1 - 1), colour, -1)
+    return outer
 
 
 def render_map(world: WorldSpec, *, px_per_m: float = 40.0,
