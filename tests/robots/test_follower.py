@@ -36,3 +36,25 @@ def test_follower_stops_before_an_obstacle_and_reaches_a_free_goal():
     cmd = f.step(Pose(0.0, 0.0), np.zeros((0, 2)))
     assert 0.0 < cmd.linear <= f.config.speed_max and not cmd.blocked
     assert f.step(Pose(2.95, 0.02), np.zeros((0, 2))).done
+
+
+def test_a_robot_at_rest_against_a_box_turns_on_the_spot_toward_its_path():
+    """Touching a box beside it, with the path behind: a disc turning in place sweeps
+    nothing, so the follower turns (it used to stand still for good)."""
+    follower = PathFollower([(0.0, 0.0), (-3.0, 0.0)])
+    box_face = np.array([[0.36 + 0.02 * i, y] for i in range(3)
+                         for y in np.linspace(-0.5, 0.5, 21)])
+    cmd = follower.step(Pose(0.0, 0.0, 0.0, yaw=0.0), box_face, speed=0.0)
+    assert cmd.linear == 0.0 and abs(cmd.angular) > 1.0
+
+
+def test_moving_with_no_clear_turn_keeps_the_roomiest_one():
+    """Rolling at full speed with a box ahead-right and a wall on the left, none of the turns is
+    clear for the braking distance: the command keeps the turn with the most room (it used to
+    fall back to straight on, into the box)."""
+    follower = PathFollower([(0.0, 0.0), (2.0, 1.2)])
+    pts = np.array([[0.8, y] for y in np.linspace(-0.6, -0.15, 10)] +
+                   [[x, 1.3] for x in np.linspace(0.0, 2.0, 41)])
+    cmd = follower.step(Pose(0.0, 0.0, 0.0, yaw=0.0), pts, speed=1.5)
+    assert cmd.angular > 1.0
+    assert arc_gap(pts, cmd.angular / 1.5, 0.35) > arc_gap(pts, 0.0, 0.35) + 0.3

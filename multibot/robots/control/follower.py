@@ -17,6 +17,7 @@ from multibot.robots.interface import Pose
 from multibot.robots.planning.apf import ApfConfig, apf_heading
 
 Point = tuple[float, float]
+STILL = 0.05  # [m/s] slower than this the robot counts as standing (it may turn on the spot)
 
 
 @dataclass(frozen=True)
@@ -126,11 +127,17 @@ class PathFollower:
         speed = max(speed, 0.0)
         braking = speed * speed / (2 * cfg.accel)
         ref = max(v, speed, 0.1)
-        w, gap = 0.0, 0.0
-        for w in (w_want, 0.5 * w_want, 0.0):
-            gap = arc_gap(points_body, w / ref, cfg.hull_radius)
-            if gap - cfg.stop_distance >= braking:
-                break
+        if v == 0.0 and speed < STILL:  # a disc turning on the spot sweeps nothing
+            w, gap = w_want, arc_gap(points_body, 0.0, cfg.hull_radius)
+        else:
+            roomiest = (0.0, -math.inf)
+            for w in (w_want, 0.5 * w_want, 0.0):
+                gap = arc_gap(points_body, w / ref, cfg.hull_radius)
+                if gap - cfg.stop_distance >= braking:
+                    break
+                roomiest = max(roomiest, (w, gap), key=lambda o: o[1])
+            else:  # none clear: the turn that keeps the most room
+                w, gap = roomiest
         v = min(v, math.sqrt(2 * cfg.accel * max(gap - cfg.stop_distance, 0.0)))
         blocked = gap <= cfg.stop_distance and abs(err) <= cfg.turn_in_place
         return Command(max(0.0, v), w, blocked=blocked)
