@@ -53,3 +53,14 @@ def test_the_language_side_checks_points_against_the_site():
     [code] = validate_tasks(task, lib.for_site(Site(40.0)))
     assert code.params == {"x": 15.0, "y": -12.0}
     assert lib.for_site(Site()) is lib
+
+
+def test_task_deadlines_grow_with_a_site_beyond_40_m():
+    from multibot.robots.missions.base import handler_for
+
+    cls = handler_for("ugv", "goPosition")
+    for size, factor in ((20.0, 1.0), (40.0, 1.0), (200.0, 5.0)):
+        layer = RobotLayer(FakeTeam(FakeWorld()), default_library(), LandmarkLibrary(),
+                           site=Site(size))
+        handler = cls(layer, Task("ugv", "goPosition", {"x": 1.0, "y": 1.0}))
+        assert handler.deadline() - layer.now() == pytest.approx(cls.timeout * factor)

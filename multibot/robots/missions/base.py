@@ -94,7 +94,8 @@ class TaskHandler(ABC):
         """Carry the task out; return the result's data, or raise :class:`TaskFailed`."""
 
     def deadline(self) -> float:
-        return self.layer.now() + self.timeout
+        """``timeout`` from now, longer on a site more than 40 m a side (its distances)."""
+        return self.layer.now() + self.timeout * max(1.0, self.layer.site.size / 40.0)
 
 
 def handler_for(robot: str, task: str) -> type[TaskHandler] | None:

@@ -274,6 +274,9 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
     if known is None:
         p = layer.uav.odometry().pose
         route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
+        # a larger site takes longer to cover: every pass at the speed limit, and half again
+        length = sum(math.dist(a, b) for a, b in zip([(p.x, p.y), *route], route, strict=False))
+        deadline = max(deadline, layer.now() + 1.5 * cfg.passes * length / lim.uav_speed_max)
         layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
                   altitude=round(alt, 2), waypoints=[list(w) for w in route])
         i, false_sightings, passes = 0, 0, 1
