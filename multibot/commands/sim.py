@@ -39,7 +39,8 @@ def _sim(args: argparse.Namespace) -> int:
 
         title = f"seed {args.seed}" if not args.world else str(args.world)
         try:
-            write_png(args.render, render_map(world, px_per_m=args.scale, poses=poses,
+            scale = args.scale if args.scale is not None else min(40.0, 4000.0 / world.size)
+            write_png(args.render, render_map(world, px_per_m=scale, poses=poses,
                                               trails=trails, title=title))
         except OSError as exc:
             print(f"multibot sim: {exc}", file=sys.stderr)
@@ -107,7 +108,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.add_argument("--json", action="store_true", help="print the world as JSON")
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
-    p.add_argument("--scale", type=float, default=40.0, help="pixels per metre of --render")
+    p.add_argument("--scale", type=float, default=None,
+                   help="pixels per metre of --render (default 40, at most 4000 px a side)")
     p.add_argument("--camera", metavar="FILE.png",
                    help="write what the UAV's downward camera sees from --pose")
     p.add_argument("--pose", default="0,0,5,1.5708", metavar="X,Y,Z[,YAW]",
