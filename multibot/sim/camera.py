@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import cv2
@@ -144,10 +144,11 @@ class BoxSet:
     centres: np.ndarray  # (n, 3) [m]
     colours: np.ndarray  # (n, 5, 3) BGR per face, shaded
     colour_tuples: tuple[tuple[tuple[int, int, int], ...], ...] = ()  # the same, as ints
+    radii: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [m] sphere about each
 
 
 def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
-    faces, colours, centres = [], [], []
+    faces, colours, centres, radii = [], [], [], []
     for box, colour in items:
         base = box.corners()
         verts = np.vstack([np.column_stack([base, np.zeros(4)]),
@@ -155,6 +156,7 @@ def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
         faces.append(verts[_FACES])
         colours.append(np.outer(_SHADE, colour))
         centres.append((box.x, box.y, box.height / 2))
+        radii.append(math.hypot(box.radius, box.height / 2))
     if not faces:
         empty = np.zeros((0, 5, 3))
         return BoxSet(np.zeros((0, 5, 4, 3)), empty, np.zeros((0, 3)), empty)
@@ -162,7 +164,7 @@ def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
     normals = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])
     shaded = np.array(colours)
     ints = tuple(tuple(tuple(int(c) for c in face) for face in box) for box in shaded)
-    return BoxSet(f, normals, np.array(centres, float), shaded, ints)
+    return BoxSet(f, normals, np.array(centres, float), shaded, ints, np.array(radii))
 
 
 @lru_cache(maxsize=8)
@@ -182,7 +184,21 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
     faces = np.concatenate([b.faces for b in sets]) if len(sets) > 1 else sets[0].faces
     normals = np.concatenate([b.normals for b in sets]) if len(sets) > 1 else sets[0].normals
     centres = np.concatenate([b.centres for b in sets]) if len(sets) > 1 else sets[0].centres
+    radii = np.concatenate([b.radii for b in sets]) if len(sets) > 1 else sets[0].radii
     colours = [c for b in sets for c in b.colour_tuples]
+    # boxes whose bounding sphere lies wholly outside the view's four side planes are culled
+    # before any face is projected (most of a large arena's boxes)
+    w, h = info.width, info.height
+    planes = np.array([[info.fx, 0.0, info.cx], [-info.fx, 0.0, w - info.cx],
+                       [0.0, info.fy, info.cy], [0.0, -info.fy, h - info.cy]])
+    planes /= np.linalg.norm(planes, axis=1)[:, None]
+    near = (((centres - t_wc) @ r_wc) @ planes.T > -radii[:, None]).all(axis=1)
+    if not near.all():
+        idx = np.flatnonzero(near)
+        if not len(idx):
+            return
+        faces, normals, centres = faces[idx], normals[idx], centres[idx]
+        colours = [colours[i] for i in idx.tolist()]
     k = intrinsics(info)
     cam = (faces - t_wc) @ r_wc  # (n, 5, 4, 3) camera coordinates
     visible = np.einsum("nfk,nfk->nf", normals, faces[:, :, 0] - t_wc) < 0
