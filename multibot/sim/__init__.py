@@ -6,7 +6,7 @@ It stands in for the paper's ROS + Gazebo + PX4 (§3.1, Figure 8) behind the rob
 Modules
     world      WorldSpec (arena, boxes, stickers, starts), YAML loading, ``to_dict``
     worldgen   seeded, always-solvable world generation (flood fill reachability)
-    floor      floor texture with stickers, as a mipmap pyramid
+    floor      the floor: a periodic concrete-and-grid tile and one patch per sticker, mipmapped
     camera     pinhole rendering: ``render_downward(world, pose, info)``, front camera
     render     top-down drawing for ``multibot sim --render``
     quadrotor  rigid body + PX4-style cascaded controller
@@ -31,9 +31,10 @@ Conventions and defaults (all in ``SimConfig`` and the parameter dataclasses)
          scale errors (1 % linear, 3 % turn) + a random walk per metre rolled
     determinism: one seed -> byte-identical worlds, trajectories and sensor data
 
-Cost (measured by ``multibot bench sim`` on this 2-core machine, shared, CPU time): a physics
-step 10-20 us, a LiDAR scan 0.15 ms, a downward frame 2.5-3.5 ms (floor warp ~2 ms, noise
-0.3 ms, boxes 0.3 ms), a front frame 1.5 ms. Frames at 30 Hz thus bound the real-time factor
-near 10; without cameras it runs about 130x real time. Frames are rendered only when asked for
-(or at their tick with ``eager_sensors``), and reused while nothing in view moves.
+Cost (``multibot bench sim``, CPU time, this 2-core machine shared by other jobs): a physics
+step 10-20 us, a LiDAR scan 0.1-0.15 ms, a downward frame 0.7-1.0 ms (2.2 ms before the floor
+became a half-resolution tile warp plus sticker patches, measured side by side at the same
+load), its noise 0.2 ms, a front frame 0.6-0.8 ms. Frames are rendered only when asked for (or
+at their tick with ``eager_sensors``), and reused while nothing in view moves; the robot layer
+reads the downward camera only while searching.
 """
