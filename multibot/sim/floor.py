@@ -3,11 +3,11 @@
 Neither memory nor rendering cost grows with the arena:
 
 * the concrete (a faint fixed mottle) and the 1 m grid lines are one periodic tile, ``TILE`` m
-  square, sampled with wrap-around wherever the floor is seen; grey, as a mipmap pyramid at 1, 2,
-  4, 8 cm per pixel (``cv2.pyrDown`` on the wrapped tile, so every level stays periodic);
-* each sticker is a small patch in its own frame (the sticker, 4x supersampled and
-  area-averaged, inside a ring of ``RING`` texels of the floor it lies on), with its own pyramid,
-  warped over the floor with ``BORDER_TRANSPARENT``: only the texels of the patch are written,
+  square, repeated wherever the floor is seen; grey, as a mipmap pyramid at 1, 2, 4, 8 cm per
+  pixel (``cv2.pyrDown`` on the wrapped tile, so every level stays periodic);
+* each sticker is a small patch in its own frame at each level (the sticker, 4x supersampled
+  and area-averaged, inside a ring of ``RING`` texels of the floor it lies on), warped over the
+  floor with ``BORDER_TRANSPARENT``: only the texels of the patch are written,
   and the ring blends the sticker's edge into the floor as a single texture would.
 
 ``draw_floor`` renders the floor for any homography (arena plane -> image) in grey: one warp of
