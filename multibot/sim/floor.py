@@ -198,26 +198,46 @@ def _tile_view(level: FloorLevel, img_from_world: np.ndarray, size: tuple[int, i
                                borderValue=level.mean)
 
 
+NEAR_W = 0.05  # [m] patches are cut where they come nearer the camera's plane than this
+
+
+def _front_box(corners: np.ndarray) -> tuple[float, float, float, float] | None:
+    """Pixel bounding box (u0, u1, v0, v1) of the part of a patch outline (4, 3) homogeneous
+    pixels in front of the camera: the outline cut at w = NEAR_W (for a camera, w is the depth
+    along its axis, and a plane maps linearly to homogeneous pixels)."""
+    kept = []
+    for a, b in zip(corners, np.roll(corners, -1, axis=0), strict=True):
+        if a[2] >= NEAR_W:
+            kept.append(a)
+        if (a[2] >= NEAR_W) != (b[2] >= NEAR_W):
+            kept.append(a + (NEAR_W - a[2]) / (b[2] - a[2]) * (b - a))
+    if len(kept) < 3:
+        return None
+    pts = np.array(kept)
+    u, v = pts[:, 0] / pts[:, 2], pts[:, 1] / pts[:, 2]
+    return u.min(), u.max(), v.min(), v.max()
+
+
 def _draw_patches(img: np.ndarray, level: FloorLevel, img_from_world: np.ndarray) -> None:
     """Warp the sticker patches that fall in ``img`` over it (texels outside a patch are left
-    untouched), each into the bounding box of its outline."""
+    untouched), each into the bounding box of its outline's part in front of the camera."""
     h, w = img.shape[:2]
     p = level.corners @ img_from_world.T  # (k, 4, 3) homogeneous pixels
     z = p[..., 2]
-    front = z > 1e-9
+    front = z > NEAR_W
     with np.errstate(divide="ignore", invalid="ignore"):
         u, v = p[..., 0] / z, p[..., 1] / z
-    lo_u, hi_u = np.floor(u.min(axis=1)), np.ceil(u.max(axis=1)) + 1
-    lo_v, hi_v = np.floor(v.min(axis=1)), np.ceil(v.max(axis=1)) + 1
+    boxes = np.stack([u.min(axis=1), u.max(axis=1), v.min(axis=1), v.max(axis=1)], axis=1)
     all_front = front.all(axis=1)
-    seen = all_front & (hi_u > 0) & (lo_u < w) & (hi_v > 0) & (lo_v < h)
-    straddle = front.any(axis=1) & ~all_front  # across the camera's plane: the whole image
-    for i in np.flatnonzero(seen | straddle).tolist():
-        if straddle[i]:
-            x0, x1, y0, y1 = 0, w, 0, h
-        else:
-            x0, x1 = max(0, int(lo_u[i])), min(w, int(hi_u[i]))
-            y0, y1 = max(0, int(lo_v[i])), min(h, int(hi_v[i]))
+    straddle = (z > NEAR_W).any(axis=1) & ~all_front  # across the near plane: cut first
+    for i in np.flatnonzero(all_front | straddle).tolist():
+        box = boxes[i] if all_front[i] else _front_box(p[i])
+        if box is None:
+            continue
+        x0, x1 = max(0, int(math.floor(box[0]))), min(w, int(math.ceil(box[1])) + 1)
+        y0, y1 = max(0, int(math.floor(box[2]))), min(h, int(math.ceil(box[3])) + 1)
+        if x1 <= x0 or y1 <= y0:
+            continue
         patch = level.patches[i]
         m = img_from_world @ patch.world_from_tex
         m[0] -= x0 * m[2]

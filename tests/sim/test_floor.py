@@ -54,3 +54,22 @@ def test_beyond_the_walls_is_the_outside_colour():
                                            pose, INFO)[0]
     assert tuple(img[int(v_out), int(u_out)]) == OUTSIDE
     assert tuple(img[int(v_in), int(u_in)]) != OUTSIDE
+
+
+def test_a_sticker_across_the_front_cameras_plane_is_cut_not_lost(monkeypatch):
+    """A sticker under the UGV's front camera, partly behind it: only the part in front is
+    warped, into its bounding box, and the image equals warping the patch over the whole
+    frame."""
+    from multibot.sim import floor
+    from multibot.sim.camera import front_camera_info, render
+
+    info = front_camera_info()
+    world = WorldSpec(20.0, (), (Landmark(8, 0.4, 0.1, 0.5),))
+    pose = Pose(0.0, 0.0, 0.0, yaw=0.0)  # the lens 0.2 m ahead: the sticker spans its plane
+    cut = render(world, pose, info)
+    monkeypatch.setattr(floor, "_front_box", lambda corners: (0.0, info.width, 0.0, info.height))
+    whole = render(world, pose, info)
+    diff = np.abs(cut.astype(int) - whole)
+    assert diff.max() <= 2 and (diff > 0).mean() < 0.01  # sub-pixel rounding of the two warps
+    grey = cv2.cvtColor(cut, cv2.COLOR_BGR2GRAY)
+    assert (grey[info.height // 2:] > 230).sum() > 500  # the sticker's paper is seen
