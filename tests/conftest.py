@@ -11,6 +11,6 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 @pytest.fixture(scope="session")
 def library():
-    from multibot.core.competency import default_library
+    from multibot.domain.competency import default_library
 
     return default_library()

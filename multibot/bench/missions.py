@@ -17,12 +17,14 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from multibot.core.competency import default_library
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan, Task
+from multibot.domain.angles import wrap_angle
+from multibot.domain.competency import default_library
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.tasks import Plan, Task
+from multibot.robots.control.uav import DEFAULT_TAKEOFF_ALTITUDE
+from multibot.sim.drivers import sim_team
 
 CLIMB = 1.5  # [m/s] the layer's vertical speed limit (oracle)
-DEFAULT_ALT = 3.0  # [m] implicit take-off altitude (oracle)
 
 
 @dataclass
@@ -56,12 +58,12 @@ def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None 
     ``score(sim, dispatcher)`` after (bench only)."""
     from multibot.core.dispatch import Dispatcher
     from multibot.sim.simulator import Simulator
-    from multibot.sim.world import generate_world
+    from multibot.sim.worldgen import generate_world
 
     wall, cpu = time.perf_counter(), time.process_time()
     sim = Simulator(generate_world(seed), seed=seed, realtime_factor=realtime_factor)
     landmarks = LandmarkLibrary()
-    dispatcher = Dispatcher(sim.team(), default_library(), landmarks, on_event=on_event,
+    dispatcher = Dispatcher(sim_team(sim), default_library(), landmarks, on_event=on_event,
                             detector=detector)
     try:
         if setup is not None:
@@ -147,8 +149,7 @@ def map_quality(sim: Any, dispatcher: Any) -> dict[str, float]:
     pose = nav.pose
     return {"map_precision": precision, "map_agreement": agree, "map_iou": iou,
             "pose_error": math.hypot(pose.x - truth.x, pose.y - truth.y),
-            "yaw_error": abs(math.atan2(math.sin(pose.yaw - truth.yaw),
-                                        math.cos(pose.yaw - truth.yaw)))}
+            "yaw_error": abs(wrap_angle(pose.yaw - truth.yaw))}
 
 
 # --------------------------------------------------------------------------- scenarios
@@ -189,7 +190,7 @@ def _goto_point(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None
 def _search(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
     mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
     s = world.start("uav")
-    oracle = DEFAULT_ALT / CLIMB + math.hypot(mark.x - s.x, mark.y - s.y) / 4.0
+    oracle = DEFAULT_TAKEOFF_ALTITUDE / CLIMB + math.hypot(mark.x - s.x, mark.y - s.y) / 4.0
     return Plan((Task("uav", "searchNum", {"number": mark.number}),)), oracle, None
 
 
@@ -203,7 +204,7 @@ def _go_position(world: Any, rng: np.random.Generator) -> tuple[Plan, float, Non
 def _go_uav_loc(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
     x, y = _free_point(world, rng)
     su, sg = world.start("uav"), world.start("ugv")
-    fly = DEFAULT_ALT / CLIMB + math.hypot(x - su.x, y - su.y) / 4.0
+    fly = DEFAULT_TAKEOFF_ALTITUDE / CLIMB + math.hypot(x - su.x, y - su.y) / 4.0
     drive = shortest_ugv_path(world, (sg.x, sg.y), (x, y)) / 1.5
     plan = Plan((Task("uav", "goToPoint", {"x": x, "y": y}), Task("ugv", "goToUavLoc", {})))
     return plan, fly + drive, None
@@ -224,14 +225,14 @@ def _mission(steps: int) -> Callable[[Any, np.random.Generator], tuple[Plan, flo
     def build(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
         mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
         su, sg = world.start("uav"), world.start("ugv")
-        fly = DEFAULT_ALT / CLIMB + math.hypot(mark.x - su.x, mark.y - su.y) / 4.0
+        fly = DEFAULT_TAKEOFF_ALTITUDE / CLIMB + math.hypot(mark.x - su.x, mark.y - su.y) / 4.0
         drive = shortest_ugv_path(world, (sg.x, sg.y), (mark.x, mark.y)) / 1.5
         tasks = [Task("uav", "searchNum", {"number": mark.number}),
                  Task("ugv", "goToUavLoc", {})]
         if steps == 3:
             tasks[1] = Task("ugv", "goToNum", {"number": mark.number})
             tasks.insert(0, Task("uav", "takeoff", {"altitude": 5.0}))
-            fly += (5.0 - DEFAULT_ALT) / CLIMB
+            fly += (5.0 - DEFAULT_TAKEOFF_ALTITUDE) / CLIMB
         return Plan(tuple(tasks)), fly + drive, None
 
     return build
@@ -272,7 +273,7 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
                   progress: TextIO | None = None, model: str | None = None) -> dict[str, Any]:
     """Every scenario on every seed; per-scenario aggregates (see module docstring).
     ``model``: a digit model file other than the packaged one."""
-    from multibot.sim.world import generate_world
+    from multibot.sim.worldgen import generate_world
 
     detector = None
     if model is not None:

@@ -28,8 +28,9 @@ from typing import Any
 import cv2
 import numpy as np
 
+from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import SimConfig, Simulator
-from multibot.sim.world import generate_world
+from multibot.sim.worldgen import generate_world
 
 LOOP_DT = 0.05  # [s] robot-layer loop period
 
@@ -46,7 +47,7 @@ def run_mission(sim: Simulator, seconds: float, *, cameras: bool = True,
                 on_loop: Callable[[], None] | None = None) -> dict[str, int]:
     """Drive the scripted mission for ``seconds`` of simulated time; returns message counts.
     ``on_loop`` is called once per loop (e.g. to record trails)."""
-    team = sim.team()
+    team = sim_team(sim)
     uav, ugv, clock = team.uav, team.ugv, team.clock
     uav.arm()
     uav.takeoff(5.0)
@@ -123,7 +124,7 @@ def components(seed: int = 0) -> dict[str, float]:
 
     world = generate_world(seed)
     sim = Simulator(world, seed=seed)
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(5.0)
     team.ugv.cmd_vel(0.5, 0.2)

@@ -65,7 +65,7 @@ def bench_nlu(args: argparse.Namespace) -> int:
 
 
 def train_nlu(args: argparse.Namespace) -> int:
-    from multibot.core.competency import default_library
+    from multibot.domain.competency import default_library
     from multibot.nlu.compose import dev_records
     from multibot.nlu.intent import DEFAULT_PATH
     from multibot.nlu.train import train

@@ -9,7 +9,7 @@ import sys
 
 
 def _bench(args: argparse.Namespace) -> int:
-    from multibot.robots.perception.bench import run_bench
+    from multibot.bench.perception import run_bench
 
     report = run_bench(frames=args.frames, seed=args.seed, model_path=args.model)
     if args.json:
@@ -47,7 +47,7 @@ def _train(args: argparse.Namespace) -> int:
               "(or make train-perception)", file=sys.stderr)
         return 2
     from multibot.robots.perception.detector import MODEL_PATH
-    from multibot.robots.perception.train import train
+    from multibot.training.perception import train
 
     meta = train(args.out or MODEL_PATH, frames_per_world=args.frames_per_world,
                  epochs=args.epochs, seed=args.seed, threads=args.threads,

@@ -17,8 +17,8 @@ import json
 import sys
 from typing import Any, TextIO
 
-from multibot.core.errors import MultibotError
-from multibot.core.tasks import Plan
+from multibot.domain.errors import MultibotError
+from multibot.domain.tasks import Plan
 
 
 def _error_line(reason: str) -> str:
@@ -26,9 +26,9 @@ def _error_line(reason: str) -> str:
 
 
 def _make_planner(args: argparse.Namespace, **kwargs: Any) -> Any:
-    from multibot.core.competency import load_library
     from multibot.core.config import load_config
     from multibot.core.planner import Planner, make_planner
+    from multibot.domain.competency import load_library
 
     config = load_config(args.config)
     library = load_library(args.library) if args.library else None
@@ -106,8 +106,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def cmd_prompt(args: argparse.Namespace) -> int:
-    from multibot.core.competency import default_library, load_library
     from multibot.core.rules import few_shot_messages, rule_text
+    from multibot.domain.competency import default_library, load_library
 
     library = load_library(args.library) if args.library else default_library()
     if args.json:

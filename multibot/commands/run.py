@@ -16,7 +16,7 @@ import json
 import sys
 from typing import Any
 
-from multibot.core.tasks import Plan, Task
+from multibot.domain.tasks import Plan, Task
 
 
 def _plan_from_json(text: str) -> Plan:
@@ -42,8 +42,8 @@ def _plan(args: argparse.Namespace) -> Plan:
         return _plan_from_json(args.plan_json)
     if not args.text:
         return Plan(error="no command given (a COMMAND or --plan-json)")
-    from multibot.core.errors import MultibotError
     from multibot.core.planner import make_planner
+    from multibot.domain.errors import MultibotError
 
     try:
         planner = make_planner(args.backend)

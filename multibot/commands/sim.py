@@ -6,11 +6,13 @@ import argparse
 import json
 import sys
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
+from multibot.sim.drivers import sim_team
 
 
 def _world(args: argparse.Namespace):
-    from multibot.sim.world import generate_world, load_world
+    from multibot.sim.world import load_world
+    from multibot.sim.worldgen import generate_world
 
     if args.world:
         return load_world(args.world)
@@ -31,7 +33,7 @@ def _sim(args: argparse.Namespace) -> int:
 
         sim = Simulator(world, seed=args.seed, realtime_factor=args.realtime)
         trails = {"uav": [], "ugv": []}
-        team = sim.team()
+        team = sim_team(sim)
 
         def record() -> None:
             for name, pose in sim.truth().items():

@@ -61,7 +61,7 @@ def _session(args: argparse.Namespace) -> Session:
         raise SystemExit("multibot: --speed must be positive")
     world = None
     if args.world:
-        from multibot.core.errors import ConfigError
+        from multibot.domain.errors import ConfigError
         from multibot.sim.world import load_world
 
         try:

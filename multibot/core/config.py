@@ -25,7 +25,7 @@ import pydantic
 import yaml
 from pydantic import BaseModel, ConfigDict, Field
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 # The embedded, offline default (shared/CONTRACT.md): the trained semantic parser of
 # multibot/nlu (docs/nlu.md), measured best on the held-out set; `local` runs the LLM.

@@ -18,19 +18,14 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import RefusalError, SafetyError
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan, Task
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError, SafetyError
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.tasks import Plan, Task
 from multibot.robots.interface import RobotTeam
 from multibot.robots.layer import Detector, Event, LayerConfig, Preempted, RobotLayer
-from multibot.robots.missions.base import (
-    TaskFailed,
-    TaskHandler,
-    TaskResult,
-    TaskStatus,
-    handler_for,
-)
+from multibot.robots.missions import handler_for
+from multibot.robots.missions.base import TaskFailed, TaskHandler, TaskResult, TaskStatus
 
 __all__ = ["Dispatcher", "Event", "TaskResult", "TaskStatus"]
 

@@ -19,9 +19,9 @@ import json
 import re
 from typing import Any
 
-from multibot.core.errors import ParseError, RefusalError
 from multibot.core.preprocess import preprocess
-from multibot.core.tasks import Task
+from multibot.domain.errors import ParseError, RefusalError
+from multibot.domain.tasks import Task
 
 MAX_TASKS = 16  # a longer plan is refused rather than truncated
 MAX_STARTS = 64  # opening brackets tried as the start of the plan (bounds the work on junk)

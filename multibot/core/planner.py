@@ -20,15 +20,15 @@ import threading
 from collections import deque
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary, default_library
 from multibot.core.config import Config, load_config
-from multibot.core.errors import MultibotError, ParseError, RefusalError
 from multibot.core.parse import ModelRefusal, parse_reply
 from multibot.core.preprocess import normalize_punctuation
 from multibot.core.rules import repair_message, reply_json, rule_text
-from multibot.core.tasks import Plan, Task
 from multibot.core.validate import LimitError, validate_tasks
-from multibot.llm.base import LLMBackend, Message, make_backend
+from multibot.domain.competency import CompetencyLibrary, default_library
+from multibot.domain.errors import MultibotError, ParseError, RefusalError
+from multibot.domain.language import LLMBackend, Message, make_backend
+from multibot.domain.tasks import Plan, Task
 
 MAX_COMMAND_CHARS = 2000
 

@@ -20,9 +20,9 @@ import json
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from multibot.core.competency import CompetencyLibrary, ParamSpec
-from multibot.core.tasks import Task
-from multibot.llm.base import Message
+from multibot.domain.competency import CompetencyLibrary, ParamSpec
+from multibot.domain.language import Message
+from multibot.domain.tasks import Task
 
 REPLY_FORMAT = (
     'Reply with one JSON object and nothing else: {"tasks": [{"robot": ROBOT, "task": TASK, '

@@ -25,9 +25,9 @@ import re
 from collections.abc import Iterable
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary, ParamSpec, RobotSpec
-from multibot.core.errors import ValidationError
-from multibot.core.tasks import ParamValue, Task
+from multibot.domain.competency import CompetencyLibrary, ParamSpec, RobotSpec
+from multibot.domain.errors import ValidationError
+from multibot.domain.tasks import ParamValue, Task
 
 ALTITUDE_PARAMS = frozenset({"altitude", "z"})  # parameters that are an altitude [m]
 

@@ -1,6 +1,6 @@
 # The robotics competency library (paper §2.2.1, Figure 4: Missions, Parameters, Examples).
 # Data, not code: adding a robot or a task is a change here plus its robot-side handler.
-# Loaded and validated in one place: multibot/core/competency.py.
+# Loaded and validated in one place: multibot/domain/competency.py.
 version: 1
 
 system:

@@ -1,5 +1,5 @@
 """Layer of Large Language Model (paper §2.1): one backend interface, several backends."""
 
-from multibot.llm.base import LLMBackend, Message, backend_names, make_backend
+from multibot.domain.language import LLMBackend, Message, backend_names, make_backend
 
 __all__ = ["LLMBackend", "Message", "backend_names", "make_backend"]

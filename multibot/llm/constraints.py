@@ -25,7 +25,7 @@ import re
 from collections.abc import Iterable
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary, ParamSpec
+from multibot.domain.competency import CompetencyLibrary, ParamSpec
 
 MAX_TASKS = 8
 MAX_REASON_CHARS = 100

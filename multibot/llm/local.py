@@ -34,11 +34,11 @@ import threading
 from pathlib import Path
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import LLMError
 from multibot.core.rules import REPAIR_PREFIX, few_shot_messages, rule_text
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import LLMError
+from multibot.domain.language import LLMBackend, Message
 from multibot.llm import prefix_cache
-from multibot.llm.base import LLMBackend, Message
 from multibot.llm.constraints import plan_grammar
 from multibot.llm.similarity import extract_numbers, mentioned_robots
 

@@ -19,9 +19,9 @@ import threading
 import time
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import LLMError, LLMTimeout
-from multibot.llm.base import LLMBackend, Message
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import LLMError, LLMTimeout
+from multibot.domain.language import LLMBackend, Message
 from multibot.llm.constraints import plan_json_schema
 
 MODES = ("json_schema", "json_object", "text")

@@ -9,9 +9,9 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import LLMError
-from multibot.llm.base import LLMBackend, Message
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import LLMError
+from multibot.domain.language import LLMBackend, Message
 
 
 class ScriptedBackend(LLMBackend):

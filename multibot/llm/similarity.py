@@ -27,10 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary
 from multibot.core.rules import operator_command, reply_json
-from multibot.core.tasks import Task
-from multibot.llm.base import LLMBackend, Message
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.language import LLMBackend, Message
+from multibot.domain.tasks import Task
 
 _WORDS = {w: i for i, w in enumerate(
     "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen "

@@ -15,11 +15,11 @@ from __future__ import annotations
 
 from typing import Any, ClassVar
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import RefusalError
 from multibot.core.rules import operator_command, reply_json
 from multibot.core.validate import validate_tasks
-from multibot.llm.base import LLMBackend, Message, make_backend
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
+from multibot.domain.language import LLMBackend, Message, make_backend
 from multibot.nlu.intent import ClauseClassifier
 from multibot.nlu.parser import SemanticParser
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary
+from multibot.domain.competency import CompetencyLibrary
 from multibot.nlu.datagen import SEARCH_IT, Clause, Generator
 
 SIX = ("takeoff", "goToPoint", "searchNum", "goPosition", "goToUavLoc", "goToNum")

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary
+from multibot.domain.competency import CompetencyLibrary
 
 Rng = np.random.Generator
 

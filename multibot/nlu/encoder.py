@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 MAX_TOKENS = 256  # sentence_bert_config.json max_seq_length
 

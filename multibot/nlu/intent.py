@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 from multibot.nlu.encoder import SentenceEncoder, shared_encoder
 
 BOW_DIM = 2048  # hashed unigram + bigram indicator features

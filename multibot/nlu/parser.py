@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import RefusalError
-from multibot.core.tasks import Task
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
+from multibot.domain.tasks import Task
 from multibot.nlu.intent import ClauseClassifier
 from multibot.nlu.normalize import Normalizer
 from multibot.nlu.segment import segment

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary, default_library
+from multibot.domain.competency import CompetencyLibrary, default_library
 from multibot.nlu.compose import training_clauses
 from multibot.nlu.intent import BOW_DIM, DEFAULT_PATH, LABELS, ClauseClassifier, bag_of_words, fit
 from multibot.nlu.parser import SemanticParser

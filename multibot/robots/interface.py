@@ -13,6 +13,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Any
 
 import numpy as np
 
@@ -195,10 +196,75 @@ class UgvDriver(ABC):
         """The latest front camera frame, or None before the first."""
 
 
-@dataclass
-class RobotTeam:
-    """What a backend hands the robot layer: a clock and a driver per robot name."""
+Driver = UavDriver | UgvDriver
 
-    clock: Clock
-    uav: UavDriver
-    ugv: UgvDriver
+
+class RobotTeam:
+    """What a backend hands the robot layer: a clock and a driver per robot name.
+
+    Names are the competency library's (``uav``, ``ugv``, or ``uav1``, ``uav2``, ``ugv1`` for
+    larger teams); each driver's ``name`` is its key here.
+    """
+
+    def __init__(self, clock: Clock, robots: dict[str, Driver]) -> None:
+        for name, driver in robots.items():
+            if not isinstance(driver, UavDriver | UgvDriver):
+                raise TypeError(f"robot {name!r}: {type(driver).__name__} is not a driver")
+            driver.name = name
+        self.clock = clock
+        self.robots = dict(robots)
+
+    def uavs(self) -> dict[str, UavDriver]:
+        return {n: d for n, d in self.robots.items() if isinstance(d, UavDriver)}
+
+    def ugvs(self) -> dict[str, UgvDriver]:
+        return {n: d for n, d in self.robots.items() if isinstance(d, UgvDriver)}
+
+    @property
+    def uav(self) -> UavDriver:
+        """The team's only UAV (``LookupError`` when it has none or several)."""
+        return _only(self.uavs(), "UAV")
+
+    @property
+    def ugv(self) -> UgvDriver:
+        """The team's only UGV (``LookupError`` when it has none or several)."""
+        return _only(self.ugvs(), "UGV")
+
+    def __repr__(self) -> str:
+        return f"RobotTeam({', '.join(self.robots)})"
+
+
+def _only(drivers: dict[str, Any], kind: str) -> Any:
+    if len(drivers) != 1:
+        names = ", ".join(drivers) or "none"
+        raise LookupError(f"the team has {len(drivers)} {kind}s ({names}), not exactly one")
+    return next(iter(drivers.values()))
+
+
+# --------------------------------------------------------------------------- backends
+class RobotBackend(ABC):
+    """Robots opened for a site: what ``multibot.app.robots.open_robots`` returns.
+
+    ``team`` is the seam the robot layer drives; ``truth`` is the simulator's ground truth (for
+    an optional overlay and benchmarks), ``None`` for real robots.
+    """
+
+    team: RobotTeam
+
+    @abstractmethod
+    def truth(self) -> dict[str, Pose] | None:
+        """True poses by robot name, or None where nobody knows them (real robots)."""
+
+    @abstractmethod
+    def start(self, realtime_factor: float | None = None) -> None:
+        """Let the robots' world run on its own (the simulator's background thread)."""
+
+    @abstractmethod
+    def close(self) -> None:
+        """Stop and release the robots (connections, threads)."""
+
+    def __enter__(self) -> RobotBackend:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

@@ -15,13 +15,13 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.landmarks import LandmarkLibrary
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.landmarks import LandmarkLibrary
 from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.uav import UavConfig, UavPilot
 from multibot.robots.control.ugv import UgvConfig, UgvNavigator
 from multibot.robots.interface import RobotTeam
-from multibot.robots.missions.detection import DetectionWorker
+from multibot.robots.perception.worker import DetectionWorker
 
 
 class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
@@ -113,7 +113,7 @@ class RobotLayer:
             try:
                 from multibot.robots.perception import pixel_to_floor
             except ImportError:
-                from multibot.robots.perception.geometry import pixel_to_floor
+                from multibot.robots.camera import pixel_to_floor
 
             self._pixel_to_floor = pixel_to_floor
         return self._pixel_to_floor(u, v, info, pose)
@@ -129,31 +129,6 @@ class RobotLayer:
         if self._worker is not None:
             self._worker.close()
             self._worker = None
-
-    # ------------------------------------------------------------------ flying
-    def ensure_flying(self, deadline: float, altitude: float | None = None,
-                      clear_height: float | None = None) -> None:
-        """A UAV asked to fly while landed takes off by itself (shared/CONTRACT.md).
-
-        Returns once it is flying at ``altitude``, or, with ``clear_height`` [m], as soon as it
-        has climbed that high (the caller's set-points then carry the climb on)."""
-        if self.uav.flying():
-            return
-        from multibot.robots.control.state import NavState
-        from multibot.robots.missions.base import run_until
-
-        alt = altitude if altitude is not None else self.config.uav.default_altitude
-        self.limits.check_altitude(alt)
-        self.say(f"The UAV is on the ground; taking off to {alt:.1f} m first.", robot="uav")
-        with self.control():
-            self.uav.begin_takeoff(alt)
-
-        def step() -> NavState:
-            if clear_height is not None and self.uav.odometry().pose.z >= clear_height:
-                return NavState.ARRIVED
-            return self.uav.step_takeoff()
-
-        run_until(self, step, deadline, "take-off")
 
     # ------------------------------------------------------------------ beat
     def now(self) -> float:

@@ -12,7 +12,8 @@ Rendering is vectorised (OpenCV), never per pixel in Python:
    faces clipped in 3D at the near plane, then in the image to a rectangle a little larger
    than the image, Sutherland-Hodgman) with ``cv2.fillConvexPoly``.
 
-Camera conventions follow ``CameraInfo`` (multibot/robots/interface.py): camera x right, y down,
+The camera model is multibot/robots/camera.py (shared with the detector); conventions follow
+``CameraInfo`` (multibot/robots/interface.py): camera x right, y down,
 z along the optical axis; ``rotation_body`` maps camera axes into the body frame. The default
 downward camera is 640 x 480 px with a 90 deg horizontal field of view (fx = fy = 320 px, 73.7 deg
 vertical), mounted at the body origin looking along body -z, with the image's up = body forward.
@@ -28,12 +29,11 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
+from multibot.robots.camera import camera_pose, default_camera_info, intrinsics
 from multibot.robots.interface import CameraInfo, Pose
 from multibot.sim.floor import floor_level, floor_pyramid
 from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 
-DOWNWARD_ROTATION = (0, -1, 0, -1, 0, 0, 0, 0, -1)  # cam x = body -y, cam y = body -x, z = -z
-FRONT_ROTATION = (0, 0, 1, -1, 0, 0, 0, -1, 0)  # cam x = body -y, cam y = body -z, z = body x
 SKY = (235, 206, 170)  # BGR
 BOX_TOP = (70, 120, 185)
 WALL_TOP = (150, 150, 150)
@@ -41,53 +41,6 @@ NEAR = 0.05  # [m] near clipping plane
 MIN_LENS_HEIGHT = 0.1  # [m]
 SCREEN_MARGIN = 64.0  # [px] faces are clipped to the image grown by this margin on each side
 FAST_LIMIT = 8.0  # faces within this many image sizes of the origin are filled unclipped
-
-
-def default_camera_info(width: int = 640, height: int = 480, hfov_deg: float = 90.0
-                        ) -> CameraInfo:
-    """The UAV's downward camera: ``width`` x ``height`` px, ``hfov_deg`` horizontal FOV."""
-    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
-    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
-                      DOWNWARD_ROTATION, (0.0, 0.0, 0.0))
-
-
-def front_camera_info(width: int = 320, height: int = 240, hfov_deg: float = 90.0) -> CameraInfo:
-    """The UGV's front camera: forward-looking, 0.2 m ahead of and 0.3 m above the body origin."""
-    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
-    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
-                      FRONT_ROTATION, (0.2, 0.0, 0.3))
-
-
-def rotation_world_body(pose: Pose) -> np.ndarray:
-    """Body-to-arena rotation from roll, pitch, yaw (Z-Y-X Euler angles) [rad]."""
-    cr, sr = math.cos(pose.roll), math.sin(pose.roll)
-    cp, sp = math.cos(pose.pitch), math.sin(pose.pitch)
-    cy, sy = math.cos(pose.yaw), math.sin(pose.yaw)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
-
-
-def camera_pose(pose: Pose, info: CameraInfo) -> tuple[np.ndarray, np.ndarray]:
-    """The camera's rotation ``R_wc`` (camera axes in the arena frame) and position [m]."""
-    r_wb = rotation_world_body(pose)
-    r_bc = np.asarray(info.rotation_body, float).reshape(3, 3)
-    t_wc = np.array([pose.x, pose.y, pose.z]) + r_wb @ np.asarray(info.offset_body, float)
-    return r_wb @ r_bc, t_wc
-
-
-def intrinsics(info: CameraInfo) -> np.ndarray:
-    return np.array([[info.fx, 0.0, info.cx], [0.0, info.fy, info.cy], [0.0, 0.0, 1.0]])
-
-
-def project(points: np.ndarray, pose: Pose, info: CameraInfo) -> tuple[np.ndarray, np.ndarray]:
-    """Arena points (n, 3) [m] -> pixels (n, 2) and depth (n,) [m] (negative: behind)."""
-    r_wc, t_wc = camera_pose(pose, info)
-    cam = (np.asarray(points, float) - t_wc) @ r_wc
-    z = cam[:, 2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        uv = np.stack([info.fx * cam[:, 0] / z + info.cx, info.fy * cam[:, 1] / z + info.cy], 1)
-    return uv, z
 
 
 # --------------------------------------------------------------------------- geometry helpers
@@ -244,7 +197,7 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     Gaussian pixel noise [grey levels] drawn from ``rng``; ``blur``: Gaussian blur sigma [px].
     A lens never sits lower than ``MIN_LENS_HEIGHT`` (a landed UAV's camera is above its feet).
     """
-    r_wc, t_wc = camera_pose(pose, info)
+    r_wc, t_wc = camera_pose(info, pose)
     t_wc[2] = max(t_wc[2], MIN_LENS_HEIGHT)
     k = intrinsics(info)
     r_cw = r_wc.T

@@ -6,8 +6,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from multibot.robots.camera import default_camera_info, front_camera_info
 from multibot.robots.interface import CameraInfo
-from multibot.sim.camera import default_camera_info, front_camera_info
 from multibot.sim.lidar import LidarParams
 from multibot.sim.quadrotor import QuadParams
 from multibot.sim.ugv import UgvParams

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from multibot.core.errors import RefusalError
+from multibot.domain.errors import RefusalError
 from multibot.robots.interface import (
     CameraImage,
     Clock,

@@ -1,5 +1,7 @@
 """The simulator's implementation of the robot seam: a clock and the UAV and UGV drivers.
 
+``sim_team(sim)`` is the team a backend hands the robot layer.
+
 Each driver call takes the simulator's lock, changes a setpoint or copies a message out, and
 returns at once; only ``SimClock.sleep`` lets time pass. Refusals follow PX4: no setpoint or
 takeoff while disarmed, no disarm in the air (``SafetyError`` with the reason).
@@ -8,11 +10,8 @@ takeoff while disarmed, no disarm in the air (``SafetyError`` with the reason).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
-import numpy as np
-
-from multibot.core.errors import SafetyError
+from multibot.domain.errors import SafetyError
 from multibot.robots.interface import (
     CameraImage,
     Clock,
@@ -21,17 +20,13 @@ from multibot.robots.interface import (
     LaserScan,
     Odometry,
     RobotStatus,
+    RobotTeam,
     Twist,
     UavDriver,
     UgvDriver,
 )
-from multibot.sim.camera import rotation_world_body
 from multibot.sim.config import SimEvent
-
-if TYPE_CHECKING:
-    from multibot.sim.simulator import Simulator
-
-G = 9.81  # [m/s^2]
+from multibot.sim.simulator import Simulator
 
 
 def _finite(*values: float) -> None:
@@ -70,7 +65,7 @@ class SimUav(UavDriver):
             raise SafetyError(f"UAV is disarmed: arm it before {what}")
 
     def arm(self) -> None:
-        with self._sim._lock:
+        with self._sim.lock:
             q = self._sim.quad
             if q.armed:
                 return
@@ -81,7 +76,7 @@ class SimUav(UavDriver):
             self._event("armed")
 
     def disarm(self) -> None:
-        with self._sim._lock:
+        with self._sim.lock:
             q = self._sim.quad
             if not q.armed:
                 return
@@ -93,7 +88,7 @@ class SimUav(UavDriver):
 
     def takeoff(self, altitude: float) -> None:
         _finite(altitude)
-        with self._sim._lock:
+        with self._sim.lock:
             self._require_armed("takeoff")
             q = self._sim.quad
             alt = min(max(float(altitude), 0.3), q.p.altitude_max)
@@ -102,7 +97,7 @@ class SimUav(UavDriver):
             q.set_position(q.pos[0], q.pos[1], alt, None)
 
     def land(self) -> None:
-        with self._sim._lock:
+        with self._sim.lock:
             q = self._sim.quad
             if q.on_ground and q.mode is FlightMode.LANDED:
                 q.armed = False
@@ -112,7 +107,7 @@ class SimUav(UavDriver):
 
     def set_position(self, x: float, y: float, z: float, yaw: float | None = None) -> None:
         _finite(x, y, z, *(() if yaw is None else (yaw,)))
-        with self._sim._lock:
+        with self._sim.lock:
             self._require_armed("a position setpoint")
             q = self._sim.quad
             q.set_position(float(x), float(y), float(z), None if yaw is None else float(yaw))
@@ -123,7 +118,7 @@ class SimUav(UavDriver):
 
     def set_velocity(self, vx: float, vy: float, vz: float, yaw_rate: float = 0.0) -> None:
         _finite(vx, vy, vz, yaw_rate)
-        with self._sim._lock:
+        with self._sim.lock:
             self._require_armed("a velocity setpoint")
             q = self._sim.quad
             if q.mode is FlightMode.LANDED and vz <= 0.0:
@@ -133,7 +128,7 @@ class SimUav(UavDriver):
                 q.mode = FlightMode.FLYING
 
     def hold(self) -> None:
-        with self._sim._lock:
+        with self._sim.lock:
             q = self._sim.quad
             if q.mode is FlightMode.LANDED:
                 return
@@ -144,25 +139,16 @@ class SimUav(UavDriver):
                 q.mode = FlightMode.FLYING
 
     def odometry(self) -> Odometry:
-        with self._sim._lock:
+        with self._sim.lock:
             stamp, pose, vel = self._sim.uav_estimate()
             yaw_rate = self._sim.quad.rates[2]
             return Odometry(stamp, pose, Twist(vel[0], vel[1], vel[2], yaw_rate))
 
     def imu(self) -> Imu:
-        with self._sim._lock:
-            sim, q, cfg = self._sim, self._sim.quad, self._sim.config
-            rng = sim._tick_rng["imu"].at(sim.step_count)
-            e = rng.standard_normal(6)
-            r = rotation_world_body(sim.truth()["uav"])
-            f = (q.acc[0], q.acc[1], q.acc[2] + G) if q.armed or not q.on_ground else (0, 0, G)
-            body = r.T @ np.asarray(f, float)
-            gyro = tuple(float(q.rates[i] + cfg.imu_gyro_noise * e[i]) for i in range(3))
-            acc = tuple(float(body[i] + cfg.imu_accel_noise * e[3 + i]) for i in range(3))
-            return Imu(sim.time, gyro, acc)  # type: ignore[arg-type]
+        return self._sim.uav_imu()
 
     def status(self) -> RobotStatus:
-        with self._sim._lock:
+        with self._sim.lock:
             q = self._sim.quad
             return RobotStatus(self._sim.time, armed=q.armed, mode=q.mode,
                                battery=self._sim.uav_battery(),
@@ -182,28 +168,28 @@ class SimUgv(UgvDriver):
 
     def cmd_vel(self, linear: float, angular: float) -> None:
         _finite(linear, angular)
-        with self._sim._lock:
+        with self._sim.lock:
             self._sim.ugv.command(float(linear), float(angular))
 
     def stop(self) -> None:
-        with self._sim._lock:
+        with self._sim.lock:
             self._sim.ugv.command(0.0, 0.0)
 
     def odometry(self) -> Odometry:
-        with self._sim._lock:
+        with self._sim.lock:
             u = self._sim.ugv
             return Odometry(self._sim.time, self._sim.ugv_odometry_pose(),
                             Twist(u.odo_v, 0.0, 0.0, u.odo_w))
 
     def scan(self) -> LaserScan | None:
-        with self._sim._lock:
-            stamp, ranges = self._sim._produce("lidar")
+        with self._sim.lock:
+            stamp, ranges = self._sim.produce("lidar")
             p = self._sim.lidar.p
             return LaserScan(stamp, self._sim.lidar.angle_min, self._sim.lidar.angle_increment,
                              p.range_min, p.range_max, ranges)
 
     def status(self) -> RobotStatus:
-        with self._sim._lock:
+        with self._sim.lock:
             u = self._sim.ugv
             return RobotStatus(self._sim.time, armed=True, mode=None,
                                battery=self._sim.ugv_battery(), collision=u.collision,
@@ -211,3 +197,8 @@ class SimUgv(UgvDriver):
 
     def camera(self) -> CameraImage | None:
         return self._sim.camera_frame("front")
+
+
+def sim_team(sim: Simulator) -> RobotTeam:
+    """The seam over ``sim``: its clock and a driver per robot."""
+    return RobotTeam(SimClock(sim), {"uav": SimUav(sim), "ugv": SimUgv(sim)})

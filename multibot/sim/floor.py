@@ -15,7 +15,8 @@ from functools import lru_cache
 import cv2
 import numpy as np
 
-from multibot.sim.stickers import STICKER_SIZE, sticker_texture
+from multibot.domain.landmarks import STICKER_SIZE
+from multibot.sim.stickers import sticker_texture
 from multibot.sim.world import WorldSpec
 
 BASE_RES = 0.01  # [m/px] finest texture level

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from multibot.domain.angles import wrap_angle
 from multibot.robots.interface import FlightMode
 
 G = 9.81  # [m/s^2]
@@ -44,9 +45,6 @@ class QuadParams:
     kp_rate: float = 20.0  # [1/s]
     land_speed: float = 0.7  # [m/s]
 
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def _clamp(x: float, lo: float, hi: float) -> float:
@@ -84,7 +82,7 @@ class Quadrotor:
         self.pos_sp = [x, y, _clamp(z, 0.0, self.p.altitude_max)]
         self.yaw_rate_sp = None
         if yaw is not None:
-            self.yaw_sp = _wrap(yaw)
+            self.yaw_sp = wrap_angle(yaw)
 
     def set_velocity(self, vx: float, vy: float, vz: float, yaw_rate: float) -> None:
         self.pos_sp = None
@@ -142,9 +140,9 @@ class Quadrotor:
         self._roll_sp = math.atan2(-ay * math.cos(self._pitch_sp), az)
         self._az = az
         if self.yaw_rate_sp is not None:
-            self.yaw_sp = _wrap(self.yaw_sp + self.yaw_rate_sp * dt)
-            if abs(_wrap(self.yaw_sp - yaw)) > 0.3:  # do not run away from a slow vehicle
-                self.yaw_sp = _wrap(yaw + math.copysign(0.3, _wrap(self.yaw_sp - yaw)))
+            self.yaw_sp = wrap_angle(self.yaw_sp + self.yaw_rate_sp * dt)
+            if abs(wrap_angle(self.yaw_sp - yaw)) > 0.3:  # do not run away from a slow vehicle
+                self.yaw_sp = wrap_angle(yaw + math.copysign(0.3, wrap_angle(self.yaw_sp - yaw)))
 
     def _control(self, dt: float) -> tuple[float, float, float, float]:
         """Cascade: returns the commanded thrust [N] and body torques [N m]."""
@@ -156,7 +154,7 @@ class Quadrotor:
         thrust = p.mass * self._az / max(math.cos(roll) * math.cos(pitch), 0.5)
         # attitude P -> rate setpoints (small-angle Euler-rate mapping) -> rate P -> torques
         kr = p.kp_rate
-        yaw_rate = _clamp(p.kp_att * 0.5 * _wrap(self.yaw_sp - yaw), -p.yaw_rate_max,
+        yaw_rate = _clamp(p.kp_att * 0.5 * wrap_angle(self.yaw_sp - yaw), -p.yaw_rate_max,
                           p.yaw_rate_max)
         jx, jy, jz = p.inertia
         w = self.rates
@@ -206,7 +204,7 @@ class Quadrotor:
         tp = sp / cp
         self.att[0] = roll + dt * (w[0] + sr * tp * w[1] + cr * tp * w[2])
         self.att[1] = pitch + dt * (cr * w[1] - sr * w[2])
-        self.att[2] = _wrap(yaw + dt * (sr * w[1] + cr * w[2]) / cp)
+        self.att[2] = wrap_angle(yaw + dt * (sr * w[1] + cr * w[2]) / cp)
         pos = self.pos
         v[0] += acc[0] * dt
         v[1] += acc[1] * dt

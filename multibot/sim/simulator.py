@@ -24,20 +24,25 @@ from typing import Any
 
 import numpy as np
 
-from multibot.robots.interface import CameraImage, CameraInfo, FlightMode, Pose, RobotTeam
-from multibot.sim.camera import add_noise, project, render
+from multibot.domain.angles import wrap_angle
+from multibot.robots.camera import project, rotation_world_body
+from multibot.robots.interface import CameraImage, CameraInfo, FlightMode, Imu, Pose
+from multibot.sim.camera import add_noise, render
 from multibot.sim.config import STREAM, UGV_BODY, UGV_COLOUR, SimConfig, SimEvent, TickRng
-from multibot.sim.drivers import SimClock, SimUav, SimUgv
 from multibot.sim.lidar import Lidar
 from multibot.sim.quadrotor import Quadrotor
 from multibot.sim.ugv import Ugv
-from multibot.sim.world import Box, WorldSpec, generate_world
+from multibot.sim.world import Box, WorldSpec
+from multibot.sim.worldgen import generate_world
 
 __all__ = ["SimConfig", "SimEvent", "Simulator", "TickRng"]
 
+G = 9.81  # [m/s^2]
+
 
 class Simulator:
-    """A world, its robots and sensors; ``team()`` hands out the seam's drivers."""
+    """A world, its robots and sensors; ``multibot.sim.drivers.sim_team`` hands out the seam's
+    drivers over it (through ``lock`` and the public methods below)."""
 
     def __init__(self, world: WorldSpec, *, seed: int = 0, config: SimConfig | None = None,
                  realtime_factor: float | None = None) -> None:
@@ -50,8 +55,8 @@ class Simulator:
         self.config = cfg = config or SimConfig()
         self.realtime_factor = realtime_factor
         self.events: list[SimEvent] = []
-        self._lock = threading.RLock()
-        self._cond = threading.Condition(self._lock)
+        self.lock = threading.RLock()
+        self._cond = threading.Condition(self.lock)
         self.step_count = 0
         seeds = np.random.SeedSequence(self.seed).spawn(len(STREAM) + 1)
         self._rng_est = np.random.default_rng(seeds[STREAM["uav_est"]])
@@ -80,7 +85,6 @@ class Simulator:
         self._was_airborne = False
         self._battery_warned = False
         self._sample(0)
-        self._team: RobotTeam | None = None
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
         self._pace: tuple[float, float, float] | None = None  # (wall, sim, factor) anchor
@@ -99,7 +103,7 @@ class Simulator:
     def step(self, n: int = 1) -> None:
         """Advance ``n`` physics steps."""
         dt = self.config.dt
-        with self._lock:
+        with self.lock:
             t0 = time.perf_counter()
             before = dict(self.timing)
             quad_step, ugv, tick = self.quad.step, self.ugv, self._div_tick
@@ -226,7 +230,7 @@ class Simulator:
             b[i] = a * b[i] + k * sig[i] * float(e[i])
         q = self.quad
         pose = Pose(q.pos[0] + b[0], q.pos[1] + b[1], max(q.pos[2] + b[2], 0.0),
-                    q.att[0], q.att[1], (q.att[2] + b[3] + math.pi) % (2 * math.pi) - math.pi)
+                    q.att[0], q.att[1], wrap_angle(q.att[2] + b[3]))
         vn = cfg.velocity_noise
         vel = tuple(q.vel[i] + vn * float(e[4 + i]) for i in range(3))
         self._est = (self.time, pose, vel)  # type: ignore[assignment]
@@ -252,10 +256,10 @@ class Simulator:
                 est = self._est[1] if name == "camera" else self.ugv_odometry_pose()
                 self._ticks[name] = (s // div, (s * self.config.dt, uav_true, ugv_true, est))
                 if self.config.eager_sensors:
-                    self._produce(name)
+                    self.produce(name)
 
     # ------------------------------------------------------------------ sensors
-    def _produce(self, name: str) -> Any:
+    def produce(self, name: str) -> Any:
         """The sensor output of ``name`` for its latest tick (cached per tick)."""
         tick, (stamp, uav_true, ugv_true, est) = self._ticks[name]
         cached = self._cache.get(name)
@@ -314,7 +318,7 @@ class Simulator:
         base = box.corners()
         pts = np.vstack([np.column_stack([base, np.zeros(4)]),
                          np.column_stack([base, np.full(4, box.height)])])
-        uv, z = project(pts, pose, info)
+        uv, z = project(pts, info, pose)
         if (z <= 0.05).any():
             return True
         return not ((uv[:, 0] < -2).all() or (uv[:, 0] > info.width + 2).all() or
@@ -325,8 +329,8 @@ class Simulator:
         return Box(pose.x, pose.y, length, width, pose.yaw, height), UGV_COLOUR
 
     def camera_frame(self, name: str) -> Any:
-        with self._lock:
-            return self._produce(name)
+        with self.lock:
+            return self.produce(name)
 
     def ugv_odometry_pose(self) -> Pose:
         o = self.ugv.odo
@@ -335,6 +339,22 @@ class Simulator:
     def uav_estimate(self) -> tuple[float, Pose, tuple[float, float, float]]:
         assert self._est is not None
         return self._est
+
+    def uav_imu(self) -> Imu:
+        """The UAV's IMU sample at the current step (gyro and accelerometer with noise)."""
+        with self.lock:
+            q, cfg = self.quad, self.config
+            e = self._tick_rng["imu"].at(self.step_count).standard_normal(6)
+            r = rotation_world_body(self.truth()["uav"])
+            f = (q.acc[0], q.acc[1], q.acc[2] + G) if q.armed or not q.on_ground else (0, 0, G)
+            body = r.T @ np.asarray(f, float)
+            gyro = (float(q.rates[0] + cfg.imu_gyro_noise * e[0]),
+                    float(q.rates[1] + cfg.imu_gyro_noise * e[1]),
+                    float(q.rates[2] + cfg.imu_gyro_noise * e[2]))
+            acc = (float(body[0] + cfg.imu_accel_noise * e[3]),
+                   float(body[1] + cfg.imu_accel_noise * e[4]),
+                   float(body[2] + cfg.imu_accel_noise * e[5]))
+            return Imu(self.time, gyro, acc)
 
     def uav_battery(self) -> float:
         hover = self.config.quad.mass * 9.81
@@ -345,28 +365,22 @@ class Simulator:
                                                     * self.config.ugv_endurance))
 
     # ------------------------------------------------------------------ public views
-    def team(self) -> RobotTeam:
-        """The seam: a clock and the two drivers (the same objects on every call)."""
-        if self._team is None:
-            self._team = RobotTeam(SimClock(self), SimUav(self), SimUgv(self))
-        return self._team
-
     def truth(self) -> dict[str, Pose]:
         """Ground-truth poses (for tests, benchmarks and the UIs; never for the robot layer)."""
-        with self._lock:
+        with self.lock:
             q, u = self.quad, self.ugv
             return {"uav": Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2]),
                     "ugv": Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw)}
 
     def events_since(self, index: int) -> list[dict[str, Any]]:
         """Events from position ``index`` of ``events`` on, as dicts (for UIs that poll)."""
-        with self._lock:
+        with self.lock:
             return [{"time": e.time, "robot": e.robot, "kind": e.kind, "x": e.x, "y": e.y}
                     for e in self.events[max(0, index):]]
 
     def snapshot(self) -> dict[str, Any]:
         """A consistent JSON-able copy of the state, safe to take while another thread steps."""
-        with self._lock:
+        with self.lock:
             q, u = self.quad, self.ugv
             return {
                 "time": self.time,

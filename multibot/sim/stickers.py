@@ -12,8 +12,7 @@ from functools import cache
 import cv2
 import numpy as np
 
-STICKER_SIZE = 0.8  # [m] side of a square sticker on the floor
-DIGITS = tuple(range(1, 10))
+from multibot.domain.landmarks import DIGITS
 
 
 @cache

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from multibot.domain.angles import wrap_angle
 from multibot.sim.world import WorldSpec
 
 
@@ -34,9 +35,6 @@ class UgvParams:
     odo_noise: float = 0.01  # [m / sqrt(m)] random walk of position per metre rolled
     odo_yaw_noise: float = 0.01  # [rad / sqrt(m)]
 
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def _clamp(x: float, lo: float, hi: float) -> float:
@@ -121,7 +119,7 @@ class Ugv:
         else:
             nx = self.x + v / w * (math.sin(th + w * dt) - math.sin(th))
             ny = self.y - v / w * (math.cos(th + w * dt) - math.cos(th))
-        nyaw = _wrap(th + w * dt)
+        nyaw = wrap_angle(th + w * dt)
         free = self.clearance(nx, ny)
         if free < 0.0:
             if not self._blocked:  # a new contact: count it once
@@ -145,7 +143,7 @@ class Ugv:
         o = self.odo
         o[0] += vm * dt * math.cos(o[2] + 0.5 * wm * dt)
         o[1] += vm * dt * math.sin(o[2] + 0.5 * wm * dt)
-        o[2] = _wrap(o[2] + wm * dt)
+        o[2] = wrap_angle(o[2] + wm * dt)
         self.odo_v, self.odo_w = vm, wm
         self._noise_acc += abs(v) * dt
         if self._noise_acc >= 0.05:  # draw the random walk every 5 cm rolled
@@ -153,5 +151,5 @@ class Ugv:
             e = self.rng.standard_normal(3)
             o[0] += self.p.odo_noise * k * float(e[0])
             o[1] += self.p.odo_noise * k * float(e[1])
-            o[2] = _wrap(o[2] + self.p.odo_yaw_noise * k * float(e[2]))
+            o[2] = wrap_angle(o[2] + self.p.odo_yaw_noise * k * float(e[2]))
             self._noise_acc = 0.0

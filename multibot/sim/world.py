@@ -23,8 +23,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from multibot.core.errors import ConfigError
-from multibot.sim.stickers import DIGITS, STICKER_SIZE
+from multibot.domain.errors import ConfigError
+from multibot.domain.landmarks import DIGITS, STICKER_SIZE
 
 WALL_HEIGHT = 0.6  # [m] height of the arena's walls (drawn by the cameras, seen by the LiDAR)
 DEFAULT_ARENA = 20.0  # [m]
@@ -240,9 +240,3 @@ def load_world(path: str | Path) -> WorldSpec:
         raise ConfigError(f"world file {path} is not valid YAML: {exc}") from exc
     return from_dict(data)
 
-
-def generate_world(seed: int, **options: Any) -> WorldSpec:
-    """A solvable random world from ``seed`` (see ``multibot.sim.worldgen.generate``)."""
-    from multibot.sim.worldgen import generate
-
-    return generate(seed, **options)

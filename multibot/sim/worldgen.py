@@ -19,7 +19,7 @@ import math
 import numpy as np
 from scipy import ndimage
 
-from multibot.sim.stickers import DIGITS, STICKER_SIZE
+from multibot.domain.landmarks import DIGITS, STICKER_SIZE
 from multibot.sim.world import Box, Landmark, RobotStart, WorldSpec
 
 UGV_RADIUS = 0.35  # [m] the UGV's footprint radius
@@ -122,7 +122,7 @@ def _place_stickers(rng: np.random.Generator, world: WorldSpec,
     return marks
 
 
-def generate(seed: int, *, size: float = 20.0, obstacles: tuple[int, int] = (6, 10),
+def generate_world(seed: int, *, size: float = 20.0, obstacles: tuple[int, int] = (6, 10),
              wall_margin: float = 0.5) -> WorldSpec:
     """A solvable random world from ``seed``: ``obstacles`` = (min, max) box count."""
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:

@@ -15,13 +15,13 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import RefusalError
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
+from multibot.robots.control.uav import DEFAULT_TAKEOFF_ALTITUDE
 from multibot.robots.interface import FlightMode, RobotTeam
 
 VERTICAL_SPEED_MAX = 1.0  # [m/s] UAV climb/descent in manual flight
 YAW_RATE_MAX = 1.0  # [rad/s] when the library gives none
-TAKEOFF_ALTITUDE = 3.0  # [m] the takeoff button's altitude (the library's default takeoff)
 DEADMAN_TIMEOUT = 0.6  # [s] without a command -> the robot stops
 GEOFENCE_BAND = 0.5  # [m] inside the arena's margin, outward motion is cut
 
@@ -104,7 +104,7 @@ class ManualControl:
                 self._last[robot] = time.monotonic()
         return cmd
 
-    def takeoff(self, altitude: float = TAKEOFF_ALTITUDE) -> None:
+    def takeoff(self, altitude: float = DEFAULT_TAKEOFF_ALTITUDE) -> None:
         self._check("uav")
         if self.team.uav.status().mode in (FlightMode.LANDED, None):
             self.team.uav.arm()

@@ -15,7 +15,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from multibot.core.tasks import Plan
+from multibot.domain.tasks import Plan
 
 ROUTE_REACHED = 1.0  # [m] a search waypoint counts as passed this close
 NEW_GOAL = 0.5  # [m] a path ending this far from the last goal is a new goal, not a re-plan

@@ -19,12 +19,14 @@ from typing import Any
 import cv2
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary
 from multibot.core.dispatch import Dispatcher, Event
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.tasks import Plan
+from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import Simulator
-from multibot.sim.world import WorldSpec, generate_world
+from multibot.sim.world import WorldSpec
+from multibot.sim.worldgen import generate_world
 
 DETECT_PERIOD = 0.5  # [s] at most this often the camera view runs the digit detector
 GRID_PERIOD = 1.0  # [s] at most this often the occupancy grid picture is redrawn
@@ -43,7 +45,7 @@ class Runtime:
         self.world = world or generate_world(seed)
         self.library = library
         self.sim = Simulator(self.world, seed=seed, realtime_factor=realtime_factor)
-        self.team = self.sim.team()
+        self.team = sim_team(self.sim)
         self.landmarks = LandmarkLibrary()
         self._on_event = on_event
         self.dispatcher = Dispatcher(self.team, library, self.landmarks,

@@ -28,7 +28,7 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.concurrency import run_in_threadpool
 
-from multibot.core.errors import RefusalError
+from multibot.domain.errors import RefusalError
 from multibot.ui.auth import COOKIE, TokenGuard, is_loopback, new_token
 
 STATIC = Path(str(resources.files("multibot") / "ui" / "static"))

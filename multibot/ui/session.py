@@ -22,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary, default_library
-from multibot.core.errors import MultibotError, RefusalError
+from multibot.domain.competency import CompetencyLibrary, default_library
+from multibot.domain.errors import MultibotError, RefusalError
 from multibot.sim.world import WorldSpec
 from multibot.ui.events import EventLog
 from multibot.ui.manual import ManualControl

@@ -18,7 +18,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
-from multibot.core.errors import RefusalError
+from multibot.domain.errors import RefusalError
 
 CONDITIONS = ("participant", "mix", "multibotgpt")
 CONDITION_NAMES = {"participant": "Participant Control", "mix": "Mix Control",

@@ -1,7 +1,7 @@
 import pytest
 
 from multibot.core.config import DEFAULT_BACKEND, load_config
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 
 def test_defaults_without_file_or_environment(tmp_path):

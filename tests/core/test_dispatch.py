@@ -6,8 +6,8 @@ import time
 import pytest
 
 from multibot.core.dispatch import Dispatcher
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan, Task
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.tasks import Plan, Task
 from multibot.robots.missions.base import TaskHandler, TaskStatus
 from tests.robots.fakes import FakeTeam, FakeWorld, fake_pixel_to_floor
 

@@ -1,8 +1,8 @@
 import pytest
 
-from multibot.core.errors import ParseError, RefusalError
 from multibot.core.parse import MAX_TASKS, ModelRefusal, parse_reply, top_level_starts
-from multibot.core.tasks import Task
+from multibot.domain.errors import ParseError, RefusalError
+from multibot.domain.tasks import Task
 
 TAKEOFF = '{"robot": "uav", "task": "takeoff", "params": {}}'
 SEARCH = '{"robot": "uav", "task": "searchNum", "params": {"number": 3}}'

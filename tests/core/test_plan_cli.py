@@ -7,7 +7,7 @@ import pytest
 
 from multibot.cli import main
 from multibot.commands.plan import format_plan
-from multibot.core.tasks import Plan, Task
+from multibot.domain.tasks import Plan, Task
 
 SEARCH3 = '{"tasks": [{"robot": "uav", "task": "searchNum", "params": {"number": 3}}]}'
 

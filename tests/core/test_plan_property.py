@@ -7,9 +7,9 @@ import math
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from multibot.core.competency import default_library
 from multibot.core.planner import Planner
-from multibot.core.tasks import Plan
+from multibot.domain.competency import default_library
+from multibot.domain.tasks import Plan
 from multibot.llm import make_backend
 
 LIB = default_library()

@@ -1,10 +1,10 @@
 import pytest
 
 from multibot.core.config import load_config
-from multibot.core.errors import ConfigError, LLMError, LLMTimeout
 from multibot.core.planner import MAX_COMMAND_CHARS, Planner, make_planner
 from multibot.core.rules import REPAIR_PREFIX, rule_text
-from multibot.core.tasks import Task
+from multibot.domain.errors import ConfigError, LLMError, LLMTimeout
+from multibot.domain.tasks import Task
 from multibot.llm import make_backend
 
 SEARCH3 = '{"tasks": [{"robot": "uav", "task": "searchNum", "params": {"number": 3}}]}'

@@ -10,9 +10,9 @@ from multibot.core.rules import (
     repair_message,
     rule_text,
 )
-from multibot.core.tasks import Task
 from multibot.core.validate import validate_tasks
-from multibot.llm.base import Message
+from multibot.domain.language import Message
+from multibot.domain.tasks import Task
 
 
 def test_rule_text_has_the_figure_4_sections_in_order(library):

@@ -2,9 +2,9 @@ import math
 
 import pytest
 
-from multibot.core.errors import ValidationError
-from multibot.core.tasks import Task
 from multibot.core.validate import LimitError, to_number, validate_task, validate_tasks
+from multibot.domain.errors import ValidationError
+from multibot.domain.tasks import Task
 
 
 def ok(library, robot, task, **params):
@@ -57,7 +57,7 @@ def test_the_ceiling_comes_from_the_robot_limits(library):
     data = library.to_dict()
     data["robots"]["uav"]["tasks"]["takeoff"]["params"]["altitude"]["max"] = 50
     data["robots"]["uav"]["limits"]["altitude_max"] = 8
-    from multibot.core.competency import parse_library
+    from multibot.domain.competency import parse_library
 
     wide = parse_library(data)
     assert validate_task(Task("uav", "takeoff", {"altitude": 8}), wide).params["altitude"] == 8

@@ -69,7 +69,7 @@ def test_nothing_fits_leaves_only_the_refusal(library):
         for task in robot["tasks"].values():
             task["params"]["n"] = {"type": "int", "min": 1, "max": 9}
             task["examples"] = []
-    from multibot.core.competency import parse_library
+    from multibot.domain.competency import parse_library
 
     g = rules(plan_grammar(parse_library(data), numbers=[2.5]))
     assert g["root"].count("refusal") == 1 and "plan" not in g and "task" not in g

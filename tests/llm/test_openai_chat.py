@@ -8,8 +8,8 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 import pytest
 
-from multibot.core.errors import LLMError, LLMTimeout
 from multibot.core.planner import Planner
+from multibot.domain.errors import LLMError, LLMTimeout
 from multibot.llm import Message, make_backend
 
 CHAT = [Message("system", "rules, in JSON"), Message("user", "UAV take off")]

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from multibot.core.planner import Planner
-from multibot.core.tasks import Task
+from multibot.domain.tasks import Task
 from multibot.llm import Message, make_backend
 from multibot.llm.similarity import extract_numbers, mentioned_robots, split_clauses
 

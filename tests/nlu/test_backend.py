@@ -8,7 +8,7 @@ import pytest
 
 from multibot.core.planner import Planner
 from multibot.core.rules import repair_message
-from multibot.llm.base import Message, make_backend
+from multibot.domain.language import Message, make_backend
 
 
 @pytest.fixture(scope="module")

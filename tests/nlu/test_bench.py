@@ -8,8 +8,8 @@ import pytest
 
 from multibot.bench.nlu import load_set, score, tasks_match
 from multibot.cli import main
-from multibot.core.tasks import Task
 from multibot.core.validate import validate_tasks
+from multibot.domain.tasks import Task
 
 T = {"robot": "uav", "task": "goToPoint", "params": {"x": 1, "y": 2}}
 S = {"robot": "uav", "task": "searchNum", "params": {"number": 3}}

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from multibot.core.tasks import Task
 from multibot.core.validate import validate_tasks
+from multibot.domain.tasks import Task
 from multibot.nlu.compose import dev_records, training_clauses, typo
 from multibot.nlu.datagen import imperative
 from multibot.nlu.intent import LABELS, ClauseClassifier

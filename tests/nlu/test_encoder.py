@@ -52,7 +52,7 @@ def test_known_reference_similarity(encoder: SentenceEncoder) -> None:
 
 
 def test_missing_model_dir_is_a_config_error(tmp_path) -> None:
-    from multibot.core.errors import ConfigError
+    from multibot.domain.errors import ConfigError
 
     with pytest.raises(ConfigError):
         SentenceEncoder(tmp_path)

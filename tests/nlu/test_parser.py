@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from multibot.core.errors import RefusalError
-from multibot.core.tasks import Task
+from multibot.domain.errors import RefusalError
+from multibot.domain.tasks import Task
 from multibot.nlu.parser import Piece, SemanticParser
 
 

@@ -3,7 +3,7 @@
 import pytest
 
 from multibot.core.dispatch import Dispatcher
-from multibot.core.landmarks import LandmarkLibrary
+from multibot.domain.landmarks import LandmarkLibrary
 from tests.robots.fakes import FakeTeam, FakeWorld, fake_pixel_to_floor
 
 BOXES = [(-3.0, -6.0, -1.0, 4.0), (2.0, -2.0, 4.0, 8.0)]

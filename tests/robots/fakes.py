@@ -266,7 +266,7 @@ class FakeTeam:
         self.uav.step(dt)
 
     def team(self) -> RobotTeam:
-        return RobotTeam(self.clock, self.uav, self.ugv)
+        return RobotTeam(self.clock, {"uav": self.uav, "ugv": self.ugv})
 
     def detector(self) -> FakeDetector:
         return FakeDetector(self.world, self.uav)

@@ -2,7 +2,7 @@
 
 import math
 
-from multibot.core.tasks import Plan, Task
+from multibot.domain.tasks import Plan, Task
 from multibot.robots.interface import FlightMode
 from multibot.robots.missions.base import TaskStatus
 from multibot.robots.missions.search import SearchConfig, coverage, footprint
@@ -110,7 +110,7 @@ def test_coverage_pattern_sees_the_whole_arena():
 
 def test_a_sighting_not_confirmed_on_a_second_look_is_dropped(fake, library):
     from multibot.core.dispatch import Dispatcher
-    from multibot.core.landmarks import LandmarkLibrary
+    from multibot.domain.landmarks import LandmarkLibrary
     from tests.robots.fakes import FakeDetection, fake_pixel_to_floor
 
     real = fake.detector()
@@ -137,7 +137,7 @@ def test_a_sighting_not_confirmed_on_a_second_look_is_dropped(fake, library):
 
 def test_ugv_replans_when_the_map_shows_a_hidden_box(library):
     from multibot.core.dispatch import Dispatcher
-    from multibot.core.landmarks import LandmarkLibrary
+    from multibot.domain.landmarks import LandmarkLibrary
     from tests.robots.fakes import FakeTeam, FakeWorld
 
     # the second box hides behind the first as seen from the start
@@ -163,7 +163,7 @@ def test_ugv_replans_when_the_map_shows_a_hidden_box(library):
 
 def test_search_with_detection_not_awaited_real_time_mode(fake, library):
     from multibot.core.dispatch import Dispatcher
-    from multibot.core.landmarks import LandmarkLibrary
+    from multibot.domain.landmarks import LandmarkLibrary
     from multibot.robots.layer import LayerConfig
     from tests.robots.fakes import fake_pixel_to_floor
 

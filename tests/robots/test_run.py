@@ -7,7 +7,7 @@ import pytest
 
 from multibot.cli import main
 from multibot.robots.perception.detector import MODEL_PATH
-from multibot.sim.world import generate_world
+from multibot.sim.worldgen import generate_world
 
 needs_model = pytest.mark.skipif(not MODEL_PATH.is_file(),
                                  reason=f"the digit model {MODEL_PATH.name} is not built yet")

@@ -7,11 +7,11 @@ import math
 import numpy as np
 
 from multibot.core.dispatch import Dispatcher
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan, Task
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.tasks import Plan, Task
 from multibot.robots.interface import CameraImage, Pose
-from multibot.robots.missions.detection import DetectionWorker
 from multibot.robots.missions.search import SearchConfig, search_altitude
+from multibot.robots.perception.worker import DetectionWorker
 from tests.robots.fakes import FakeTeam, FakeUav, FakeWorld, fake_pixel_to_floor
 
 

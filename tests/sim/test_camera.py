@@ -6,15 +6,11 @@ import cv2
 import numpy as np
 import pytest
 
+from multibot.domain.landmarks import STICKER_SIZE
+from multibot.robots.camera import default_camera_info, front_camera_info, project
 from multibot.robots.interface import Pose
-from multibot.sim.camera import (
-    default_camera_info,
-    front_camera_info,
-    project,
-    render,
-    render_downward,
-)
-from multibot.sim.stickers import STICKER_SIZE, sticker_texture
+from multibot.sim.camera import render, render_downward
+from multibot.sim.stickers import sticker_texture
 from multibot.sim.world import Box, Landmark, WorldSpec
 
 INFO = default_camera_info()
@@ -91,7 +87,7 @@ def test_projection_matches_the_rendered_floor():
     world = WorldSpec(20.0, (), (mark,))
     pose = Pose(0.5, 0.0, 5.0, roll=0.1, pitch=-0.15, yaw=0.4)  # tilted
     img = render_downward(world, pose, INFO)
-    (u, v), = project(np.array([[mark.x, mark.y, 0.0]]), pose, INFO)[0]
+    (u, v), = project(np.array([[mark.x, mark.y, 0.0]]), INFO, pose)[0]
     grey = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
     ys, xs = np.nonzero(grey > 230)
     assert abs(xs.mean() - u) < 3 and abs(ys.mean() - v) < 3

@@ -7,18 +7,11 @@ import cv2
 import numpy as np
 import pytest
 
+from multibot.robots.camera import camera_pose, default_camera_info, project
 from multibot.robots.interface import Pose
 from multibot.sim import camera
-from multibot.sim.camera import (
-    BOX_TOP,
-    WALL_TOP,
-    camera_pose,
-    default_camera_info,
-    project,
-    render_downward,
-    wall_boxes,
-)
-from multibot.sim.world import generate_world
+from multibot.sim.camera import BOX_TOP, WALL_TOP, render_downward, wall_boxes
+from multibot.sim.worldgen import generate_world
 
 INFO = default_camera_info()
 REPORTED = (309, Pose(-8.967, -9.5, 4.13, -0.179, -0.031, 0.177))  # the perception bug report
@@ -27,7 +20,7 @@ REPORTED = (309, Pose(-8.967, -9.5, 4.13, -0.179, -0.031, 0.177))  # the percept
 def _ray_cast(world, pose, info):
     """Per pixel: the face a ray from the lens meets before the floor (box index * 6 + slab face
     index), or -1 where it meets the floor; and the point it meets (h, w, 3) [m]."""
-    r_wc, t_wc = camera_pose(pose, info)
+    r_wc, t_wc = camera_pose(info, pose)
     v, u = np.mgrid[0:info.height, 0:info.width].astype(float)
     rays = np.stack([(u - info.cx) / info.fx, (v - info.cy) / info.fy, np.ones_like(u)], -1)
     d = rays @ r_wc.T  # (h, w, 3) arena directions
@@ -116,7 +109,7 @@ def test_sticker_near_the_wall_in_the_bug_report_is_not_covered():
     grey = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
     seen = 0
     for mark in world.landmarks:
-        uv, z = project(np.array([[mark.x, mark.y, 0.0]]), pose, INFO)
+        uv, z = project(np.array([[mark.x, mark.y, 0.0]]), INFO, pose)
         u, v = np.round(uv[0]).astype(int)
         if z[0] > 0 and 10 <= u < INFO.width - 10 and 10 <= v < INFO.height - 10:
             seen += 1

@@ -6,12 +6,12 @@ import pytest
 
 from multibot.robots.interface import RobotTeam
 from multibot.sim.conformance import ConformanceError, check_team
-from multibot.sim.drivers import SimClock
+from multibot.sim.drivers import SimClock, sim_team
 from multibot.sim.simulator import Simulator
 
 
 def test_the_simulator_conforms():
-    check_team(Simulator.from_seed(4).team(), active=True)
+    check_team(sim_team(Simulator.from_seed(4)), active=True)
 
 
 class _FrozenClock(SimClock):
@@ -23,16 +23,16 @@ class _FrozenClock(SimClock):
 
 def test_a_clock_that_does_not_advance_is_caught():
     sim = Simulator.from_seed(4)
-    team = sim.team()
+    team = sim_team(sim)
     with pytest.raises(ConformanceError, match="let 0.2 s pass"):
-        check_team(RobotTeam(_FrozenClock(sim), team.uav, team.ugv))
+        check_team(RobotTeam(_FrozenClock(sim), {"uav": team.uav, "ugv": team.ugv}))
 
 
 def test_a_writable_camera_frame_is_caught():
     sim = Simulator.from_seed(4)
-    team = sim.team()
+    team = sim_team(sim)
     frame = team.uav.camera()
     writable = dataclasses.replace(frame, image=frame.image.copy())
     uav = type("LeakyUav", (type(team.uav),), {"camera": lambda self: writable})(sim)
     with pytest.raises(ConformanceError, match="read-only"):
-        check_team(RobotTeam(team.clock, uav, team.ugv))
+        check_team(RobotTeam(team.clock, {"uav": uav, "ugv": team.ugv}))

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from multibot.sim.drivers import sim_team
 from multibot.sim.lidar import Lidar, LidarParams
 from multibot.sim.simulator import Simulator
 from multibot.sim.world import Box, RobotStart, WorldSpec
@@ -58,7 +59,7 @@ def test_scan_through_the_seam():
     world = WorldSpec(20.0, (Box(3.0, 0.0, 1.0, 2.0),), (),
                       (RobotStart("uav", 0.0, -3.0), RobotStart("ugv", 0.0, 0.0)))
     sim = Simulator(world, seed=2)
-    scan = sim.team().ugv.scan()
+    scan = sim_team(sim).ugv.scan()
     assert scan is not None and len(scan.ranges) == 360
     i = int(round((0.0 - scan.angle_min) / scan.angle_increment))
     assert scan.ranges[i] == pytest.approx(2.5, abs=0.05)

@@ -4,8 +4,9 @@ import math
 
 import pytest
 
-from multibot.core.errors import SafetyError
+from multibot.domain.errors import SafetyError
 from multibot.robots.interface import FlightMode
+from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import Simulator
 from multibot.sim.world import RobotStart, WorldSpec
 
@@ -18,7 +19,7 @@ def sim():
 
 
 def test_takeoff_needs_arming_and_disarm_needs_the_ground(sim):
-    uav = sim.team().uav
+    uav = sim_team(sim).uav
     with pytest.raises(SafetyError, match="disarmed"):
         uav.takeoff(3.0)
     with pytest.raises(SafetyError):
@@ -26,7 +27,7 @@ def test_takeoff_needs_arming_and_disarm_needs_the_ground(sim):
     uav.arm()
     uav.takeoff(3.0)
     assert uav.status().mode is FlightMode.TAKING_OFF
-    sim.team().clock.sleep(6.0)
+    sim_team(sim).clock.sleep(6.0)
     assert uav.status().mode is FlightMode.FLYING
     with pytest.raises(SafetyError, match="in the air"):
         uav.disarm()
@@ -35,7 +36,7 @@ def test_takeoff_needs_arming_and_disarm_needs_the_ground(sim):
 
 
 def test_holds_a_position_setpoint_within_a_few_cm(sim):
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(3.0)
     team.clock.sleep(5.0)
@@ -51,7 +52,7 @@ def test_holds_a_position_setpoint_within_a_few_cm(sim):
 
 
 def test_speed_and_tilt_limits(sim):
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(4.0)
     team.clock.sleep(5.0)
@@ -67,7 +68,7 @@ def test_speed_and_tilt_limits(sim):
 
 
 def test_velocity_setpoint_and_climb_limit(sim):
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(2.0)
     team.clock.sleep(4.0)
@@ -80,7 +81,7 @@ def test_velocity_setpoint_and_climb_limit(sim):
 
 
 def test_land_touches_down_and_disarms(sim):
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(3.0)
     team.clock.sleep(5.0)
@@ -94,7 +95,7 @@ def test_land_touches_down_and_disarms(sim):
 
 
 def test_estimate_and_imu_are_close_to_truth(sim):
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(3.0)
     team.clock.sleep(6.0)
@@ -110,7 +111,7 @@ def test_holds_its_setpoint_in_wind_and_gusts():
     from multibot.sim.simulator import SimConfig
 
     sim = Simulator(WORLD, seed=3, config=SimConfig(wind=(3.0, -1.0), gust=0.5))
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(4.0)
     team.clock.sleep(15.0)
@@ -127,13 +128,13 @@ def test_a_landed_uav_is_not_blown_away():
     from multibot.sim.simulator import SimConfig
 
     sim = Simulator(WORLD, seed=3, config=SimConfig(wind=(8.0, 0.0)))
-    sim.team().clock.sleep(5.0)
+    sim_team(sim).clock.sleep(5.0)
     pose = sim.truth()["uav"]
     assert (pose.x, pose.y, pose.z) == (0.0, 0.0, 0.0)
 
 
 def test_velocity_control_during_takeoff_ends_flying(sim):
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(5.0)
     team.clock.sleep(0.5)
@@ -147,7 +148,7 @@ def test_velocity_control_during_takeoff_ends_flying(sim):
 
 
 def test_hold_on_the_ground_stays_landed(sim):
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.hold()
     team.clock.sleep(1.0)

@@ -18,12 +18,13 @@ from multibot.robots.interface import (
     UavDriver,
     UgvDriver,
 )
+from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import SimConfig, Simulator
 
 
 def _mission(sim: Simulator, seconds: float = 8.0) -> str:
     """A scripted run; returns a hash of the trajectory and every sensor output."""
-    team = sim.team()
+    team = sim_team(sim)
     h = hashlib.sha256()
     team.uav.arm()
     team.uav.takeoff(4.0)
@@ -51,7 +52,7 @@ def test_same_seed_same_trajectory_and_sensors_byte_for_byte():
 
 def test_clock_advances_exactly_by_sleep():
     sim = Simulator.from_seed(0)
-    clock = sim.team().clock
+    clock = sim_team(sim).clock
     assert clock.now() == 0.0
     clock.sleep(0.05)
     clock.sleep(0.05)
@@ -66,8 +67,8 @@ def test_clock_advances_exactly_by_sleep():
 def test_seam_conformance():
     """What any backend (sim, ROS, MAVLink) must hand the robot layer."""
     sim = Simulator.from_seed(2)
-    team = sim.team()
-    assert isinstance(team, RobotTeam) and team is sim.team()
+    team = sim_team(sim)
+    assert isinstance(team, RobotTeam) and team is sim_team(sim)
     assert isinstance(team.clock, Clock)
     assert isinstance(team.uav, UavDriver) and isinstance(team.ugv, UgvDriver)
     team.clock.sleep(0.2)
@@ -87,7 +88,7 @@ def test_seam_conformance():
 
 def test_camera_frame_carries_the_estimated_pose_at_its_tick():
     sim = Simulator.from_seed(3)
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(5.0)
     team.clock.sleep(6.01)
@@ -102,7 +103,7 @@ def test_camera_frame_carries_the_estimated_pose_at_its_tick():
 
 def test_snapshot_is_safe_while_another_thread_steps():
     sim = Simulator.from_seed(1)
-    team = sim.team()
+    team = sim_team(sim)
     team.ugv.cmd_vel(1.0, 0.5)
     times, errors = [], []
 
@@ -126,7 +127,7 @@ def test_snapshot_is_safe_while_another_thread_steps():
 
 def test_background_real_time_mode_moves_the_world_and_sleep_waits():
     with Simulator.from_seed(1) as sim:
-        team = sim.team()
+        team = sim_team(sim)
         team.ugv.cmd_vel(1.0, 0.0)
         sim.start(realtime_factor=50.0)
         team.clock.sleep(1.0)  # returns once the background thread has run 1 s of world
@@ -138,7 +139,7 @@ def test_background_real_time_mode_moves_the_world_and_sleep_waits():
 
 def test_paced_sleep_without_a_thread():
     sim = Simulator.from_seed(1, realtime_factor=100.0)
-    sim.team().clock.sleep(0.3)
+    sim_team(sim).clock.sleep(0.3)
     assert sim.time == pytest.approx(0.3, abs=sim.config.dt)
 
 
@@ -154,7 +155,7 @@ def test_downward_camera_sees_the_ugv_drive_under_a_hovering_uav():
 
     world = WorldSpec(20.0, (), (), (RobotStart("uav", 3.0, 0.0), RobotStart("ugv", -6.0, 0.0)))
     sim = Simulator(world, seed=1)
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(4.0)
     team.clock.sleep(8.0)
@@ -179,8 +180,9 @@ def test_downward_camera_sees_the_ugv_drive_under_a_hovering_uav():
 _HASH_SCRIPT = """
 import hashlib, sys
 from multibot.sim.simulator import Simulator
+from multibot.sim.drivers import sim_team
 sim = Simulator.from_seed(8)
-team = sim.team()
+team = sim_team(sim)
 team.uav.arm(); team.uav.takeoff(3.0); team.ugv.cmd_vel(1.0, 0.4)
 h = hashlib.sha256(sim.world.to_json().encode())
 for _ in range(40):

@@ -4,6 +4,7 @@ import math
 
 import pytest
 
+from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import Simulator
 from multibot.sim.world import Box, RobotStart, WorldSpec
 
@@ -15,7 +16,7 @@ def _world(*boxes, x=0.0, y=0.0, yaw=0.0):
 
 def test_driven_into_a_box_it_stops_and_reports_the_collision():
     sim = Simulator(_world(Box(3.0, 0.0, 1.0, 2.0)), seed=1)
-    team = sim.team()
+    team = sim_team(sim)
     team.ugv.cmd_vel(1.0, 0.0)
     team.clock.sleep(8.0)
     status = team.ugv.status()
@@ -34,7 +35,7 @@ def test_driven_into_a_box_it_stops_and_reports_the_collision():
 
 def test_wall_collision():
     sim = Simulator(_world(x=8.0, yaw=0.0), seed=1)
-    team = sim.team()
+    team = sim_team(sim)
     team.ugv.cmd_vel(1.5, 0.0)
     team.clock.sleep(5.0)
     assert team.ugv.status().collisions == 1
@@ -43,7 +44,7 @@ def test_wall_collision():
 
 def test_acceleration_and_speed_limits():
     sim = Simulator(_world(x=-8.0), seed=1)
-    team = sim.team()
+    team = sim_team(sim)
     team.ugv.cmd_vel(5.0, 0.0)  # clamped to 1.5 m/s
     team.clock.sleep(0.5)
     assert sim.ugv.v == pytest.approx(0.5, abs=0.02)  # 1 m/s^2
@@ -56,7 +57,7 @@ def test_acceleration_and_speed_limits():
 
 def test_turning_in_place_and_arc():
     sim = Simulator(_world(), seed=1)
-    team = sim.team()
+    team = sim_team(sim)
     team.ugv.cmd_vel(0.0, 1.0)
     team.clock.sleep(math.pi / 2)  # ramps of 1/3 s at 3 rad/s^2 up and down: angle = 1 * T
     team.ugv.stop()
@@ -68,7 +69,7 @@ def test_turning_in_place_and_arc():
 
 def test_odometry_starts_true_and_drifts_with_distance():
     sim = Simulator(_world(x=-8.0, y=-8.0), seed=4)
-    team = sim.team()
+    team = sim_team(sim)
     odo = team.ugv.odometry()
     assert (odo.pose.x, odo.pose.y, odo.pose.yaw) == (-8.0, -8.0, 0.0)
     for _ in range(4):  # drive a square loop, 4 x 5 m

@@ -5,10 +5,10 @@ import math
 
 import pytest
 
-from multibot.core.errors import ConfigError
-from multibot.sim.stickers import STICKER_SIZE
-from multibot.sim.world import Box, Landmark, WorldSpec, from_dict, generate_world, load_world
-from multibot.sim.worldgen import reachable
+from multibot.domain.errors import ConfigError
+from multibot.domain.landmarks import STICKER_SIZE
+from multibot.sim.world import Box, Landmark, WorldSpec, from_dict, load_world
+from multibot.sim.worldgen import generate_world, reachable
 
 from .conftest import WORLDS
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from multibot.core.tasks import Plan, Task
+from multibot.domain.tasks import Plan, Task
 from multibot.ui.mission import Job, override_action, summary
 
 

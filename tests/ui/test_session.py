@@ -5,7 +5,7 @@ import time
 
 import pytest
 
-from multibot.core.errors import RefusalError
+from multibot.domain.errors import RefusalError
 from tests.ui.conftest import reply
 
 

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from multibot.core.errors import RefusalError
+from multibot.domain.errors import RefusalError
 from multibot.ui.trials import TrialRecorder, check_score
 
 

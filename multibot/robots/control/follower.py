@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from multibot.domain.angles import wrap_angle
 from multibot.robots.interface import Pose
 from multibot.robots.planning.apf import ApfConfig, apf_heading
 
@@ -39,9 +40,6 @@ class Command:
     done: bool = False  # the goal is reached
     blocked: bool = False  # stopped by the safety zone
 
-
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
 
 
 class PathFollower:
@@ -113,7 +111,7 @@ class PathFollower:
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         tx, ty = c * (cx - pose.x) + s * (cy - pose.y), -s * (cx - pose.x) + c * (cy - pose.y)
         heading, _push = apf_heading((tx, ty), points_body, cfg.hull_radius, self.apf)
-        err = _wrap(heading)
+        err = wrap_angle(heading)
         w_want = max(-cfg.yaw_rate_max, min(cfg.yaw_rate_max, cfg.heading_gain * err))
         remaining = self.distance_to_goal(pose.x, pose.y)
         v = min(cfg.speed_max, math.sqrt(2 * cfg.accel * max(remaining - 0.05, 0.0)) + 0.05)

@@ -1,7 +1,7 @@
 """Safety limits of the robot layer: geofence, altitude ceiling, speed limits.
 
 Enforced here, in code, whatever the planner said (STYLE.md §5): a task whose parameters fall
-outside a limit is refused with a :class:`~multibot.core.errors.SafetyError` before any robot
+outside a limit is refused with a :class:`~multibot.domain.errors.SafetyError` before any robot
 moves, never clamped. The limits come from the competency library (``robots.*.limits``,
 ``arena``); the controllers keep their own set-points within the same numbers.
 """
@@ -12,8 +12,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import SafetyError
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import SafetyError
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from multibot.domain.angles import wrap_angle
 from multibot.robots.control.state import NavState
 from multibot.robots.interface import FlightMode, Odometry, UavDriver
+
+DEFAULT_TAKEOFF_ALTITUDE = 3.0  # [m] take-off without an altitude (CONTRACT: takeoff default)
 
 
 @dataclass(frozen=True)
@@ -27,7 +30,7 @@ class UavConfig:
     settle_speed: float = 0.25  # [m/s] ... and this slow
     takeoff_tolerance: float = 0.15  # [m]
     yaw_rate_max: float = 1.5  # [rad/s]
-    default_altitude: float = 3.0  # [m] implicit take-off altitude
+    default_altitude: float = DEFAULT_TAKEOFF_ALTITUDE  # [m] implicit take-off altitude
 
 
 class UavPilot:
@@ -99,7 +102,7 @@ class UavPilot:
         d = math.sqrt(dxy * dxy + dz * dz)
         v = odom.twist
         speed = math.sqrt(v.vx * v.vx + v.vy * v.vy + v.vz * v.vz)
-        yaw_err = math.atan2(math.sin(self.yaw - p.yaw), math.cos(self.yaw - p.yaw)) \
+        yaw_err = wrap_angle(self.yaw - p.yaw) \
             if self.yaw is not None else 0.0
         if d < cfg.tolerance and speed < cfg.settle_speed and abs(yaw_err) < 0.1:
             self.driver.set_position(*t, yaw=self.yaw)

@@ -14,28 +14,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from multibot.domain.angles import wrap_angle
 from multibot.robots.interface import LaserScan, Odometry, Pose
 from multibot.robots.mapping.grid import GridGeometry, OccupancyGrid, SensorModel, scan_points
 from multibot.robots.mapping.scan_match import LikelihoodField, MatchConfig, match
-
-
-def wrap(angle: float) -> float:
-    """Angle wrapped to (-pi, pi] [rad]."""
-    return math.atan2(math.sin(angle), math.cos(angle))
 
 
 def compose(a: Pose, dx: float, dy: float, dyaw: float) -> Pose:
     """``a`` moved by a body-frame increment (dx, dy [m], dyaw [rad])."""
     c, s = math.cos(a.yaw), math.sin(a.yaw)
     return Pose(a.x + c * dx - s * dy, a.y + s * dx + c * dy, a.z, a.roll, a.pitch,
-                wrap(a.yaw + dyaw))
+                wrap_angle(a.yaw + dyaw))
 
 
 def relative(a: Pose, b: Pose) -> tuple[float, float, float]:
     """Body-frame increment from ``a`` to ``b``: ``compose(a, *relative(a, b)) == b``."""
     c, s = math.cos(a.yaw), math.sin(a.yaw)
     dx, dy = b.x - a.x, b.y - a.y
-    return (c * dx + s * dy, -s * dx + c * dy, wrap(b.yaw - a.yaw))
+    return (c * dx + s * dy, -s * dx + c * dy, wrap_angle(b.yaw - a.yaw))
 
 
 @dataclass(frozen=True)

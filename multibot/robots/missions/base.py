@@ -13,14 +13,12 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar
 
-from multibot.core.tasks import Task
+from multibot.domain.tasks import Task
 from multibot.robots.control.limits import check_params
 from multibot.robots.control.state import NavState
-
-if TYPE_CHECKING:
-    from multibot.robots.layer import RobotLayer
+from multibot.robots.layer import RobotLayer
 
 
 class TaskStatus(StrEnum):
@@ -97,13 +95,6 @@ class TaskHandler(ABC):
         return self.layer.now() + self.timeout
 
 
-def handler_for(robot: str, task: str) -> type[TaskHandler] | None:
-    """The registered handler class for a task code (importing the built-in handlers)."""
-    from multibot.robots.missions import uav_tasks, ugv_tasks  # noqa: F401  (registration)
-
-    return TaskHandler.registry.get((robot, task))
-
-
 def run_until(layer: RobotLayer, step: Callable[[], NavState], deadline: float,
               what: str) -> None:
     """Call ``step`` once per control period until it reports ARRIVED; raise
@@ -119,3 +110,25 @@ def run_until(layer: RobotLayer, step: Callable[[], NavState], deadline: float,
                 layer.halt()
                 raise TaskFailed(f"{what} timed out")
         layer.sleep()
+
+
+def ensure_flying(layer: RobotLayer, deadline: float, altitude: float | None = None,
+                  clear_height: float | None = None) -> None:
+    """A UAV asked to fly while landed takes off by itself (shared/CONTRACT.md).
+
+    Returns once it is flying at ``altitude``, or, with ``clear_height`` [m], as soon as it
+    has climbed that high (the caller's set-points then carry the climb on)."""
+    if layer.uav.flying():
+        return
+    alt = altitude if altitude is not None else layer.config.uav.default_altitude
+    layer.limits.check_altitude(alt)
+    layer.say(f"The UAV is on the ground; taking off to {alt:.1f} m first.", robot="uav")
+    with layer.control():
+        layer.uav.begin_takeoff(alt)
+
+    def step() -> NavState:
+        if clear_height is not None and layer.uav.odometry().pose.z >= clear_height:
+            return NavState.ARRIVED
+        return layer.uav.step_takeoff()
+
+    run_until(layer, step, deadline, "take-off")

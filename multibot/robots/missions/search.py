@@ -23,14 +23,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from multibot.domain.landmarks import STICKER_SIZE
 from multibot.robots.control.state import NavState
 from multibot.robots.interface import CameraImage, CameraInfo
-from multibot.robots.missions.base import TaskFailed
+from multibot.robots.missions.base import TaskFailed, ensure_flying
 
 if TYPE_CHECKING:
     from multibot.robots.layer import RobotLayer
 
-STICKER_SIZE = 0.8  # [m] side of a landmark sticker (the robot layer's knowledge of the signs)
 
 
 @dataclass(frozen=True)
@@ -259,7 +259,7 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
         frame.info, cfg, lim.altitude_min, lim.altitude_max)
     z_confirm = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
     # take off straight to the altitude the task flies at; head off once clear of the boxes
-    layer.ensure_flying(deadline, alt if known is None else z_confirm, cfg.clear_height)
+    ensure_flying(layer, deadline, alt if known is None else z_confirm, cfg.clear_height)
     z = alt
     if known is not None:
         layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",

@@ -10,7 +10,7 @@ import math
 from typing import Any
 
 from multibot.robots.interface import FlightMode
-from multibot.robots.missions.base import TaskFailed, TaskHandler, run_until
+from multibot.robots.missions.base import TaskFailed, TaskHandler, ensure_flying, run_until
 from multibot.robots.missions.search import search_for
 
 POSITION_TOLERANCE = 0.3  # [m]
@@ -53,7 +53,7 @@ class GoToPoint(TaskHandler):
             z = layer.config.uav.default_altitude
         layer.limits.check_point("uav", x, y)
         layer.limits.check_altitude(z)
-        layer.ensure_flying(deadline, z)
+        ensure_flying(layer, deadline, z)
         with layer.control():
             layer.uav.begin_goto(x, y, z)
         run_until(layer, layer.uav.step_goto, deadline, f"flying to ({x:g}, {y:g}, {z:g})")

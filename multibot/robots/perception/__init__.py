@@ -4,7 +4,7 @@
 committed model ``multibot/data/digits.onnx``); ``pixel_to_floor`` places a pixel on the floor.
 """
 
+from multibot.robots.camera import pixel_to_floor
 from multibot.robots.perception.detector import Detection, DigitDetector
-from multibot.robots.perception.geometry import pixel_to_floor
 
 __all__ = ["Detection", "DigitDetector", "pixel_to_floor"]

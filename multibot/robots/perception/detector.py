@@ -18,6 +18,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from multibot.domain.landmarks import STICKER_SIZE
+from multibot.robots.camera import pixels_to_plane
 from multibot.robots.interface import CameraInfo, Pose
 from multibot.robots.perception.candidates import (
     CROP,
@@ -27,12 +29,10 @@ from multibot.robots.perception.candidates import (
     normalise,
     rectify,
 )
-from multibot.robots.perception.geometry import pixels_to_plane
 
 MODEL_PATH = Path(__file__).resolve().parents[2] / "data" / "digits.onnx"
 N_CLASSES = 37  # background + 9 digits x 4 rotations
 MIN_CONFIDENCE = 0.9  # summed softmax probability of the best digit
-STICKER_SIZE = 0.8  # [m] side of a landmark sign (as multibot/sim/stickers.py draws it)
 
 
 def class_index(number: int, rotation: int) -> int:

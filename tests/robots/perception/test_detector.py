@@ -5,11 +5,14 @@ import math
 import numpy as np
 import pytest
 
+from multibot.robots.camera import default_camera_info
 from multibot.robots.interface import Pose
 from multibot.robots.perception import DigitDetector, pixel_to_floor
-from multibot.robots.perception.frames import visible_stickers
-from multibot.sim.camera import default_camera_info, render_downward
-from multibot.sim.world import Box, Landmark, WorldSpec, generate_world
+from multibot.sim.camera import render_downward
+from multibot.sim.drivers import sim_team
+from multibot.sim.world import Box, Landmark, WorldSpec
+from multibot.sim.worldgen import generate_world
+from multibot.training.frames import visible_stickers
 
 INFO = default_camera_info()
 
@@ -111,7 +114,7 @@ def test_sticker_found_and_placed_from_the_simulators_uav_camera(detector):
     world = WorldSpec(landmarks=(Landmark(8, 1.0, 1.5, 2.0), Landmark(2, -1.5, -0.5, -0.7)),
                       robots=(RobotStart("uav", 0.0, 0.0, 0.4), RobotStart("ugv", -4.0, -4.0)))
     sim = Simulator(world, seed=3)
-    team = sim.team()
+    team = sim_team(sim)
     team.uav.arm()
     team.uav.takeoff(6.0)
     team.clock.sleep(8.0)

@@ -11,7 +11,7 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import Any, ClassVar, Literal
 
-from multibot.core.competency import CompetencyLibrary
+from multibot.domain.competency import CompetencyLibrary
 
 
 @dataclass(frozen=True)
@@ -84,7 +84,7 @@ def make_backend(name: str, library: CompetencyLibrary, **options: Any) -> LLMBa
     import difflib
     import importlib
 
-    from multibot.core.errors import ConfigError
+    from multibot.domain.errors import ConfigError
 
     if name not in LLMBackend.registry:
         if name in BUILTIN_MODULES:

@@ -1,6 +1,6 @@
 """Training crops for the digit classifier, cut from simulator-rendered frames.
 
-Three kinds of example per frame (``multibot.robots.perception.frames``):
+Three kinds of example per frame (``multibot.training.frames``):
 
 1. every candidate the detector's own front end finds (``find_candidates``), labelled with the
    sticker it lies on and the crop rotation that makes it upright, or background;
@@ -30,7 +30,7 @@ from multibot.robots.perception.candidates import (
     rectify,
 )
 from multibot.robots.perception.detector import class_index
-from multibot.robots.perception.frames import Frame, Visible, crop_rotation, match, render_frames
+from multibot.training.frames import Frame, Visible, crop_rotation, match, render_frames
 
 JITTER = 0.05  # corner jitter of hard positives, fraction of the sticker's image size
 OFFSET = (0.4, 0.8)  # centre shift of hard negatives, fraction of the sticker's image size
@@ -55,16 +55,15 @@ class CropSet:
 
 
 def _sticker_corners(frame: Frame, vis: Visible) -> np.ndarray:
-    from multibot.robots.perception.geometry import project_points
-    from multibot.sim.camera import default_camera_info
-    from multibot.sim.stickers import STICKER_SIZE
+    from multibot.domain.landmarks import STICKER_SIZE
+    from multibot.robots.camera import default_camera_info, project
 
     m, h = vis.mark, STICKER_SIZE / 2
     c, s = math.cos(m.yaw), math.sin(m.yaw)
     local = np.array([[-h, -h], [h, -h], [h, h], [-h, h]])
     pts = np.column_stack([local[:, 0] * c - local[:, 1] * s + m.x,
                            local[:, 0] * s + local[:, 1] * c + m.y, np.zeros(4)])
-    uv, _ = project_points(pts, default_camera_info(), frame.pose)
+    uv, _ = project(pts, default_camera_info(), frame.pose)
     return uv
 
 

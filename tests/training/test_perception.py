@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 from multibot.robots.perception.candidates import Candidate, order_clockwise, rectify
-from multibot.robots.perception.dataset import build
 from multibot.robots.perception.detector import (
     N_CLASSES,
     DigitDetector,
@@ -15,6 +14,7 @@ from multibot.robots.perception.detector import (
     class_index,
 )
 from multibot.sim.stickers import sticker_texture
+from multibot.training.dataset import build
 
 
 def test_class_index_round_trip():
@@ -49,7 +49,7 @@ def test_training_crops_are_labelled_with_their_rotation():
 @pytest.mark.slow
 def test_tiny_training_run_exports_an_onnx_model(tmp_path):
     pytest.importorskip("torch")
-    from multibot.robots.perception.train import train
+    from multibot.training.perception import train
 
     out = tmp_path / "tiny.onnx"
     meta = train(out, frames_per_world=4, epochs=1, train_seeds=range(900, 902),

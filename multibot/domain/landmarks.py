@@ -12,7 +12,8 @@ import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 
-DIGITS = range(1, 10)
+DIGITS = tuple(range(1, 10))  # the digits a landmark sign can carry
+STICKER_SIZE = 0.8  # [m] side of a square landmark sign (sticker) on the floor
 
 
 @dataclass(frozen=True)

@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
+from multibot.robots.camera import pixel_to_floor
 from multibot.robots.perception.detector import DigitDetector, on_floor_square
-from multibot.robots.perception.frames import match, render_frames
-from multibot.robots.perception.geometry import pixel_to_floor
+from multibot.training.frames import match, render_frames
 
 FRAMES_PER_WORLD = 16
 ALTITUDE_BINS = ((1.5, 4.0), (4.0, 6.0), (6.0, 8.0), (8.0, 9.5), (9.5, 11.0))
@@ -29,7 +29,7 @@ ALTITUDE_BINS = ((1.5, 4.0), (4.0, 6.0), (6.0, 8.0), (8.0, 9.5), (9.5, 11.0))
 def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = None
               ) -> dict[str, Any]:
     """Detect on ``frames`` rendered frames over worlds 0, 1, ...; returns the figures."""
-    from multibot.sim.camera import default_camera_info
+    from multibot.robots.camera import default_camera_info
 
     info = default_camera_info()
     detector = DigitDetector(model_path)

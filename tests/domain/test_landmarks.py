@@ -4,7 +4,7 @@ import threading
 
 import pytest
 
-from multibot.core.landmarks import LandmarkLibrary
+from multibot.domain.landmarks import LandmarkLibrary
 
 
 def test_add_get_and_merge_weighted():

@@ -15,10 +15,10 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from multibot.domain.landmarks import STICKER_SIZE
+from multibot.robots.camera import default_camera_info, project
 from multibot.robots.interface import CameraInfo, Pose
 from multibot.robots.perception.candidates import EDGE, Candidate, crop_homography
-from multibot.robots.perception.geometry import project_points
-from multibot.sim.stickers import STICKER_SIZE
 from multibot.sim.world import Landmark, WorldSpec
 
 ALTITUDE = (1.5, 11.0)  # [m] range of UAV altitudes sampled
@@ -71,7 +71,7 @@ def _box_hulls(world: WorldSpec, info: CameraInfo, pose: Pose) -> list[np.ndarra
         base = box.corners()
         verts = np.vstack([np.column_stack([base, np.zeros(4)]),
                            np.column_stack([base, np.full(4, box.height)])])
-        uv, depth = project_points(verts, info, pose)
+        uv, depth = project(verts, info, pose)
         if (depth <= 0.05).any():
             continue
         hulls.append(cv2.convexHull(uv.astype(np.float32)))
@@ -89,7 +89,7 @@ def visible_stickers(world: WorldSpec, info: CameraInfo, pose: Pose) -> tuple[Vi
         pts = np.column_stack([local[:, 0] * c - local[:, 1] * s + mark.x,
                                local[:, 0] * s + local[:, 1] * c + mark.y, np.zeros(len(local))])
         pts[5, :2] = (mark.x - s * 0.3, mark.y + c * 0.3)
-        uv, depth = project_points(pts, info, pose)
+        uv, depth = project(pts, info, pose)
         if (depth <= 0.05).any():
             continue
         u, v = uv[0]
@@ -133,8 +133,8 @@ def render_frames(seeds: range | list[int], frames_per_world: int, rng: np.rando
     """Frames from the simulator's downward camera over the worlds of ``seeds``, with pixel noise
     std [grey levels] drawn from ``noise``, blur sigma [px] uniform in ``blur`` (none below
     0.3 px), poses as ``sample_pose``."""
-    from multibot.sim.camera import default_camera_info, render_downward
-    from multibot.sim.world import generate_world
+    from multibot.sim.camera import render_downward
+    from multibot.sim.worldgen import generate_world
 
     info = info or default_camera_info()
     for seed in seeds:

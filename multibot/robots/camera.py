@@ -1,4 +1,7 @@
-"""Pinhole camera geometry for a downward camera: floor points to pixels and back.
+"""The one pinhole camera model: the robots' cameras, floor points to pixels and back.
+
+Used by the simulator to render frames (multibot/sim/camera.py) and by the robot layer's digit
+detector to place what it sees, so both agree by construction.
 
 The standard pinhole model (Hartley & Zisserman, *Multiple View Geometry*, 2nd ed., §6.1): a
 pixel (u, v) is the ray ``R_wc K^-1 [u, v, 1]^T`` from the camera centre; intersecting it with
@@ -8,7 +11,7 @@ Frames as in multibot/robots/interface.py: arena frame x east, y north, z up; bo
 forward, y left, z up; camera frame x right, y down, z along the optical axis (OpenCV).
 ``CameraInfo.rotation_body`` maps camera-frame vectors into the body frame and ``offset_body`` is
 the camera centre in the body frame [m]. The body's attitude is Z-Y-X Euler angles:
-``R_wb = Rz(yaw) Ry(pitch) Rx(roll)``.
+``R_wb = Rz(yaw) Ry(pitch) Rx(roll)``. Argument order everywhere: ``(..., info, pose)``.
 """
 
 from __future__ import annotations
@@ -19,16 +22,34 @@ import numpy as np
 
 from multibot.robots.interface import CameraInfo, Pose
 
+DOWNWARD_ROTATION = (0, -1, 0, -1, 0, 0, 0, 0, -1)  # cam x = body -y, cam y = body -x, z = -z
+FRONT_ROTATION = (0, 0, 1, -1, 0, 0, 0, -1, 0)  # cam x = body -y, cam y = body -z, z = body x
 
-def body_rotation(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """Body-to-arena rotation ``Rz(yaw) Ry(pitch) Rx(roll)`` for angles [rad]."""
-    cr, sr = math.cos(roll), math.sin(roll)
-    cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
-    rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-    rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-    return rz @ ry @ rx
+
+def default_camera_info(width: int = 640, height: int = 480, hfov_deg: float = 90.0
+                        ) -> CameraInfo:
+    """The UAV's downward camera: ``width`` x ``height`` px, ``hfov_deg`` horizontal FOV,
+    at the body origin looking along body -z, the image's up = body forward."""
+    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
+    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
+                      DOWNWARD_ROTATION, (0.0, 0.0, 0.0))
+
+
+def front_camera_info(width: int = 320, height: int = 240, hfov_deg: float = 90.0) -> CameraInfo:
+    """The UGV's front camera: forward-looking, 0.2 m ahead of and 0.3 m above the body origin."""
+    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
+    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
+                      FRONT_ROTATION, (0.2, 0.0, 0.3))
+
+
+def rotation_world_body(pose: Pose) -> np.ndarray:
+    """Body-to-arena rotation ``Rz(yaw) Ry(pitch) Rx(roll)`` from the pose's angles [rad]."""
+    cr, sr = math.cos(pose.roll), math.sin(pose.roll)
+    cp, sp = math.cos(pose.pitch), math.sin(pose.pitch)
+    cy, sy = math.cos(pose.yaw), math.sin(pose.yaw)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
 
 
 def intrinsics(info: CameraInfo) -> np.ndarray:
@@ -38,7 +59,7 @@ def intrinsics(info: CameraInfo) -> np.ndarray:
 
 def camera_pose(info: CameraInfo, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
     """Camera-to-arena rotation ``R_wc`` (3x3) and camera centre in the arena [m]."""
-    r_wb = body_rotation(pose.roll, pose.pitch, pose.yaw)
+    r_wb = rotation_world_body(pose)
     r_bc = np.asarray(info.rotation_body, float).reshape(3, 3)
     centre = np.array([pose.x, pose.y, pose.z]) + r_wb @ np.asarray(info.offset_body, float)
     return r_wb @ r_bc, centre
@@ -80,7 +101,7 @@ def pixel_to_floor(u: float, v: float, info: CameraInfo, pose: Pose) -> tuple[fl
     return float(x), float(y)
 
 
-def project_points(points: np.ndarray, info: CameraInfo, pose: Pose) -> tuple[np.ndarray,
+def project(points: np.ndarray, info: CameraInfo, pose: Pose) -> tuple[np.ndarray,
                                                                               np.ndarray]:
     """Pixels (n, 2) of arena points (n, 3) [m] and their depth along the optical axis [m]."""
     r_wc, centre = camera_pose(info, pose)

@@ -1,8 +1,8 @@
 import pytest
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
+from multibot.domain.language import BUILTIN_MODULES
 from multibot.llm import LLMBackend, Message, backend_names, make_backend
-from multibot.llm.base import BUILTIN_MODULES
 from multibot.llm.scripted import ScriptedBackend
 
 

@@ -3,8 +3,8 @@ import copy
 import pytest
 import yaml
 
-from multibot.core.competency import DEFAULT_PATH, load_library, parse_library
-from multibot.core.errors import ConfigError
+from multibot.domain.competency import DEFAULT_PATH, load_library, parse_library
+from multibot.domain.errors import ConfigError
 
 
 @pytest.fixture()

@@ -19,8 +19,8 @@ from typing import Any
 import numpy as np
 
 from multibot.robots.perception.candidates import CROP, normalise
-from multibot.robots.perception.dataset import TRAIN_RENDER, build
 from multibot.robots.perception.detector import MODEL_PATH, N_CLASSES
+from multibot.training.dataset import TRAIN_RENDER, build
 
 TRAIN_SEEDS = range(10_000, 10_100)  # worlds used for training (benchmarks use others)
 VAL_SEEDS = range(20_000, 20_008)

@@ -18,7 +18,7 @@ import pydantic
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 DEFAULT_PATH = Path(str(resources.files("multibot") / "data" / "competency.yaml"))
 
