@@ -10,85 +10,20 @@ accuracy, and wall time.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, TextIO
 
 import numpy as np
 
+from multibot.app.mission import run_plan
+from multibot.app.robots import DEFAULT_ROBOTS
 from multibot.domain.angles import wrap_angle
-from multibot.domain.competency import default_library
-from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.tasks import Plan, Task
 from multibot.robots.control.uav import DEFAULT_TAKEOFF_ALTITUDE
-from multibot.sim.drivers import sim_team
+from multibot.robots.interface import Pose, RobotBackend
 
 CLIMB = 1.5  # [m/s] the layer's vertical speed limit (oracle)
-
-
-@dataclass
-class Outcome:
-    """What one run of a plan did (JSON of ``multibot run``, plus bench-only fields)."""
-
-    plan: Plan
-    success: bool
-    reason: str
-    results: list[dict[str, Any]]
-    sim_seconds: float
-    wall_seconds: float
-    final: dict[str, dict[str, float]]
-    collisions: int = 0
-    landmarks: dict[str, Any] = field(default_factory=dict)
-    extra: dict[str, Any] = field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"success": self.success, "reason": self.reason, "plan": self.plan.to_dict(),
-                "results": self.results, "sim_seconds": round(self.sim_seconds, 3),
-                "wall_seconds": round(self.wall_seconds, 3), "final": self.final,
-                "collisions": self.collisions, "landmarks": self.landmarks}
-
-
-def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None = None,
-               realtime_factor: float | None = None,
-               setup: Callable[[Any, Any], None] | None = None,
-               score: Callable[[Any, Any], dict[str, Any]] | None = None,
-               detector: Any = None) -> Outcome:
-    """Execute ``plan`` on the generated world of ``seed``; ``setup(sim, dispatcher)`` before,
-    ``score(sim, dispatcher)`` after (bench only)."""
-    from multibot.core.dispatch import Dispatcher
-    from multibot.sim.simulator import Simulator
-    from multibot.sim.worldgen import generate_world
-
-    wall, cpu = time.perf_counter(), time.process_time()
-    sim = Simulator(generate_world(seed), seed=seed, realtime_factor=realtime_factor)
-    landmarks = LandmarkLibrary()
-    dispatcher = Dispatcher(sim_team(sim), default_library(), landmarks, on_event=on_event,
-                            detector=detector)
-    try:
-        if setup is not None:
-            setup(sim, dispatcher)
-        t0 = sim.time
-        results = dispatcher.execute(plan)
-        extra = score(sim, dispatcher) if score is not None else {}
-    finally:
-        dispatcher.close()
-        sim.close()
-    out = [r.to_dict() for r in results]
-    for task in plan.tasks[len(results):]:
-        out.append({"robot": task.robot, "task": task.task, "success": False,
-                    "status": "skipped", "reason": "not run: an earlier task did not succeed"})
-    ok = plan.error is None and bool(plan.tasks) and len(results) == len(plan.tasks) and \
-        all(r.success for r in results)
-    reason = plan.error or next((r.reason for r in results if not r.success), "")
-    if not plan.tasks and not reason:
-        reason = "the plan has no tasks"
-    truth = sim.truth()
-    final = {name: {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
-                    "yaw": round(p.yaw, 4)} for name, p in truth.items()}
-    extra["cpu_seconds"] = time.process_time() - cpu
-    return Outcome(plan, ok, reason, out, sim.time - t0, time.perf_counter() - wall, final,
-                   sim.ugv.collisions, landmarks.to_dict(), extra)
 
 
 # --------------------------------------------------------------------------- oracle
@@ -116,10 +51,10 @@ def shortest_ugv_path(world: Any, start: tuple[float, float], goal: tuple[float,
 
 
 # --------------------------------------------------------------------------- scoring
-def map_quality(sim: Any, dispatcher: Any) -> dict[str, float]:
+def map_quality(world: Any, truth: dict[str, Pose] | None,
+                dispatcher: Any) -> dict[str, float]:
     """UGV map against the true world: precision of occupied cells (within one cell of a true
-    surface), agreement over observed cells, and the pose estimate's error."""
-    world = sim.world
+    surface), agreement over observed cells, and the pose estimate's error (with ``truth``)."""
     nav = dispatcher.layer.ugv
     grid = nav.slam.grid
     g = grid.geometry
@@ -145,11 +80,12 @@ def map_quality(sim: Any, dispatcher: Any) -> dict[str, float]:
     mapped = occ & inside
     union = (surf | mapped).sum()
     iou = float((surf & mapped).sum() / union) if union else 1.0
-    truth = sim.truth()["ugv"]
-    pose = nav.pose
-    return {"map_precision": precision, "map_agreement": agree, "map_iou": iou,
-            "pose_error": math.hypot(pose.x - truth.x, pose.y - truth.y),
-            "yaw_error": abs(wrap_angle(pose.yaw - truth.yaw))}
+    out = {"map_precision": precision, "map_agreement": agree, "map_iou": iou}
+    if truth is not None:
+        true, pose = truth["ugv"], nav.pose
+        out["pose_error"] = math.hypot(pose.x - true.x, pose.y - true.y)
+        out["yaw_error"] = abs(wrap_angle(pose.yaw - true.yaw))
+    return out
 
 
 # --------------------------------------------------------------------------- scenarios
@@ -215,7 +151,7 @@ def _go_num(world: Any, rng: np.random.Generator) -> tuple[Plan, float, Callable
     s = world.start("ugv")
     oracle = shortest_ugv_path(world, (s.x, s.y), (mark.x, mark.y)) / 1.5
 
-    def setup(sim: Any, dispatcher: Any) -> None:  # "found earlier": the library knows it
+    def setup(robots: Any, dispatcher: Any) -> None:  # "found earlier": the library knows it
         dispatcher.landmarks.add(mark.number, mark.x, mark.y, "bench")
 
     return Plan((Task("ugv", "goToNum", {"number": mark.number}),)), oracle, setup
@@ -250,17 +186,17 @@ SCENARIOS = (
 )
 
 
-def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
-    def score(sim: Any, dispatcher: Any) -> dict[str, Any]:
+def _score(plan: Plan, world: Any) -> Callable[[RobotBackend, Any], dict[str, Any]]:
+    def score(robots: RobotBackend, dispatcher: Any) -> dict[str, Any]:
         out: dict[str, Any] = {}
         if any(t.robot == "ugv" for t in plan.tasks):
-            out.update(map_quality(sim, dispatcher))
+            out.update(map_quality(world, robots.truth(), dispatcher))
         errors = []
         for t in plan.tasks:
             if t.task == "searchNum":
                 mark = dispatcher.landmarks.get(int(t.params["number"]))
                 if mark is not None:
-                    true = sim.world.landmark(int(t.params["number"]))
+                    true = world.landmark(int(t.params["number"]))
                     errors.append(math.hypot(mark.x - true.x, mark.y - true.y))
         if errors:
             out["landmark_error"] = max(errors)
@@ -270,9 +206,10 @@ def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
 
 
 def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
-                  progress: TextIO | None = None, model: str | None = None) -> dict[str, Any]:
+                  progress: TextIO | None = None, model: str | None = None,
+                  robots: str = DEFAULT_ROBOTS) -> dict[str, Any]:
     """Every scenario on every seed; per-scenario aggregates (see module docstring).
-    ``model``: a digit model file other than the packaged one."""
+    ``model``: a digit model file other than the packaged one; ``robots``: the backend."""
     from multibot.sim.worldgen import generate_world
 
     detector = None
@@ -290,7 +227,8 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
         for seed in seeds:
             world = generate_world(seed)
             plan, oracle, setup = sc.build(world, np.random.default_rng([seed, k]))
-            out = run_in_sim(plan, seed, setup=setup, score=_score(plan), detector=detector)
+            out = run_plan(plan, world, seed=seed, robots=robots, setup=setup,
+                           score=_score(plan, world), detector=detector)
             rows.append({"seed": seed, "success": out.success, "reason": out.reason,
                          "sim_seconds": out.sim_seconds, "oracle_seconds": oracle,
                          "wall_seconds": out.wall_seconds, "collisions": out.collisions,

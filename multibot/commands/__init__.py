@@ -5,4 +5,24 @@ subparsers and to the ``bench`` and ``train`` groups, each with ``set_defaults(f
 function takes the parsed namespace and returns the exit code.
 """
 
+from __future__ import annotations
+
+import argparse
+
 MODULES = ("plan", "nlu", "sim", "perception", "run", "ui")
+
+
+def robots_arg(parser: argparse.ArgumentParser) -> None:
+    """The ``--robots NAME`` option: which robot backend to drive (``multibot.app.robots``)."""
+    parser.add_argument("--robots", default="sim", metavar="NAME",
+                        help="robot backend: sim (built-in simulator, default) or another "
+                             "registered one")
+
+
+def check_robots(name: str) -> None:
+    """Exit with one line naming the registered backends when ``name`` is not one of them."""
+    from multibot.app.robots import robot_backend_names
+
+    if name not in robot_backend_names():
+        raise SystemExit(f"multibot: unknown robot backend {name!r}; registered: "
+                         f"{', '.join(robot_backend_names())}")

@@ -1,6 +1,7 @@
 """``multibot run`` and ``multibot bench missions`` (shared/CONTRACT.md).
 
-    multibot run "COMMAND" --seed N --json     plan (language path), execute in the simulator,
+    multibot run "COMMAND" --seed N --json     plan (language path), execute on the robots
+                                              (``--robots NAME``, default the simulator),
                                               print one JSON object
     multibot run --plan-json '{"tasks":[...]}'  execute given task codes, no language model
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
@@ -16,6 +17,7 @@ import json
 import sys
 from typing import Any
 
+from multibot.commands import check_robots, robots_arg
 from multibot.domain.tasks import Plan, Task
 
 
@@ -67,13 +69,15 @@ def _log_event(event: Any) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from multibot.bench.missions import run_in_sim
+    from multibot.app.mission import run_plan
+    from multibot.sim.worldgen import generate_world
 
+    check_robots(args.robots)  # an unknown name: one line, before any planning
     plan = _plan(args)
     if not args.json:
         print(f"Mission: {args.text or args.plan_json}")
-    outcome = run_in_sim(plan, args.seed, on_event=None if args.json else _log_event,
-                         realtime_factor=args.realtime)
+    outcome = run_plan(plan, generate_world(args.seed), seed=args.seed, robots=args.robots,
+                       on_event=None if args.json else _log_event, realtime_factor=args.realtime)
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:
@@ -87,9 +91,10 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
+    check_robots(args.robots)
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
-                           model=args.model)
+                           model=args.model, robots=args.robots)
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
@@ -106,6 +111,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help='run these task codes without the language model: {"tasks": [...]}')
     p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
+    robots_arg(p)
     p.set_defaults(func=cmd_run)
     b = bench.add_parser("missions", help="task and mission success, time, accuracy over seeds")
     b.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")
@@ -115,4 +121,5 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--json", action="store_true")
     b.add_argument("--model", default=None, metavar="ONNX",
                    help="digit model file (default: the packaged multibot/data/digits.onnx)")
+    robots_arg(b)
     b.set_defaults(func=cmd_bench_missions)

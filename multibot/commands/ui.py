@@ -14,6 +14,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from multibot.commands import check_robots, robots_arg
+
 if TYPE_CHECKING:  # the session imports the simulator and the robot layer: only when run
     from multibot.ui.session import Session
 
@@ -30,6 +32,7 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--backend", default=None, help="language backend (default: embedded)")
     p.add_argument("--results", default="results/trials.jsonl",
                    help="trial results file, JSON Lines (default results/trials.jsonl)")
+    robots_arg(p)
 
 
 def _web_args(p: argparse.ArgumentParser, port_default: int = DEFAULT_PORT) -> None:
@@ -59,6 +62,7 @@ def _session(args: argparse.Namespace) -> Session:
 
     if args.speed <= 0:
         raise SystemExit("multibot: --speed must be positive")
+    check_robots(args.robots)
     world = None
     if args.world:
         from multibot.domain.errors import ConfigError
@@ -70,7 +74,7 @@ def _session(args: argparse.Namespace) -> Session:
             raise SystemExit(f"multibot: {exc}") from None
     return Session(seed=args.seed, realtime_factor=args.speed, backend=args.backend,
                    results_path=args.results, world=world,
-                   world_label=args.world or f"seed {args.seed}")
+                   world_label=args.world or f"seed {args.seed}", robots=args.robots)
 
 
 def run_console(args: argparse.Namespace) -> int:

@@ -16,18 +16,41 @@ from __future__ import annotations
 import re
 import threading
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError, SafetyError
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.tasks import Plan, Task
-from multibot.robots.interface import RobotTeam
+from multibot.robots.interface import Pose, RobotTeam
 from multibot.robots.layer import Detector, Event, LayerConfig, Preempted, RobotLayer
 from multibot.robots.missions import handler_for
 from multibot.robots.missions.base import TaskFailed, TaskHandler, TaskResult, TaskStatus
 
-__all__ = ["Dispatcher", "Event", "TaskResult", "TaskStatus"]
+__all__ = ["Dispatcher", "Event", "RobotView", "TaskResult", "TaskStatus"]
+
+MOVING = 0.02  # [m/s], [rad/s] a UGV slower than this (both) shows as idle
+
+
+@dataclass(frozen=True)
+class RobotView:
+    """One robot as the robot layer sees it: its estimated pose, its state, its battery."""
+
+    name: str
+    kind: str  # "uav" or "ugv"
+    pose: Pose  # the robot layer's estimate, never ground truth
+    state: str  # UAV: its flight mode; UGV: "driving" or "idle"
+    battery: float  # fraction of full
+    collisions: int | None = None  # UGV: collision events so far
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"x": self.pose.x, "y": self.pose.y, "z": self.pose.z,
+                               "yaw": self.pose.yaw, "state": self.state,
+                               "battery": self.battery}
+        if self.collisions is not None:
+            out["collisions"] = self.collisions
+        return out
 
 OVERRIDES = {"stop": "stop", "halt": "stop", "abort": "stop", "cancel": "stop",
              "emergency stop": "stop", "hold": "hold", "wait": "hold", "pause": "hold",
@@ -171,6 +194,40 @@ class Dispatcher:
         with self.layer.lock:
             grid, origin, res = self.layer.ugv.occupancy()
             return grid.copy(), origin, res
+
+    def poses(self) -> dict[str, Pose]:
+        """Each robot's pose as the robot layer estimates it (the UAV's state estimate, the
+        UGV's SLAM pose), by robot name. Never ground truth."""
+        layer = self.layer
+        with layer.lock:
+            return {layer.uav.driver.name: layer.uav.odometry().pose,
+                    layer.ugv.driver.name: layer.ugv.pose}
+
+    def robots(self) -> dict[str, RobotView]:
+        """Every robot as the robot layer sees it (estimates and driver status), by name."""
+        poses = self.poses()
+        team = self.layer.team
+        out: dict[str, RobotView] = {}
+        for name, uav in team.uavs().items():
+            st = uav.status()
+            mode = st.mode.value if st.mode is not None else "unknown"
+            out[name] = RobotView(name, "uav", poses[name], mode, st.battery)
+        for name, ugv in team.ugvs().items():
+            st, twist = ugv.status(), ugv.odometry().twist
+            moving = abs(twist.vx) > MOVING or abs(twist.wz) > MOVING
+            out[name] = RobotView(name, "ugv", poses[name], "driving" if moving else "idle",
+                                  st.battery, st.collisions)
+        return out
+
+    def refresh(self) -> None:
+        """Between plans, keep the UGV's map and pose estimate current (manual driving);
+        does nothing while a plan runs or another thread holds the robot layer."""
+        layer = self.layer
+        if self.running is None and layer.lock.acquire(blocking=False):
+            try:
+                layer.ugv.update()
+            finally:
+                layer.lock.release()
 
     def status(self) -> dict[str, Any]:
         """What the robot layer believes now (its estimates, not ground truth), JSON-able."""

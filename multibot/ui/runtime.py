@@ -1,11 +1,14 @@
-"""The robots an operator session drives: world, simulator in real time, dispatcher, views.
+"""The robots an operator session drives: world, robots, dispatcher, views.
 
-The simulator (multibot/sim/simulator.py) runs in its own background thread at
-``realtime_factor`` x real time, so the world moves whether a plan runs, an operator drives by
-hand, or nobody does. The dispatcher (multibot/core/dispatch.py) executes plans on the same
-``RobotTeam`` and writes what the UAV finds into the shared ``LandmarkLibrary``. This module also
-turns what the robots know into pictures for the dashboard: the UAV's camera frame with its
-detections drawn on it (JPEG), and the UGV's occupancy grid as it grows (PNG, north up).
+The robots come from the backend named by ``robots`` (multibot/app/robots.py; the built-in
+simulator runs in its own background thread at ``realtime_factor`` x real time, so the world
+moves whether a plan runs, an operator drives by hand, or nobody does). Every view shows what
+the robot layer believes (its pose estimates, its map, the landmarks it found); the simulator's
+ground truth is there only as ``truth()``, for an optional overlay, and None with real robots.
+The dispatcher (multibot/core/dispatch.py) executes plans on the same ``RobotTeam`` and writes
+what the UAV finds into the shared ``LandmarkLibrary``. This module also turns what the robots
+know into pictures for the dashboard: the UAV's camera frame with its detections drawn on it
+(JPEG), and the UGV's occupancy grid as it grows (PNG, north up).
 """
 
 from __future__ import annotations
@@ -19,12 +22,11 @@ from typing import Any
 import cv2
 import numpy as np
 
+from multibot.app.robots import DEFAULT_ROBOTS, open_robots
 from multibot.core.dispatch import Dispatcher, Event
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.tasks import Plan
-from multibot.sim.drivers import sim_team
-from multibot.sim.simulator import Simulator
 from multibot.sim.world import WorldSpec
 from multibot.sim.worldgen import generate_world
 
@@ -38,14 +40,16 @@ EventSink = Callable[[str, str, str | None, str | None, dict[str, Any]], None]
 
 
 class Runtime:
-    """Simulator + team + dispatcher + landmark library for one session."""
+    """Robots + team + dispatcher + landmark library for one session."""
 
     def __init__(self, *, seed: int, realtime_factor: float, library: CompetencyLibrary,
-                 on_event: EventSink, world: WorldSpec | None = None) -> None:
+                 on_event: EventSink, world: WorldSpec | None = None,
+                 robots: str = DEFAULT_ROBOTS) -> None:
         self.world = world or generate_world(seed)
         self.library = library
-        self.sim = Simulator(self.world, seed=seed, realtime_factor=realtime_factor)
-        self.team = sim_team(self.sim)
+        self.realtime_factor = realtime_factor
+        self.backend = open_robots(robots, self.world, seed=seed, realtime_factor=realtime_factor)
+        self.team = self.backend.team
         self.landmarks = LandmarkLibrary()
         self._on_event = on_event
         self.dispatcher = Dispatcher(self.team, library, self.landmarks,
@@ -62,15 +66,15 @@ class Runtime:
 
     # ------------------------------------------------------------------ life cycle
     def start(self) -> None:
-        self.sim.start(self.sim.realtime_factor)
+        self.backend.start(self.realtime_factor)
 
     def close(self) -> None:
         self.stop()
         self.dispatcher.close()
-        self.sim.close()
+        self.backend.close()
 
     def now(self) -> float:
-        return self.sim.time
+        return self.team.clock.now()
 
     # ------------------------------------------------------------------ plans
     def execute(self, plan: Plan) -> list[dict[str, Any]]:
@@ -86,12 +90,7 @@ class Runtime:
 
     def tick(self) -> None:
         """Between plans, keep the UGV's map and pose estimate current (manual driving)."""
-        layer = self.dispatcher.layer
-        if self.dispatcher.running is None and layer.lock.acquire(blocking=False):
-            try:
-                layer.ugv.update()
-            finally:
-                layer.lock.release()
+        self.dispatcher.refresh()
 
     def _dispatch_event(self, event: Event) -> None:
         """A dispatcher event (paper Table 1 messages, progress, path) to the session."""
@@ -103,16 +102,15 @@ class Runtime:
 
     # ------------------------------------------------------------------ views
     def robots(self) -> dict[str, dict[str, Any]]:
-        snap = self.sim.snapshot()["robots"]
-        uav, ugv = snap["uav"], snap["ugv"]
-        moving = abs(ugv["v"]) > 0.02 or abs(ugv["w"]) > 0.02
-        return {
-            "uav": {"x": uav["x"], "y": uav["y"], "z": uav["z"], "yaw": uav["yaw"],
-                    "state": uav["mode"], "battery": uav["battery"]},
-            "ugv": {"x": ugv["x"], "y": ugv["y"], "z": 0.0, "yaw": ugv["yaw"],
-                    "state": "driving" if moving else "idle", "battery": ugv["battery"],
-                    "collisions": ugv["collisions"]},
-        }
+        """Each robot as the robot layer sees it: estimated pose, state, battery."""
+        return {name: view.to_dict() for name, view in self.dispatcher.robots().items()}
+
+    def truth(self) -> dict[str, dict[str, float]] | None:
+        """The simulator's true poses, for the optional overlay; None with real robots."""
+        truth = self.backend.truth()
+        if truth is None:
+            return None
+        return {name: {"x": p.x, "y": p.y, "z": p.z, "yaw": p.yaw} for name, p in truth.items()}
 
     def planned_path(self) -> list[list[float]] | None:
         """The UGV's latest planned path [m] (Theta*-APF), as its last ``path`` event gave it."""

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from multibot.app.robots import DEFAULT_ROBOTS
 from multibot.domain.competency import CompetencyLibrary, default_library
 from multibot.domain.errors import MultibotError, RefusalError
 from multibot.sim.world import WorldSpec
@@ -52,7 +53,8 @@ class Session:
                  backend: str | None = None, library: CompetencyLibrary | None = None,
                  results_path: str | Path = DEFAULT_RESULTS, queue_limit: int = QUEUE_LIMIT,
                  planner: Any = None, runtime: Runtime | None = None,
-                 world: WorldSpec | None = None, world_label: str | None = None) -> None:
+                 world: WorldSpec | None = None, world_label: str | None = None,
+                 robots: str = DEFAULT_ROBOTS) -> None:
         self.seed = seed
         self.world_label = world_label or f"seed {seed}"
         self.realtime_factor = realtime_factor
@@ -60,7 +62,7 @@ class Session:
         self.events = EventLog()
         self.runtime = runtime or Runtime(seed=seed, realtime_factor=realtime_factor,
                                           library=self.library, on_event=self._on_robot_event,
-                                          world=world)
+                                          world=world, robots=robots)
         self._current: Job | None = None
         self.world = self.runtime.world
         self.manual = ManualControl(self.runtime.team, self.library)
@@ -402,7 +404,7 @@ class Session:
             "t": self.runtime.now(), "realtime_factor": self.realtime_factor,
             "mode": self.mode, "busy": job is not None or bool(queue), "queue": queue,
             "planning": job is not None and job.plan is None,
-            "current": current, "robots": robots,
+            "current": current, "robots": robots, "truth": self.runtime.truth(),
             "landmarks": [m.to_dict() for m in self.runtime.landmarks.all()],
             "path": self.runtime.planned_path(), "grid": self.runtime.grid_meta(),
             "detections": self.runtime.detections(), "camera": self.runtime.has_camera(),

@@ -108,7 +108,8 @@ def test_command_moves_the_robots_and_stop_halts_them(dashboard, browser_page):
     halted = _pose(page, "ugv")
     page.wait_for_timeout(2000)  # 12 s of simulated time at x6
     assert math.dist(_pose(page, "ugv"), halted) < 0.05
-    assert session.runtime.sim.snapshot()["robots"]["ugv"]["v"] == pytest.approx(0.0, abs=1e-3)
+    ugv = session.runtime.backend.sim.snapshot()["robots"]["ugv"]
+    assert ugv["v"] == pytest.approx(0.0, abs=1e-3)
     assert math.dist(halted, uav) > 1.0  # it never got there
     _log_has(page, "Mission not completed", timeout=10_000)
     page.screenshot(path=str(ARTIFACTS / "dashboard-stopped.png"), full_page=True)

@@ -51,7 +51,7 @@ def test_stop_drops_the_queue_and_the_plan_being_worked_out(make_session, gate):
     assert s.wait_idle(10)
     assert any("stopped while planning" in e.text for e in s.events.find("stop"))
     assert s.events.find("plan") == []  # the late plan never ran
-    assert s.runtime.sim.snapshot()["robots"]["uav"]["z"] < 0.05
+    assert s.runtime.backend.sim.snapshot()["robots"]["uav"]["z"] < 0.05
 
 
 def test_typed_stop_never_reaches_the_model(make_session):
@@ -110,7 +110,8 @@ def test_manual_driving_moves_the_ugv_and_the_dead_man_stops_it(make_session):
                                                                s.state()["robots"]["ugv"]["y"]))
                  > 0.2)
     # no further commands: the dead-man timer brakes it
-    assert _wait(lambda: abs(s.runtime.sim.snapshot()["robots"]["ugv"]["v"]) < 1e-3, timeout=5)
+    sim = s.runtime.backend.sim
+    assert _wait(lambda: abs(sim.snapshot()["robots"]["ugv"]["v"]) < 1e-3, timeout=5)
 
 
 def test_manual_takeoff_then_stop_holds_the_uav(make_session):
@@ -120,7 +121,7 @@ def test_manual_takeoff_then_stop_holds_the_uav(make_session):
     assert _wait(lambda: s.state()["robots"]["uav"]["z"] > 1.0, timeout=15)
     s.manual.command("uav", vx=2.0)
     s.stop(source="test")
-    assert _wait(lambda: math.hypot(*(s.runtime.sim.snapshot()["robots"]["uav"][k]
+    assert _wait(lambda: math.hypot(*(s.runtime.backend.sim.snapshot()["robots"]["uav"][k]
                                       for k in ("vx", "vy"))) < 0.2, timeout=10)
 
 
