@@ -36,6 +36,8 @@ test: $(STAMP)
 
 lint: $(STAMP)
 	@$(BIN)/ruff check multibot tests
+	@$(BIN)/lint-imports
+	@$(BIN)/mypy
 
 train-nlu: $(STAMP)
 	@$(BIN)/python -m pip install "torch==2.13.0" "onnx==1.23.2"

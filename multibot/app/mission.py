@@ -13,10 +13,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from multibot.app.robots import DEFAULT_ROBOTS, open_robots
-from multibot.core.dispatch import Dispatcher, Event
+from multibot.core.dispatch import Dispatcher
 from multibot.domain.competency import default_library
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.tasks import Plan
+from multibot.robots.events import MissionEvent
 from multibot.robots.interface import RobotBackend
 from multibot.robots.layer import Detector
 
@@ -46,7 +47,7 @@ class Outcome:
 
 
 def run_plan(plan: Plan, world: Any, *, seed: int = 0, robots: str = DEFAULT_ROBOTS,
-             on_event: Callable[[Event], None] | None = None,
+             on_event: Callable[[MissionEvent], None] | None = None,
              realtime_factor: float | None = None, setup: Hook | None = None,
              score: Hook | None = None, detector: Detector | None = None) -> Outcome:
     """Execute ``plan`` on the robots of backend ``robots`` opened for ``world``;
@@ -62,6 +63,7 @@ def run_plan(plan: Plan, world: Any, *, seed: int = 0, robots: str = DEFAULT_ROB
         if setup is not None:
             setup(backend, dispatcher)
         t0 = team.clock.now()
+        plan = dispatcher.vet(plan)  # a refusal, the planner's or a safety limit's: its error
         results = dispatcher.execute(plan)
         extra = score(backend, dispatcher) if score is not None else {}
         poses = backend.truth() or dispatcher.poses()
@@ -72,8 +74,9 @@ def run_plan(plan: Plan, world: Any, *, seed: int = 0, robots: str = DEFAULT_ROB
         backend.close()
     out = [r.to_dict() for r in results]
     for task in plan.tasks[len(results):]:
+        why = plan.error or "not run: an earlier task did not succeed"
         out.append({"robot": task.robot, "task": task.task, "success": False,
-                    "status": "skipped", "reason": "not run: an earlier task did not succeed"})
+                    "status": "refused" if plan.error else "skipped", "reason": why})
     ok = plan.error is None and bool(plan.tasks) and len(results) == len(plan.tasks) and \
         all(r.success for r in results)
     reason = plan.error or next((r.reason for r in results if not r.success), "")

@@ -15,10 +15,13 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING
 
 from multibot.commands import check_robots, robots_arg
 from multibot.domain.tasks import Plan, Task
+
+if TYPE_CHECKING:
+    from multibot.robots.events import MissionEvent
 
 
 def _plan_from_json(text: str) -> Plan:
@@ -57,14 +60,16 @@ def _plan(args: argparse.Namespace) -> Plan:
         planner.close()
 
 
-def _log_event(event: Any) -> None:
-    if event.kind in ("plan", "message", "landmark", "stop"):
-        print(f"MultiBotGPT: {event.message}", flush=True)
-    elif event.kind == "task":
+def _log_event(event: MissionEvent) -> None:
+    from multibot.robots.events import TaskFinished, TaskStarted
+
+    if not event.message:
+        return
+    if isinstance(event, TaskStarted):
         print(f"  > {event.message}", flush=True)
-    elif event.kind == "result":
+    elif isinstance(event, TaskFinished):
         print(f"  < {event.message}", flush=True)
-    elif event.kind == "done":
+    else:
         print(f"MultiBotGPT: {event.message}", flush=True)
 
 

@@ -5,12 +5,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import TYPE_CHECKING
 
 from multibot.domain.errors import ConfigError
-from multibot.sim.drivers import sim_team
+
+if TYPE_CHECKING:
+    from multibot.sim.world import WorldSpec
 
 
-def _world(args: argparse.Namespace):
+def _world(args: argparse.Namespace) -> WorldSpec:
     from multibot.sim.world import load_world
     from multibot.sim.worldgen import generate_world
 
@@ -25,10 +28,12 @@ def _sim(args: argparse.Namespace) -> int:
     except (ConfigError, ValueError) as exc:
         print(f"multibot sim: {exc}", file=sys.stderr)
         return 2
-    poses = trails = None
+    poses = None
+    trails: dict[str, list[tuple[float, float]]] | None = None
     final = None
     if args.run:
         from multibot.bench.sim import run_mission
+        from multibot.sim.drivers import sim_team
         from multibot.sim.simulator import Simulator
 
         sim = Simulator(world, seed=args.seed, realtime_factor=args.realtime)

@@ -13,7 +13,6 @@ go to ``on_event``.
 
 from __future__ import annotations
 
-import re
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,13 +21,22 @@ from typing import Any
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError, SafetyError
 from multibot.domain.landmarks import LandmarkLibrary
-from multibot.domain.tasks import Plan, Task
+from multibot.domain.overrides import override_action
+from multibot.domain.tasks import Plan, Task, TaskResult, TaskStatus
+from multibot.robots.events import (
+    MissionEvent,
+    PlanDone,
+    PlanStarted,
+    Stopped,
+    TaskFinished,
+    TaskStarted,
+)
 from multibot.robots.interface import Pose, RobotTeam
-from multibot.robots.layer import Detector, Event, LayerConfig, Preempted, RobotLayer
+from multibot.robots.layer import Detector, LayerConfig, Preempted, RobotLayer
 from multibot.robots.missions import handler_for
-from multibot.robots.missions.base import TaskFailed, TaskHandler, TaskResult, TaskStatus
+from multibot.robots.missions.base import TaskFailed, TaskHandler
 
-__all__ = ["Dispatcher", "Event", "RobotView", "TaskResult", "TaskStatus"]
+__all__ = ["Dispatcher", "MissionEvent", "RobotView", "TaskResult", "TaskStatus"]
 
 MOVING = 0.02  # [m/s], [rad/s] a UGV slower than this (both) shows as idle
 
@@ -52,17 +60,13 @@ class RobotView:
             out["collisions"] = self.collisions
         return out
 
-OVERRIDES = {"stop": "stop", "halt": "stop", "abort": "stop", "cancel": "stop",
-             "emergency stop": "stop", "hold": "hold", "wait": "hold", "pause": "hold",
-             "land": "land", "land now": "land"}
-_OVERRIDE_RE = re.compile(r"^\s*(?:please\s+)?(?:all\s+|robots?\s+)?([a-z ]+?)[\s.!]*$")
 
 
 class Dispatcher:
     """Runs plans on a :class:`RobotTeam`; thread-safe pre-emption."""
 
     def __init__(self, team: RobotTeam, library: CompetencyLibrary, landmarks: LandmarkLibrary,
-                 *, on_event: Callable[[Event], None] | None = None,
+                 *, on_event: Callable[[MissionEvent], None] | None = None,
                  detector: Detector | None = None, config: LayerConfig | None = None,
                  pixel_to_floor: Callable[..., tuple[float, float]] | None = None) -> None:
         self.library = library
@@ -72,9 +76,9 @@ class Dispatcher:
                                 emit=self._emit, pixel_to_floor=pixel_to_floor)
         self._run_lock = threading.Lock()
         self.running: Task | None = None
-        self.events: list[Event] = []
+        self.events: list[MissionEvent] = []
 
-    def _emit(self, event: Event) -> None:
+    def _emit(self, event: MissionEvent) -> None:
         self.events.append(event)
         if self._on_event is not None:
             self._on_event(event)
@@ -95,32 +99,31 @@ class Dispatcher:
             out.append(handler)
         return out
 
-    def check(self, plan: Plan) -> None:
-        """Refuse (``SafetyError``) a plan the robot layer must not start."""
+    def vet(self, plan: Plan) -> Plan:
+        """The plan as the robot layer takes it: ``plan`` itself, or, refused by a safety
+        limit, the same tasks with ``error`` saying which task and why. A refusal, whether the
+        planner's or the robot layer's, always has this one shape: a plan with ``error``."""
         if plan.error is not None:
-            raise SafetyError(plan.error)
-        self.handlers(plan)
+            return plan
+        try:
+            self.handlers(plan)
+        except SafetyError as exc:
+            return Plan(plan.tasks, error=exc.reason)
+        return plan
 
     # ------------------------------------------------------------------ execution
     def execute(self, plan: Plan) -> list[TaskResult]:
         """Run ``plan`` in order; the results of the tasks run (the last one the failure, if any).
-        A refused plan returns one failed result for the refused task and moves nothing."""
+        A refused plan (see :meth:`vet`) returns no results and moves nothing."""
         with self._run_lock:
             self.layer.clear_preempt()
+            plan = self.vet(plan)
             if plan.error is not None or not plan.tasks:
                 reason = plan.error or "the plan has no tasks"
-                self._emit(Event("done", f"Refused: {reason}", data={"success": False}))
+                self._emit(PlanDone(message=f"Refused: {reason}", success=False))
                 return []
-            try:
-                handlers = self.handlers(plan)
-            except SafetyError as exc:
-                bad = _refused_index(exc.reason, len(plan.tasks))
-                t = self.layer.now()
-                self._emit(Event("done", f"Refused: {exc.reason}", data={"success": False}))
-                return [TaskResult(plan.tasks[bad], TaskStatus.FAILED, f"refused: {exc.reason}",
-                                   started=t, finished=t)]
-            self._emit(Event("plan", "Obtained the task, executing.",
-                             data={"tasks": [t.to_dict() for t in plan.tasks]}))
+            handlers = self.handlers(plan)
+            self._emit(PlanStarted(message="Obtained the task, executing.", tasks=plan.tasks))
             results = []
             for handler in handlers:
                 result = self._run_one(handler)
@@ -130,15 +133,15 @@ class Dispatcher:
             ok = len(results) == len(plan.tasks) and all(r.success for r in results)
             last = results[-1]
             msg = "All tasks completed." if ok else f"Stopped at {last.task}: {last.reason}"
-            self._emit(Event("done", msg, data={"success": ok}))
+            self._emit(PlanDone(message=msg, success=ok))
             return results
 
     def _run_one(self, handler: TaskHandler) -> TaskResult:
         code, layer = handler.code, self.layer
         self.running = code
         start = layer.now()
-        self._emit(Event("task", f"Executing {code}.", code.robot, code.task,
-                         {"params": dict(code.params)}))
+        self._emit(TaskStarted(message=f"Executing {code}.", robot=code.robot, task=code.task,
+                               code=code))
         status, reason, data = TaskStatus.SUCCEEDED, "", {}
         try:
             data = handler.run()
@@ -157,7 +160,8 @@ class Dispatcher:
             self.running = None
         result = TaskResult(code, status, reason, data, start, layer.now())
         text = "done" if result.success else f"{status.value}: {reason}"
-        self._emit(Event("result", f"{code}: {text}", code.robot, code.task, result.to_dict()))
+        self._emit(TaskFinished(message=f"{code}: {text}", robot=code.robot, task=code.task,
+                                result=result))
         return result
 
     # ------------------------------------------------------------------ pre-emption
@@ -175,13 +179,12 @@ class Dispatcher:
 
     def _preempt(self, reason: str, action: str) -> None:
         self.layer.preempt(reason, action)
-        self._emit(Event("stop", reason.capitalize() + ".", data={"action": action}))
+        self._emit(Stopped(message=reason.capitalize() + ".", action=action))
 
     def override(self, text: str) -> bool:
         """If ``text`` is an operator override (stop/hold/land), act on it at once and return
         True; the language model never sees it."""
-        m = _OVERRIDE_RE.match(text.lower())
-        action = OVERRIDES.get(m.group(1).strip()) if m else None
+        action = override_action(text)
         if action is None:
             return False
         {"stop": self.stop, "hold": self.hold, "land": self.land}[action]()
@@ -250,7 +253,3 @@ class Dispatcher:
     def __exit__(self, *exc: Any) -> None:
         self.close()
 
-
-def _refused_index(reason: str, n: int) -> int:
-    m = re.match(r"task (\d+) ", reason)
-    return min(int(m.group(1)) - 1, n - 1) if m else 0

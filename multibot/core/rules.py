@@ -58,7 +58,7 @@ def _number(value: float) -> str:
 
 def describe_param(name: str, spec: ParamSpec, library: CompetencyLibrary) -> str:
     """One line of the Parameters section, e.g. ``number (int, 1 to 9, required): ...``."""
-    parts = [spec.type]
+    parts: list[str] = [spec.type]
     if spec.unit:
         parts.append(spec.unit)
     if spec.bounds == "arena":

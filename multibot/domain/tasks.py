@@ -1,8 +1,10 @@
-"""Task codes: the public contract between planner and dispatcher (shared/CONTRACT.md)."""
+"""Task codes: the public contract between planner and dispatcher (shared/CONTRACT.md), and
+what became of a task once run (``TaskResult``, judged by the robot layer)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Any
 
 ParamValue = int | float
@@ -30,7 +32,8 @@ class Task:
 
 @dataclass(frozen=True)
 class Plan:
-    """An ordered list of tasks, or none and the reason why (a refusal)."""
+    """An ordered list of tasks; with ``error``, a refusal and the reason why: the planner's
+    (no tasks) or the robot layer's (its tasks, none of which runs). The one refusal shape."""
 
     tasks: tuple[Task, ...] = ()
     error: str | None = None
@@ -43,4 +46,33 @@ class Plan:
         out: dict[str, Any] = {"tasks": [t.to_dict() for t in self.tasks]}
         if self.error is not None:
             out["error"] = self.error
+        return out
+
+
+class TaskStatus(StrEnum):
+    SUCCEEDED = "succeeded"
+    FAILED = "failed"
+    PREEMPTED = "preempted"
+
+
+@dataclass(frozen=True)
+class TaskResult:
+    task: Task
+    status: TaskStatus
+    reason: str = ""
+    data: dict[str, Any] = field(default_factory=dict)  # e.g. the found x, y of searchNum
+    started: float = 0.0  # [s] sim time
+    finished: float = 0.0  # [s]
+
+    @property
+    def success(self) -> bool:
+        return self.status is TaskStatus.SUCCEEDED
+
+    def to_dict(self) -> dict[str, Any]:
+        """One entry of ``multibot run --json``'s ``results`` (shared/CONTRACT.md)."""
+        out: dict[str, Any] = {"robot": self.task.robot, "task": self.task.task,
+                               "success": self.success, "reason": self.reason,
+                               "status": self.status.value}
+        out.update(self.data)
+        out["seconds"] = round(self.finished - self.started, 3)
         return out

@@ -115,7 +115,8 @@ class LocalBackend(LLMBackend):
         self.grammar_text = plan_grammar(library) if grammar else None
         self.command_numbers = command_numbers and grammar
         self.command_robots = command_robots and grammar
-        self._grammars: dict[tuple[float, ...], Any] = {}  # per-command grammars, by numbers
+        # per-command grammars, by (numbers, robots) of the command
+        self._grammars: dict[tuple[tuple[float, ...] | None, tuple[str, ...]], Any] = {}
         self._llm = llama if llama is not None else load_llama(
             self.model_path, n_threads=n_threads, n_ctx=n_ctx, seed=seed)
         self._grammar = None

@@ -30,7 +30,7 @@ import numpy as np
 from multibot.core.rules import operator_command, reply_json
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.language import LLMBackend, Message
-from multibot.domain.tasks import Task
+from multibot.domain.tasks import ParamValue, Task
 
 _WORDS = {w: i for i, w in enumerate(
     "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen "
@@ -91,7 +91,8 @@ class SimilarityBackend(LLMBackend):
                 self.templates.append((ex.command, tasks))
         for rname, robot in library.robots.items():  # task descriptions as extra templates
             for tname, spec in robot.tasks.items():
-                example = {p: 0 for p, s in spec.params.items() if s.required}
+                example: dict[str, ParamValue] = {p: 0 for p, s in spec.params.items()
+                                                  if s.required}
                 self.templates.append((f"{rname} {spec.description}",
                                        [Task(rname, tname, example)]))
         self._index = np.asarray(self.encoder.encode([t[0] for t in self.templates]))

@@ -143,8 +143,8 @@ class Composer:
             text = "first " + texts[0]
             for t in texts[1:-1]:
                 text += str(g.pick([", then ", ", next ", ", after that "])) + t
-            last = str(g.pick([", finally ", " and finally ", ", then ", ". Lastly, "]))
-            text += last + texts[-1]
+            finally_ = str(g.pick([", finally ", " and finally ", ", then ", ". Lastly, "]))
+            text += finally_ + texts[-1]
         else:
             text = texts[0]
             for t in texts[1:]:

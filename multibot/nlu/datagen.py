@@ -11,12 +11,15 @@ multi-step commands with sequence words, and perturbed with typos. ``training_cl
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 
 from multibot.domain.competency import CompetencyLibrary
+
+T = TypeVar("T")
 
 Rng = np.random.Generator
 
@@ -172,7 +175,7 @@ class Generator:
         self.names = {r: [a for a in spec.aliases] + [r] for r, spec in library.robots.items()}
 
     # -- small draws ---------------------------------------------------------------------------
-    def pick(self, items: list) -> object:
+    def pick(self, items: Sequence[T]) -> T:
         return items[int(self.rng.integers(len(items)))]
 
     def p(self, prob: float) -> bool:
@@ -258,8 +261,8 @@ class Generator:
         r = self.robot(robot) if robot else "it"
         go_pair = self.pick(go or GO_ANY)
         text = template.replace("{go0}", str(go_pair[1])).replace("{go}", str(go_pair[0]))
-        if "{r}" not in text and robot and self.p(0.0):
-            text = f"{r}, {text}"
+        if "{r}" not in text and robot:
+            self.rng.random()  # a draw that keeps the seeded stream (and the committed data) as is
         return text.format(r=r, **slots)
 
     def clause(self, kind: str, robot: str | None = None, *, valid: bool = True) -> Clause:
@@ -360,6 +363,3 @@ def imperative(phrase: str) -> str:
     elif verb.endswith("s") and not verb.endswith("ss"):
         verb = verb[:-1]
     return f"{verb} {rest}".strip()
-
-
-Templater = Callable[[Generator], Clause]

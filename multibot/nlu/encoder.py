@@ -58,7 +58,7 @@ def blas_threads(n: int | None) -> Iterator[None]:
     contended ones (27 ms vs 450 ms per sentence, measured); the previous count is restored.
     """
     lib = _openblas() if n else None
-    if lib is None:
+    if lib is None or n is None:
         yield
         return
     before = int(lib.scipy_openblas_get_num_threads64_())

@@ -87,8 +87,9 @@ class Normalizer:
         """The lexicon word ``word`` is a typo of, else ``word`` itself."""
         if word in self.lexicon or not word.isalpha() or len(word) < 3:
             return word
-        if word in _FORCED and _FORCED[word]:
-            return _FORCED[word]
+        forced = _FORCED.get(word)
+        if forced:
+            return forced
         if word in self._english or word in UNITS or word in TENS:
             return word
         if word in self._cache:

@@ -269,13 +269,13 @@ class SemanticParser:
                 a.numbers) == 1:
             a.altitudes = [float(a.numbers[0])]  # "fly to (3, 4) at 5": the altitude [m]
         if label == "TAKEOFF":
-            params = {"altitude": a.altitudes[0]} if a.altitudes else {}
-            return [Task(robot, "takeoff", params)]
+            altitude = {"altitude": a.altitudes[0]} if a.altitudes else {}
+            return [Task(robot, "takeoff", altitude)]
         if label == "POINT":
             x, y, z = a.points[0]
             if z is None and a.altitudes:
                 z = a.altitudes[0]
-            params: dict = {"x": x, "y": y}
+            params: dict[str, float] = {"x": x, "y": y}
             if z is not None:
                 params["z"] = z
             return [Task(robot, "goPosition" if ground else "goToPoint", params)]
@@ -296,8 +296,7 @@ class SemanticParser:
                 if ref is None:
                     raise RefusalError("which number should the robot go to?")
                 a.numbers = [ref]
-            return [Task(robot, "goToNum" if ground else "goToNum", {"number": n})
-                    for n in a.numbers]
+            return [Task(robot, "goToNum", {"number": n}) for n in a.numbers]
         if label == "UNDER":
             if not ground:
                 raise RefusalError(f"the {robot} cannot go to the point under the UAV")

@@ -20,6 +20,7 @@ from multibot.domain.landmarks import LandmarkLibrary
 from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.uav import UavConfig, UavPilot
 from multibot.robots.control.ugv import UgvConfig, UgvNavigator
+from multibot.robots.events import MissionEvent, Note
 from multibot.robots.interface import RobotTeam
 from multibot.robots.perception.worker import DetectionWorker
 
@@ -30,17 +31,6 @@ class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
     def __init__(self, reason: str) -> None:
         super().__init__(reason)
         self.reason = reason
-
-
-@dataclass(frozen=True)
-class Event:
-    """Something an operator interface may show: a Table 1 message, progress, a path."""
-
-    kind: str  # "plan", "task", "message", "result", "landmark", "path", "done", "stop"
-    message: str = ""
-    robot: str | None = None
-    task: str | None = None
-    data: dict[str, Any] = field(default_factory=dict)
 
 
 class Detector(Protocol):
@@ -61,7 +51,7 @@ class RobotLayer:
 
     def __init__(self, team: RobotTeam, library: CompetencyLibrary, landmarks: LandmarkLibrary,
                  *, detector: Detector | None = None, config: LayerConfig | None = None,
-                 emit: Callable[[Event], None] | None = None,
+                 emit: Callable[[MissionEvent], None] | None = None,
                  pixel_to_floor: Callable[..., tuple[float, float]] | None = None) -> None:
         self.team = team
         self.clock = team.clock
@@ -87,13 +77,14 @@ class RobotLayer:
         self._worker: DetectionWorker | None = None
 
     # ------------------------------------------------------------------ events
-    def emit(self, kind: str, message: str = "", **data: Any) -> None:
+    def emit(self, event: MissionEvent) -> None:
+        """Tell the operator interfaces (multibot/robots/events.py)."""
         if self._emit is not None:
-            self._emit(Event(kind, message, data.pop("robot", None), data.pop("task", None), data))
+            self._emit(event)
 
-    def say(self, message: str, **data: Any) -> None:
+    def say(self, message: str, robot: str | None = None, task: str | None = None) -> None:
         """An operator-facing message (paper Table 1)."""
-        self.emit("message", message, **data)
+        self.emit(Note(message=message, robot=robot, task=task))
 
     # ------------------------------------------------------------------ detector
     @property

@@ -46,7 +46,6 @@ class QuadParams:
     land_speed: float = 0.7  # [m/s]
 
 
-
 def _clamp(x: float, lo: float, hi: float) -> float:
     return lo if x < lo else hi if x > hi else x
 

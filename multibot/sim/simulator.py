@@ -250,6 +250,7 @@ class Simulator:
         ugv_true = Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw)
         if self._est is None:
             self._estimate()
+        assert self._est is not None
         for name, div in (("lidar", self._div_lidar), ("camera", self._div_cam),
                           ("front", self._div_front)):
             if s % div == 0:
@@ -294,11 +295,12 @@ class Simulator:
         and 0.1 mrad (0.03 px at 640 px), so the frame is a pure function of that key and is
         reused, not re-rendered, while nothing in view moves (a landed or hovering UAV, a
         parked UGV). The UGV enters the key only while it can be in view."""
-        q = Pose(*(round(v, 3) for v in (pose.x, pose.y, pose.z)),
-                 *(round(v, 4) for v in (pose.roll, pose.pitch, pose.yaw)))
+        q = Pose(round(pose.x, 3), round(pose.y, 3), round(pose.z, 3), round(pose.roll, 4),
+                 round(pose.pitch, 4), round(pose.yaw, 4))
         extra = []
         if ugv is not None:
-            ugv = Pose(*(round(v, 3) for v in (ugv.x, ugv.y, ugv.z)), 0.0, 0.0, round(ugv.yaw, 4))
+            ugv = Pose(round(ugv.x, 3), round(ugv.y, 3), round(ugv.z, 3), 0.0, 0.0,
+                       round(ugv.yaw, 4))
             box = self._ugv_box(ugv)
             if self._in_view(box[0], q, info):
                 extra = [box]

@@ -36,7 +36,6 @@ class UgvParams:
     odo_yaw_noise: float = 0.01  # [rad / sqrt(m)]
 
 
-
 def _clamp(x: float, lo: float, hi: float) -> float:
     return lo if x < lo else hi if x > hi else x
 

@@ -185,7 +185,7 @@ def from_dict(data: Any) -> WorldSpec:
         if box.w <= 0 or box.h <= 0 or box.height <= 0:
             raise ConfigError(f"{where}: w, h and height must be positive")
         boxes.append(box)
-    marks = []
+    marks: list[Landmark] = []
     for i, item in enumerate(data.get("landmarks") or []):
         where = f"landmarks[{i}]"
         d = _check_keys(item, _MARK_KEYS, where, required=("number", "x", "y"))

@@ -216,8 +216,9 @@ class Console:
             self._tick += 1
             return " " + status_line(self.session.state(), self._tick)
 
-        prompt = PromptSession("multibot> ", history=history, bottom_toolbar=toolbar,
-                               refresh_interval=0.25, input=input, output=output)
+        prompt: PromptSession[str] = PromptSession(
+            "multibot> ", history=history, bottom_toolbar=toolbar, refresh_interval=0.25,
+            input=input, output=output)
         self.banner()
         with patch_stdout(raw=True):
             self._start_printer()

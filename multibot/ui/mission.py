@@ -5,7 +5,8 @@ stopped the robots), then lives as a ``Job``: planning, then each task of its pl
 job follows the dispatcher's events to tell the operator which task runs and how far it got: the
 share of the search route's waypoints the UAV has passed (``searchNum``), or of the distance to
 its goal the UGV has covered (``goPosition``, ``goToUavLoc``, ``goToNum``), from the robot
-layer's ``progress`` events where it sends them, else from the robots' poses.
+layer's typed progress events (multibot/robots/events.py) where it sends them, else from the
+robots' estimated poses.
 """
 
 from __future__ import annotations
@@ -15,25 +16,20 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from multibot.domain.tasks import Plan
+from multibot.domain.tasks import Plan, Task
+from multibot.robots.events import (
+    GoalProgress,
+    MissionEvent,
+    PathPlanned,
+    SearchRoute,
+    TaskStarted,
+    WaypointProgress,
+)
 
 ROUTE_REACHED = 1.0  # [m] a search waypoint counts as passed this close
 NEW_GOAL = 0.5  # [m] a path ending this far from the last goal is a new goal, not a re-plan
 STOP_TEXT = {"stop": "robots halted", "hold": "robots holding position",
              "land": "the UAV lands, the UGV halted"}
-OVERRIDES = {"stop": "stop", "halt": "stop", "abort": "stop", "cancel": "stop",
-             "emergency stop": "stop", "stop all": "stop", "hold": "hold", "wait": "hold",
-             "pause": "hold", "land": "land", "land now": "land"}
-
-
-def override_action(text: str) -> str | None:
-    """``stop``, ``hold`` or ``land`` if ``text`` is an operator override, else None."""
-    words = text.lower().strip(" .!").split()
-    while words and words[0] in ("please", "all", "robots", "robot", "everyone"):
-        words = words[1:]
-    return OVERRIDES.get(" ".join(words))
-
-
 @dataclass(frozen=True)
 class Submission:
     """What became of a typed command, at once (the plan itself comes through the log)."""
@@ -57,7 +53,8 @@ class Job:
     cancelled: bool = False
     plan: Plan | None = None
     index: int = 0  # 1-based task running now, 0 while planning
-    task: str = ""
+    code: Task | None = None  # the task running now
+    task: str = ""  # the same, as the operator reads it: uav.searchNum(number=3)
     searching: bool = False
     progress: float | None = None  # 0..1, None where unknown
     route: list[list[float]] | None = None  # the UAV's search waypoints [m]
@@ -66,28 +63,27 @@ class Job:
     noted: bool = False  # the operator was told that planning takes a while
     started: float = field(default_factory=time.monotonic)
 
-    def on_event(self, kind: str, robot: str | None, task: str | None, data: dict[str, Any],
-                 ugv: dict[str, Any]) -> None:
-        """Follow a dispatcher event: a task starts, a search route, a UGV path."""
-        if kind == "task":
-            params = data.get("params") or {}
+    def on_event(self, event: MissionEvent, ugv: dict[str, Any]) -> None:
+        """Follow a dispatcher event: a task starts, a search route, a UGV path. ``ugv``: the
+        UGV as the robot layer sees it (``x``, ``y`` [m])."""
+        if isinstance(event, TaskStarted):
             self.index += 1
-            self.task = f"{robot}.{task}(" + ", ".join(f"{k}={v}" for k, v in params.items()) \
-                + ")"
-            self.searching = task == "searchNum"
+            self.code, self.task = event.code, str(event.code)
+            self.searching = event.code.task == "searchNum"
             self.progress, self.route, self.route_next, self.goal = None, None, 0, None
-        elif kind == "message" and isinstance(data.get("waypoints"), list):
-            self.route, self.route_next, self.progress = data["waypoints"], 0, 0.0
-        elif kind == "progress" and isinstance(data.get("waypoints"), int):
-            self.route_next = max(self.route_next, int(data.get("waypoint", 0)))
-            self.progress = max(self.progress or 0.0, self.route_next / max(1, data["waypoints"]))
-        elif kind == "progress" and isinstance(data.get("remaining"), int | float):
-            left = float(data["remaining"])  # [m] the robot layer's own estimate
+        elif isinstance(event, SearchRoute):
+            self.route = [[x, y] for x, y in event.waypoints]
+            self.route_next, self.progress = 0, 0.0
+        elif isinstance(event, WaypointProgress):
+            self.route_next = max(self.route_next, event.waypoint)
+            self.progress = max(self.progress or 0.0, self.route_next / max(1, event.waypoints))
+        elif isinstance(event, GoalProgress):
+            left = event.remaining  # [m] the robot layer's own estimate
             if self.goal is None:
                 self.goal = (math.nan, math.nan, max(left, 1e-3))
             self.progress = max(self.progress or 0.0, min(1.0, 1.0 - left / self.goal[2]))
-        elif kind == "path" and data.get("path"):
-            end = data["path"][-1]
+        elif isinstance(event, PathPlanned) and event.path:
+            end = event.path[-1]
             if self.goal is None or not math.hypot(end[0] - self.goal[0],
                                                    end[1] - self.goal[1]) <= NEW_GOAL:
                 dist = math.hypot(end[0] - ugv["x"], end[1] - ugv["y"])

@@ -23,10 +23,11 @@ import cv2
 import numpy as np
 
 from multibot.app.robots import DEFAULT_ROBOTS, open_robots
-from multibot.core.dispatch import Dispatcher, Event
+from multibot.core.dispatch import Dispatcher
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.tasks import Plan
+from multibot.robots.events import MissionEvent, PathPlanned
 from multibot.sim.world import WorldSpec
 from multibot.sim.worldgen import generate_world
 
@@ -36,7 +37,7 @@ JPEG_QUALITY = 80
 OCCUPIED, FREE = 0.645, 0.401  # probability above / below: drawn occupied / free (the
 # robot layer's log-odds thresholds 0.6 and -0.4)
 
-EventSink = Callable[[str, str, str | None, str | None, dict[str, Any]], None]
+EventSink = Callable[[MissionEvent], None]
 
 
 class Runtime:
@@ -77,6 +78,10 @@ class Runtime:
         return self.team.clock.now()
 
     # ------------------------------------------------------------------ plans
+    def vet(self, plan: Plan) -> Plan:
+        """``plan``, or the same tasks with ``error`` where the robot layer refuses them."""
+        return self.dispatcher.vet(plan)
+
     def execute(self, plan: Plan) -> list[dict[str, Any]]:
         """Run ``plan`` to its end (or its first failure, or a stop); results as dicts, one
         per task run, as ``multibot run --json`` gives them."""
@@ -92,13 +97,11 @@ class Runtime:
         """Between plans, keep the UGV's map and pose estimate current (manual driving)."""
         self.dispatcher.refresh()
 
-    def _dispatch_event(self, event: Event) -> None:
+    def _dispatch_event(self, event: MissionEvent) -> None:
         """A dispatcher event (paper Table 1 messages, progress, path) to the session."""
-        data = dict(event.data)
-        if event.kind == "path":
-            self._path = [[round(float(p[0]), 3), round(float(p[1]), 3)]
-                          for p in data.get("path") or []] or None
-        self._on_event(event.kind, event.message, event.robot, event.task, data)
+        if isinstance(event, PathPlanned):
+            self._path = [[round(x, 3), round(y, 3)] for x, y in event.path] or None
+        self._on_event(event)
 
     # ------------------------------------------------------------------ views
     def robots(self) -> dict[str, dict[str, Any]]:

@@ -25,10 +25,19 @@ import numpy as np
 from multibot.app.robots import DEFAULT_ROBOTS
 from multibot.domain.competency import CompetencyLibrary, default_library
 from multibot.domain.errors import MultibotError, RefusalError
+from multibot.domain.overrides import override_action
+from multibot.robots.events import (
+    LandmarkFound,
+    MissionEvent,
+    PlanDone,
+    PlanStarted,
+    Stopped,
+    TaskFinished,
+)
 from multibot.sim.world import WorldSpec
-from multibot.ui.events import EventLog
+from multibot.ui.events import EventLog, Level
 from multibot.ui.manual import ManualControl
-from multibot.ui.mission import STOP_TEXT, Job, Submission, override_action, summary
+from multibot.ui.mission import STOP_TEXT, Job, Submission, summary
 from multibot.ui.runtime import Runtime
 from multibot.ui.trials import CONDITION_NAMES, CONDITIONS, TrialRecorder
 
@@ -248,6 +257,7 @@ class Session:
             self.events.append("stop", f"Dropped \"{job.command}\": stopped while planning.",
                                level="warning")
             return
+        plan = self.runtime.vet(plan)  # the planner's and the robot layer's refusals alike
         if not plan.ok or not plan.tasks:
             self.events.append("refused", f"Cannot do that: {plan.error or 'no tasks'}",
                                level="warning", command=job.command)
@@ -265,26 +275,25 @@ class Session:
         self.events.append("done", text, level="success" if ok else "error",
                            sim_time=self.runtime.now(), success=ok, results=results)
 
-    def _on_robot_event(self, kind: str, text: str, robot: str | None, task: str | None,
-                        data: dict[str, Any]) -> None:
+    def _on_robot_event(self, event: MissionEvent) -> None:
         """A dispatcher event: keep the running job's progress, log the operator lines."""
         job = self._current
-        if kind in ("done", "stop"):  # the session says these itself, with more context
+        if isinstance(event, PlanDone | Stopped):  # the session says these itself, with context
             return
         if job is not None:
-            job.on_event(kind, robot, task, data, self.runtime.robots()["ugv"])
-        if not text:
+            job.on_event(event, self.runtime.robots()["ugv"])
+        if not event.message:
             return
-        level = "info"
-        if kind == "landmark":
+        level: Level = "info"
+        if isinstance(event, LandmarkFound):
             level = "success"
-        elif kind == "result":
-            level = "success" if data.get("success") else "error"
-        small = {k: v for k, v in data.items() if k not in ("robot", "task", "kind")
+        elif isinstance(event, TaskFinished):
+            level = "success" if event.result.success else "error"
+        small = {k: v for k, v in event.data().items() if k not in ("robot", "task", "kind")
                  and (isinstance(v, str | int | float | bool) or v is None)}
-        kind = "start" if kind == "plan" else kind  # "plan" is the session's own line
-        self.events.append(kind, text, level=level, sim_time=self.runtime.now(),  # type: ignore[arg-type]
-                           robot=robot, task=task, **small)
+        kind = "start" if isinstance(event, PlanStarted) else event.kind.value  # "plan": ours
+        self.events.append(kind, event.message, level=level, sim_time=self.runtime.now(),
+                           robot=event.robot, task=event.task, **small)
 
     # ------------------------------------------------------------------ modes and trials
     def set_mode(self, mode: str) -> None:
@@ -396,8 +405,8 @@ class Session:
                        "route_next": job.route_next}
         for name, robot in robots.items():
             manual = self.manual.latest.get(name)
-            if current and current["task"].startswith(name + "."):
-                robot["state"] = current["task"].split(".", 1)[1].split("(")[0]
+            if current and job is not None and job.code is not None and job.code.robot == name:
+                robot["state"] = job.code.task
             elif manual is not None and not manual.is_zero:
                 robot["state"] = "manual"
         return {

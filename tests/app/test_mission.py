@@ -75,7 +75,10 @@ def test_a_refused_plan_moves_nothing(capsys):
     assert not out["success"] and "ceiling" in out["reason"]
     start = world.start("ugv")
     assert (out["final"]["ugv"]["x"], out["final"]["ugv"]["y"]) == (start.x, start.y)
-    assert [r["success"] for r in out["results"]] == [False, False]
+    assert [(r["task"], r["success"], r["status"]) for r in out["results"]] == [
+        ("goPosition", False, "refused"), ("goToPoint", False, "refused")]
+    assert all(r["reason"] == out["reason"] for r in out["results"])
+    assert out["reason"].startswith("task 2 (uav.goToPoint")
     assert out["sim_seconds"] == 0.0
 
 

@@ -7,8 +7,9 @@ import pytest
 
 from multibot.core.dispatch import Dispatcher
 from multibot.domain.landmarks import LandmarkLibrary
-from multibot.domain.tasks import Plan, Task
-from multibot.robots.missions.base import TaskHandler, TaskStatus
+from multibot.domain.tasks import Plan, Task, TaskStatus
+from multibot.robots.events import PlanDone, PlanStarted, Stopped, TaskStarted
+from multibot.robots.missions.base import TaskHandler
 from tests.robots.fakes import FakeTeam, FakeWorld, fake_pixel_to_floor
 
 
@@ -32,9 +33,10 @@ def test_tasks_run_in_order_each_after_the_previous_completes(setup):
     assert all(r.success for r in results)
     for a, b in zip(results, results[1:], strict=False):
         assert a.finished <= b.started
-    kinds = [e.kind for e in events]
-    assert kinds[0] == "plan" and events[0].message == "Obtained the task, executing."
-    assert kinds[-1] == "done" and events[-1].data["success"] is True
+    assert isinstance(events[0], PlanStarted)
+    assert events[0].message == "Obtained the task, executing."
+    assert isinstance(events[-1], PlanDone) and events[-1].success is True
+    assert [e.code for e in events if isinstance(e, TaskStarted)] == list(plan.tasks)
 
 
 def test_a_failed_task_stops_the_rest_and_says_why(setup):
@@ -56,12 +58,14 @@ def test_a_failed_task_stops_the_rest_and_says_why(setup):
     (Task("uav", "goToPoint", {"x": 1, "y": 1, "speed": 9.0}), "unknown parameter"),
 ])
 def test_a_refused_task_refuses_the_whole_plan_and_nothing_moves(setup, task, why):
-    d, fake, _ = setup
+    d, fake, events = setup
     plan = Plan((Task("ugv", "goPosition", {"x": -6.0, "y": -6.0}), task))
-    results = d.execute(plan)
-    assert len(results) == 1 and not results[0].success
-    assert results[0].task == task
-    assert why in results[0].reason and results[0].reason.startswith("refused")
+    vetted = d.vet(plan)
+    assert vetted.tasks == plan.tasks and vetted.error is not None
+    assert why in vetted.error and vetted.error.startswith(f"task 2 ({task.robot}.{task.task}")
+    assert d.execute(plan) == []
+    assert isinstance(events[-1], PlanDone) and not events[-1].success
+    assert events[-1].message == f"Refused: {vetted.error}"
     assert (fake.ugv.x, fake.ugv.y) == (-8, -8) and fake.uav.pos[2] == 0.0
     assert fake.clock.t == 0.0
 
@@ -100,7 +104,7 @@ def test_stop_from_another_thread_preempts_at_once(setup):
     assert fake.ugv.v == 0.0 and fake.ugv.w == 0.0
     assert fake.clock.t - t_stop <= 0.051  # at most the control step under way
     assert fake.uav.pos[2] == 0.0  # the second task never ran
-    assert any(e.kind == "stop" for e in events)
+    assert any(isinstance(e, Stopped) and e.action == "stop" for e in events)
 
 
 def test_land_override_lands_the_uav(setup):

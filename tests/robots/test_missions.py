@@ -2,9 +2,9 @@
 
 import math
 
-from multibot.domain.tasks import Plan, Task
+from multibot.domain.tasks import Plan, Task, TaskStatus
+from multibot.robots.events import Note, PathPlanned, SearchRoute
 from multibot.robots.interface import FlightMode
-from multibot.robots.missions.base import TaskStatus
 from multibot.robots.missions.search import SearchConfig, coverage, footprint
 from tests.robots.conftest import MARKS
 from tests.robots.fakes import FakeUav
@@ -34,8 +34,8 @@ def test_go_position_drives_around_the_boxes_without_collision(dispatcher, fake)
     assert math.dist((fake.ugv.x, fake.ugv.y), (7.0, 2.0)) < 0.35
     assert fake.ugv.collisions == 0
     assert fake.ugv.max_speed_seen <= 1.5 + 1e-9
-    paths = [e for e in dispatcher.test_events if e.kind == "path"]
-    assert paths and len(paths[0].data["path"]) >= 3  # it had to bend around a box
+    paths = [e for e in dispatcher.test_events if isinstance(e, PathPlanned)]
+    assert paths and len(paths[0].path) >= 3  # it had to bend around a box
 
 
 def test_search_stores_every_digit_seen_and_hovers_over_the_target(dispatcher, fake):
@@ -43,7 +43,7 @@ def test_search_stores_every_digit_seen_and_hovers_over_the_target(dispatcher, f
     assert r.success, r.reason
     assert math.dist((r.data["x"], r.data["y"]), MARKS[6]) < 0.3
     assert math.dist(fake.uav.pos[:2], MARKS[6]) < 0.3
-    msgs = [e.message for e in dispatcher.test_events if e.kind == "message"]
+    msgs = [e.message for e in dispatcher.test_events if isinstance(e, Note | SearchRoute)]
     assert "Searching for target…" in msgs
     assert any(m.startswith("Searching for target with coordinates") for m in msgs)
 
@@ -157,7 +157,7 @@ def test_ugv_replans_when_the_map_shows_a_hidden_box(library):
     assert r.success, r.reason
     assert math.dist((fake.ugv.x, fake.ugv.y), (4.0, -8.0)) < 0.35
     assert fake.ugv.collisions == 0
-    replans = [e.data.get("replans", 0) for e in events if e.kind == "path"]
+    replans = [e.replans for e in events if isinstance(e, PathPlanned)]
     assert max(replans) >= 1
 
 

@@ -41,7 +41,6 @@ class Command:
     blocked: bool = False  # stopped by the safety zone
 
 
-
 class PathFollower:
     """Tracks one path; keeps the index of the segment it is on."""
 
@@ -49,7 +48,7 @@ class PathFollower:
                  apf: ApfConfig | None = None) -> None:
         if len(path) < 2:
             raise ValueError("a path needs at least two points")
-        self.path = [tuple(p) for p in path]
+        self.path: list[Point] = [(float(p[0]), float(p[1])) for p in path]
         self.config = config or FollowerConfig()
         self.apf = apf or ApfConfig()
         self.segment = 0

@@ -11,43 +11,12 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from enum import StrEnum
 from typing import Any, ClassVar
 
 from multibot.domain.tasks import Task
 from multibot.robots.control.limits import check_params
 from multibot.robots.control.state import NavState
 from multibot.robots.layer import RobotLayer
-
-
-class TaskStatus(StrEnum):
-    SUCCEEDED = "succeeded"
-    FAILED = "failed"
-    PREEMPTED = "preempted"
-
-
-@dataclass(frozen=True)
-class TaskResult:
-    task: Task
-    status: TaskStatus
-    reason: str = ""
-    data: dict[str, Any] = field(default_factory=dict)  # e.g. the found x, y of searchNum
-    started: float = 0.0  # [s] sim time
-    finished: float = 0.0  # [s]
-
-    @property
-    def success(self) -> bool:
-        return self.status is TaskStatus.SUCCEEDED
-
-    def to_dict(self) -> dict[str, Any]:
-        """One entry of ``multibot run --json``'s ``results`` (shared/CONTRACT.md)."""
-        out: dict[str, Any] = {"robot": self.task.robot, "task": self.task.task,
-                               "success": self.success, "reason": self.reason,
-                               "status": self.status.value}
-        out.update(self.data)
-        out["seconds"] = round(self.finished - self.started, 3)
-        return out
 
 
 class TaskFailed(Exception):

@@ -25,6 +25,7 @@ import numpy as np
 
 from multibot.domain.landmarks import STICKER_SIZE
 from multibot.robots.control.state import NavState
+from multibot.robots.events import LandmarkFound, SearchRoute, WaypointProgress
 from multibot.robots.interface import CameraImage, CameraInfo
 from multibot.robots.missions.base import TaskFailed, ensure_flying
 
@@ -179,8 +180,9 @@ class Searcher:
             mark = self.layer.landmarks.add(int(det.number), x, y, "uav", weight=weight,
                                             replace=replace)
             if mark.sightings == 1:
-                self.layer.emit("landmark", f"Saw number {mark.number} at "
-                                f"({mark.x:.2f}, {mark.y:.2f}).", robot="uav", **mark.to_dict())
+                self.layer.emit(LandmarkFound(
+                    message=f"Saw number {mark.number} at ({mark.x:.2f}, {mark.y:.2f}).",
+                    robot="uav", task="searchNum", landmark=mark))
             out.append((int(det.number), x, y))
         return out
 
@@ -263,30 +265,31 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
     z = alt
     if known is not None:
         layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",
-                  robot="uav", task="searchNum", number=number)
+                  robot="uav", task="searchNum")
         if _confirm(layer, searcher, number, z_confirm, deadline, cfg):
             z = z_confirm
         else:
             layer.say(f"Number {number} is not where it was recorded; searching for it.",
-                      robot="uav", task="searchNum", number=number)
+                      robot="uav", task="searchNum")
             layer.landmarks.remove(number)
             known = None
     if known is None:
         p = layer.uav.odometry().pose
         route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
-        layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
-                  altitude=round(alt, 2), waypoints=[list(w) for w in route])
+        layer.emit(SearchRoute(message="Searching for target…", robot="uav", task="searchNum",
+                               number=number, altitude=round(alt, 2),
+                               waypoints=tuple((float(x), float(y)) for x, y in route)))
         i, false_sightings, passes = 0, 0, 1
         while True:
             if i >= len(route) and passes < cfg.passes:  # back along the pattern, at altitude
                 route, i, passes = route[::-1], 1, passes + 1
                 layer.say(f"Number {number} not seen yet; searching again on the way back.",
-                          robot="uav", task="searchNum", number=number)
+                          robot="uav", task="searchNum")
             if i >= len(route):
                 raise TaskFailed(f"number {number} was not found in the arena")
             wx, wy = route[i]
-            layer.emit("progress", robot="uav", task="searchNum", waypoint=i,
-                       waypoints=len(route), frames=searcher.frames)
+            layer.emit(WaypointProgress(robot="uav", task="searchNum", waypoint=i,
+                                        waypoints=len(route), frames=searcher.frames))
             last = i == len(route) - 1  # corners are cut: no stop at inner waypoints
             seen = _fly(layer, searcher, number, wx, wy, alt, deadline,
                         within=0.0 if last else cfg.corner_radius)
@@ -306,5 +309,5 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
     assert mark is not None
     _fly(layer, None, None, mark.x, mark.y, z, deadline, brake=cfg.brake)
     layer.say(f"Searching for target with coordinates ({mark.x:.2f},{mark.y:.2f}).",
-              robot="uav", task="searchNum", number=number, x=mark.x, y=mark.y)
+              robot="uav", task="searchNum")
     return {"x": round(mark.x, 3), "y": round(mark.y, 3), "number": number}

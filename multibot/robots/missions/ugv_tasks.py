@@ -11,7 +11,12 @@ import math
 from typing import Any
 
 from multibot.robots.control.state import NavState
+from multibot.robots.events import GoalProgress, PathPlanned
 from multibot.robots.missions.base import TaskFailed, TaskHandler, run_until
+
+
+def _points(path: Any) -> tuple[tuple[float, float], ...]:
+    return tuple((float(p[0]), float(p[1])) for p in path)
 
 ARRIVE_TOLERANCE = 0.3  # [m] the estimated pose must end this close to the goal
 
@@ -30,7 +35,7 @@ class _Drive(TaskHandler):
             plan = nav.start(goal)
         if plan.path is None:
             raise TaskFailed(f"cannot drive to {label}: {plan.reason}")
-        layer.emit("path", robot="ugv", task=self.code.task, path=[list(p) for p in plan.path])
+        layer.emit(PathPlanned(robot="ugv", task=self.code.task, path=_points(plan.path)))
         shown = plan.path
         next_report = layer.now()
 
@@ -40,12 +45,13 @@ class _Drive(TaskHandler):
             if layer.now() >= next_report:  # progress for operator interfaces, 2 Hz
                 next_report = layer.now() + 0.5
                 p = nav.pose
-                layer.emit("progress", robot="ugv", task=self.code.task, x=p.x, y=p.y,
-                           yaw=p.yaw, remaining=math.hypot(goal[0] - p.x, goal[1] - p.y))
+                layer.emit(GoalProgress(robot="ugv", task=self.code.task, x=p.x, y=p.y,
+                                        yaw=p.yaw,
+                                        remaining=math.hypot(goal[0] - p.x, goal[1] - p.y)))
             if nav.path is not None and nav.path is not shown:
                 shown = nav.path
-                layer.emit("path", robot="ugv", task=self.code.task,
-                           path=[list(p) for p in shown], replans=nav.replans)
+                layer.emit(PathPlanned(robot="ugv", task=self.code.task, path=_points(shown),
+                                       replans=nav.replans))
             return state
 
         try:
