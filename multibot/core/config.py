@@ -21,11 +21,10 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import pydantic
-import yaml
 from pydantic import BaseModel, ConfigDict, Field
 
 from multibot.domain.errors import ConfigError
+from multibot.domain.yamlfile import read_yaml, validate
 
 # The embedded, offline default (shared/CONTRACT.md): the trained semantic parser of
 # multibot/nlu (docs/nlu.md), measured best on the held-out set; `local` runs the LLM.
@@ -87,10 +86,7 @@ def default_config_path(env: Mapping[str, str]) -> Path:
 
 
 def _read_file(path: Path) -> dict[str, Any]:
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(f"{path}: cannot read configuration: {exc}") from None
+    data = read_yaml(path, "configuration")
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -129,17 +125,14 @@ def load_config(path: str | Path | None = None, env: Mapping[str, str] | None = 
                 **overrides: Any) -> Config:
     """The configuration from file, environment and ``overrides`` (e.g. ``backend="openai"``)."""
     env = os.environ if env is None else env
-    data: dict[str, Any] = {}
+    file: Path | None = None  # none: defaults, environment and options only
     if path is not None:
-        data = _read_file(Path(path))
+        file = Path(path)
     elif env.get("MULTIBOT_CONFIG"):
-        data = _read_file(Path(env["MULTIBOT_CONFIG"]))
+        file = Path(env["MULTIBOT_CONFIG"])
     elif default_config_path(env).is_file():
-        data = _read_file(default_config_path(env))
+        file = default_config_path(env)
+    data = _read_file(file) if file is not None else {}
     data = _merge(data, _env_overrides(env))
     data = _merge(data, {k: v for k, v in overrides.items() if v is not None})
-    try:
-        return Config.model_validate(data)
-    except pydantic.ValidationError as exc:
-        lines = [f"{'.'.join(map(str, e['loc'])) or '<root>'}: {e['msg']}" for e in exc.errors()]
-        raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines)) from None
+    return validate(Config, data, str(file or "the configuration"), "configuration")

@@ -1,24 +1,20 @@
 """The robotics competency library: typed models of ``data/competency.yaml``.
 
-YAML is loaded here and nowhere else (``yaml.safe_load``). Unknown keys are rejected with a
-"did you mean" hint and every error names the field path, e.g. ``robots.uav.tasks.takeoff.params``.
+Loaded through the one YAML path (multibot/domain/yamlfile.py): unknown keys are rejected with
+a "did you mean" hint and every error names the field path, e.g.
+``robots.uav.tasks.takeoff.params``.
 """
 
 from __future__ import annotations
 
-import difflib
-import types
-import typing
 from functools import cache
 from importlib import resources
 from pathlib import Path
 from typing import Any, Literal
 
-import pydantic
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from multibot.domain.errors import ConfigError
+from multibot.domain.yamlfile import load_yaml, validate
 
 DEFAULT_PATH = Path(str(resources.files("multibot") / "data" / "competency.yaml"))
 
@@ -126,43 +122,13 @@ class CompetencyLibrary(_Strict):
         return self.model_dump(mode="json", exclude_none=True)
 
 
-def _hint(loc: tuple[Any, ...]) -> str:
-    """A "did you mean" hint for an unknown key, from the allowed names at its level."""
-    model: Any = CompetencyLibrary
-    for part in loc[:-1]:
-        if isinstance(model, type) and issubclass(model, BaseModel):
-            model = model.model_fields[str(part)].annotation
-        else:  # a dict[str, Model] level: the key is free, step into the value type
-            model = typing.get_args(model)[-1]
-        while typing.get_origin(model) in (typing.Union, types.UnionType):
-            model = next(a for a in typing.get_args(model) if a is not type(None))
-    if not (isinstance(model, type) and issubclass(model, BaseModel)):
-        return ""
-    close = difflib.get_close_matches(str(loc[-1]), list(model.model_fields), n=1, cutoff=0.5)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
 def parse_library(data: Any, source: str = "<data>") -> CompetencyLibrary:
-    try:
-        return CompetencyLibrary.model_validate(data)
-    except pydantic.ValidationError as exc:
-        lines = []
-        for err in exc.errors():
-            path = ".".join(str(p) for p in err["loc"]) or "<root>"
-            hint = _hint(err["loc"]) if err["type"] == "extra_forbidden" else ""
-            lines.append(f"{path}: {err['msg']}{hint}")
-        detail = "\n  ".join(lines)
-        raise ConfigError(f"{source}: invalid competency library:\n  {detail}") from None
+    return validate(CompetencyLibrary, data, source, "competency library")
 
 
 def load_library(path: str | Path | None = None) -> CompetencyLibrary:
     """Load and validate a competency library file (the packaged one by default)."""
-    path = Path(path) if path else DEFAULT_PATH
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(f"{path}: cannot read competency library: {exc}") from None
-    return parse_library(data, str(path))
+    return load_yaml(CompetencyLibrary, Path(path) if path else DEFAULT_PATH, "competency library")
 
 
 @cache

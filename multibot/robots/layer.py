@@ -21,7 +21,7 @@ from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.uav import UavConfig, UavPilot
 from multibot.robots.control.ugv import UgvConfig, UgvNavigator
 from multibot.robots.events import MissionEvent, Note
-from multibot.robots.interface import RobotTeam
+from multibot.robots.interface import FlightMode, RobotTeam, UavDriver
 from multibot.robots.perception.worker import DetectionWorker
 
 
@@ -40,7 +40,6 @@ class Detector(Protocol):
 @dataclass(frozen=True)
 class LayerConfig:
     dt: float = 0.05  # [s] control period (20 Hz)
-    search_altitude: float | None = None  # [m] None: from the camera and detector
     sync_detection: bool = True  # wait for each frame's detections (deterministic, headless)
     ugv: UgvConfig = field(default_factory=UgvConfig)
     uav: UavConfig = field(default_factory=UavConfig)
@@ -120,6 +119,48 @@ class RobotLayer:
         if self._worker is not None:
             self._worker.close()
             self._worker = None
+
+    # ------------------------------------------------------------------ manual control
+    def drive(self, robot: str, vx: float = 0.0, vy: float = 0.0, vz: float = 0.0,
+              wz: float = 0.0) -> tuple[float, float, float, float]:
+        """A velocity command from an operator's sticks, within the safety limits (UAV: arena
+        frame vx, vy, vz [m/s], yaw rate wz [rad/s]; UGV: forward vx, turn wz). Returns what
+        was sent; all zero stops a UGV and holds a UAV."""
+        with self.lock:
+            driver = self.team.robots[robot]
+            if isinstance(driver, UavDriver):
+                pose = driver.odometry().pose
+                vx, vy, vz, wz = self.limits.limit_velocity("uav", pose, vx, vy, vz, wz)
+                driver.set_velocity(vx, vy, vz, wz)
+            else:
+                vx, vy, vz, wz = self.limits.limit_velocity("ugv", None, vx, wz=wz)
+                if vx == 0.0 and wz == 0.0:
+                    driver.stop()
+                else:
+                    driver.cmd_vel(vx, wz)
+        return vx, vy, vz, wz
+
+    def halt_robot(self, robot: str) -> None:
+        """Stop one robot now: a UGV halts, a UAV holds where it is."""
+        with self.lock:
+            driver = self.team.robots[robot]
+            if isinstance(driver, UavDriver):
+                driver.hold()
+            else:
+                driver.stop()
+
+    def takeoff_now(self, altitude: float) -> None:
+        """Arm if landed and climb to ``altitude`` [m] (within the altitude limits)."""
+        self.limits.check_altitude(altitude)
+        with self.lock:
+            uav = self.team.uav
+            if uav.status().mode in (FlightMode.LANDED, None):
+                uav.arm()
+            uav.takeoff(altitude)
+
+    def land_now(self) -> None:
+        with self.lock:
+            self.team.uav.land()
 
     # ------------------------------------------------------------------ beat
     def now(self) -> float:

@@ -13,7 +13,6 @@ own y axis, rotated by ``yaw`` about its centre.
 
 from __future__ import annotations
 
-import difflib
 import json
 import math
 from dataclasses import dataclass, field
@@ -22,9 +21,11 @@ from typing import Any
 
 import numpy as np
 import yaml
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from multibot.domain.errors import ConfigError
 from multibot.domain.landmarks import DIGITS, STICKER_SIZE
+from multibot.domain.yamlfile import read_yaml, validate
 
 WALL_HEIGHT = 0.6  # [m] height of the arena's walls (drawn by the cameras, seen by the LiDAR)
 DEFAULT_ARENA = 20.0  # [m]
@@ -140,74 +141,67 @@ class WorldSpec:
 
 
 # --------------------------------------------------------------------------- loading
-_TOP_KEYS = ("arena", "obstacles", "landmarks", "robots")
-_ARENA_KEYS = ("size",)
-_BOX_KEYS = ("x", "y", "w", "h", "yaw", "height")
-_MARK_KEYS = ("number", "x", "y", "yaw")
-_START_KEYS = ("x", "y", "yaw")
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
-def _check_keys(data: Any, allowed: tuple[str, ...], where: str,
-                required: tuple[str, ...] = ()) -> dict[str, Any]:
-    if not isinstance(data, dict):
-        raise ConfigError(f"{where}: expected a mapping, got {type(data).__name__}")
-    for key in data:
-        if key not in allowed:
-            hint = difflib.get_close_matches(str(key), allowed, n=1)
-            extra = f" (did you mean {hint[0]!r}?)" if hint else f" (allowed: {', '.join(allowed)})"
-            raise ConfigError(f"{where}: unknown key {key!r}{extra}")
-    for key in required:
-        if key not in data:
-            raise ConfigError(f"{where}: missing key {key!r}")
-    return data
+class _ArenaFile(_Strict):
+    size: float = Field(DEFAULT_ARENA, ge=2.0, le=1000.0)  # [m]
 
 
-def _num(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ConfigError(f"{where}: expected a finite number, got {value!r}")
-    return float(value)
+class _BoxFile(_Strict):
+    x: float
+    y: float
+    w: float = Field(gt=0)
+    h: float = Field(gt=0)
+    yaw: float = 0.0
+    height: float = Field(DEFAULT_BOX_HEIGHT, gt=0)
 
 
-def from_dict(data: Any) -> WorldSpec:
-    """Build and check a world from its dict form; unknown keys are refused with a hint."""
-    data = _check_keys(data, _TOP_KEYS, "world")
-    arena = _check_keys(data.get("arena", {}), _ARENA_KEYS, "arena")
-    size = _num(arena.get("size", DEFAULT_ARENA), "arena.size")
-    if not 2.0 <= size <= 1000.0:
-        raise ConfigError(f"arena.size: {size} m is outside 2-1000 m")
-    boxes = []
-    for i, item in enumerate(data.get("obstacles") or []):
-        where = f"obstacles[{i}]"
-        d = _check_keys(item, _BOX_KEYS, where, required=("x", "y", "w", "h"))
-        box = Box(*(_num(d.get(k, dflt), f"{where}.{k}") for k, dflt in
-                    (("x", 0), ("y", 0), ("w", 0), ("h", 0), ("yaw", 0.0),
-                     ("height", DEFAULT_BOX_HEIGHT))))
-        if box.w <= 0 or box.h <= 0 or box.height <= 0:
-            raise ConfigError(f"{where}: w, h and height must be positive")
-        boxes.append(box)
-    marks: list[Landmark] = []
-    for i, item in enumerate(data.get("landmarks") or []):
-        where = f"landmarks[{i}]"
-        d = _check_keys(item, _MARK_KEYS, where, required=("number", "x", "y"))
-        number = d["number"]
-        if isinstance(number, bool) or number not in DIGITS:
-            raise ConfigError(f"{where}.number: {number!r} is not a digit 1-9")
-        if any(m.number == number for m in marks):
-            raise ConfigError(f"{where}.number: sticker {number} appears twice")
-        marks.append(Landmark(int(number), _num(d["x"], f"{where}.x"), _num(d["y"], f"{where}.y"),
-                              _num(d.get("yaw", 0.0), f"{where}.yaw")))
-    robots_data = data.get("robots")
-    robots = list(_default_robots(size))
-    if robots_data is not None:
-        if not isinstance(robots_data, dict):
-            raise ConfigError("robots: expected a mapping robot name -> {x, y, yaw}")
-        for name, item in robots_data.items():
-            d = _check_keys(item, _START_KEYS, f"robots.{name}", required=("x", "y"))
-            start = RobotStart(str(name), _num(d["x"], f"robots.{name}.x"),
-                               _num(d["y"], f"robots.{name}.y"),
-                               _num(d.get("yaw", 0.0), f"robots.{name}.yaw"))
-            robots = [r for r in robots if r.name != start.name] + [start]
-    world = WorldSpec(size, tuple(boxes), tuple(marks), tuple(sorted(robots, key=lambda r: r.name)))
+class _LandmarkFile(_Strict):
+    number: int = Field(ge=DIGITS[0], le=DIGITS[-1])
+    x: float
+    y: float
+    yaw: float = 0.0
+
+
+class _StartFile(_Strict):
+    x: float
+    y: float
+    yaw: float = 0.0
+
+
+class WorldFile(_Strict):
+    """The world file format (YAML or JSON): what ``to_dict`` writes."""
+
+    arena: _ArenaFile = _ArenaFile()
+    obstacles: list[_BoxFile] | None = None
+    landmarks: list[_LandmarkFile] | None = None
+    robots: dict[str, _StartFile] | None = None
+
+    @model_validator(mode="after")
+    def _one_sticker_per_digit(self) -> WorldFile:
+        numbers = [m.number for m in self.landmarks or ()]
+        twice = sorted({n for n in numbers if numbers.count(n) > 1})
+        if twice:
+            raise ValueError(f"sticker {twice[0]} appears twice")
+        return self
+
+    def spec(self) -> WorldSpec:
+        size = self.arena.size
+        robots = {r.name: r for r in _default_robots(size)}
+        for name, start in (self.robots or {}).items():
+            robots[name] = RobotStart(name, start.x, start.y, start.yaw)
+        return WorldSpec(
+            size,
+            tuple(Box(b.x, b.y, b.w, b.h, b.yaw, b.height) for b in self.obstacles or ()),
+            tuple(Landmark(m.number, m.x, m.y, m.yaw) for m in self.landmarks or ()),
+            tuple(sorted(robots.values(), key=lambda r: r.name)))
+
+
+def from_dict(data: Any, source: str = "world") -> WorldSpec:
+    """Build and check a world from its dict form; ``ConfigError`` names the bad field."""
+    world = validate(WorldFile, data, source, "world").spec()
     check_world(world)
     return world
 
@@ -231,12 +225,4 @@ def check_world(world: WorldSpec) -> None:
 
 def load_world(path: str | Path) -> WorldSpec:
     """Load a world from a YAML (or JSON) file; ConfigError names the bad field."""
-    path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise ConfigError(f"cannot read world file {path}: {exc}") from exc
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"world file {path} is not valid YAML: {exc}") from exc
-    return from_dict(data)
-
+    return from_dict(read_yaml(path, "world file"), str(path))

@@ -1,10 +1,11 @@
 """Manual control for the paper's human baselines (§3.2, Figure 11): the operator's sticks.
 
 Participant Control drives both robots by hand; Mix Control lets the operator drive the UGV while
-MultiBotGPT flies the UAV. Commands go straight to the drivers of ``RobotTeam``
-(multibot/robots/interface.py), so they are clamped here to the competency library's limits:
-speed [m/s], yaw rate [rad/s], the UAV's altitude ceiling [m] and the arena's geofence [m].
-A dead-man timer stops a robot whose commands stop coming (a lost key-up, a closed tab).
+MultiBotGPT flies the UAV. Commands go through the robot layer (``RobotLayer.drive``), which holds
+them to the same safety limits as the missions (multibot/robots/control/limits.py): speed [m/s],
+turn rate [rad/s], the UAV's altitude ceiling [m] and the arena's geofence [m]. Here only the
+sticks' own range is set (climb and UAV yaw rate), and a dead-man timer stops a robot whose
+commands stop coming (a lost key-up, a closed tab).
 """
 
 from __future__ import annotations
@@ -15,15 +16,14 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError
 from multibot.robots.control.uav import DEFAULT_TAKEOFF_ALTITUDE
-from multibot.robots.interface import FlightMode, RobotTeam
+from multibot.robots.interface import FlightMode
+from multibot.robots.layer import RobotLayer
 
-VERTICAL_SPEED_MAX = 1.0  # [m/s] UAV climb/descent in manual flight
-YAW_RATE_MAX = 1.0  # [rad/s] when the library gives none
+VERTICAL_SPEED_MAX = 1.0  # [m/s] the sticks' range for UAV climb/descent
+YAW_RATE_MAX = 1.0  # [rad/s] the sticks' range for the UAV's yaw rate
 DEADMAN_TIMEOUT = 0.6  # [s] without a command -> the robot stops
-GEOFENCE_BAND = 0.5  # [m] inside the arena's margin, outward motion is cut
 
 
 @dataclass(frozen=True)
@@ -45,19 +45,18 @@ class ManualCommand:
         return self.vx == self.vy == self.vz == self.wz == 0.0
 
 
-def _clip(value: float, limit: float) -> float:
-    if not math.isfinite(value):
-        raise RefusalError(f"velocity {value!r} is not a finite number")
+def _stick(value: float, limit: float) -> float:
+    """A stick value within its range (non-numbers are left to the safety limits to refuse)."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        return value
     return float(max(-limit, min(limit, value)))
 
 
 class ManualControl:
     """Clamped velocity commands for the robots the current mode hands to the operator."""
 
-    def __init__(self, team: RobotTeam, library: CompetencyLibrary, *,
-                 timeout: float = DEADMAN_TIMEOUT) -> None:
-        self.team = team
-        self.library = library
+    def __init__(self, layer: RobotLayer, *, timeout: float = DEADMAN_TIMEOUT) -> None:
+        self.layer = layer
         self.timeout = timeout  # [s]
         self.allowed: frozenset[str] = frozenset()
         self._reason = "manual control is off in this mode"
@@ -78,24 +77,11 @@ class ManualControl:
                 wz: float = 0.0) -> ManualCommand:
         """Clamp and send one velocity command; raises ``RefusalError`` if not allowed."""
         self._check(robot)
-        limits = self.library.robots[robot].limits
-        yaw_max = limits.yaw_rate_max or YAW_RATE_MAX
-        if robot == "uav" and self.team.uav.status().mode in (FlightMode.LANDED, None):
-            raise RefusalError("the UAV is on the ground: take off first (button or T)")
         if robot == "uav":
-            vx, vy = _clip(vx, limits.speed_max), _clip(vy, limits.speed_max)
-            speed = math.hypot(vx, vy)
-            if speed > limits.speed_max:  # keep the direction, cap the magnitude
-                vx, vy = vx * limits.speed_max / speed, vy * limits.speed_max / speed
-            vx, vy, vz = self._fence_uav(vx, vy, _clip(vz, VERTICAL_SPEED_MAX))
-            cmd = ManualCommand(robot, vx, vy, vz, _clip(wz, yaw_max))
-            self.team.uav.set_velocity(cmd.vx, cmd.vy, cmd.vz, cmd.wz)
-        else:
-            cmd = ManualCommand(robot, vx=_clip(vx, limits.speed_max), wz=_clip(wz, yaw_max))
-            if cmd.is_zero:
-                self.team.ugv.stop()
-            else:
-                self.team.ugv.cmd_vel(cmd.vx, cmd.wz)
+            if self.layer.team.uav.status().mode in (FlightMode.LANDED, None):
+                raise RefusalError("the UAV is on the ground: take off first (button or T)")
+            vz, wz = _stick(vz, VERTICAL_SPEED_MAX), _stick(wz, YAW_RATE_MAX)
+        cmd = ManualCommand(robot, *self.layer.drive(robot, vx, vy, vz, wz))
         with self._lock:
             self.latest[robot] = cmd
             if cmd.is_zero:
@@ -106,13 +92,11 @@ class ManualControl:
 
     def takeoff(self, altitude: float = DEFAULT_TAKEOFF_ALTITUDE) -> None:
         self._check("uav")
-        if self.team.uav.status().mode in (FlightMode.LANDED, None):
-            self.team.uav.arm()
-        self.team.uav.takeoff(altitude)
+        self.layer.takeoff_now(altitude)
 
     def land(self) -> None:
         self._check("uav")
-        self.team.uav.land()
+        self.layer.land_now()
 
     def tick(self) -> list[str]:
         """Dead-man check; call a few times a second. Returns the robots it stopped."""
@@ -142,20 +126,4 @@ class ManualControl:
         with self._lock:
             self._last.pop(robot, None)
             self.latest[robot] = ManualCommand(robot)
-        if robot == "uav":
-            self.team.uav.hold()
-        else:
-            self.team.ugv.stop()
-
-    def _fence_uav(self, vx: float, vy: float, vz: float) -> tuple[float, float, float]:
-        """Cut velocity components that would leave the arena or pass the altitude limits."""
-        pose = self.team.uav.odometry().pose
-        limits = self.library.robots["uav"].limits
-        edge = self.library.arena.half_extent - GEOFENCE_BAND
-        if (pose.x >= edge and vx > 0) or (pose.x <= -edge and vx < 0):
-            vx = 0.0
-        if (pose.y >= edge and vy > 0) or (pose.y <= -edge and vy < 0):
-            vy = 0.0
-        if limits.altitude_max is not None and pose.z >= limits.altitude_max and vz > 0:
-            vz = 0.0
-        return vx, vy, vz
+        self.layer.halt_robot(robot)

@@ -74,7 +74,7 @@ class Session:
                                           world=world, robots=robots)
         self._current: Job | None = None
         self.world = self.runtime.world
-        self.manual = ManualControl(self.runtime.team, self.library)
+        self.manual = ManualControl(self.runtime.dispatcher.layer)
         self.trials = TrialRecorder(results_path, seed=seed)
         self.queue_limit = queue_limit
         self.mode = "multibotgpt"

@@ -68,7 +68,7 @@ def test_seam_conformance():
     """What any backend (sim, ROS, MAVLink) must hand the robot layer."""
     sim = Simulator.from_seed(2)
     team = sim_team(sim)
-    assert isinstance(team, RobotTeam) and team is sim_team(sim)
+    assert isinstance(team, RobotTeam) and set(team.robots) == {"uav", "ugv"}
     assert isinstance(team.clock, Clock)
     assert isinstance(team.uav, UavDriver) and isinstance(team.ugv, UgvDriver)
     team.clock.sleep(0.2)

@@ -14,6 +14,9 @@ from typing import Any
 
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import SafetyError
+from multibot.robots.interface import Pose
+
+FENCE_BAND = 0.5  # [m] within this of the geofence, velocity towards it is cut (manual control)
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,39 @@ class SafetyLimits:
             raise SafetyError(f"{robot}: speed {speed!r} must be a positive number")
         if speed > top:
             raise SafetyError(f"{robot}: speed {speed:g} m/s is above the limit of {top:g} m/s")
+
+
+    def limit_velocity(self, robot: str, pose: Pose | None, vx: float, vy: float = 0.0,
+                       vz: float = 0.0, wz: float = 0.0) -> tuple[float, float, float, float]:
+        """A velocity command from outside the task handlers (manual control) within the
+        limits. UAV (arena frame, ``pose`` its estimate): horizontal speed capped keeping the
+        direction, climb capped, components cut that would cross the geofence (within
+        ``FENCE_BAND`` of it) or the ceiling. UGV (body frame): speed and turn rate capped.
+        Raises ``SafetyError`` for a value that is not a finite number."""
+        for v in (vx, vy, vz, wz):
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise SafetyError(f"velocity {v!r} is not a finite number")
+        if robot != "uav":
+            return _clip(vx, self.ugv_speed_max), 0.0, 0.0, _clip(wz, self.ugv_yaw_rate_max)
+        top = self.uav_speed_max
+        vx, vy = _clip(vx, top), _clip(vy, top)
+        speed = math.hypot(vx, vy)
+        if speed > top:
+            vx, vy = vx * top / speed, vy * top / speed
+        vz = _clip(vz, self.uav_climb_max)
+        if pose is not None:
+            edge = self.half_extent - FENCE_BAND
+            if (pose.x >= edge and vx > 0) or (pose.x <= -edge and vx < 0):
+                vx = 0.0
+            if (pose.y >= edge and vy > 0) or (pose.y <= -edge and vy < 0):
+                vy = 0.0
+            if pose.z >= self.altitude_max and vz > 0:
+                vz = 0.0
+        return float(vx), float(vy), float(vz), float(wz)
+
+
+def _clip(value: float, limit: float) -> float:
+    return float(max(-limit, min(limit, value)))
 
 
 def check_params(library: CompetencyLibrary, limits: SafetyLimits, robot: str, task: str,

@@ -257,8 +257,7 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
         with layer.control():
             frame = layer.team.uav.camera()
         layer.sleep()
-    alt = layer.config.search_altitude or search_altitude(
-        frame.info, cfg, lim.altitude_min, lim.altitude_max)
+    alt = search_altitude(frame.info, cfg, lim.altitude_min, lim.altitude_max)
     z_confirm = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
     # take off straight to the altitude the task flies at; head off once clear of the boxes
     ensure_flying(layer, deadline, alt if known is None else z_confirm, cfg.clear_height)

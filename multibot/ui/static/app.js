@@ -200,6 +200,15 @@ function draw() {
       ctx.fillStyle = "#66bb6a"; ctx.font = "12px sans-serif";
       ctx.fillText(`(${l.x.toFixed(1)}, ${l.y.toFixed(1)})`, X(l.x), Y(l.y) + r + 10);
     }
+    // the simulator's true poses, faintly, under the estimates (only a simulator knows them)
+    if ($("truth").checked && s.truth) {
+      ctx.setLineDash([3, 3]); ctx.strokeStyle = "#ffffff77"; ctx.lineWidth = 1.5;
+      for (const p of Object.values(s.truth)) {
+        ctx.beginPath(); ctx.arc(X(p.x), Y(p.y), Math.max(8, 0.4 * scale), 0, 2 * Math.PI); ctx.stroke();
+      }
+      ctx.setLineDash([]);
+    }
+    // the robots where the robot layer believes they are (its estimates)
     drawUgv(s.robots.ugv, X, Y, scale);
     drawUav(s.robots.uav, X, Y, scale);
   }
