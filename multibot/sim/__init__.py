@@ -4,16 +4,18 @@ It stands in for the paper's ROS + Gazebo + PX4 (§3.1, Figure 8) behind the rob
 (multibot/robots/interface.py): commands in, sensor messages out.
 
 Modules
-    world      WorldSpec (arena, boxes, stickers, starts), YAML loading, ``to_dict``
-    worldgen   seeded, always-solvable world generation (flood fill reachability)
+    world      WorldSpec (arena, boxes, stickers, starts), the world file's models, ``to_dict``
+    worldgen   ``generate_world``: seeded, always-solvable worlds (flood fill reachability)
     floor      floor texture with stickers, as a mipmap pyramid
-    camera     pinhole rendering: ``render_downward(world, pose, info)``, front camera
+    camera     rendering through the camera model of multibot/robots/camera.py:
+               ``render_downward(world, pose, info)``, front camera
     render     top-down drawing for ``multibot sim --render``
     quadrotor  rigid body + PX4-style cascaded controller
     ugv        diff drive, acceleration limits, collisions, drifting odometry
     lidar      vectorised 2D ray casting
     simulator  Simulator: fixed step, sensor ticks, clock, snapshots, events
-    drivers    SimClock, SimUav, SimUgv: the seam's implementation
+    drivers    SimClock, SimUav, SimUgv: the seam's implementation; ``sim_team(sim)``
+    backend    SimRobots: the ``sim`` robot backend (multibot/app/robots.py)
 
 Conventions and defaults (all in ``SimConfig`` and the parameter dataclasses)
     physics/controller step 1/240 s; position/velocity loops at 60 Hz, attitude/rate at 240 Hz

@@ -1,4 +1,4 @@
-"""Perception: the UAV's digit-landmark detector and downward-camera geometry.
+"""Perception: the UAV's digit-landmark detector (camera model: multibot/robots/camera.py).
 
 ``DigitDetector().detect(image)`` finds digit stickers in a camera frame (onnxruntime, the
 committed model ``multibot/data/digits.onnx``); ``pixel_to_floor`` places a pixel on the floor.
