@@ -1,6 +1,7 @@
 """``multibot run`` and ``multibot bench missions`` (shared/CONTRACT.md).
 
-    multibot run "COMMAND" --seed N --json     plan (language path), execute in the simulator,
+    multibot run "COMMAND" --seed N --json     plan (language path), execute on the robots
+                                              (``--robots NAME``, default the simulator),
                                               print one JSON object
     multibot run --plan-json '{"tasks":[...]}'  execute given task codes, no language model
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
@@ -15,11 +16,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from multibot.commands import check_robots, robots_arg
 from multibot.commands.world_args import add_arena_args, generated_options, world_from_args
-from multibot.core.errors import ConfigError
-from multibot.core.tasks import Plan, Task
+from multibot.domain.errors import ConfigError
+from multibot.domain.tasks import Plan, Task
+
+if TYPE_CHECKING:
+    from multibot.robots.events import MissionEvent
 
 
 def _plan_from_json(text: str) -> Plan:
@@ -45,9 +50,9 @@ def _plan(args: argparse.Namespace, site: Any) -> Plan:
         return _plan_from_json(args.plan_json)
     if not args.text:
         return Plan(error="no command given (a COMMAND or --plan-json)")
-    from multibot.core.competency import default_library
-    from multibot.core.errors import MultibotError
     from multibot.core.planner import make_planner
+    from multibot.domain.competency import default_library
+    from multibot.domain.errors import MultibotError
 
     try:  # coordinates are checked against the world's arena
         planner = make_planner(args.backend, default_library().for_site(site))
@@ -59,20 +64,23 @@ def _plan(args: argparse.Namespace, site: Any) -> Plan:
         planner.close()
 
 
-def _log_event(event: Any) -> None:
-    if event.kind in ("plan", "message", "landmark", "stop"):
-        print(f"MultiBotGPT: {event.message}", flush=True)
-    elif event.kind == "task":
+def _log_event(event: MissionEvent) -> None:
+    from multibot.robots.events import TaskFinished, TaskStarted
+
+    if not event.message:
+        return
+    if isinstance(event, TaskStarted):
         print(f"  > {event.message}", flush=True)
-    elif event.kind == "result":
+    elif isinstance(event, TaskFinished):
         print(f"  < {event.message}", flush=True)
-    elif event.kind == "done":
+    else:
         print(f"MultiBotGPT: {event.message}", flush=True)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from multibot.bench.missions import run_in_sim
+    from multibot.app.mission import run_plan
 
+    check_robots(args.robots)  # an unknown name: one line, before any planning
     try:
         world = world_from_args(args)
     except ConfigError as exc:
@@ -81,8 +89,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     plan = _plan(args, world.site)
     if not args.json:
         print(f"Mission: {args.text or args.plan_json}")
-    outcome = run_in_sim(plan, args.seed, on_event=None if args.json else _log_event,
-                         realtime_factor=args.realtime, world=world)
+    outcome = run_plan(plan, world, seed=args.seed, robots=args.robots,
+                       on_event=None if args.json else _log_event, realtime_factor=args.realtime)
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:
@@ -96,6 +104,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
+    check_robots(args.robots)
     try:
         options = generated_options(args)
     except ConfigError as exc:
@@ -103,7 +112,8 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
         return 2
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
-                           model=args.model, arena=options["size"], boxes=options["obstacles"])
+                           model=args.model, arena=options["size"], boxes=options["obstacles"],
+                           robots=args.robots)
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
@@ -123,6 +133,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help='run these task codes without the language model: {"tasks": [...]}')
     p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
+    robots_arg(p)
     p.set_defaults(func=cmd_run)
     b = bench.add_parser("missions", help="task and mission success, time, accuracy over seeds")
     b.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")
@@ -133,4 +144,5 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--model", default=None, metavar="ONNX",
                    help="digit model file (default: the packaged multibot/data/digits.onnx)")
     add_arena_args(b)
+    robots_arg(b)
     b.set_defaults(func=cmd_bench_missions)

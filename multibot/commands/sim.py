@@ -7,7 +7,7 @@ import json
 import sys
 
 from multibot.commands.world_args import add_arena_args, world_from_args
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 
 def _sim(args: argparse.Namespace) -> int:
@@ -16,15 +16,17 @@ def _sim(args: argparse.Namespace) -> int:
     except (ConfigError, ValueError) as exc:
         print(f"multibot sim: {exc}", file=sys.stderr)
         return 2
-    poses = trails = None
+    poses = None
+    trails: dict[str, list[tuple[float, float]]] | None = None
     final = None
     if args.run:
         from multibot.bench.sim import run_mission
+        from multibot.sim.drivers import sim_team
         from multibot.sim.simulator import Simulator
 
         sim = Simulator(world, seed=args.seed, realtime_factor=args.realtime)
         trails = {"uav": [], "ugv": []}
-        team = sim.team()
+        team = sim_team(sim)
 
         def record() -> None:
             for name, pose in sim.truth().items():

@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from multibot.commands import check_robots, robots_arg
 from multibot.commands.world_args import add_arena_args, world_from_args, world_label
 
 if TYPE_CHECKING:  # the session imports the simulator and the robot layer: only when run
@@ -33,6 +34,7 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--backend", default=None, help="language backend (default: embedded)")
     p.add_argument("--results", default="results/trials.jsonl",
                    help="trial results file, JSON Lines (default results/trials.jsonl)")
+    robots_arg(p)
 
 
 def _web_args(p: argparse.ArgumentParser, port_default: int = DEFAULT_PORT) -> None:
@@ -62,14 +64,16 @@ def _session(args: argparse.Namespace) -> Session:
 
     if args.speed <= 0:
         raise SystemExit("multibot: --speed must be positive")
-    from multibot.core.errors import ConfigError
+    check_robots(args.robots)
+    from multibot.domain.errors import ConfigError
 
     try:
         world = world_from_args(args)
     except ConfigError as exc:
         raise SystemExit(f"multibot: {exc}") from None
     return Session(seed=args.seed, realtime_factor=args.speed, backend=args.backend,
-                   results_path=args.results, world=world, world_label=world_label(args))
+                   results_path=args.results, world=world, world_label=world_label(args),
+                   robots=args.robots)
 
 
 def run_console(args: argparse.Namespace) -> int:

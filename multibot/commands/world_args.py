@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 
 def _boxes(text: str) -> tuple[int, int]:
@@ -29,7 +29,7 @@ def add_arena_args(p: argparse.ArgumentParser) -> None:
 
 def generated_options(args: argparse.Namespace) -> dict[str, Any]:
     """``generate_world`` keywords from ``--arena``/``--boxes``, checked (ConfigError)."""
-    from multibot.robots.site import check_size
+    from multibot.domain.site import check_size
     from multibot.sim.world import DEFAULT_ARENA
     from multibot.sim.worldgen import check_boxes
 
@@ -41,7 +41,8 @@ def generated_options(args: argparse.Namespace) -> dict[str, Any]:
 def world_from_args(args: argparse.Namespace) -> Any:
     """The world ``--world`` names, or the one ``--seed``, ``--arena``, ``--boxes`` generate.
     Every problem is a ConfigError with a one-line message."""
-    from multibot.sim.world import generate_world, load_world
+    from multibot.sim.world import load_world
+    from multibot.sim.worldgen import generate_world
 
     if getattr(args, "world", None):
         if args.arena is not None or args.boxes is not None:

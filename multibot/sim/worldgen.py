@@ -11,7 +11,7 @@ it, values rounded to millimetres and milliradians). A generated world is solvab
   ``PLAN_RADIUS`` (the footprint radius plus a planner's safety margin; a 4-connected flood
   fill, ``scipy.ndimage.label``).
 
-Any arena size the site allows (``multibot.robots.site``); the number of boxes scales with the
+Any arena size the site allows (``multibot.domain.site``); the number of boxes scales with the
 floor area unless given: ``DEFAULT_BOXES`` per 20 m x 20 m (``default_boxes``).
 """
 
@@ -22,9 +22,9 @@ import math
 import numpy as np
 from scipy import ndimage
 
-from multibot.core.errors import ConfigError
-from multibot.robots.site import check_size
-from multibot.sim.stickers import DIGITS, STICKER_SIZE
+from multibot.domain.errors import ConfigError
+from multibot.domain.landmarks import DIGITS, STICKER_SIZE
+from multibot.domain.site import check_size
 from multibot.sim.world import DEFAULT_ARENA, Box, Landmark, RobotStart, WorldSpec
 
 UGV_RADIUS = 0.35  # [m] the UGV's footprint radius
@@ -150,8 +150,9 @@ def _place_stickers(rng: np.random.Generator, world: WorldSpec,
     return marks
 
 
-def generate(seed: int, *, size: float = DEFAULT_ARENA, obstacles: tuple[int, int] | None = None,
-             wall_margin: float = 0.5) -> WorldSpec:
+def generate_world(seed: int, *, size: float = DEFAULT_ARENA,
+                   obstacles: tuple[int, int] | None = None,
+                   wall_margin: float = 0.5) -> WorldSpec:
     """A solvable random world from ``seed``: ``obstacles`` = (min, max) box count (default:
     ``default_boxes(size)``). A size or count outside the bounds is a ConfigError."""
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:

@@ -22,12 +22,22 @@ from typing import Any
 
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary, default_library
-from multibot.core.errors import MultibotError, RefusalError
+from multibot.app.robots import DEFAULT_ROBOTS
+from multibot.domain.competency import CompetencyLibrary, default_library
+from multibot.domain.errors import MultibotError, RefusalError
+from multibot.domain.overrides import override_action
+from multibot.robots.events import (
+    LandmarkFound,
+    MissionEvent,
+    PlanDone,
+    PlanStarted,
+    Stopped,
+    TaskFinished,
+)
 from multibot.sim.world import WorldSpec
-from multibot.ui.events import EventLog
+from multibot.ui.events import EventLog, Level
 from multibot.ui.manual import ManualControl
-from multibot.ui.mission import STOP_TEXT, Job, Submission, override_action, summary
+from multibot.ui.mission import STOP_TEXT, Job, Submission, summary
 from multibot.ui.runtime import Runtime
 from multibot.ui.trials import CONDITION_NAMES, CONDITIONS, TrialRecorder
 
@@ -52,7 +62,8 @@ class Session:
                  backend: str | None = None, library: CompetencyLibrary | None = None,
                  results_path: str | Path = DEFAULT_RESULTS, queue_limit: int = QUEUE_LIMIT,
                  planner: Any = None, runtime: Runtime | None = None,
-                 world: WorldSpec | None = None, world_label: str | None = None) -> None:
+                 world: WorldSpec | None = None, world_label: str | None = None,
+                 robots: str = DEFAULT_ROBOTS) -> None:
         self.seed = seed
         self.world_label = world_label or f"seed {seed}"
         self.realtime_factor = realtime_factor
@@ -60,11 +71,11 @@ class Session:
         self.events = EventLog()
         self.runtime = runtime or Runtime(seed=seed, realtime_factor=realtime_factor,
                                           library=self.library, on_event=self._on_robot_event,
-                                          world=world)
+                                          world=world, robots=robots)
         self._current: Job | None = None
         self.world = self.runtime.world
         self.library = self.library.for_site(self.world.site)  # the world decides the arena
-        self.manual = ManualControl(self.runtime.team, self.library)
+        self.manual = ManualControl(self.runtime.dispatcher.layer)
         self.trials = TrialRecorder(results_path, seed=seed)
         self.queue_limit = queue_limit
         self.mode = "multibotgpt"
@@ -247,6 +258,7 @@ class Session:
             self.events.append("stop", f"Dropped \"{job.command}\": stopped while planning.",
                                level="warning")
             return
+        plan = self.runtime.vet(plan)  # the planner's and the robot layer's refusals alike
         if not plan.ok or not plan.tasks:
             self.events.append("refused", f"Cannot do that: {plan.error or 'no tasks'}",
                                level="warning", command=job.command)
@@ -264,26 +276,25 @@ class Session:
         self.events.append("done", text, level="success" if ok else "error",
                            sim_time=self.runtime.now(), success=ok, results=results)
 
-    def _on_robot_event(self, kind: str, text: str, robot: str | None, task: str | None,
-                        data: dict[str, Any]) -> None:
+    def _on_robot_event(self, event: MissionEvent) -> None:
         """A dispatcher event: keep the running job's progress, log the operator lines."""
         job = self._current
-        if kind in ("done", "stop"):  # the session says these itself, with more context
+        if isinstance(event, PlanDone | Stopped):  # the session says these itself, with context
             return
         if job is not None:
-            job.on_event(kind, robot, task, data, self.runtime.robots()["ugv"])
-        if not text:
+            job.on_event(event, self.runtime.robots()["ugv"])
+        if not event.message:
             return
-        level = "info"
-        if kind == "landmark":
+        level: Level = "info"
+        if isinstance(event, LandmarkFound):
             level = "success"
-        elif kind == "result":
-            level = "success" if data.get("success") else "error"
-        small = {k: v for k, v in data.items() if k not in ("robot", "task", "kind")
+        elif isinstance(event, TaskFinished):
+            level = "success" if event.result.success else "error"
+        small = {k: v for k, v in event.data().items() if k not in ("robot", "task", "kind")
                  and (isinstance(v, str | int | float | bool) or v is None)}
-        kind = "start" if kind == "plan" else kind  # "plan" is the session's own line
-        self.events.append(kind, text, level=level, sim_time=self.runtime.now(),  # type: ignore[arg-type]
-                           robot=robot, task=task, **small)
+        kind = "start" if isinstance(event, PlanStarted) else event.kind.value  # "plan": ours
+        self.events.append(kind, event.message, level=level, sim_time=self.runtime.now(),
+                           robot=event.robot, task=event.task, **small)
 
     # ------------------------------------------------------------------ modes and trials
     def set_mode(self, mode: str) -> None:
@@ -395,15 +406,15 @@ class Session:
                        "route_next": job.route_next}
         for name, robot in robots.items():
             manual = self.manual.latest.get(name)
-            if current and current["task"].startswith(name + "."):
-                robot["state"] = current["task"].split(".", 1)[1].split("(")[0]
+            if current and job is not None and job.code is not None and job.code.robot == name:
+                robot["state"] = job.code.task
             elif manual is not None and not manual.is_zero:
                 robot["state"] = "manual"
         return {
             "t": self.runtime.now(), "realtime_factor": self.realtime_factor,
             "mode": self.mode, "busy": job is not None or bool(queue), "queue": queue,
             "planning": job is not None and job.plan is None,
-            "current": current, "robots": robots,
+            "current": current, "robots": robots, "truth": self.runtime.truth(),
             "landmarks": [m.to_dict() for m in self.runtime.landmarks.all()],
             "path": self.runtime.planned_path(), "grid": self.runtime.grid_meta(),
             "detections": self.runtime.detections(), "camera": self.runtime.has_camera(),

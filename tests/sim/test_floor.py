@@ -4,8 +4,9 @@ patches, the outside of the walls painted."""
 import cv2
 import numpy as np
 
+from multibot.robots.camera import default_camera_info, project
 from multibot.robots.interface import Pose
-from multibot.sim.camera import default_camera_info, project, render_downward
+from multibot.sim.camera import render_downward
 from multibot.sim.floor import OUTSIDE, TILE, floor_pyramid
 from multibot.sim.world import Landmark, WorldSpec
 
@@ -31,7 +32,7 @@ def test_the_pattern_repeats_every_tile_and_lines_lie_on_whole_metres():
     pose = Pose(0.5, 0.5, 3.0)  # yaw 0: image up = +x, so the line x = 1 is an image row
     grey = cv2.cvtColor(render_downward(world, pose, INFO), cv2.COLOR_BGR2GRAY).astype(int)
     for x in (1.0, 1.5):
-        (u, v), = project(np.array([[x, 0.5, 0.0]]), pose, INFO)[0]
+        (u, v), = project(np.array([[x, 0.5, 0.0]]), INFO, pose)[0]
         column = grey[:, int(round(u))]
         darkest = column[int(round(v)) - 1:int(round(v)) + 2].min()
         assert (darkest < np.median(column) - 10) == (x == 1.0)  # on the line, not between
@@ -51,7 +52,7 @@ def test_beyond_the_walls_is_the_outside_colour():
     pose = Pose(9.0, 0.0, 6.0)
     img = render_downward(world, pose, INFO)
     (u_in, v_in), (u_out, v_out) = project(np.array([[8.0, 0.0, 0.0], [11.5, 0.0, 0.0]]),
-                                           pose, INFO)[0]
+                                           INFO, pose)[0]
     assert tuple(img[int(v_out), int(u_out)]) == OUTSIDE
     assert tuple(img[int(v_in), int(u_in)]) != OUTSIDE
 
@@ -60,8 +61,9 @@ def test_a_sticker_across_the_front_cameras_plane_is_cut_not_lost(monkeypatch):
     """A sticker under the UGV's front camera, partly behind it: only the part in front is
     warped, into its bounding box, and the image equals warping the patch over the whole
     frame."""
+    from multibot.robots.camera import front_camera_info
     from multibot.sim import floor
-    from multibot.sim.camera import front_camera_info, render
+    from multibot.sim.camera import render
 
     info = front_camera_info()
     world = WorldSpec(20.0, (), (Landmark(8, 0.4, 0.1, 0.5),))

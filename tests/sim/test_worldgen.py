@@ -3,9 +3,8 @@
 import numpy as np
 import pytest
 
-from multibot.core.errors import ConfigError
-from multibot.sim.world import generate_world
-from multibot.sim.worldgen import check_boxes, default_boxes, free_grid, reachable
+from multibot.domain.errors import ConfigError
+from multibot.sim.worldgen import check_boxes, default_boxes, free_grid, generate_world, reachable
 
 
 def test_box_count_scales_with_the_floor_area():

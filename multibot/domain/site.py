@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 SIZE_MIN = 4.0  # [m] smallest arena side accepted
 SIZE_MAX = 200.0  # [m] largest arena side accepted

@@ -2,13 +2,13 @@
 
 import pytest
 
-from multibot.core.competency import default_library
-from multibot.core.errors import ConfigError, SafetyError
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Task
 from multibot.core.validate import validate_tasks
+from multibot.domain.competency import default_library
+from multibot.domain.errors import ConfigError, SafetyError
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.site import SIZE_MAX, SIZE_MIN, Site, check_size
+from multibot.domain.tasks import Task
 from multibot.robots.layer import RobotLayer
-from multibot.robots.site import SIZE_MAX, SIZE_MIN, Site, check_size
 from tests.robots.fakes import FakeTeam, FakeWorld
 
 
@@ -56,7 +56,7 @@ def test_the_language_side_checks_points_against_the_site():
 
 
 def test_task_deadlines_grow_with_a_site_beyond_40_m():
-    from multibot.robots.missions.base import handler_for
+    from multibot.robots.missions import handler_for
 
     cls = handler_for("ugv", "goPosition")
     for size, factor in ((20.0, 1.0), (40.0, 1.0), (200.0, 5.0)):
