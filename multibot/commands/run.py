@@ -1,9 +1,11 @@
 """``multibot run`` and ``multibot bench missions`` (shared/CONTRACT.md).
 
-    multibot run "COMMAND" --seed N --json     plan (language path), execute in the simulator,
+    multibot run "COMMAND" --seed N --json     plan (language path), execute on the robots
+                                              (``--robots NAME``, default the simulator),
                                               print one JSON object
     multibot run --plan-json '{"tasks":[...]}'  execute given task codes, no language model
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
+                            [--arena SIZE]    ... on generated worlds of that size
 
 Headless and faster than real time unless ``--realtime FACTOR``. Without ``--json`` a readable
 log with the operator messages of the paper's Table 1.
@@ -14,9 +16,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from multibot.core.tasks import Plan, Task
+from multibot.commands import check_robots, robots_arg
+from multibot.commands.world_args import add_arena_args, generated_options, world_from_args
+from multibot.domain.errors import ConfigError
+from multibot.domain.tasks import Plan, Task
+
+if TYPE_CHECKING:
+    from multibot.robots.events import MissionEvent
 
 
 def _plan_from_json(text: str) -> Plan:
@@ -37,16 +45,17 @@ def _plan_from_json(text: str) -> Plan:
     return Plan(tasks)
 
 
-def _plan(args: argparse.Namespace) -> Plan:
+def _plan(args: argparse.Namespace, site: Any) -> Plan:
     if args.plan_json is not None:
         return _plan_from_json(args.plan_json)
     if not args.text:
         return Plan(error="no command given (a COMMAND or --plan-json)")
-    from multibot.core.errors import MultibotError
     from multibot.core.planner import make_planner
+    from multibot.domain.competency import default_library
+    from multibot.domain.errors import MultibotError
 
-    try:
-        planner = make_planner(args.backend)
+    try:  # coordinates are checked against the world's arena
+        planner = make_planner(args.backend, default_library().for_site(site))
     except MultibotError as exc:
         return Plan(error=f"language backend failed: {exc}")
     try:
@@ -55,25 +64,33 @@ def _plan(args: argparse.Namespace) -> Plan:
         planner.close()
 
 
-def _log_event(event: Any) -> None:
-    if event.kind in ("plan", "message", "landmark", "stop"):
-        print(f"MultiBotGPT: {event.message}", flush=True)
-    elif event.kind == "task":
+def _log_event(event: MissionEvent) -> None:
+    from multibot.robots.events import TaskFinished, TaskStarted
+
+    if not event.message:
+        return
+    if isinstance(event, TaskStarted):
         print(f"  > {event.message}", flush=True)
-    elif event.kind == "result":
+    elif isinstance(event, TaskFinished):
         print(f"  < {event.message}", flush=True)
-    elif event.kind == "done":
+    else:
         print(f"MultiBotGPT: {event.message}", flush=True)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from multibot.bench.missions import run_in_sim
+    from multibot.app.mission import run_plan
 
-    plan = _plan(args)
+    check_robots(args.robots)  # an unknown name: one line, before any planning
+    try:
+        world = world_from_args(args)
+    except ConfigError as exc:
+        print(f"multibot run: {exc}", file=sys.stderr)
+        return 2
+    plan = _plan(args, world.site)
     if not args.json:
         print(f"Mission: {args.text or args.plan_json}")
     on_event = None if args.json else _log_event
-    if args.robots == "ros2":
+    if args.robots == "ros2":  # its own runner: --config, --record, detection beside the loop
         outcome = _run_ros2(args, plan, on_event)
         if outcome is None:
             return 2
@@ -81,7 +98,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         print("multibot run: --record needs --robots ros2", file=sys.stderr)
         return 2
     else:
-        outcome = run_in_sim(plan, args.seed, on_event=on_event, realtime_factor=args.realtime)
+        outcome = run_plan(plan, world, seed=args.seed, robots=args.robots, on_event=on_event,
+                           realtime_factor=args.realtime)
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:
@@ -93,8 +111,6 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
-    from multibot.core.errors import ConfigError
-
     try:
         from multibot.ros.config import Ros2Settings
         from multibot.ros.mission import run_over_ros
@@ -116,18 +132,27 @@ def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
 def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
-    seeds = range(args.first_seed, args.first_seed + args.seeds)
-    progress = None if args.json else sys.stderr
-    if args.robots == "ros2":
+    check_robots(args.robots)
+    if args.robots == "ros2":  # a served simulator per run: multibot/ros/bench.py
         try:
             from multibot.ros.bench import run_benchmark as run_ros2
         except ImportError as exc:
             print(f"multibot bench missions: --robots ros2 needs the [ros] extra ({exc.name} is "
                   "missing)", file=sys.stderr)
             return 2
-        report = run_ros2(seeds, only=args.only, rtf=args.rtf, progress=progress)
-    else:
-        report = run_benchmark(seeds, only=args.only, progress=progress, model=args.model)
+        report = run_ros2(range(args.first_seed, args.first_seed + args.seeds), only=args.only,
+                          rtf=args.rtf, progress=None if args.json else sys.stderr)
+        print(json.dumps(report) if args.json else format_report(report))
+        return 0
+    try:
+        options = generated_options(args)
+    except ConfigError as exc:
+        print(f"multibot bench missions: {exc}", file=sys.stderr)
+        return 2
+    report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
+                           only=args.only, progress=None if args.json else sys.stderr,
+                           model=args.model, arena=options["size"], boxes=options["obstacles"],
+                           robots=args.robots)
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
@@ -138,15 +163,16 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p = commands.add_parser("run", help="plan a command and carry it out in the simulator")
     p.add_argument("text", nargs="?", metavar="COMMAND", help="the operator's command")
     p.add_argument("--seed", type=int, default=0, help="world and simulation seed")
+    p.add_argument("--world", default=None, metavar="FILE.yaml",
+                   help="a world file instead of the seed's generated world")
+    add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--backend", default=None, help="language backend (default: configured)")
     p.add_argument("--plan-json", default=None, metavar="JSON",
                    help='run these task codes without the language model: {"tasks": [...]}')
     p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
-    p.add_argument("--robots", choices=("sim", "ros2"), default="sim",
-                   help="robot backend: the built-in simulator (default) or robots over "
-                        "ROS 2 + MAVLink (e.g. `multibot sim --serve ros2,mavlink`)")
+    robots_arg(p)
     p.add_argument("--config", default=None, metavar="FILE.yaml",
                    help="configuration file (robots.ros2: topics, QoS, MAVLink URL)")
     p.add_argument("--record", default=None, metavar="FILE.mcap",
@@ -161,9 +187,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--json", action="store_true")
     b.add_argument("--model", default=None, metavar="ONNX",
                    help="digit model file (default: the packaged multibot/data/digits.onnx)")
-    b.add_argument("--robots", choices=("sim", "ros2"), default="sim",
-                   help="in-process simulator (default) or each robot in its own process over "
-                        "ROS 2 + MAVLink (starts `multibot sim --serve` per run)")
+    add_arena_args(b)
+    robots_arg(b)
     b.add_argument("--rtf", type=float, default=4.0, metavar="R",
-                   help="with --robots ros2: the served simulator's real-time factor")
+                   help="with --robots ros2: the served simulator's real-time factor "
+                        "(a `multibot sim --serve` per run)")
     b.set_defaults(func=cmd_bench_missions)

@@ -5,35 +5,31 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Any
 
-from multibot.core.errors import ConfigError
-
-
-def _world(args: argparse.Namespace):
-    from multibot.sim.world import generate_world, load_world
-
-    if args.world:
-        return load_world(args.world)
-    return generate_world(args.seed)
+from multibot.commands.world_args import add_arena_args, world_from_args
+from multibot.domain.errors import ConfigError
 
 
 def _sim(args: argparse.Namespace) -> int:
     try:
-        world = _world(args)
+        world = world_from_args(args)
     except (ConfigError, ValueError) as exc:
         print(f"multibot sim: {exc}", file=sys.stderr)
         return 2
     if args.serve:
         return _serve(args, world)
-    poses = trails = None
+    poses = None
+    trails: dict[str, list[tuple[float, float]]] | None = None
     final = None
     if args.run:
         from multibot.bench.sim import run_mission
+        from multibot.sim.drivers import sim_team
         from multibot.sim.simulator import Simulator
 
         sim = Simulator(world, seed=args.seed, realtime_factor=args.realtime)
         trails = {"uav": [], "ugv": []}
-        team = sim.team()
+        team = sim_team(sim)
 
         def record() -> None:
             for name, pose in sim.truth().items():
@@ -48,7 +44,8 @@ def _sim(args: argparse.Namespace) -> int:
 
         title = f"seed {args.seed}" if not args.world else str(args.world)
         try:
-            write_png(args.render, render_map(world, px_per_m=args.scale, poses=poses,
+            scale = args.scale if args.scale is not None else min(40.0, 4000.0 / world.size)
+            write_png(args.render, render_map(world, px_per_m=scale, poses=poses,
                                               trails=trails, title=title))
         except OSError as exc:
             print(f"multibot sim: {exc}", file=sys.stderr)
@@ -95,7 +92,7 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
-def _serve(args: argparse.Namespace, world) -> int:
+def _serve(args: argparse.Namespace, world: Any) -> int:
     try:
         from multibot.ros.serve import parse_protocols, serve
 
@@ -146,10 +143,12 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     src = p.add_mutually_exclusive_group()
     src.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
     src.add_argument("--world", metavar="FILE.yaml", help="load the world from YAML instead")
+    add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print the world as JSON")
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
-    p.add_argument("--scale", type=float, default=40.0, help="pixels per metre of --render")
+    p.add_argument("--scale", type=float, default=None,
+                   help="pixels per metre of --render (default 40, at most 4000 px a side)")
     p.add_argument("--camera", metavar="FILE.png",
                    help="write what the UAV's downward camera sees from --pose")
     p.add_argument("--pose", default="0,0,5,1.5708", metavar="X,Y,Z[,YAW]",

@@ -11,15 +11,15 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from multibot.core.errors import RobotLostError
-from multibot.robots.interface import Pose, RobotTeam
+from multibot.domain.errors import RobotLostError
+from multibot.robots.interface import Pose, RobotBackend, RobotTeam
 from multibot.ros.config import Ros2Settings
 from multibot.ros.node import RosClock, RosRuntime
 from multibot.ros.uav import MavlinkUav
 from multibot.ros.ugv import RosUgv
 
 
-class Ros2Backend:
+class Ros2Backend(RobotBackend):
     """One UGV over ROS 2 and one UAV over MAVLink, and the clock they share."""
 
     name = "ros2"
@@ -34,7 +34,7 @@ class Ros2Backend:
         except Exception:
             self.runtime.close()
             raise
-        self.team = RobotTeam(self.clock, self.uav, self.ugv)
+        self.team = RobotTeam(self.clock, {"uav": self.uav, "ugv": self.ugv})
 
     @classmethod
     def from_file(cls, path: str | Path | None) -> Ros2Backend:

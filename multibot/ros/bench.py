@@ -24,8 +24,8 @@ from typing import Any, TextIO
 import numpy as np
 
 from multibot.bench.missions import SCENARIOS, _aggregate, map_quality
-from multibot.core.competency import default_library
-from multibot.core.landmarks import LandmarkLibrary
+from multibot.domain.competency import default_library
+from multibot.domain.landmarks import LandmarkLibrary
 from multibot.robots.interface import Pose
 
 
@@ -66,24 +66,12 @@ class _Server:
         return json.loads(lines[-1]) if lines else {}
 
 
-class _Truth:
-    """What ``map_quality`` reads of a simulator, from the served one's summary."""
-
-    def __init__(self, world: Any, summary: dict[str, Any]) -> None:
-        self.world = world
-        self._final = summary.get("final", {})
-
-    def truth(self) -> dict[str, Pose]:
-        return {k: Pose(v["x"], v["y"], v["z"], 0.0, 0.0, v["yaw"]) for k, v in
-                self._final.items()}
-
-
 def run_one(plan: Any, seed: int, setup: Any, *, rtf: float,
             camera_rate: float | None) -> dict[str, Any]:
     from multibot.core.dispatch import Dispatcher
     from multibot.robots.layer import LayerConfig
     from multibot.ros.backend import Ros2Backend
-    from multibot.sim.world import generate_world
+    from multibot.sim.worldgen import generate_world
 
     world = generate_world(seed)
     server = _Server(seed, rtf, camera_rate)
@@ -108,7 +96,8 @@ def run_one(plan: Any, seed: int, setup: Any, *, rtf: float,
         if backend is not None:
             backend.close()
         summary = server.stop()
-    truth = _Truth(world, summary)
+    final = summary.get("final", {})
+    truth = {k: Pose(v["x"], v["y"], v["z"], 0.0, 0.0, v["yaw"]) for k, v in final.items()}
     row: dict[str, Any] = {
         "success": len(results) == len(plan.tasks) and all(r.success for r in results),
         "reason": next((r.reason for r in results if not r.success), ""),
@@ -116,7 +105,7 @@ def run_one(plan: Any, seed: int, setup: Any, *, rtf: float,
         "collisions": int(summary.get("collisions", 0)), "cpu_seconds": cpu_self,
         "cpu_sim_per_s": cpu_sim / wall, "cpu_layer_per_s": cpu_self / wall}
     if any(t.robot == "ugv" for t in plan.tasks) and summary:
-        row.update(map_quality(truth, dispatcher))
+        row.update(map_quality(world, truth, dispatcher))
     errors = []
     for t in plan.tasks:
         if t.task == "searchNum":
@@ -132,7 +121,7 @@ def run_one(plan: Any, seed: int, setup: Any, *, rtf: float,
 def run_benchmark(seeds: Iterable[int], *, only: str | None = None, rtf: float = 4.0,
                   camera_rate: float | None = 10.0,
                   progress: TextIO | None = None) -> dict[str, Any]:
-    from multibot.sim.world import generate_world
+    from multibot.sim.worldgen import generate_world
 
     names = None if not only else {n.strip() for n in only.split(",")}
     seeds = list(seeds)

@@ -19,7 +19,8 @@ import pydantic
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints
 
 from multibot.core.config import load_config
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
+from multibot.robots.camera import DOWNWARD_ROTATION, FRONT_ROTATION
 
 QosName = Literal["reliable", "sensor_data"]
 # ROS 2 names (topics relative or absolute; namespaces absolute), checked here so that a typo is a
@@ -30,9 +31,9 @@ Namespace = Annotated[str, StringConstraints(pattern=r"^(/[A-Za-z][A-Za-z0-9_]*)
 MavlinkUrl = Annotated[str, StringConstraints(
     pattern=r"^(udpin|udpout|udp|tcp|tcpin):[A-Za-z0-9.\-]+:\d{1,5}$|^/dev/[A-Za-z0-9_/.\-]+(,\d+)?$")]
 
-# The sim's downward camera: x_cam = -y_body, y_cam = -x_body, z_cam = -z_body (looking down).
-DOWNWARD = (0.0, -1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0)
-FORWARD = (0.0, 0.0, 1.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0)
+# the simulator's cameras' mountings (multibot/robots/camera.py): looking down, looking ahead
+DOWNWARD = tuple(float(v) for v in DOWNWARD_ROTATION)
+FORWARD = tuple(float(v) for v in FRONT_ROTATION)
 
 
 class _Strict(BaseModel):

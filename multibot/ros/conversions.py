@@ -20,14 +20,13 @@ from typing import Any
 
 import numpy as np
 
+from multibot.domain.angles import wrap_angle
 from multibot.robots.interface import CameraInfo, LaserScan, Odometry, Pose, Twist
 
 EARTH_RADIUS = 6_378_137.0  # [m] WGS-84 equatorial
 
 
-def wrap(angle: float) -> float:
-    """An angle [rad] in [-pi, pi)."""
-    return (angle + math.pi) % (2 * math.pi) - math.pi
+wrap = wrap_angle  # an angle [rad] in (-pi, pi]
 
 
 # --------------------------------------------------------------------------- ENU <-> NED

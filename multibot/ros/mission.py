@@ -10,11 +10,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from multibot.bench.missions import Outcome
-from multibot.core.competency import default_library
-from multibot.core.errors import RobotLostError
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan
+from multibot.app.mission import Outcome
+from multibot.domain.competency import default_library
+from multibot.domain.errors import RobotLostError
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.tasks import Plan
 from multibot.robots.layer import LayerConfig
 from multibot.ros.backend import Ros2Backend
 from multibot.ros.config import Ros2Settings
@@ -62,7 +62,7 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
                 t0 = backend.clock.now()
                 results = dispatcher.execute(plan)
                 t1 = _now(backend, t0)
-                final = _final(backend, dispatcher)
+                final = _final(dispatcher)
             finally:
                 dispatcher.close()
         else:
@@ -92,16 +92,11 @@ def _now(backend: Ros2Backend, fallback: float) -> float:
         return fallback
 
 
-def _final(backend: Ros2Backend, dispatcher: Any) -> dict[str, dict[str, float]]:
+def _final(dispatcher: Any) -> dict[str, dict[str, float]]:
     """The robots' own estimates (the UGV's SLAM pose, the UAV's state estimate)."""
-    out = {}
     try:
-        p = backend.uav.odometry().pose
-        out["uav"] = {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
-                      "yaw": round(p.yaw, 4)}
-    except RobotLostError:  # never heard from: left out
-        pass
-    q = dispatcher.layer.ugv.pose
-    if q is not None:
-        out["ugv"] = {"x": round(q.x, 3), "y": round(q.y, 3), "z": 0.0, "yaw": round(q.yaw, 4)}
-    return out
+        poses = dispatcher.poses()
+    except RobotLostError:  # never heard from: no estimate to give
+        return {}
+    return {name: {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
+                   "yaw": round(p.yaw, 4)} for name, p in poses.items()}

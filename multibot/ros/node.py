@@ -16,7 +16,7 @@ from collections import deque
 from collections.abc import Callable
 from typing import Any
 
-from multibot.core.errors import RobotLostError
+from multibot.domain.errors import RobotLostError
 from multibot.robots.interface import CameraImage, Clock, Pose
 from multibot.ros import conversions as conv
 from multibot.ros import local_discovery_defaults
@@ -274,7 +274,10 @@ class PoseHistory:
         for (t0, a), (t1, b) in zip(items, items[1:], strict=False):
             if t0 <= stamp <= t1:
                 k = 0.0 if t1 == t0 else (stamp - t0) / (t1 - t0)
-                return Pose(*(va + k * (vb - va) for va, vb in zip(
-                    (a.x, a.y, a.z, a.roll, a.pitch), (b.x, b.y, b.z, b.roll, b.pitch),
-                    strict=True)), conv.wrap(a.yaw + k * conv.wrap(b.yaw - a.yaw)))
+
+                def mix(va: float, vb: float, k: float = k) -> float:
+                    return va + k * (vb - va)
+
+                return Pose(mix(a.x, b.x), mix(a.y, b.y), mix(a.z, b.z), mix(a.roll, b.roll),
+                            mix(a.pitch, b.pitch), conv.wrap(a.yaw + k * conv.wrap(b.yaw - a.yaw)))
         return items[-1][1]

@@ -86,8 +86,8 @@ class Recorder:
         from rclpy.serialization import serialize_message
         from std_msgs.msg import String
 
-        body = {"kind": event.kind, "message": event.message, "robot": event.robot,
-                "task": event.task, "data": event.data}
+        body = {"kind": str(event.kind), "message": event.message, "robot": event.robot,
+                "task": event.task, "data": event.data()}
         if stamp is not None:
             body["time"] = stamp
         msg = String(data=json.dumps(body, default=str))

@@ -42,7 +42,10 @@ def serve(world: WorldSpec, *, seed: int, protocols: tuple[str, ...], rtf: float
     stop = threading.Event()
     ros: Any = None
     vehicle: Any = None
-    context = node = executor = spin = None
+    context: Any = None
+    node: Any = None
+    executor: Any = None
+    spin: Any = None
     if "ros2" in protocols:
         import rclpy
         from rclpy.executors import SingleThreadedExecutor

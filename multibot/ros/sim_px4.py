@@ -24,11 +24,12 @@ import threading
 import time
 from typing import Any
 
-from multibot.core.errors import SafetyError
+from multibot.domain.errors import SafetyError
 from multibot.robots.interface import FlightMode
 from multibot.ros import conversions as conv
 from multibot.ros import px4
 from multibot.ros.px4 import mavlink
+from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import Simulator
 
 PORTS = (14540, 14550)  # PX4 SITL: offboard API, ground station
@@ -56,7 +57,7 @@ class Px4Vehicle:
                  geo: conv.GeoOrigin = conv.PX4_HOME, local_origin: tuple[float, float] = (0, 0),
                  offboard_timeout: float = 0.5, failsafe_land_after: float = 5.0) -> None:
         self.sim = sim
-        self.uav = sim.team().uav
+        self.uav = sim_team(sim).uav
         self.host, self.ports, self.geo = host, ports, geo
         self.origin = local_origin
         self.offboard_timeout = offboard_timeout  # [s sim]
@@ -162,14 +163,14 @@ class Px4Vehicle:
         elif kind == "SET_POSITION_TARGET_LOCAL_NED":
             self._on_setpoint(msg)
         elif kind == "PARAM_REQUEST_LIST":
-            for i, name in enumerate(self.params):
-                self._param(link, name, i)
+            for i, param in enumerate(self.params):
+                self._param(link, param, i)
         elif kind == "PARAM_REQUEST_READ":
             names = list(self.params)
-            name = msg.param_id if msg.param_index < 0 else (
+            wanted: str | None = msg.param_id if msg.param_index < 0 else (
                 names[msg.param_index] if msg.param_index < len(names) else None)
-            if name in self.params:
-                self._param(link, name, names.index(name))
+            if wanted in self.params:
+                self._param(link, wanted, names.index(wanted))
         elif kind == "PARAM_SET":
             if msg.param_id in self.params and math.isfinite(msg.param_value):
                 self.params[msg.param_id] = float(msg.param_value)
@@ -368,7 +369,8 @@ class Px4Vehicle:
                        0, 0, 0, 0, 0, 0)
         if self._due("extended"):
             self._each("extended_sys_state_send", mavlink.MAV_VTOL_STATE_UNDEFINED,
-                       px4.LANDED_STATE.get(status.mode, mavlink.MAV_LANDED_STATE_UNDEFINED))
+                       mavlink.MAV_LANDED_STATE_UNDEFINED if status.mode is None
+                       else px4.LANDED_STATE[status.mode])
         if self._due("home"):
             for link in self._links:
                 self._home(link)

@@ -21,6 +21,7 @@ import threading
 from typing import Any
 
 from multibot.ros import conversions as conv
+from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import Simulator
 
 ODOM_RATE = 50.0  # [Hz]
@@ -46,8 +47,7 @@ class SimRosBridge:
 
         self.sim = sim
         self.node = node
-        team = sim.team()
-        self._ugv = team.ugv
+        self._ugv = sim_team(sim).ugv
         self.ugv_up = threading.Event()
         self.ugv_up.set()
         self._stop = threading.Event()

@@ -25,7 +25,7 @@ import threading
 import time
 from typing import Any
 
-from multibot.core.errors import RobotLostError, SafetyError
+from multibot.domain.errors import RobotLostError, SafetyError
 from multibot.robots.interface import (
     CameraImage,
     FlightMode,

@@ -18,7 +18,7 @@ import math
 import threading
 from typing import Any
 
-from multibot.core.errors import RobotLostError, SafetyError
+from multibot.domain.errors import RobotLostError, SafetyError
 from multibot.robots.interface import (
     CameraImage,
     LaserScan,

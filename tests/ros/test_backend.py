@@ -37,7 +37,7 @@ def backend(sim):
 @pytest.fixture(scope="module")
 def dispatcher(backend, library):
     from multibot.core.dispatch import Dispatcher
-    from multibot.core.landmarks import LandmarkLibrary
+    from multibot.domain.landmarks import LandmarkLibrary
     from multibot.robots.layer import LayerConfig
 
     d = Dispatcher(backend.team, library, LandmarkLibrary(),
@@ -70,7 +70,7 @@ def test_stop_reaches_the_remote_ugv_within_0_2_s(backend):
 
 
 def _run_plan(dispatcher, tasks):
-    from multibot.core.tasks import Plan, Task
+    from multibot.domain.tasks import Plan, Task
 
     plan = Plan(tuple(Task(*t) for t in tasks))
     box: dict = {}
@@ -81,7 +81,7 @@ def _run_plan(dispatcher, tasks):
 
 def test_ugv_bridge_killed_mid_task_fails_it_fast_refuses_commands_then_reconnects(
         sim, backend, dispatcher):
-    from multibot.core.errors import RobotLostError
+    from multibot.domain.errors import RobotLostError
 
     start = backend.ugv.odometry().pose
     goal = (-start.x * 0.5, -start.y * 0.5)
@@ -109,7 +109,7 @@ def test_ugv_bridge_killed_mid_task_fails_it_fast_refuses_commands_then_reconnec
 
 def test_uav_link_killed_while_the_ugv_drives_halts_the_ugv_and_refuses_uav_commands(
         sim, backend, dispatcher):
-    from multibot.core.errors import RobotLostError
+    from multibot.domain.errors import RobotLostError
 
     assert wait_for(lambda: backend.uav.link.present() and backend.ugv.link.present(), 5.0)
     start = backend.ugv.odometry().pose

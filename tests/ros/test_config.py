@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 from multibot.ros.config import Ros2Settings
 
 

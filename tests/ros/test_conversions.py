@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
+from multibot.robots.camera import rotation_world_body
 from multibot.robots.interface import CameraInfo, LaserScan, Odometry, Pose, Twist
 from multibot.ros import conversions as conv
-from multibot.sim.camera import rotation_world_body
 
 ENU_TO_NED = np.array([[0, 1, 0], [1, 0, 0], [0, 0, -1.0]])
 FLU_TO_FRD = np.diag([1.0, -1.0, -1.0])

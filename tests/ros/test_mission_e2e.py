@@ -29,7 +29,7 @@ def _run(*args: str, timeout: float = 120) -> dict:
 
 def test_language_mission_then_the_six_tasks_over_ros2_and_mavlink(tmp_path):
     from multibot.bench.missions import _free_point
-    from multibot.sim.world import generate_world
+    from multibot.sim.worldgen import generate_world
 
     world = generate_world(SEED)
     server = SimServer(seed=SEED, rtf=4.0)
@@ -103,7 +103,7 @@ def test_a_run_without_robots_fails_with_a_reason_and_does_not_hang():
 def test_the_simulator_killed_mid_mission_ends_the_run_at_once_with_the_reason():
     import time
 
-    from multibot.sim.world import generate_world
+    from multibot.sim.worldgen import generate_world
 
     start = generate_world(SEED).start("ugv")
     plan = json.dumps({"tasks": [{"robot": "ugv", "task": "goPosition",

@@ -43,4 +43,6 @@ def test_ros_and_mavlink_tests_pass_in_a_private_network_namespace():
 
 @pytest.mark.netns
 def test_the_namespace_has_only_loopback():
-    assert sorted(os.listdir("/sys/class/net")) == ["lo"]
+    import socket
+
+    assert [name for _, name in socket.if_nameindex()] == ["lo"]

@@ -13,10 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from multibot.domain.angles import wrap_angle
 from multibot.robots.interface import Pose
 from multibot.robots.planning.apf import ApfConfig, apf_heading
 
 Point = tuple[float, float]
+STILL = 0.05  # [m/s] slower than this the robot counts as standing (it may turn on the spot)
 
 
 @dataclass(frozen=True)
@@ -40,10 +42,6 @@ class Command:
     blocked: bool = False  # stopped by the safety zone
 
 
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
-
-
 class PathFollower:
     """Tracks one path; keeps the index of the segment it is on."""
 
@@ -51,7 +49,7 @@ class PathFollower:
                  apf: ApfConfig | None = None) -> None:
         if len(path) < 2:
             raise ValueError("a path needs at least two points")
-        self.path = [tuple(p) for p in path]
+        self.path: list[Point] = [(float(p[0]), float(p[1])) for p in path]
         self.config = config or FollowerConfig()
         self.apf = apf or ApfConfig()
         self.segment = 0
@@ -113,7 +111,7 @@ class PathFollower:
         c, s = math.cos(pose.yaw), math.sin(pose.yaw)
         tx, ty = c * (cx - pose.x) + s * (cy - pose.y), -s * (cx - pose.x) + c * (cy - pose.y)
         heading, _push = apf_heading((tx, ty), points_body, cfg.hull_radius, self.apf)
-        err = _wrap(heading)
+        err = wrap_angle(heading)
         w_want = max(-cfg.yaw_rate_max, min(cfg.yaw_rate_max, cfg.heading_gain * err))
         remaining = self.distance_to_goal(pose.x, pose.y)
         v = min(cfg.speed_max, math.sqrt(2 * cfg.accel * max(remaining - 0.05, 0.0)) + 0.05)
@@ -126,11 +124,17 @@ class PathFollower:
         speed = max(speed, 0.0)
         braking = speed * speed / (2 * cfg.accel)
         ref = max(v, speed, 0.1)
-        w, gap = 0.0, 0.0
-        for w in (w_want, 0.5 * w_want, 0.0):
-            gap = arc_gap(points_body, w / ref, cfg.hull_radius)
-            if gap - cfg.stop_distance >= braking:
-                break
+        if v == 0.0 and speed < STILL:  # a disc turning on the spot sweeps nothing
+            w, gap = w_want, arc_gap(points_body, 0.0, cfg.hull_radius)
+        else:
+            roomiest = (0.0, -math.inf)
+            for w in (w_want, 0.5 * w_want, 0.0):
+                gap = arc_gap(points_body, w / ref, cfg.hull_radius)
+                if gap - cfg.stop_distance >= braking:
+                    break
+                roomiest = max(roomiest, (w, gap), key=lambda o: o[1])
+            else:  # none clear: the turn that keeps the most room
+                w, gap = roomiest
         v = min(v, math.sqrt(2 * cfg.accel * max(gap - cfg.stop_distance, 0.0)))
         blocked = gap <= cfg.stop_distance and abs(err) <= cfg.turn_in_place
         return Command(max(0.0, v), w, blocked=blocked)

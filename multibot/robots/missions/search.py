@@ -23,14 +23,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from multibot.domain.landmarks import STICKER_SIZE
 from multibot.robots.control.state import NavState
+from multibot.robots.events import LandmarkFound, SearchRoute, WaypointProgress
 from multibot.robots.interface import CameraImage, CameraInfo
-from multibot.robots.missions.base import TaskFailed
+from multibot.robots.missions.base import TaskFailed, ensure_flying
 
 if TYPE_CHECKING:
     from multibot.robots.layer import RobotLayer
 
-STICKER_SIZE = 0.8  # [m] side of a landmark sticker (the robot layer's knowledge of the signs)
 
 
 @dataclass(frozen=True)
@@ -179,8 +180,9 @@ class Searcher:
             mark = self.layer.landmarks.add(int(det.number), x, y, "uav", weight=weight,
                                             replace=replace)
             if mark.sightings == 1:
-                self.layer.emit("landmark", f"Saw number {mark.number} at "
-                                f"({mark.x:.2f}, {mark.y:.2f}).", robot="uav", **mark.to_dict())
+                self.layer.emit(LandmarkFound(
+                    message=f"Saw number {mark.number} at ({mark.x:.2f}, {mark.y:.2f}).",
+                    robot="uav", task="searchNum", landmark=mark))
             out.append((int(det.number), x, y))
         return out
 
@@ -255,38 +257,41 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
         with layer.control():
             frame = layer.team.uav.camera()
         layer.sleep()
-    alt = layer.config.search_altitude or search_altitude(
-        frame.info, cfg, lim.altitude_min, lim.altitude_max)
+    alt = search_altitude(frame.info, cfg, lim.altitude_min, lim.altitude_max)
     z_confirm = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
     # take off straight to the altitude the task flies at; head off once clear of the boxes
-    layer.ensure_flying(deadline, alt if known is None else z_confirm, cfg.clear_height)
+    ensure_flying(layer, deadline, alt if known is None else z_confirm, cfg.clear_height)
     z = alt
     if known is not None:
         layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",
-                  robot="uav", task="searchNum", number=number)
+                  robot="uav", task="searchNum")
         if _confirm(layer, searcher, number, z_confirm, deadline, cfg):
             z = z_confirm
         else:
             layer.say(f"Number {number} is not where it was recorded; searching for it.",
-                      robot="uav", task="searchNum", number=number)
+                      robot="uav", task="searchNum")
             layer.landmarks.remove(number)
             known = None
     if known is None:
         p = layer.uav.odometry().pose
         route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
-        layer.say("Searching for target…", robot="uav", task="searchNum", number=number,
-                  altitude=round(alt, 2), waypoints=[list(w) for w in route])
+        # a larger site takes longer to cover: every pass at the speed limit, and half again
+        length = sum(math.dist(a, b) for a, b in zip([(p.x, p.y), *route], route, strict=False))
+        deadline = max(deadline, layer.now() + 1.5 * cfg.passes * length / lim.uav_speed_max)
+        layer.emit(SearchRoute(message="Searching for target…", robot="uav", task="searchNum",
+                               number=number, altitude=round(alt, 2),
+                               waypoints=tuple((float(x), float(y)) for x, y in route)))
         i, false_sightings, passes = 0, 0, 1
         while True:
             if i >= len(route) and passes < cfg.passes:  # back along the pattern, at altitude
                 route, i, passes = route[::-1], 1, passes + 1
                 layer.say(f"Number {number} not seen yet; searching again on the way back.",
-                          robot="uav", task="searchNum", number=number)
+                          robot="uav", task="searchNum")
             if i >= len(route):
                 raise TaskFailed(f"number {number} was not found in the arena")
             wx, wy = route[i]
-            layer.emit("progress", robot="uav", task="searchNum", waypoint=i,
-                       waypoints=len(route), frames=searcher.frames)
+            layer.emit(WaypointProgress(robot="uav", task="searchNum", waypoint=i,
+                                        waypoints=len(route), frames=searcher.frames))
             last = i == len(route) - 1  # corners are cut: no stop at inner waypoints
             seen = _fly(layer, searcher, number, wx, wy, alt, deadline,
                         within=0.0 if last else cfg.corner_radius)
@@ -306,5 +311,5 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
     assert mark is not None
     _fly(layer, None, None, mark.x, mark.y, z, deadline, brake=cfg.brake)
     layer.say(f"Searching for target with coordinates ({mark.x:.2f},{mark.y:.2f}).",
-              robot="uav", task="searchNum", number=number, x=mark.x, y=mark.y)
+              robot="uav", task="searchNum")
     return {"x": round(mark.x, 3), "y": round(mark.y, 3), "number": number}
