@@ -71,9 +71,14 @@ def _session(args: argparse.Namespace) -> Session:
         world = world_from_args(args)
     except ConfigError as exc:
         raise SystemExit(f"multibot: {exc}") from None
-    return Session(seed=args.seed, realtime_factor=args.speed, backend=args.backend,
-                   results_path=args.results, world=world, world_label=world_label(args),
-                   robots=args.robots)
+    from multibot.domain.errors import MultibotError
+
+    try:  # a robot backend whose robots do not answer: one line, no traceback
+        return Session(seed=args.seed, realtime_factor=args.speed, backend=args.backend,
+                       results_path=args.results, world=world, world_label=world_label(args),
+                       robots=args.robots)
+    except MultibotError as exc:
+        raise SystemExit(f"multibot: {exc}") from None
 
 
 def run_console(args: argparse.Namespace) -> int:

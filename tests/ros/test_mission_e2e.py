@@ -125,3 +125,27 @@ def test_the_simulator_killed_mid_mission_ends_the_run_at_once_with_the_reason()
     assert not out["success"] and run.returncode == 1
     assert "clock stopped" in out["reason"] or "lost" in out["reason"], out["reason"]
     assert ended < 5.0, f"the run took {ended:.1f} s to give up"
+
+
+def test_the_console_drives_the_served_robots_through_the_registry():
+    """``multibot console --robots ros2``: the operator's line, carried out over ROS 2 + MAVLink
+    (the console opens robots through multibot/app/robots.py like every front)."""
+    server = SimServer(seed=SEED, rtf=4.0)
+    try:
+        lines = "The UAV searches for number 6, then the UGV goes to number 6.\n"
+        proc = subprocess.run([sys.executable, "-m", "multibot.cli", "console", "--robots", "ros2",
+                               "--no-web", "--seed", str(SEED)], input=lines, cwd=ROOT,
+                              env=ros_env(), capture_output=True, text=True, timeout=120)
+    finally:
+        server.stop()
+    assert "Mission complete" in proc.stdout, proc.stdout[-2000:] + proc.stderr[-2000:]
+    assert "Saw number 6" in proc.stdout
+
+
+def test_the_console_says_in_one_line_when_no_robots_answer():
+    env = dict(ros_env(), MULTIBOT_CONFIG=str(ROOT / "tests/ros/quick.yaml"))
+    proc = subprocess.run([sys.executable, "-m", "multibot.cli", "console", "--robots", "ros2",
+                           "--no-web"], input="", cwd=ROOT, env=env, capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode != 0 and "Traceback" not in proc.stderr
+    assert "not connected" in proc.stderr
