@@ -97,6 +97,9 @@ def _serve(args: argparse.Namespace, world: Any) -> int:
         from multibot.ros.serve import parse_protocols, serve
 
         protocols = parse_protocols(args.serve)
+        names = sorted(r.name for r in world.robots)
+        if names != ["uav", "ugv"]:
+            raise ValueError(f"--serve serves one UAV and one UGV (uav, ugv), not {names}")
         if not args.rtf > 0 or (args.camera_rate is not None and not args.camera_rate > 0):
             raise ValueError("--rtf and --camera-rate must be positive")
     except ImportError as exc:
