@@ -51,7 +51,7 @@ def test_a_registered_backend_is_imported_only_when_opened(monkeypatch):
 def test_unknown_robots_option_is_a_one_line_error(argv, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv)
-    assert str(exc.value) == "multibot: unknown robot backend 'gazebo'; registered: sim"
+    assert str(exc.value) == "multibot: unknown robot backend 'gazebo'; registered: ros2, sim"
     assert capsys.readouterr().out == ""
 
 
