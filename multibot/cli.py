@@ -7,10 +7,11 @@ import importlib
 import sys
 
 from multibot.commands import MODULES
+from multibot.commands.args import Parser
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="multibot", description=__doc__)
+    parser = Parser(prog="multibot", description=__doc__)
     commands = parser.add_subparsers(dest="command", metavar="COMMAND")
     bench = commands.add_parser("bench", help="benchmarks that print figures").add_subparsers(
         dest="bench", metavar="WHAT", required=True)

@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from multibot.commands.args import integer, seed
+
 
 def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAction,
              train: argparse._SubParsersAction) -> None:
@@ -16,7 +18,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                         "default: tuned, similarity)")
     b.add_argument("--set", choices=("dev", "heldout", "both"), default="both")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
-    b.add_argument("--limit", type=int, metavar="N",
+    b.add_argument("--limit", type=integer(1, 1_000_000, "commands"), metavar="N",
                    help="N commands of each set, spread evenly over it")
     b.add_argument("--json", metavar="FILE", default="results/nlu.json",
                    help="write the figures here (default: results/nlu.json)")
@@ -26,11 +28,11 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.set_defaults(func=bench_nlu)
 
     t = train.add_parser("nlu", help="reproduce the clause classifier and the dev set (seeded)")
-    t.add_argument("--seed", type=int, default=0)
-    t.add_argument("--per-label", type=int, default=1000, metavar="N",
+    t.add_argument("--seed", type=seed, default=0)
+    t.add_argument("--per-label", type=integer(1, 1_000_000, "clauses"), default=1000, metavar="N",
                    help="generated clauses per class (default 1000)")
     t.add_argument("--out", metavar="FILE.npz", help="where to write the classifier")
-    t.add_argument("--dev-seed", type=int, default=1, help="seed of the generated dev set")
+    t.add_argument("--dev-seed", type=seed, default=1, help="seed of the generated dev set")
     t.add_argument("--no-dev", action="store_true", help="do not rewrite dev.jsonl")
     t.set_defaults(func=train_nlu)
 

@@ -7,6 +7,8 @@ import json
 import os
 import sys
 
+from multibot.commands.args import integer, seed
+
 
 def _bench(args: argparse.Namespace) -> int:
     from multibot.robots.perception.bench import run_bench
@@ -59,15 +61,16 @@ def _train(args: argparse.Namespace) -> int:
 def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAction,
              train: argparse._SubParsersAction) -> None:
     b = bench.add_parser("perception", help="digit detector: precision, recall, ms per frame")
-    b.add_argument("--frames", type=int, default=400, help="frames to render (default 400)")
-    b.add_argument("--seed", type=int, default=0, help="seed of poses and worlds")
+    b.add_argument("--frames", type=integer(1, 1_000_000, "frames"),
+                   default=400, help="frames to render (default 400)")
+    b.add_argument("--seed", type=seed, default=0, help="seed of poses and worlds")
     b.add_argument("--model", default=None, help="ONNX model (default: the packaged one)")
     b.add_argument("--json", action="store_true", help="one JSON object")
     b.set_defaults(func=_bench)
     t = train.add_parser("perception", help="retrain multibot/data/digits.onnx (needs torch)")
-    t.add_argument("--frames-per-world", type=int, default=40)
-    t.add_argument("--epochs", type=int, default=10)
-    t.add_argument("--seed", type=int, default=0)
-    t.add_argument("--threads", type=int, default=1)
+    t.add_argument("--frames-per-world", type=integer(1, 100_000, "frames"), default=40)
+    t.add_argument("--epochs", type=integer(1, 1000, "epochs"), default=10)
+    t.add_argument("--seed", type=seed, default=0)
+    t.add_argument("--threads", type=integer(1, 64, "threads"), default=1)
     t.add_argument("--out", default=None, help="where to write the model")
     t.set_defaults(func=_train)

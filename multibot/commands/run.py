@@ -16,7 +16,9 @@ import json
 import sys
 from typing import Any
 
+from multibot.commands.args import SEED_MAX, integer, seed, speed_factor
 from multibot.core.tasks import Plan, Task
+from multibot.textsafe import escape_controls
 
 
 def _plan_from_json(text: str) -> Plan:
@@ -56,22 +58,29 @@ def _plan(args: argparse.Namespace) -> Plan:
 
 
 def _log_event(event: Any) -> None:
-    if event.kind in ("plan", "message", "landmark", "stop"):
-        print(f"MultiBotGPT: {event.message}", flush=True)
-    elif event.kind == "task":
-        print(f"  > {event.message}", flush=True)
-    elif event.kind == "result":
-        print(f"  < {event.message}", flush=True)
-    elif event.kind == "done":
-        print(f"MultiBotGPT: {event.message}", flush=True)
+    prefix = {"plan": "MultiBotGPT: ", "message": "MultiBotGPT: ", "landmark": "MultiBotGPT: ",
+              "stop": "MultiBotGPT: ", "done": "MultiBotGPT: ", "task": "  > ",
+              "result": "  < "}.get(event.kind)
+    if prefix is not None:
+        print(prefix + escape_controls(event.message), flush=True)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
     from multibot.bench.missions import run_in_sim
 
+    if args.text is not None and not args.text.strip():
+        print("multibot run: error: the command is empty", file=sys.stderr)
+        return 2
+    if args.text is not None and args.plan_json is not None:
+        print("multibot run: error: give a COMMAND or --plan-json, not both", file=sys.stderr)
+        return 2
+    if args.text is None and args.plan_json is None:
+        print('multibot run: error: give a command, e.g. multibot run "UAV take off"',
+              file=sys.stderr)
+        return 2
     plan = _plan(args)
     if not args.json:
-        print(f"Mission: {args.text or args.plan_json}")
+        print(f"Mission: {escape_controls(args.text or args.plan_json)}")
     outcome = run_in_sim(plan, args.seed, on_event=None if args.json else _log_event,
                          realtime_factor=args.realtime)
     if args.json:
@@ -87,6 +96,9 @@ def cmd_run(args: argparse.Namespace) -> int:
 def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
+    if args.first_seed + args.seeds - 1 > SEED_MAX:
+        print(f"multibot bench missions: error: the seeds pass {SEED_MAX}", file=sys.stderr)
+        return 2
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
                            model=args.model)
@@ -99,17 +111,18 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     p = commands.add_parser("run", help="plan a command and carry it out in the simulator")
     p.add_argument("text", nargs="?", metavar="COMMAND", help="the operator's command")
-    p.add_argument("--seed", type=int, default=0, help="world and simulation seed")
+    p.add_argument("--seed", type=seed, default=0, help="world and simulation seed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--backend", default=None, help="language backend (default: configured)")
     p.add_argument("--plan-json", default=None, metavar="JSON",
                    help='run these task codes without the language model: {"tasks": [...]}')
-    p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
+    p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
     p.set_defaults(func=cmd_run)
     b = bench.add_parser("missions", help="task and mission success, time, accuracy over seeds")
-    b.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")
-    b.add_argument("--first-seed", type=int, default=0)
+    b.add_argument("--seeds", type=integer(1, 100_000, "seeds"),
+                   default=20, help="seeds per scenario (default 20)")
+    b.add_argument("--first-seed", type=seed, default=0)
     b.add_argument("--only", default=None,
                    help="comma-separated scenario names (default: all)")
     b.add_argument("--json", action="store_true")

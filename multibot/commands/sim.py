@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 
+from multibot.commands.args import real, seed, speed_factor
 from multibot.core.errors import ConfigError
 
 
@@ -108,23 +109,25 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     p = commands.add_parser("sim", help="the simulated world a seed makes (print, draw, run)")
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
+    src.add_argument("--seed", type=seed, default=0, help="world seed (default 0)")
     src.add_argument("--world", metavar="FILE.yaml", help="load the world from YAML instead")
     p.add_argument("--json", action="store_true", help="print the world as JSON")
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
-    p.add_argument("--scale", type=float, default=40.0, help="pixels per metre of --render")
+    p.add_argument("--scale", type=real(1.0, 400.0, what="pixels per metre"),
+                   default=40.0, help="pixels per metre of --render")
     p.add_argument("--camera", metavar="FILE.png",
                    help="write what the UAV's downward camera sees from --pose")
     p.add_argument("--pose", default="0,0,5,1.5708", metavar="X,Y,Z[,YAW]",
                    help="UAV pose for --camera (default 0,0,5,1.5708: 5 m up, facing north)")
-    p.add_argument("--run", type=float, default=0.0, metavar="SECONDS",
+    p.add_argument("--run", type=real(0.0, 3600.0, what="seconds"), default=0.0, metavar="SECONDS",
                    help="fly and drive the demo mission for SECONDS (trails in --render)")
-    p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
+    p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="with --run: pace at FACTOR x real time (default: as fast as it can)")
     p.set_defaults(func=_sim)
     b = bench.add_parser("sim", help="simulator real-time factor with every sensor on")
     b.add_argument("--json", action="store_true")
-    b.add_argument("--seed", type=int, default=0)
-    b.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per mode")
+    b.add_argument("--seed", type=seed, default=0)
+    b.add_argument("--seconds", type=real(0.0, 3600.0, lo_open=True, what="seconds"),
+                   default=60.0, help="simulated seconds per mode")
     b.set_defaults(func=_bench)

@@ -12,7 +12,9 @@ import argparse
 import os
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NoReturn
+
+from multibot.commands.args import host, port, seed, speed_factor
 
 if TYPE_CHECKING:  # the session imports the simulator and the robot layer: only when run
     from multibot.ui.session import Session
@@ -22,10 +24,10 @@ HISTORY = Path.home() / ".local" / "state" / "multibot" / "history"
 
 
 def _session_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="world seed (default 0)")
     p.add_argument("--world", default=None, metavar="FILE.yaml",
                    help="a world file instead of the seed's generated world")
-    p.add_argument("--speed", type=float, default=1.0, metavar="N",
+    p.add_argument("--speed", type=speed_factor, default=1.0, metavar="N",
                    help="simulator speed: N times real time (default 1)")
     p.add_argument("--backend", default=None, help="language backend (default: embedded)")
     p.add_argument("--results", default="results/trials.jsonl",
@@ -33,8 +35,9 @@ def _session_args(p: argparse.ArgumentParser) -> None:
 
 
 def _web_args(p: argparse.ArgumentParser, port_default: int = DEFAULT_PORT) -> None:
-    p.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
-    p.add_argument("--port", type=int, default=port_default, help=f"port (default {DEFAULT_PORT})")
+    p.add_argument("--host", type=host,
+                   default="127.0.0.1", help="address to bind (default 127.0.0.1)")
+    p.add_argument("--port", type=port, default=port_default, help=f"port (default {DEFAULT_PORT})")
     p.add_argument("--token", default=os.environ.get("MULTIBOT_TOKEN"),
                    help="access token every request must carry (required off loopback; "
                         "default $MULTIBOT_TOKEN, else made up)")
@@ -54,11 +57,28 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     serve.set_defaults(func=run_serve)
 
 
+def _fail(message: str) -> NoReturn:
+    """One line on standard error, exit code 2."""
+    from multibot.commands.args import one_line
+
+    print(f"multibot: error: {one_line(message)}", file=sys.stderr)
+    raise SystemExit(2)
+
+
+def _token(args: argparse.Namespace) -> str | None:
+    """The token to serve with, checked before anything starts (an empty or short one is
+    refused; off loopback one is made up when none is given)."""
+    from multibot.ui.auth import TokenError, check_token
+
+    try:
+        return check_token(args.token, args.host)
+    except TokenError as exc:
+        _fail(f"{exc} (--token or MULTIBOT_TOKEN)")
+
+
 def _session(args: argparse.Namespace) -> Session:
     from multibot.ui.session import Session
 
-    if args.speed <= 0:
-        raise SystemExit("multibot: --speed must be positive")
     world = None
     if args.world:
         from multibot.core.errors import ConfigError
@@ -67,7 +87,7 @@ def _session(args: argparse.Namespace) -> Session:
         try:
             world = load_world(args.world)
         except ConfigError as exc:
-            raise SystemExit(f"multibot: {exc}") from None
+            _fail(f"{exc}")
     return Session(seed=args.seed, realtime_factor=args.speed, backend=args.backend,
                    results_path=args.results, world=world,
                    world_label=args.world or f"seed {args.seed}")
@@ -77,12 +97,13 @@ def run_console(args: argparse.Namespace) -> int:
     from multibot.ui.console import Console
     from multibot.ui.server import WebServer
 
+    token = None if args.no_web else _token(args)
     session = _session(args).start()
     web = None
     try:
         if not args.no_web:
             try:
-                web = WebServer(session, args.host, args.port, token=args.token).start()
+                web = WebServer(session, args.host, args.port, token=token).start()
             except (OSError, TimeoutError) as exc:
                 print(f"multibot: dashboard not started ({exc}); the console runs without it",
                       file=sys.stderr)
@@ -97,15 +118,17 @@ def run_console(args: argparse.Namespace) -> int:
 
 
 def run_serve(args: argparse.Namespace) -> int:
+    from multibot.ui.auth import is_loopback_bind
     from multibot.ui.server import WebServer
 
+    token = _token(args)
     session = _session(args).start()
     try:
-        web = WebServer(session, args.host, args.port, token=args.token)
+        web = WebServer(session, args.host, args.port, token=token)
         print(f"MultiBotGPT dashboard: {web.url}", flush=True)
-        if args.host not in ("127.0.0.1", "localhost"):
-            print(f"(listening on {args.host}:{args.port}; every request needs the token)",
-                  flush=True)
+        if not is_loopback_bind(args.host):
+            print(f"(listening on {args.host}:{args.port}, off loopback; every request needs "
+                  "the token)", flush=True)
         if web.token and not args.token:
             print("(a token was made up for this run: it is in the address above)", flush=True)
         web.run()

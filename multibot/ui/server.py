@@ -10,6 +10,10 @@ REST (JSON): ``GET /api/world``, ``GET /api/state``, ``GET /api/log?since=N``,
 ``GET /api/trials``, ``GET /api/camera.jpg``, ``GET /api/grid.png``.
 WebSocket ``/ws``: a ``hello`` (world + recent log), then ``state`` messages at ``rate`` Hz, each
 with the log events that are new since the last.
+
+Every route sits behind ``TokenGuard`` (multibot/ui/auth.py): token and Origin rule, security
+headers, request bodies capped at 64 KiB (413), or at the route's own cap in ``ROUTE_BODY_LIMITS``.
+A body that does not validate is answered 422 with the reasons, never with the input echoed.
 """
 
 from __future__ import annotations
@@ -23,21 +27,38 @@ from typing import Any, Literal
 
 import uvicorn
 from fastapi import FastAPI, Request, WebSocket, WebSocketDisconnect
+from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 from starlette.concurrency import run_in_threadpool
 
 from multibot.core.errors import RefusalError
-from multibot.ui.auth import COOKIE, TokenGuard, is_loopback, new_token
+from multibot.ui.auth import BODY_LIMIT, COOKIE, TokenGuard, check_token
 
 STATIC = Path(str(resources.files("multibot") / "ui" / "static"))
 STATE_RATE = 10.0  # [Hz] WebSocket state messages
 COMMAND_MAX = 500  # characters of one typed command
+VOICE_BODY_LIMIT = 2 * 1024 * 1024  # [bytes] an audio upload (``POST /api/voice``)
+# [bytes] routes whose bodies may be larger than auth.BODY_LIMIT (64 KiB)
+ROUTE_BODY_LIMITS: dict[str, int] = {"/api/voice": VOICE_BODY_LIMIT}
+ERRORS_SHOWN = 5  # validation errors named in a 422 reply
 
 
 class _Body(BaseModel):
     model_config = ConfigDict(extra="forbid")
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _text_is_unicode(cls, value: Any) -> Any:
+        """A string that cannot be UTF-8 (a lone surrogate from JSON ``"\\ud800"``) is refused
+        here, as a 422, not deep in the session as a 500."""
+        if isinstance(value, str):
+            try:
+                value.encode("utf-8")
+            except UnicodeEncodeError:
+                raise ValueError("the text is not valid Unicode (a lone surrogate)") from None
+        return value
 
 
 class CommandBody(_Body):
@@ -79,13 +100,20 @@ def _refused(exc: RefusalError) -> JSONResponse:
 def create_app(session: Any, *, token: str | None = None,
                rate: float = STATE_RATE) -> TokenGuard:
     """The dashboard over ``session``, behind the token rule (``token`` None: loopback only).
-    The FastAPI app itself is the returned guard's ``.app``."""
+    The FastAPI app itself is the returned guard's ``.app``; a route with a larger body cap
+    than 64 KiB names it in ``ROUTE_BODY_LIMITS``."""
     app = FastAPI(title="MultiBotGPT dashboard", docs_url=None, redoc_url=None,
                   openapi_url=None)
 
     @app.exception_handler(RefusalError)
     async def refusal(_: Request, exc: RefusalError) -> JSONResponse:
         return _refused(exc)
+
+    @app.exception_handler(RequestValidationError)
+    async def invalid(_: Request, exc: RequestValidationError) -> JSONResponse:
+        errors = [{"loc": [str(p)[:40] for p in e.get("loc", ())],
+                   "msg": str(e.get("msg", ""))[:200]} for e in exc.errors()[:ERRORS_SHOWN]]
+        return JSONResponse({"status": "invalid", "errors": errors}, status_code=422)
 
     @app.get("/")
     def index(request: Request) -> Response:
@@ -193,7 +221,7 @@ def create_app(session: Any, *, token: str | None = None,
             return
 
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
-    return TokenGuard(app, token)
+    return TokenGuard(app, token, body_limit=BODY_LIMIT, route_limits=ROUTE_BODY_LIMITS)
 
 
 class WebServer:
@@ -201,8 +229,8 @@ class WebServer:
 
     def __init__(self, session: Any, host: str = "127.0.0.1", port: int = 8765, *,
                  token: str | None = None) -> None:
-        if not is_loopback(host) and token is None:
-            token = new_token()  # never bind off loopback without one
+        # an empty or short token is refused (TokenError); off loopback one is made up
+        token = check_token(token, host)
         self.host, self.port, self.token = host, port, token
         config = uvicorn.Config(create_app(session, token=token), host=host, port=port,
                                 log_level="warning", access_log=False,
