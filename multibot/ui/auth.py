@@ -106,12 +106,13 @@ def _split_host(value: str) -> tuple[str, int | None]:
 
 
 def _same_origin(origin: str, host: str) -> bool:
-    """Whether the page at ``origin`` is the dashboard reached as ``host`` (scheme http)."""
+    """Whether the page at ``origin`` is the dashboard reached as ``host`` (it serves plain
+    http: an https page is another origin)."""
     o_host, o_port = _split_host(origin)
     h_host, h_port = _split_host(host)
     if h_port is None:
         h_port = 80
-    return bool(o_host) and origin.lower().startswith(("http://", "https://")) and \
+    return bool(o_host) and origin.lower().startswith("http://") and \
         o_host == h_host and o_port == h_port
 
 

@@ -12,7 +12,9 @@ BASE = "http://127.0.0.1:8765"
 
 
 def _client(session, token=None, base=BASE):
-    return TestClient(create_app(session, token=token, rate=20.0), base_url=base)
+    """A client that stands for the dashboard's own page (its Origin is the dashboard's)."""
+    return TestClient(create_app(session, token=token, rate=20.0), base_url=base,
+                      headers={"Origin": base})
 
 
 def _wait_log(client, text, timeout=60.0):
@@ -140,9 +142,37 @@ def test_websocket_sends_the_world_then_live_state_with_new_log_lines(make_sessi
 
 
 def test_off_loopback_the_token_is_required_everywhere(make_session):
-    client = _client(make_session(), token="tok", base="http://192.168.0.9:8765")
+    tok = "a-token-of-twenty-chars"
+    client = _client(make_session(), token=tok, base="http://192.168.0.9:8765")
     assert client.get("/api/state").status_code == 403
     assert client.post("/api/stop").status_code == 403
-    assert client.get("/api/state", headers={"X-Multibot-Token": "tok"}).status_code == 200
-    page = client.get("/?token=tok")
-    assert page.status_code == 200 and page.cookies.get("multibot_token") == "tok"
+    assert client.get("/api/state", headers={"X-Multibot-Token": tok}).status_code == 200
+    page = client.get("/?token=" + tok)
+    assert page.status_code == 200 and page.cookies.get("multibot_token") == tok
+
+
+# ---------------------------------------------------------------- issue 13: no input crashes it
+def test_a_lone_surrogate_is_refused_not_a_500(make_session):
+    client = _client(make_session())
+    for body in ('{"text": "\\ud800"}', '{"text": "take off \\udfff"}', '{"mode": "\\ud800"}'):
+        path = "/api/mode" if "mode" in body else "/api/command"
+        response = client.post(path, content=body.encode(),
+                               headers={"Content-Type": "application/json"})
+        assert response.status_code == 422, (body, response.status_code)
+    assert client.get("/api/health").status_code == 200
+
+
+def test_a_10_mb_body_is_refused_and_not_echoed(make_session):
+    client = _client(make_session())
+    huge = client.post("/api/command", json={"text": "x" * 10_000_000})
+    assert huge.status_code == 413 and len(huge.content) < 200
+    long = client.post("/api/command", json={"text": "x" * 60_000})  # under the cap: 422
+    assert long.status_code == 422 and len(long.content) < 2000
+
+
+def test_the_dashboard_cannot_be_framed(make_session):
+    client = _client(make_session())
+    for path in ("/", "/static/app.js", "/api/state", "/api/camera.jpg"):
+        response = client.get(path)
+        assert response.headers["x-frame-options"] == "DENY", path
+        assert "frame-ancestors 'none'" in response.headers["content-security-policy"]
