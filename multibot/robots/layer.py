@@ -77,8 +77,8 @@ class RobotLayer:
         uav_cfg = replace(cfg.uav, speed_max=min(cfg.uav.speed_max, lim.uav_speed_max),
                           climb_max=min(cfg.uav.climb_max, lim.uav_climb_max))
         self.config = replace(cfg, ugv=ugv_cfg, uav=uav_cfg)
-        self.ugv = UgvNavigator(team.ugv, ugv_cfg)
-        self.uav = UavPilot(team.uav, uav_cfg)
+        self.ugv = UgvNavigator(team.ugv, ugv_cfg, self.limits)
+        self.uav = UavPilot(team.uav, uav_cfg, self.limits)
         self._detector = detector
         self._pixel_to_floor = pixel_to_floor
         self._emit = emit

@@ -7,7 +7,8 @@ the body z axis, gravity, linear drag ``-c v``; attitude as Z-Y-X Euler angles w
 Controller as PX4's multicopter stack (mc_pos_control, mc_att_control, mc_rate_control): a P
 position loop with speed limits, a PI velocity loop producing an acceleration setpoint limited by
 the maximum tilt, the acceleration mapped to a thrust vector (roll/pitch setpoints and collective
-thrust), a P attitude loop and a P rate loop.
+thrust), a P attitude loop and a P rate loop. ``hold()`` is PX4's Hold: brake at the tilt limit,
+then hold the point where the vehicle came to rest (it never flies back to where it was told).
 
 Pure Python floats on purpose: one step is ~100 flops, far cheaper than numpy's per-call cost on
 3-vectors, which is what lets the simulator run hundreds of times faster than real time.
@@ -22,6 +23,10 @@ from multibot.robots.interface import FlightMode
 
 G = 9.81  # [m/s^2]
 OUTER_DIV = 4  # position/velocity loops at 1/4 of the step rate (60 Hz at 240 Hz), as PX4
+BRAKE_GAIN = 6.0  # [1/s] horizontal velocity-loop gain while braking: at the tilt limit down to
+# ~1 m/s, then easing off as the attitude can follow (higher gains overshoot through zero speed:
+# measured with ``multibot bench stop``)
+BRAKE_DONE = 0.3  # [m/s] below this speed a braking vehicle locks its position
 
 
 @dataclass
@@ -71,6 +76,7 @@ class Quadrotor:
         self.vel_sp = [0.0, 0.0, 0.0]
         self.yaw_sp = yaw
         self.yaw_rate_sp: float | None = None
+        self.braking = False  # hold(): braking to rest, then a position lock there
         self.vel_int = [0.0, 0.0, 0.0]
         self.energy = 0.0  # [N s] thrust impulse spent by the motors (battery model)
         self.wind = [0.0, 0.0, 0.0]  # [m/s] air velocity (drag acts on the airspeed)
@@ -81,19 +87,32 @@ class Quadrotor:
 
     # ------------------------------------------------------------------ commands
     def set_position(self, x: float, y: float, z: float, yaw: float | None) -> None:
+        self.braking = False
         self.pos_sp = [x, y, _clamp(z, 0.0, self.p.altitude_max)]
         self.yaw_rate_sp = None
         if yaw is not None:
             self.yaw_sp = _wrap(yaw)
 
     def set_velocity(self, vx: float, vy: float, vz: float, yaw_rate: float) -> None:
+        self.braking = False
         self.pos_sp = None
         self.vel_sp = [vx, vy, vz]
         self.yaw_rate_sp = _clamp(yaw_rate, -self.p.yaw_rate_max, self.p.yaw_rate_max)
 
     def hold(self) -> None:
-        self.set_position(self.pos[0], self.pos[1], max(self.pos[2], 0.0), None)
+        """Brake at the tilt limit (zero velocity set-point, saturated loop), then hold the
+        point where the vehicle came to rest."""
+        self.pos_sp = None
+        self.vel_sp = [0.0, 0.0, 0.0]
+        self.yaw_rate_sp = None
         self.yaw_sp = self.att[2]
+        self.braking = True
+        if self.on_ground or math.sqrt(sum(v * v for v in self.vel)) < BRAKE_DONE:
+            self._lock_here()
+
+    def _lock_here(self) -> None:
+        self.braking = False
+        self.pos_sp = [self.pos[0], self.pos[1], max(self.pos[2], 0.0)]
 
     @property
     def on_ground(self) -> bool:
@@ -122,13 +141,17 @@ class Quadrotor:
         rate): velocity PI -> acceleration setpoint limited by the tilt -> roll/pitch setpoints
         in the heading frame and the vertical specific force ``_az`` [m/s^2]."""
         p = self.p
+        v = self.vel
+        if self.braking and math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) < BRAKE_DONE:
+            self._lock_here()
         vsp = self._velocity_setpoint()
         acc = [0.0, 0.0, 0.0]
         for i in range(3):
             err = vsp[i] - self.vel[i]
             if abs(err) < 0.5:  # conditional integration: no wind-up while accelerating
                 self.vel_int[i] = _clamp(self.vel_int[i] + p.ki_vel * err * dt, -3.0, 3.0)
-            acc[i] = p.kp_vel * err + self.vel_int[i]
+            kp = BRAKE_GAIN if self.braking and i < 2 else p.kp_vel
+            acc[i] = kp * err + self.vel_int[i]
         acc[2] = _clamp(acc[2], -0.7 * G, 0.8 * G)
         amax = (G + acc[2]) * self._tan_tilt
         ah = math.hypot(acc[0], acc[1])

@@ -1,9 +1,10 @@
 """Manual control for the paper's human baselines (§3.2, Figure 11): the operator's sticks.
 
 Participant Control drives both robots by hand; Mix Control lets the operator drive the UGV while
-MultiBotGPT flies the UAV. Commands go straight to the drivers of ``RobotTeam``
-(multibot/robots/interface.py), so they are clamped here to the competency library's limits:
-speed [m/s], yaw rate [rad/s], the UAV's altitude ceiling [m] and the arena's geofence [m].
+MultiBotGPT flies the UAV. Commands go to the drivers of ``RobotTeam``
+(multibot/robots/interface.py) clamped to the competency library's speed [m/s] and yaw rate
+[rad/s], and through the robot layer's predictive geofence (``SafetyLimits.fence_uav`` /
+``fence_ugv``): a robot driven at full speed at a wall or the ceiling brakes in time.
 A dead-man timer stops a robot whose commands stop coming (a lost key-up, a closed tab).
 """
 
@@ -17,13 +18,13 @@ from typing import Any
 
 from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import RefusalError
+from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.interface import FlightMode, RobotTeam
 
 VERTICAL_SPEED_MAX = 1.0  # [m/s] UAV climb/descent in manual flight
 YAW_RATE_MAX = 1.0  # [rad/s] when the library gives none
 TAKEOFF_ALTITUDE = 3.0  # [m] the takeoff button's altitude (the library's default takeoff)
 DEADMAN_TIMEOUT = 0.6  # [s] without a command -> the robot stops
-GEOFENCE_BAND = 0.5  # [m] inside the arena's margin, outward motion is cut
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,7 @@ class ManualControl:
                  timeout: float = DEADMAN_TIMEOUT) -> None:
         self.team = team
         self.library = library
+        self.limits = SafetyLimits.from_library(library)
         self.timeout = timeout  # [s]
         self.allowed: frozenset[str] = frozenset()
         self._reason = "manual control is off in this mode"
@@ -87,11 +89,16 @@ class ManualControl:
             speed = math.hypot(vx, vy)
             if speed > limits.speed_max:  # keep the direction, cap the magnitude
                 vx, vy = vx * limits.speed_max / speed, vy * limits.speed_max / speed
-            vx, vy, vz = self._fence_uav(vx, vy, _clip(vz, VERTICAL_SPEED_MAX))
+            pose = self.team.uav.odometry().pose
+            vx, vy, vz = self.limits.fence_uav(pose.x, pose.y, pose.z, vx, vy,
+                                               _clip(vz, VERTICAL_SPEED_MAX))
             cmd = ManualCommand(robot, vx, vy, vz, _clip(wz, yaw_max))
             self.team.uav.set_velocity(cmd.vx, cmd.vy, cmd.vz, cmd.wz)
         else:
-            cmd = ManualCommand(robot, vx=_clip(vx, limits.speed_max), wz=_clip(wz, yaw_max))
+            pose = self.team.ugv.odometry().pose
+            linear = self.limits.fence_ugv(pose.x, pose.y, pose.yaw,
+                                           _clip(vx, limits.speed_max))
+            cmd = ManualCommand(robot, vx=linear, wz=_clip(wz, yaw_max))
             if cmd.is_zero:
                 self.team.ugv.stop()
             else:
@@ -105,8 +112,15 @@ class ManualControl:
         return cmd
 
     def takeoff(self, altitude: float = TAKEOFF_ALTITUDE) -> None:
+        """Lift off to ``altitude`` [m]; in the air already, nothing changes (a take-off
+        never sends a flying UAV down to the take-off altitude)."""
         self._check("uav")
-        if self.team.uav.status().mode in (FlightMode.LANDED, None):
+        mode = self.team.uav.status().mode
+        if mode in (FlightMode.FLYING, FlightMode.TAKING_OFF):
+            z = self.team.uav.odometry().pose.z
+            raise RefusalError(f"the UAV is already in the air ({z:.1f} m)")
+        self.limits.check_altitude(altitude)
+        if mode in (FlightMode.LANDED, None):
             self.team.uav.arm()
         self.team.uav.takeoff(altitude)
 
@@ -146,16 +160,3 @@ class ManualControl:
             self.team.uav.hold()
         else:
             self.team.ugv.stop()
-
-    def _fence_uav(self, vx: float, vy: float, vz: float) -> tuple[float, float, float]:
-        """Cut velocity components that would leave the arena or pass the altitude limits."""
-        pose = self.team.uav.odometry().pose
-        limits = self.library.robots["uav"].limits
-        edge = self.library.arena.half_extent - GEOFENCE_BAND
-        if (pose.x >= edge and vx > 0) or (pose.x <= -edge and vx < 0):
-            vx = 0.0
-        if (pose.y >= edge and vy > 0) or (pose.y <= -edge and vy < 0):
-            vy = 0.0
-        if limits.altitude_max is not None and pose.z >= limits.altitude_max and vz > 0:
-            vz = 0.0
-        return vx, vy, vz

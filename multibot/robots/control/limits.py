@@ -4,6 +4,13 @@ Enforced here, in code, whatever the planner said (STYLE.md §5): a task whose p
 outside a limit is refused with a :class:`~multibot.core.errors.SafetyError` before any robot
 moves, never clamped. The limits come from the competency library (``robots.*.limits``,
 ``arena``); the controllers keep their own set-points within the same numbers.
+
+The fence is predictive for every velocity command, whoever sends it (a mission's controller,
+manual control, a remote robot's adapter): :meth:`SafetyLimits.fence_uav` and
+:meth:`SafetyLimits.fence_ugv` cut a command so that the robot, reacting within ``reaction``
+seconds and braking at the deceleration the limits count on, stops inside the fence and under
+the ceiling: ``v * t + v^2 / (2 a) <= d`` for the distance ``d`` left to the fence along the
+motion.
 """
 
 from __future__ import annotations
@@ -25,11 +32,19 @@ class SafetyLimits:
     ugv_speed_max: float  # [m/s]
     ugv_yaw_rate_max: float  # [rad/s]
     uav_climb_max: float = 1.5  # [m/s] vertical
+    arena_half: float = 10.0  # [m] the walls
+    # what the predictive fence counts on (below what the vehicles manage: the quadrotor brakes
+    # at g tan(35 deg) ~ 6.9 m/s^2 horizontally, the UGV at 1.0 m/s^2)
+    uav_brake: float = 4.0  # [m/s^2] horizontal, along each axis
+    uav_climb_brake: float = 2.0  # [m/s^2] vertical, under the ceiling
+    ugv_brake: float = 0.8  # [m/s^2]
+    reaction: float = 0.3  # [s] until a new command takes effect (control period + response)
+    ugv_clearance: float = 0.4  # [m] of the UGV's centre from the walls (its footprint: 0.35)
 
     @classmethod
     def from_library(cls, library: CompetencyLibrary) -> SafetyLimits:
         uav, ugv = library.robots["uav"].limits, library.robots["ugv"].limits
-        return cls(half_extent=library.arena.half_extent,
+        return cls(half_extent=library.arena.half_extent, arena_half=library.arena.size / 2,
                    altitude_min=uav.altitude_min if uav.altitude_min is not None else 0.5,
                    altitude_max=uav.altitude_max if uav.altitude_max is not None else 10.0,
                    uav_speed_max=uav.speed_max, ugv_speed_max=ugv.speed_max,
@@ -62,6 +77,57 @@ class SafetyLimits:
             raise SafetyError(f"{robot}: speed {speed!r} must be a positive number")
         if speed > top:
             raise SafetyError(f"{robot}: speed {speed:g} m/s is above the limit of {top:g} m/s")
+
+
+    # ------------------------------------------------------------------ predictive fence
+    @property
+    def ugv_fence(self) -> float:
+        """[m] |x|, |y| the UGV's centre stays within."""
+        return min(self.half_extent, self.arena_half - self.ugv_clearance)
+
+    def fence_uav(self, x: float, y: float, z: float, vx: float, vy: float,
+                  vz: float) -> tuple[float, float, float]:
+        """The arena-frame velocity [m/s] closest to (vx, vy, vz), axis by axis, from which the
+        UAV at (x, y, z) [m] still stops inside the geofence and under the ceiling."""
+        h, t = self.half_extent, self.reaction
+        vx = _cap_axis(x, vx, -h, h, self.uav_brake, t)
+        vy = _cap_axis(y, vy, -h, h, self.uav_brake, t)
+        if vz > 0:
+            vz = min(vz, stopping_speed(self.altitude_max - z, self.uav_climb_brake, t))
+        return vx, vy, vz
+
+    def fence_ugv(self, x: float, y: float, yaw: float, linear: float) -> float:
+        """The forward speed [m/s] closest to ``linear`` from which the UGV at (x, y) [m],
+        heading ``yaw`` [rad], still stops inside its fence along its line of travel."""
+        if linear == 0.0:
+            return 0.0
+        sign = 1.0 if linear > 0 else -1.0
+        ux, uy = sign * math.cos(yaw), sign * math.sin(yaw)
+        h = self.ugv_fence
+        distance = math.inf  # along the line of travel to the first side of the fence
+        for p, u in ((x, ux), (y, uy)):
+            if abs(u) > 1e-9:
+                left = (h - p) if u > 0 else (p + h)
+                distance = min(distance, left / abs(u))
+        return sign * min(abs(linear), stopping_speed(distance, self.ugv_brake, self.reaction))
+
+
+def stopping_speed(distance: float, brake: float, reaction: float) -> float:
+    """The highest speed [m/s] from which a robot that reacts after ``reaction`` [s] and then
+    brakes at ``brake`` [m/s^2] stops within ``distance`` [m]."""
+    if not distance > 0:  # NaN too
+        return 0.0
+    if math.isinf(distance):
+        return math.inf
+    return brake * (-reaction + math.sqrt(reaction * reaction + 2.0 * distance / brake))
+
+
+def _cap_axis(p: float, v: float, lo: float, hi: float, brake: float, reaction: float) -> float:
+    if v > 0:
+        return min(v, stopping_speed(hi - p, brake, reaction))
+    if v < 0:
+        return max(v, -stopping_speed(p - lo, brake, reaction))
+    return v
 
 
 def check_params(library: CompetencyLibrary, limits: SafetyLimits, robot: str, task: str,

@@ -4,7 +4,8 @@ in the paper, §2.2.2): take-off, fly to a point within the speed limit, hold, l
 Cruise uses velocity set-points from a braking-curve profile ``v = min(v_max, sqrt(2 a d), k d)``,
 so the layer, not the flight controller, enforces the horizontal and vertical speed limits; the
 last few decimetres use a position set-point to settle. State comes from the UAV's own estimate
-(``odometry()``), never from ground truth.
+(``odometry()``), never from ground truth. Every velocity set-point passes the predictive
+geofence of ``SafetyLimits`` (multibot/robots/control/limits.py) on its way to the driver.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.state import NavState
 from multibot.robots.interface import FlightMode, Odometry, UavDriver
 
@@ -33,9 +35,11 @@ class UavConfig:
 class UavPilot:
     """Offboard control of one quadrotor."""
 
-    def __init__(self, driver: UavDriver, config: UavConfig | None = None) -> None:
+    def __init__(self, driver: UavDriver, config: UavConfig | None = None,
+                 limits: SafetyLimits | None = None) -> None:
         self.driver = driver
         self.config = config or UavConfig()
+        self.limits = limits
         self.target: tuple[float, float, float] | None = None
         self.speed = self.config.speed_max
         self.yaw: float | None = None
@@ -111,6 +115,8 @@ class UavPilot:
         vh = min(self.speed, math.sqrt(2 * self.brake * dxy), cfg.gain * dxy)
         vz = max(-cfg.climb_max, min(cfg.climb_max, cfg.gain * dz))
         vx, vy = (vh * dx / dxy, vh * dy / dxy) if dxy > 1e-6 else (0.0, 0.0)
+        if self.limits is not None:
+            vx, vy, vz = self.limits.fence_uav(p.x, p.y, p.z, vx, vy, vz)
         self.driver.set_velocity(vx, vy, vz, max(-cfg.yaw_rate_max,
                                                  min(cfg.yaw_rate_max, 2.0 * yaw_err)))
         return NavState.RUNNING

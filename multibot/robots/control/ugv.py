@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from multibot.robots.control.follower import FollowerConfig, PathFollower
+from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.state import NavState
 from multibot.robots.interface import Pose, UgvDriver
 from multibot.robots.mapping.grid import scan_points
@@ -40,9 +41,11 @@ class UgvConfig:
 class UgvNavigator:
     """Pose estimate, map and goal-seeking for one differential-drive UGV."""
 
-    def __init__(self, driver: UgvDriver, config: UgvConfig | None = None) -> None:
+    def __init__(self, driver: UgvDriver, config: UgvConfig | None = None,
+                 limits: SafetyLimits | None = None) -> None:
         self.driver = driver
         self.config = config or UgvConfig()
+        self.limits = limits
         self.slam = GridSlam(driver.odometry(), self.config.slam)
         geo = self.slam.grid.geometry
         cx = geo.x0 + (np.arange(geo.nx) + 0.5) * geo.resolution
@@ -214,8 +217,10 @@ class UgvNavigator:
         else:
             self._blocked_since = None
         f = cfg.follower
-        self.driver.cmd_vel(max(-f.speed_max, min(f.speed_max, cmd.linear)),
-                            max(-f.yaw_rate_max, min(f.yaw_rate_max, cmd.angular)))
+        linear = max(-f.speed_max, min(f.speed_max, cmd.linear))
+        if self.limits is not None:  # the predictive fence, on the pose estimate
+            linear = self.limits.fence_ugv(self.pose.x, self.pose.y, self.pose.yaw, linear)
+        self.driver.cmd_vel(linear, max(-f.yaw_rate_max, min(f.yaw_rate_max, cmd.angular)))
         return NavState.RUNNING
 
     def halt(self) -> None:

@@ -23,7 +23,13 @@ class Takeoff(TaskHandler):
 
     def run(self) -> dict[str, Any]:
         layer = self.layer
-        alt = float(self.params.get("altitude", layer.config.uav.default_altitude))
+        if "altitude" in self.params:
+            alt = float(self.params["altitude"])
+        elif layer.uav.flying():  # "take off" in the air: stay at this altitude (within limits)
+            z = layer.uav.odometry().pose.z
+            alt = min(max(z, layer.limits.altitude_min), layer.limits.altitude_max)
+        else:
+            alt = layer.config.uav.default_altitude
         layer.limits.check_altitude(alt)
         with layer.control():
             layer.uav.begin_takeoff(alt)
