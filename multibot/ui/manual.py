@@ -89,15 +89,17 @@ class ManualControl:
             speed = math.hypot(vx, vy)
             if speed > limits.speed_max:  # keep the direction, cap the magnitude
                 vx, vy = vx * limits.speed_max / speed, vy * limits.speed_max / speed
-            pose = self.team.uav.odometry().pose
+            odom = self.team.uav.odometry()
+            pose, twist = odom.pose, odom.twist
             vx, vy, vz = self.limits.fence_uav(pose.x, pose.y, pose.z, vx, vy,
-                                               _clip(vz, VERTICAL_SPEED_MAX))
+                                               _clip(vz, VERTICAL_SPEED_MAX),
+                                               measured=(twist.vx, twist.vy, twist.vz))
             cmd = ManualCommand(robot, vx, vy, vz, _clip(wz, yaw_max))
             self.team.uav.set_velocity(cmd.vx, cmd.vy, cmd.vz, cmd.wz)
         else:
-            pose = self.team.ugv.odometry().pose
-            linear = self.limits.fence_ugv(pose.x, pose.y, pose.yaw,
-                                           _clip(vx, limits.speed_max))
+            odom = self.team.ugv.odometry()
+            linear = self.limits.fence_ugv(odom.pose.x, odom.pose.y, odom.pose.yaw,
+                                           _clip(vx, limits.speed_max), measured=odom.twist.vx)
             cmd = ManualCommand(robot, vx=linear, wz=_clip(wz, yaw_max))
             if cmd.is_zero:
                 self.team.ugv.stop()

@@ -10,7 +10,9 @@ manual control, a remote robot's adapter): :meth:`SafetyLimits.fence_uav` and
 :meth:`SafetyLimits.fence_ugv` cut a command so that the robot, reacting within ``reaction``
 seconds and braking at the deceleration the limits count on, stops inside the fence and under
 the ceiling: ``v * t + v^2 / (2 a) <= d`` for the distance ``d`` left to the fence along the
-motion.
+motion. Given the robot's measured velocity too, a robot already faster than that towards the
+fence (its controller lags the command) is told to stop on that axis: it brakes at its own
+maximum, which the limits undercount.
 """
 
 from __future__ import annotations
@@ -38,8 +40,9 @@ class SafetyLimits:
     uav_brake: float = 4.0  # [m/s^2] horizontal, along each axis
     uav_climb_brake: float = 2.0  # [m/s^2] vertical, under the ceiling
     ugv_brake: float = 0.8  # [m/s^2]
-    reaction: float = 0.3  # [s] until a new command takes effect (control period + response)
+    reaction: float = 0.35  # [s] until a command takes effect (control period + response lag)
     ugv_clearance: float = 0.4  # [m] of the UGV's centre from the walls (its footprint: 0.35)
+    fence_margin: float = 0.15  # [m] the UAV aims to stop this far inside (controller bias)
 
     @classmethod
     def from_library(cls, library: CompetencyLibrary) -> SafetyLimits:
@@ -85,20 +88,25 @@ class SafetyLimits:
         """[m] |x|, |y| the UGV's centre stays within."""
         return min(self.half_extent, self.arena_half - self.ugv_clearance)
 
-    def fence_uav(self, x: float, y: float, z: float, vx: float, vy: float,
-                  vz: float) -> tuple[float, float, float]:
+    def fence_uav(self, x: float, y: float, z: float, vx: float, vy: float, vz: float,
+                  measured: tuple[float, float, float] | None = None,
+                  ) -> tuple[float, float, float]:
         """The arena-frame velocity [m/s] closest to (vx, vy, vz), axis by axis, from which the
-        UAV at (x, y, z) [m] still stops inside the geofence and under the ceiling."""
+        UAV at (x, y, z) [m], moving at ``measured`` (vx, vy, vz) [m/s] if known, still stops
+        inside the geofence and under the ceiling."""
         h, t = self.half_extent, self.reaction
-        vx = _cap_axis(x, vx, -h, h, self.uav_brake, t)
-        vy = _cap_axis(y, vy, -h, h, self.uav_brake, t)
-        if vz > 0:
-            vz = min(vz, stopping_speed(self.altitude_max - z, self.uav_climb_brake, t))
+        mx, my, mz = measured if measured is not None else (None, None, None)
+        m = self.fence_margin
+        vx = _cap_axis(x, vx, mx, -h, h, self.uav_brake, t, m)
+        vy = _cap_axis(y, vy, my, -h, h, self.uav_brake, t, m)
+        vz = _cap_axis(z, vz, mz, -math.inf, self.altitude_max, self.uav_climb_brake, t, m)
         return vx, vy, vz
 
-    def fence_ugv(self, x: float, y: float, yaw: float, linear: float) -> float:
+    def fence_ugv(self, x: float, y: float, yaw: float, linear: float,
+                  measured: float | None = None) -> float:
         """The forward speed [m/s] closest to ``linear`` from which the UGV at (x, y) [m],
-        heading ``yaw`` [rad], still stops inside its fence along its line of travel."""
+        heading ``yaw`` [rad] and moving at ``measured`` [m/s] if known, still stops inside its
+        fence along its line of travel."""
         if linear == 0.0:
             return 0.0
         sign = 1.0 if linear > 0 else -1.0
@@ -109,7 +117,10 @@ class SafetyLimits:
             if abs(u) > 1e-9:
                 left = (h - p) if u > 0 else (p + h)
                 distance = min(distance, left / abs(u))
-        return sign * min(abs(linear), stopping_speed(distance, self.ugv_brake, self.reaction))
+        safe = stopping_speed(distance, self.ugv_brake, self.reaction)
+        if measured is not None and sign * measured > safe:
+            return 0.0
+        return sign * min(abs(linear), safe)
 
 
 def stopping_speed(distance: float, brake: float, reaction: float) -> float:
@@ -122,12 +133,24 @@ def stopping_speed(distance: float, brake: float, reaction: float) -> float:
     return brake * (-reaction + math.sqrt(reaction * reaction + 2.0 * distance / brake))
 
 
-def _cap_axis(p: float, v: float, lo: float, hi: float, brake: float, reaction: float) -> float:
-    if v > 0:
-        return min(v, stopping_speed(hi - p, brake, reaction))
-    if v < 0:
-        return max(v, -stopping_speed(p - lo, brake, reaction))
-    return v
+def _allowed(distance: float, measured: float | None, brake: float, reaction: float,
+             margin: float) -> float:
+    """The fastest velocity [m/s] towards a side of the fence ``distance`` [m] away that still
+    stops ``margin`` [m] before it; negative (move away) once the robot is inside the margin.
+    A robot measured faster than that (its controller lags) is asked for less by its excess."""
+    d = distance - margin
+    safe = stopping_speed(d, brake, reaction) if d > 0 else d / reaction
+    if measured is not None and measured > safe:
+        safe -= measured - safe
+    return safe
+
+
+def _cap_axis(p: float, v: float, measured: float | None, lo: float, hi: float, brake: float,
+              reaction: float, margin: float) -> float:
+    """One axis of the fence, both sides: ``v`` within what stops before either."""
+    up = _allowed(hi - p, measured, brake, reaction, margin)
+    down = _allowed(p - lo, None if measured is None else -measured, brake, reaction, margin)
+    return max(-down, min(v, up))
 
 
 def check_params(library: CompetencyLibrary, limits: SafetyLimits, robot: str, task: str,

@@ -116,7 +116,8 @@ class UavPilot:
         vz = max(-cfg.climb_max, min(cfg.climb_max, cfg.gain * dz))
         vx, vy = (vh * dx / dxy, vh * dy / dxy) if dxy > 1e-6 else (0.0, 0.0)
         if self.limits is not None:
-            vx, vy, vz = self.limits.fence_uav(p.x, p.y, p.z, vx, vy, vz)
+            vx, vy, vz = self.limits.fence_uav(p.x, p.y, p.z, vx, vy, vz,
+                                               measured=(v.vx, v.vy, v.vz))
         self.driver.set_velocity(vx, vy, vz, max(-cfg.yaw_rate_max,
                                                  min(cfg.yaw_rate_max, 2.0 * yaw_err)))
         return NavState.RUNNING

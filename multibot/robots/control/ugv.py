@@ -219,7 +219,8 @@ class UgvNavigator:
         f = cfg.follower
         linear = max(-f.speed_max, min(f.speed_max, cmd.linear))
         if self.limits is not None:  # the predictive fence, on the pose estimate
-            linear = self.limits.fence_ugv(self.pose.x, self.pose.y, self.pose.yaw, linear)
+            linear = self.limits.fence_ugv(self.pose.x, self.pose.y, self.pose.yaw, linear,
+                                           measured=self.speed)
         self.driver.cmd_vel(linear, max(-f.yaw_rate_max, min(f.yaw_rate_max, cmd.angular)))
         return NavState.RUNNING
 
