@@ -19,8 +19,8 @@ from multibot.core.tasks import Plan
 
 ROUTE_REACHED = 1.0  # [m] a search waypoint counts as passed this close
 NEW_GOAL = 0.5  # [m] a path ending this far from the last goal is a new goal, not a re-plan
-STOP_TEXT = {"stop": "robots halted", "hold": "robots holding position",
-             "land": "the UAV lands, the UGV halted"}
+STOP_TEXT = {"stop": "robots braking", "hold": "robots braking to hold position",
+             "land": "the UAV lands, the UGV brakes"}
 OVERRIDES = {"stop": "stop", "halt": "stop", "abort": "stop", "cancel": "stop",
              "emergency stop": "stop", "stop all": "stop", "hold": "hold", "wait": "hold",
              "pause": "hold", "land": "land", "land now": "land"}

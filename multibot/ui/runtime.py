@@ -11,9 +11,11 @@ detections drawn on it (JPEG), and the UGV's occupancy grid as it grows (PNG, no
 from __future__ import annotations
 
 import hashlib
+import math
 import threading
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import cv2
@@ -23,6 +25,7 @@ from multibot.core.competency import CompetencyLibrary
 from multibot.core.dispatch import Dispatcher, Event
 from multibot.core.landmarks import LandmarkLibrary
 from multibot.core.tasks import Plan
+from multibot.robots.interface import FlightMode
 from multibot.sim.simulator import Simulator
 from multibot.sim.world import WorldSpec, generate_world
 
@@ -33,6 +36,19 @@ OCCUPIED, FREE = 0.645, 0.401  # probability above / below: drawn occupied / fre
 # robot layer's log-odds thresholds 0.6 and -0.4)
 
 EventSink = Callable[[str, str, str | None, str | None, dict[str, Any]], None]
+AT_REST = {"uav": 0.1, "ugv": 0.02}  # [m/s] measured speed under which a stopped robot is at rest
+MOVING_AGAIN = {"uav": 0.4, "ugv": 0.1}  # [m/s] a halted robot this fast was given a new command
+
+
+@dataclass
+class Halting:
+    """A robot braking after STOP, followed on its own odometry until it is at rest."""
+
+    since: float  # [s] simulator time of the stop
+    x: float  # [m] where it was when the stop came (its estimate)
+    y: float
+    at_rest: bool = False
+    reported: bool = False  # the log has said that it halted
 
 
 class Runtime:
@@ -57,6 +73,7 @@ class Runtime:
         self._last_detect = 0.0
         self._grid: tuple[float, int, bytes, dict[str, Any], bytes] | None = None
         self._view_lock = threading.Lock()
+        self._halting: dict[str, Halting] = {}
 
     # ------------------------------------------------------------------ life cycle
     def start(self) -> None:
@@ -75,12 +92,56 @@ class Runtime:
         """Run ``plan`` to its end (or its first failure, or a stop); results as dicts, one
         per task run, as ``multibot run --json`` gives them."""
         self._path = None
+        self._halting.clear()
         return [r.to_dict() for r in self.dispatcher.execute(plan)]
 
     def stop(self, action: str = "stop") -> None:
-        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``."""
+        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``.
+        The robots brake; :meth:`motion` follows each on its odometry until it is at rest."""
         {"stop": self.dispatcher.stop, "hold": self.dispatcher.hold,
          "land": self.dispatcher.land}[action]()
+        now = self.now()
+        flying = self.team.uav.status().mode not in (None, FlightMode.LANDED)
+        for name in ("uav", "ugv") if flying and action != "land" else ("ugv",):
+            pose = self._odometry(name).pose
+            self._halting[name] = Halting(now, pose.x, pose.y)
+
+    def _odometry(self, robot: str) -> Any:
+        return (self.team.uav if robot == "uav" else self.team.ugv).odometry()
+
+    def _speed(self, robot: str) -> float:
+        """[m/s] the robot's own measured speed (odometry), not the simulator's truth."""
+        t = self._odometry(robot).twist
+        return math.sqrt(t.vx * t.vx + t.vy * t.vy + t.vz * t.vz)
+
+    def motion(self, robot: str) -> str | None:
+        """``braking`` or ``halted`` for a robot stopped by STOP (from its measured speed), None
+        when no stop applies (none came, or it has been given something new to do since)."""
+        halt = self._halting.get(robot)
+        if halt is None:
+            return None
+        speed = self._speed(robot)
+        if halt.at_rest and speed > MOVING_AGAIN[robot]:
+            self._halting.pop(robot, None)
+            return None
+        if speed < AT_REST[robot]:
+            halt.at_rest = True
+            return "halted"
+        return "braking" if not halt.at_rest else "halted"
+
+    def newly_halted(self) -> list[tuple[str, dict[str, float]]]:
+        """Robots that came to rest since the last call: (robot, figures of the stop)."""
+        out = []
+        for robot, halt in list(self._halting.items()):
+            if halt.reported:
+                continue
+            if self.motion(robot) == "halted":
+                halt.reported = True
+                pose = self._odometry(robot).pose
+                out.append((robot, {"x": pose.x, "y": pose.y, "z": pose.z,
+                                    "distance": math.hypot(pose.x - halt.x, pose.y - halt.y),
+                                    "seconds": self.now() - halt.since}))
+        return out
 
     def tick(self) -> None:
         """Between plans, keep the UGV's map and pose estimate current (manual driving)."""
@@ -106,10 +167,10 @@ class Runtime:
         moving = abs(ugv["v"]) > 0.02 or abs(ugv["w"]) > 0.02
         return {
             "uav": {"x": uav["x"], "y": uav["y"], "z": uav["z"], "yaw": uav["yaw"],
-                    "state": uav["mode"], "battery": uav["battery"]},
+                    "state": self.motion("uav") or uav["mode"], "battery": uav["battery"]},
             "ugv": {"x": ugv["x"], "y": ugv["y"], "z": 0.0, "yaw": ugv["yaw"],
-                    "state": "driving" if moving else "idle", "battery": ugv["battery"],
-                    "collisions": ugv["collisions"]},
+                    "state": self.motion("ugv") or ("driving" if moving else "idle"),
+                    "battery": ugv["battery"], "collisions": ugv["collisions"]},
         }
 
     def planned_path(self) -> list[list[float]] | None:

@@ -350,6 +350,14 @@ class Session:
         stop races, trial completion."""
         self.manual.tick()
         self.runtime.tick()
+        for robot, stop in self.runtime.newly_halted():
+            where = f"({stop['x']:.2f}, {stop['y']:.2f}" + \
+                (f", {stop['z']:.2f})" if robot == "uav" else ")")
+            verb = "holding" if robot == "uav" else "halted"
+            self.events.append("halted", f"{robot.upper()} {verb} at {where}, "
+                               f"{stop['distance']:.2f} m and {stop['seconds']:.1f} s after the "
+                               "stop.", sim_time=self.runtime.now(), robot=robot,
+                               **{k: round(v, 3) for k, v in stop.items()})
         job = self._current
         if job is not None:
             job.track(self.runtime.robots())
@@ -394,6 +402,8 @@ class Session:
                        "route_next": job.route_next}
         for name, robot in robots.items():
             manual = self.manual.latest.get(name)
+            if robot["state"] in ("braking", "halted"):  # after STOP, from its odometry
+                continue
             if current and current["task"].startswith(name + "."):
                 robot["state"] = current["task"].split(".", 1)[1].split("(")[0]
             elif manual is not None and not manual.is_zero:

@@ -103,7 +103,7 @@ def test_command_moves_the_robots_and_stop_halts_them(dashboard, browser_page):
         " return Math.hypot(r.x - x, r.y - y) > 1.0; }", arg=list(ugv0), timeout=90_000)
     assert page.locator("#stop").is_visible()
     page.click("#stop")
-    _log_has(page, "STOP (web): robots halted", timeout=5_000)
+    _log_has(page, "STOP (web): robots braking", timeout=5_000)
     page.wait_for_timeout(1500)  # let it brake
     halted = _pose(page, "ugv")
     page.wait_for_timeout(2000)  # 12 s of simulated time at x6
@@ -163,7 +163,7 @@ def test_with_a_token_the_page_works_and_without_it_nothing_does(tmp_path, brows
         page.goto(bare)  # the cookie from the first load carries the reads, JS the writes
         page.wait_for_function("document.getElementById('conn').textContent === 'live'")
         page.click("#stop")
-        _log_has(page, "STOP (web): robots halted", timeout=5_000)
+        _log_has(page, "STOP (web): robots braking", timeout=5_000)
         assert page.errors == []
     finally:
         web.stop()

@@ -96,8 +96,8 @@ def _untouched(session):
 
 
 @pytest.mark.parametrize("page_path", ["/", "/null"])
-def test_a_foreign_page_cannot_stop_command_or_watch(dashboard, attacker, browser_page,
-                                                     page_path):
+def test_a_foreign_page_cannot_stop_command_or_watch(
+        dashboard, attacker, browser_page, page_path):  # noqa: F811
     session, web = dashboard
     port, pages = attacker
     pages.update(_attacker_pages(web.port))
@@ -110,7 +110,7 @@ def test_a_foreign_page_cannot_stop_command_or_watch(dashboard, attacker, browse
     _untouched(session)
 
 
-def test_the_dashboard_cannot_be_framed(dashboard, attacker, browser_page):
+def test_the_dashboard_cannot_be_framed(dashboard, attacker, browser_page):  # noqa: F811
     _, web = dashboard
     port, pages = attacker
     pages.update(_attacker_pages(web.port))

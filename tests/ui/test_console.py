@@ -42,7 +42,7 @@ def test_console_words_never_reach_the_model(make_session):
     assert "landmarks found: none" in text
     assert "mode: multibotgpt" in text
     assert "Participant Control" in text and "Refused" in text
-    assert "STOP (console): robots halted." in text
+    assert "STOP (console): robots braking." in text
     assert session.backend.calls == []
 
 
@@ -90,7 +90,7 @@ def test_the_prompt_loop_handles_ctrl_c_as_stop_and_keeps_going(make_session, tm
     text = out.getvalue()
     assert code == 0
     assert "t=" in text and "mode=multibotgpt" in text
-    assert "STOP (console (Ctrl-C)): robots halted." in text
+    assert "STOP (console (Ctrl-C)): robots braking." in text
     assert "landmarks found: none" in text
     assert (tmp_path / "history").read_text().count("+status") == 1
 
@@ -154,7 +154,8 @@ def test_console_and_dashboard_share_one_session(tmp_path):
 
     try:
         url = wait_for("Dashboard: ").split("Dashboard: ", 1)[1].strip()
-        answer = httpx.post(url + "api/command", json={"text": "drone take off"}, timeout=10)
+        answer = httpx.post(url + "api/command", json={"text": "drone take off"}, timeout=10,
+                            headers={"Origin": url.rstrip("/")})  # as the page sends it
         assert answer.status_code == 202
         wait_for("you: drone take off")
         wait_for("Plan: 1. uav.takeoff()")
@@ -206,11 +207,11 @@ def test_multibot_serve_with_a_token(tmp_path):
     port = _free_port()
     proc = subprocess.Popen(
         [sys.executable, "-m", "multibot.cli", "serve", "--backend", "similarity", "--port",
-         str(port), "--token", "tok-123", "--results", str(tmp_path / "t.jsonl")],
+         str(port), "--token", "tok-123-456-789-abc", "--results", str(tmp_path / "t.jsonl")],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         first = proc.stdout.readline()
-        assert first.strip() == f"MultiBotGPT dashboard: http://127.0.0.1:{port}/?token=tok-123"
+        assert first.strip() == f"MultiBotGPT dashboard: http://127.0.0.1:{port}/?token=tok-123-456-789-abc"
         base = f"http://127.0.0.1:{port}"
         deadline = time.monotonic() + 30
         while True:
@@ -221,7 +222,8 @@ def test_multibot_serve_with_a_token(tmp_path):
                 assert time.monotonic() < deadline, "the dashboard never answered"
                 time.sleep(0.2)
         assert bare.status_code == 403
-        ok = httpx.get(base + "/api/state", headers={"X-Multibot-Token": "tok-123"}, timeout=5)
+        ok = httpx.get(base + "/api/state", headers={"X-Multibot-Token": "tok-123-456-789-abc"},
+                       timeout=5)
         assert ok.status_code == 200 and ok.json()["mode"] == "multibotgpt"
         proc.send_signal(signal.SIGINT)
         assert proc.wait(timeout=20) == 0

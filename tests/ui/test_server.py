@@ -73,7 +73,7 @@ def test_malformed_commands_are_rejected(make_session, body):
 def test_stop_is_immediate_and_logged(make_session):
     client = _client(make_session())
     assert client.post("/api/stop").json() == {"status": "stopped"}
-    assert _wait_log(client, "STOP (web): robots halted", timeout=2)
+    assert _wait_log(client, "STOP (web): robots braking", timeout=2)
 
 
 def test_modes_and_manual_control(make_session):

@@ -138,3 +138,31 @@ def test_a_trial_finishes_when_the_ugv_reaches_its_digit(make_session):
     assert (record["self_evaluation"], record["consumption"]) == (6, 4)
     assert s.trials.records()[0]["participant"] == "P07"
     assert s.trial_state() is None
+
+
+def test_stop_says_braking_then_halted_from_the_ugv_odometry(make_session):
+    """STOP while the UGV drives at full speed: it brakes (and the dashboard says so) for as
+    long as its own odometry says it moves, then the log says where it halted."""
+    s = make_session(realtime_factor=2.0)
+    s.set_mode("participant")
+    deadline = time.monotonic() + 2.0
+    while time.monotonic() < deadline:
+        s.manual.command("ugv", vx=1.5)
+        time.sleep(0.1)
+    assert abs(s.runtime.team.ugv.odometry().twist.vx) > 1.2
+    s.stop(source="test")
+    seen = []
+    deadline = time.monotonic() + 5.0
+    while time.monotonic() < deadline and (not seen or seen[-1] != "halted"):
+        state = s.state()["robots"]["ugv"]["state"]
+        if not seen or seen[-1] != state:
+            seen.append(state)
+        time.sleep(0.02)
+    assert seen[0] == "braking" and seen[-1] == "halted", seen
+    stop_line = s.events.find("stop")[-1]
+    assert "braking" in stop_line.text and "halted" not in stop_line.text
+    assert _wait(lambda: s.events.find("halted"), timeout=3)
+    halted, = s.events.find("halted")  # the UAV was on the ground: only the UGV stopped
+    assert halted.data["robot"] == "ugv" and halted.text.startswith("UGV halted at (")
+    assert halted.seq > stop_line.seq
+    assert 0.5 < halted.data["distance"] < 1.5 and halted.data["seconds"] > 1.0
