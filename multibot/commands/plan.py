@@ -19,6 +19,7 @@ from typing import Any, TextIO
 
 from multibot.core.errors import MultibotError
 from multibot.core.tasks import Plan
+from multibot.textsafe import escape_controls
 
 
 def _error_line(reason: str) -> str:
@@ -38,11 +39,12 @@ def _make_planner(args: argparse.Namespace, **kwargs: Any) -> Any:
 
 def format_plan(command: str, plan: Plan) -> str:
     """The plan for a person: numbered tasks, or the refusal and its reason."""
+    command = escape_controls(command)
     if not plan.ok:
-        return f"Refused: {command}\n  reason: {plan.error}"
+        return f"Refused: {command}\n  reason: {escape_controls(str(plan.error))}"
     lines = [f"Plan for: {command}"]
     for i, task in enumerate(plan.tasks, 1):
-        lines.append(f"  {i}. {task}")
+        lines.append(f"  {i}. {escape_controls(str(task))}")
     return "\n".join(lines)
 
 

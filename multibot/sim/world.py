@@ -16,6 +16,7 @@ from __future__ import annotations
 import difflib
 import json
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,10 @@ from multibot.sim.stickers import DIGITS, STICKER_SIZE
 WALL_HEIGHT = 0.6  # [m] height of the arena's walls (drawn by the cameras, seen by the LiDAR)
 DEFAULT_ARENA = 20.0  # [m]
 DEFAULT_BOX_HEIGHT = 1.0  # [m]
+BOX_HEIGHT_MAX = 100.0  # [m]
+BOXES_MAX = 1000
+YAW_MAX = 1000.0  # [rad] |yaw| of anything (a typo, not an angle, beyond)
+ROBOT_NAME = re.compile(r"[a-z][a-z0-9_]{0,31}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -163,9 +168,28 @@ def _check_keys(data: Any, allowed: tuple[str, ...], where: str,
 
 
 def _num(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ConfigError(f"{where}: expected a finite number, got {value!r}")
+    try:
+        ok = not isinstance(value, bool) and isinstance(value, int | float) and \
+            math.isfinite(value)
+    except OverflowError:  # an integer too large for a float
+        ok = False
+    if not ok:
+        raise ConfigError(f"{where}: expected a finite number, got {str(value)[:40]}")
     return float(value)
+
+
+def _items(data: Any, where: str) -> list[Any]:
+    if data is None:
+        return []
+    if not isinstance(data, list):
+        raise ConfigError(f"{where}: expected a list, got {type(data).__name__}")
+    return data
+
+
+def _check_yaw(yaw: float, where: str) -> float:
+    if abs(yaw) > YAW_MAX:
+        raise ConfigError(f"{where}: {yaw:g} rad is not an angle (|yaw| <= {YAW_MAX:g})")
+    return yaw
 
 
 def from_dict(data: Any) -> WorldSpec:
@@ -176,7 +200,7 @@ def from_dict(data: Any) -> WorldSpec:
     if not 2.0 <= size <= 1000.0:
         raise ConfigError(f"arena.size: {size} m is outside 2-1000 m")
     boxes = []
-    for i, item in enumerate(data.get("obstacles") or []):
+    for i, item in enumerate(_items(data.get("obstacles"), "obstacles")):
         where = f"obstacles[{i}]"
         d = _check_keys(item, _BOX_KEYS, where, required=("x", "y", "w", "h"))
         box = Box(*(_num(d.get(k, dflt), f"{where}.{k}") for k, dflt in
@@ -184,9 +208,18 @@ def from_dict(data: Any) -> WorldSpec:
                      ("height", DEFAULT_BOX_HEIGHT))))
         if box.w <= 0 or box.h <= 0 or box.height <= 0:
             raise ConfigError(f"{where}: w, h and height must be positive")
+        if max(abs(box.x), abs(box.y)) > size / 2:
+            raise ConfigError(f"{where}: centre ({box.x:g}, {box.y:g}) is outside the arena")
+        if max(box.w, box.h) > 2 * size or box.height > BOX_HEIGHT_MAX:
+            raise ConfigError(f"{where}: {box.w:g} x {box.h:g} x {box.height:g} m is larger "
+                              f"than the arena allows (sides <= {2 * size:g} m, height <= "
+                              f"{BOX_HEIGHT_MAX:g} m)")
+        _check_yaw(box.yaw, f"{where}.yaw")
+        if len(boxes) >= BOXES_MAX:
+            raise ConfigError(f"obstacles: more than {BOXES_MAX} boxes")
         boxes.append(box)
     marks = []
-    for i, item in enumerate(data.get("landmarks") or []):
+    for i, item in enumerate(_items(data.get("landmarks"), "landmarks")):
         where = f"landmarks[{i}]"
         d = _check_keys(item, _MARK_KEYS, where, required=("number", "x", "y"))
         number = d["number"]
@@ -195,17 +228,22 @@ def from_dict(data: Any) -> WorldSpec:
         if any(m.number == number for m in marks):
             raise ConfigError(f"{where}.number: sticker {number} appears twice")
         marks.append(Landmark(int(number), _num(d["x"], f"{where}.x"), _num(d["y"], f"{where}.y"),
-                              _num(d.get("yaw", 0.0), f"{where}.yaw")))
+                              _check_yaw(_num(d.get("yaw", 0.0), f"{where}.yaw"),
+                                         f"{where}.yaw")))
     robots_data = data.get("robots")
     robots = list(_default_robots(size))
     if robots_data is not None:
         if not isinstance(robots_data, dict):
             raise ConfigError("robots: expected a mapping robot name -> {x, y, yaw}")
         for name, item in robots_data.items():
+            if not isinstance(name, str) or not ROBOT_NAME.fullmatch(name):
+                raise ConfigError(f"robots: {str(name)[:40]!r} is not a robot name (lower-case "
+                                  "letters, digits, _; e.g. uav, ugv1)")
             d = _check_keys(item, _START_KEYS, f"robots.{name}", required=("x", "y"))
             start = RobotStart(str(name), _num(d["x"], f"robots.{name}.x"),
                                _num(d["y"], f"robots.{name}.y"),
-                               _num(d.get("yaw", 0.0), f"robots.{name}.yaw"))
+                               _check_yaw(_num(d.get("yaw", 0.0), f"robots.{name}.yaw"),
+                                          f"robots.{name}.yaw"))
             robots = [r for r in robots if r.name != start.name] + [start]
     world = WorldSpec(size, tuple(boxes), tuple(marks), tuple(sorted(robots, key=lambda r: r.name)))
     check_world(world)

@@ -2,6 +2,7 @@
 
 import hashlib
 import math
+import re
 
 import pytest
 
@@ -99,3 +100,63 @@ def test_box_distance_and_corners():
 def test_default_starts_scale_with_the_arena():
     world = from_dict({"arena": {"size": 8.0}})
     assert world.start("ugv").x == -3.2 and world.start("uav").y == -2.0
+
+
+# ---------------------------------------------------------------- fuzz: the world schema
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_ANY = st.recursive(
+    st.none() | st.booleans() | st.integers(-(10**400), 10**400)
+    | st.floats(allow_nan=True, allow_infinity=True) | st.text(max_size=8),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=6), inner,
+                                                                 max_size=3),
+    max_leaves=8)
+_NUMBER = (st.floats(allow_nan=True, allow_infinity=True) | st.integers(-(10**30), 10**30)
+           | st.sampled_from([0, -1, 1e308, -1e308, 1e-320, 2.0, 1000.0, 10**6, 10**400]) | _ANY)
+
+
+def _record(keys):
+    return st.dictionaries(st.sampled_from(keys), _NUMBER, max_size=len(keys) + 1)
+
+
+_WORLD = st.fixed_dictionaries({}, optional={
+    "arena": st.fixed_dictionaries({}, optional={"size": _NUMBER}) | _ANY,
+    "obstacles": st.lists(_record(["x", "y", "w", "h", "yaw", "height", "z"]), max_size=4)
+    | _ANY,
+    "landmarks": st.lists(_record(["number", "x", "y", "yaw"]), max_size=4) | _ANY,
+    "robots": st.dictionaries(st.sampled_from(["uav", "ugv", "uav1", "", "x" * 40, "1"]),
+                              _record(["x", "y", "yaw"]), max_size=3) | _ANY,
+    "extra": _ANY,
+})
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_WORLD)
+def test_any_world_data_is_a_world_or_a_config_error(data):
+    try:
+        world = from_dict(data)
+    except ConfigError as exc:
+        assert "\n" not in str(exc) and str(exc)
+        return
+    for v in (world.size, *(getattr(b, k) for b in world.obstacles for k in
+                            ("x", "y", "w", "h", "yaw", "height"))):
+        assert math.isfinite(v)
+    assert world.size > 0
+    for b in world.obstacles:  # every value within its range
+        assert max(abs(b.x), abs(b.y)) <= world.half and abs(b.yaw) <= 1000
+        assert 0 < b.w <= 2 * world.size and 0 < b.h <= 2 * world.size and 0 < b.height <= 100
+    for m in world.landmarks:
+        assert abs(m.yaw) <= 1000
+    for r in world.robots:
+        assert re.fullmatch(r"[a-z][a-z0-9_]{0,31}", r.name) and abs(r.yaw) <= 1000
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(min_value=-1e12, max_value=1e12) | st.sampled_from([1e6, 1e9, 5000.0, 1000.0]))
+def test_a_huge_or_tiny_arena_is_refused_or_accepted_never_a_crash(size):
+    try:
+        world = from_dict({"arena": {"size": size}})
+    except ConfigError:
+        return
+    assert world.size == size
