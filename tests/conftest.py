@@ -14,3 +14,9 @@ def library():
     from multibot.core.competency import default_library
 
     return default_library()
+
+
+@pytest.fixture(autouse=True)
+def _audit_in_a_temporary_directory(tmp_path_factory, monkeypatch):
+    """No test writes an audit log into the home directory (multibot/audit.py)."""
+    monkeypatch.setenv("MULTIBOT_AUDIT_DIR", str(tmp_path_factory.mktemp("audit")))

@@ -1,6 +1,8 @@
 """The command line refuses every bad argument in one line with exit code 2, never a traceback:
 the cases of issue 13 as real processes, and a fuzz test over every numeric option."""
 
+import json
+import os
 import subprocess
 import sys
 
@@ -127,3 +129,17 @@ def test_multibot_sim_runs_or_refuses_whatever_the_numbers(options, values, caps
     assert code in (0, 2), (argv, code, out.err)
     if code == 2:
         assert len(out.err.strip().splitlines()) == 1
+
+
+def test_multibot_run_writes_its_audit_log(tmp_path):
+    env = {**os.environ, "MULTIBOT_AUDIT_DIR": str(tmp_path)}
+    plan = '{"tasks": [{"robot": "uav", "task": "takeoff", "params": {"altitude": 2}}]}'
+    proc = subprocess.run([sys.executable, "-m", "multibot.cli", "run", "--plan-json", plan,
+                           "--seed", "1", "--json"], capture_output=True, text=True, timeout=120,
+                          env=env)
+    assert proc.returncode == 0, proc.stderr
+    (path,) = tmp_path.glob("audit-*.jsonl")
+    records = [json.loads(line) for line in path.read_text().splitlines()]
+    kinds = [r["kind"] for r in records]
+    assert kinds[:3] == ["session", "command", "plan"] and kinds[-1] == "outcome"
+    assert "task" in kinds and records[-1]["success"] is True

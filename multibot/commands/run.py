@@ -6,7 +6,8 @@
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
 
 Headless and faster than real time unless ``--realtime FACTOR``. Without ``--json`` a readable
-log with the operator messages of the paper's Table 1.
+log with the operator messages of the paper's Table 1. A run is a session of the audit log
+(multibot/audit.py): the command, the backend's replies, the plan, every robot-layer event.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def _plan_from_json(text: str) -> Plan:
     return Plan(tasks)
 
 
-def _plan(args: argparse.Namespace) -> Plan:
+def _plan(args: argparse.Namespace, audit: Any) -> Plan:
     if args.plan_json is not None:
         return _plan_from_json(args.plan_json)
     if not args.text:
@@ -52,7 +53,11 @@ def _plan(args: argparse.Namespace) -> Plan:
     except MultibotError as exc:
         return Plan(error=f"language backend failed: {exc}")
     try:
-        return planner.plan(args.text)
+        plan = planner.plan(args.text)
+        for raw in getattr(planner, "last_replies", None) or []:
+            audit.record("reply", backend=getattr(planner.backend, "name", args.backend),
+                         command=args.text, reply=raw)
+        return plan
     finally:
         planner.close()
 
@@ -78,11 +83,25 @@ def cmd_run(args: argparse.Namespace) -> int:
         print('multibot run: error: give a command, e.g. multibot run "UAV take off"',
               file=sys.stderr)
         return 2
-    plan = _plan(args)
+    from multibot.audit import AuditLog
+
+    audit = AuditLog(label="run")
+    audit.record("session", command="run", seed=args.seed, backend=args.backend)
+    audit.record("command", text=args.text, plan_json=args.plan_json, source="command line")
+    plan = _plan(args, audit)
+    audit.record("plan", plan=plan.to_dict())
     if not args.json:
         print(f"Mission: {escape_controls(args.text or args.plan_json)}")
-    outcome = run_in_sim(plan, args.seed, on_event=None if args.json else _log_event,
-                         realtime_factor=args.realtime)
+
+    def on_event(event: Any) -> None:
+        audit.record(event.kind, text=event.message, robot=event.robot, task=event.task,
+                     data=event.data)
+        if not args.json:
+            _log_event(event)
+
+    outcome = run_in_sim(plan, args.seed, on_event=on_event, realtime_factor=args.realtime)
+    audit.record("outcome", **outcome.to_dict())
+    audit.close()
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:

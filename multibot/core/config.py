@@ -9,6 +9,7 @@ Sources, later ones win: the defaults below; a YAML file (``--config PATH``, els
     local: {model_path: /path/to/model.gguf, n_threads: 2}
     planner: {repair_attempts: 2, memory_turns: 4}
     backends: {tuned: {any: option}}   # options for backends registered by other areas
+    audit_dir: /var/log/multibot     # the audit log (multibot/audit.py; $MULTIBOT_AUDIT_DIR wins)
 
 Environment: ``MULTIBOT_BACKEND``, ``MULTIBOT_OPENAI_BASE_URL``, ``MULTIBOT_OPENAI_MODEL``,
 ``OPENAI_API_KEY`` (or ``MULTIBOT_OPENAI_API_KEY``), ``MULTIBOT_LOCAL_MODEL`` (a GGUF path).
@@ -70,6 +71,7 @@ class Config(_Strict):
     local: LocalSettings = LocalSettings()
     planner: PlannerSettings = PlannerSettings()
     backends: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    audit_dir: str | None = None  # where the audit log goes (multibot/audit.py)
 
     def backend_options(self, name: str) -> dict[str, Any]:
         """The constructor options that this configuration gives backend ``name``."""

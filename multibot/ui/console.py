@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from multibot.core.errors import RefusalError
+from multibot.textsafe import escape_controls
 from multibot.ui.events import Event
 
 SPINNER = "⠋⠙⠹⠸⠼⠴⠦⠧⠇⠏"
@@ -47,7 +48,7 @@ Console commands:
 def format_event(event: Event, colour: bool = False) -> str:
     stamp = time.strftime("%H:%M:%S", time.localtime(event.time))
     who = "you" if event.kind == "command" else "MultiBotGPT"
-    text = f"[{stamp}] {who}: {event.text}"
+    text = f"[{stamp}] {who}: {escape_controls(event.text)}"
     if colour and COLOURS.get(event.level):
         return COLOURS[event.level] + text + RESET
     return text

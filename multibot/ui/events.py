@@ -2,7 +2,9 @@
 
 Every producer (planner, dispatcher, manual control, trial timer) appends here; every consumer
 (the console, the dashboard's WebSocket) reads what came after the last sequence number it saw,
-so nobody misses a message and nobody blocks a producer. The messages follow the paper's
+so nobody misses a message and nobody blocks a producer. Control characters and bidi overrides in
+a message (a command as typed, a model's words) are escaped on the way in (multibot/textsafe.py),
+and every event also goes to the ``sink`` (the session's audit log). The messages follow the paper's
 terminal output (Table 1): "Obtained the task, executing.",
 "Searching for target with coordinates (x, y)".
 """
@@ -12,8 +14,11 @@ from __future__ import annotations
 import threading
 import time
 from collections import deque
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any, Literal
+
+from multibot.textsafe import escape_controls
 
 Level = Literal["info", "success", "warning", "error"]
 LEVELS: tuple[str, ...] = ("info", "success", "warning", "error")
@@ -38,7 +43,9 @@ class Event:
 class EventLog:
     """Append-only log, bounded to the last ``capacity`` events; readers poll or wait by seq."""
 
-    def __init__(self, capacity: int = 2000) -> None:
+    def __init__(self, capacity: int = 2000,
+                 sink: Callable[[Event], None] | None = None) -> None:
+        self.sink = sink
         self._events: deque[Event] = deque(maxlen=capacity)
         self._seq = 0
         self._cond = threading.Condition()
@@ -47,11 +54,15 @@ class EventLog:
                sim_time: float | None = None, **data: Any) -> Event:
         if level not in LEVELS:
             raise ValueError(f"unknown level {level!r}: one of {LEVELS}")
+        text = escape_controls(text)
+        data = {k: escape_controls(v) if isinstance(v, str) else v for k, v in data.items()}
         with self._cond:
             self._seq += 1
-            event = Event(self._seq, time.time(), kind, level, text, sim_time, dict(data))
+            event = Event(self._seq, time.time(), kind, level, text, sim_time, data)
             self._events.append(event)
             self._cond.notify_all()
+        if self.sink is not None:
+            self.sink(event)
         return event
 
     @property

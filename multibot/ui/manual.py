@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -56,8 +57,10 @@ class ManualControl:
     """Clamped velocity commands for the robots the current mode hands to the operator."""
 
     def __init__(self, team: RobotTeam, library: CompetencyLibrary, *,
-                 timeout: float = DEADMAN_TIMEOUT) -> None:
+                 timeout: float = DEADMAN_TIMEOUT,
+                 audit: Callable[..., None] | None = None) -> None:
         self.team = team
+        self._audit = audit  # every change of command and every action (the audit log)
         self.library = library
         self.limits = SafetyLimits.from_library(library)
         self.timeout = timeout  # [s]
@@ -106,12 +109,20 @@ class ManualControl:
             else:
                 self.team.ugv.cmd_vel(cmd.vx, cmd.wz)
         with self._lock:
+            changed = self.latest.get(robot) != cmd
             self.latest[robot] = cmd
             if cmd.is_zero:
                 self._last.pop(robot, None)
             else:
                 self._last[robot] = time.monotonic()
+        if changed:
+            self._record(robot, "velocity", asked={"vx": vx, "vy": vy, "vz": vz, "wz": wz},
+                         sent=cmd.to_dict())
         return cmd
+
+    def _record(self, robot: str, action: str, **fields: Any) -> None:
+        if self._audit is not None:
+            self._audit(robot=robot, action=action, **fields)
 
     def takeoff(self, altitude: float = TAKEOFF_ALTITUDE) -> None:
         """Lift off to ``altitude`` [m]; in the air already, nothing changes (a take-off
@@ -122,12 +133,14 @@ class ManualControl:
             z = self.team.uav.odometry().pose.z
             raise RefusalError(f"the UAV is already in the air ({z:.1f} m)")
         self.limits.check_altitude(altitude)
+        self._record("uav", "takeoff", altitude=altitude)
         if mode in (FlightMode.LANDED, None):
             self.team.uav.arm()
         self.team.uav.takeoff(altitude)
 
     def land(self) -> None:
         self._check("uav")
+        self._record("uav", "land")
         self.team.uav.land()
 
     def tick(self) -> list[str]:
@@ -136,6 +149,7 @@ class ManualControl:
         with self._lock:
             stale = [r for r, t in self._last.items() if now - t > self.timeout]
         for robot in stale:
+            self._record(robot, "dead-man stop", after=self.timeout)
             self._halt(robot)
         return stale
 

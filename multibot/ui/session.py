@@ -7,6 +7,9 @@ queue: one plan runs at a time, the next few wait their turn, more are refused, 
 is told which. ``stop()`` halts the robots at once from any thread, through the dispatcher and
 the drivers, never through the language model; a plan still being worked out is dropped.
 
+Every log event, every raw reply of the language backend and every manual command also goes to
+the session's audit log (multibot/audit.py), so an operator can answer "why did the drone move?".
+
 Control modes are the paper's three conditions (§3.2): ``multibotgpt`` (typed commands only),
 ``mix`` (typed commands for the UAV, the operator drives the UGV by hand) and ``participant``
 (both robots by hand, typed commands refused).
@@ -14,6 +17,7 @@ Control modes are the paper's three conditions (§3.2): ``multibotgpt`` (typed c
 
 from __future__ import annotations
 
+import os
 import threading
 import time
 from collections import deque
@@ -22,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from multibot.audit import AuditLog
 from multibot.core.competency import CompetencyLibrary, default_library
 from multibot.core.errors import MultibotError, RefusalError
 from multibot.sim.world import WorldSpec
@@ -52,18 +57,23 @@ class Session:
                  backend: str | None = None, library: CompetencyLibrary | None = None,
                  results_path: str | Path = DEFAULT_RESULTS, queue_limit: int = QUEUE_LIMIT,
                  planner: Any = None, runtime: Runtime | None = None,
-                 world: WorldSpec | None = None, world_label: str | None = None) -> None:
+                 world: WorldSpec | None = None, world_label: str | None = None,
+                 audit: AuditLog | None = None) -> None:
         self.seed = seed
         self.world_label = world_label or f"seed {seed}"
         self.realtime_factor = realtime_factor
         self.library = library or default_library()
-        self.events = EventLog()
+        self.audit = audit or AuditLog()
+        self.audit.record("session", seed=seed, world=self.world_label,
+                          realtime_factor=realtime_factor, backend=backend, pid=os.getpid())
+        self.events = EventLog(sink=self._audit_event)
         self.runtime = runtime or Runtime(seed=seed, realtime_factor=realtime_factor,
                                           library=self.library, on_event=self._on_robot_event,
                                           world=world)
         self._current: Job | None = None
         self.world = self.runtime.world
-        self.manual = ManualControl(self.runtime.team, self.library)
+        self.manual = ManualControl(self.runtime.team, self.library,
+                                    audit=lambda **f: self.audit.record("manual", **f))
         self.trials = TrialRecorder(results_path, seed=seed)
         self.queue_limit = queue_limit
         self.mode = "multibotgpt"
@@ -112,6 +122,8 @@ class Session:
             thread.join(timeout=5)
         self.runtime.close()
         self.trials.close()
+        self.audit.record("closed")
+        self.audit.close()
         if self._planner is not None and hasattr(self._planner, "close"):
             self._planner.close()
 
@@ -242,6 +254,9 @@ class Session:
             self.events.append("refused", f"Refused: {self._planner_error}", level="warning")
             return
         plan = self._planner.plan(job.command)
+        for raw in getattr(self._planner, "last_replies", None) or []:
+            self.audit.record("reply", backend=self.backend_name, command=job.command,
+                              reply=raw)
         if job.cancelled:
             self.events.append("stop", f"Dropped \"{job.command}\": stopped while planning.",
                                level="warning")
@@ -262,6 +277,15 @@ class Session:
         ok, text = summary(plan, results, self.runtime.now() - t0)
         self.events.append("done", text, level="success" if ok else "error",
                            sim_time=self.runtime.now(), success=ok, results=results)
+
+    def _audit_event(self, event: Any) -> None:
+        """Every log event into the audit log, with its data (plans, results, positions)."""
+        reserved = ("t", "session", "seq", "kind", "level", "text", "sim_time", "data")
+        fields = {k: v for k, v in event.data.items() if k not in reserved}
+        clashing = {k: v for k, v in event.data.items() if k in reserved}
+        self.audit.record(event.kind, level=event.level, text=event.text,
+                          sim_time=event.sim_time, **fields,
+                          **({"data": clashing} if clashing else {}))
 
     def _on_robot_event(self, kind: str, text: str, robot: str | None, task: str | None,
                         data: dict[str, Any]) -> None:

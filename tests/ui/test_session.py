@@ -166,3 +166,36 @@ def test_stop_says_braking_then_halted_from_the_ugv_odometry(make_session):
     assert halted.data["robot"] == "ugv" and halted.text.startswith("UGV halted at (")
     assert halted.seq > stop_line.seq
     assert 0.5 < halted.data["distance"] < 1.5 and halted.data["seconds"] > 1.0
+
+
+def test_the_audit_log_answers_why_did_the_drone_move(make_session, tmp_path):
+    from multibot.audit import AuditLog
+
+    audit = AuditLog(tmp_path / "audit")
+    s = make_session(replies=[reply(("uav", "takeoff", {"altitude": 2.0}))], audit=audit)
+    s.submit("UAV take off \u202e please")
+    assert s.wait_idle(60)
+    s.set_mode("participant")
+    s.manual.command("uav", vx=1.0)
+    s.manual.command("uav", vx=1.0)  # the same again: one line, not two
+    s.stop(source="web")
+    records = audit.records()
+    kinds = [r["kind"] for r in records]
+    for kind in ("session", "command", "reply", "plan", "task", "result", "done", "manual",
+                 "stop"):
+        assert kind in kinds, (kind, kinds)
+    assert kinds.index("command") < kinds.index("reply") < kinds.index("plan") \
+        < kinds.index("task") < kinds.index("result")
+    command = records[kinds.index("command")]
+    assert command["source"] == "operator" and "\\u202e" in command["text"]  # escaped text
+    reply_line = records[kinds.index("reply")]
+    assert "takeoff" in reply_line["reply"] and reply_line["command"].startswith("UAV take off")
+    plan = records[kinds.index("plan")]
+    assert plan["plan"]["tasks"][0] == {"robot": "uav", "task": "takeoff",
+                                        "params": {"altitude": 2.0}}
+    uav = [r for r in records if r.get("robot") == "uav"]
+    assert {r["kind"] for r in uav} >= {"task", "result", "manual"}
+    manual = [r for r in records if r["kind"] == "manual"]
+    assert len(manual) == 1 and manual[0]["sent"]["vx"] == 1.0
+    assert records[-1]["kind"] == "stop" and "web" in records[-1]["text"]
+    assert "\u202e" not in audit.path.read_text("ascii")
