@@ -3,7 +3,8 @@
 Each robot is brought to full speed in the simulator, then stopped the way the operator's STOP
 does it (``RobotLayer.preempt``). Measured on the simulator's ground truth: the distance from
 where the stop came to where the robot is at rest, the time to standstill, and how far it moves
-afterwards (a UAV that flies back to where the stop came would show it here), against the
+afterwards (``farthest`` from where the stop came, and how much of it the robot ``flown_back``:
+a UAV that returns to where the stop came shows it there), against the
 physical minimum ``v^2 / (2 a_max)`` and ``v / a_max`` for the vehicle's maximum deceleration
 (the quadrotor: ``g tan(tilt_max)``; the UGV: its acceleration limit).
 """
@@ -46,9 +47,15 @@ def _watch_stop(sim: Simulator, layer: RobotLayer, robot: str, a_max: float) -> 
     t0 = clock.now()
     layer.preempt("bench stop")
     rest = None
-    decel, last = 0.0, v0
+    decel, last, farthest = 0.0, v0, 0.0
+
+    def away() -> float:
+        p = sim.truth()[robot]
+        return math.hypot(p.x - start.x, p.y - start.y)
+
     while clock.now() - t0 < 20.0:
         clock.sleep(DT)
+        farthest = max(farthest, away())
         speed = _speed(sim, robot)
         decel, last = max(decel, (last - speed) / DT), speed
         if speed < REST_SPEED:
@@ -61,13 +68,15 @@ def _watch_stop(sim: Simulator, layer: RobotLayer, robot: str, a_max: float) -> 
         clock.sleep(DT)
         p = sim.truth()[robot]
         peak = max(peak, math.hypot(p.x - rest.x, p.y - rest.y))
+        farthest = max(farthest, away())
     end = sim.truth()[robot]
     return {
         "robot": robot, "speed": v0, "a_max": a_max,
         "stop_distance": math.hypot(rest.x - start.x, rest.y - start.y),
         "min_distance": v0 * v0 / (2 * a_max),
         "time_to_rest": t_rest, "min_time": v0 / a_max,
-        "moved_after_rest": peak, "peak_deceleration": decel,
+        "moved_after_rest": peak, "peak_deceleration": decel, "farthest": farthest,
+        "flown_back": farthest - math.hypot(end.x - start.x, end.y - start.y),
         "altitude_change": end.z - rest.z,
     }
 
@@ -107,11 +116,12 @@ def run_benchmark() -> list[dict[str, Any]]:
 
 def format_table(rows: list[dict[str, Any]]) -> str:
     lines = ["| robot | speed | stop distance | physical min v²/(2a) | time to rest | min v/a "
-             "| a_max | peak deceleration | moved after rest (5 s) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| a_max | peak deceleration | farthest | flown back |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['robot']} | {r['speed']:.2f} m/s | {r['stop_distance']:.2f} m "
                      f"| {r['min_distance']:.2f} m | {r['time_to_rest']:.2f} s "
                      f"| {r['min_time']:.2f} s | {r['a_max']:.2f} m/s² "
-                     f"| {r['peak_deceleration']:.2f} m/s² | {r['moved_after_rest']:.3f} m |")
+                     f"| {r['peak_deceleration']:.2f} m/s² | {r['farthest']:.2f} m "
+                     f"| {r['flown_back']:.2f} m |")
     return "\n".join(lines)

@@ -107,6 +107,9 @@ class Quadrotor:
         self.yaw_rate_sp = None
         self.yaw_sp = self.att[2]
         self.braking = True
+        # the horizontal integrator holds the cruise's drag compensation: kept, it would push
+        # the stopped vehicle on (0.1 m at 4 m/s); in hold it builds up again against any wind
+        self.vel_int[0] = self.vel_int[1] = 0.0
         if self.on_ground or math.sqrt(sum(v * v for v in self.vel)) < BRAKE_DONE:
             self._lock_here()
 

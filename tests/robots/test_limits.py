@@ -160,7 +160,8 @@ def test_stop_brakes_the_uav_and_holds_where_it_came_to_rest(library):
     assert r["speed"] > 3.5
     assert r["stop_distance"] < 1.6 * r["min_distance"]  # braking near the tilt limit
     assert r["peak_deceleration"] > 0.9 * r["a_max"]
-    assert r["moved_after_rest"] < 0.25  # no flying back to where the stop came
+    assert r["flown_back"] < 0.1 and r["moved_after_rest"] < 0.2  # it holds where it stopped
+    assert r["time_to_rest"] < 2 * r["min_time"]
 
 
 def test_stop_brakes_the_ugv_at_its_limit(library):

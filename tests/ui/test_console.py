@@ -231,3 +231,10 @@ def test_multibot_serve_with_a_token(tmp_path):
         if proc.poll() is None:
             proc.kill()
             proc.wait()
+
+
+def test_a_bidi_override_or_an_escape_in_a_command_is_shown_escaped(make_session):
+    session = make_session([reply(("uav", "takeoff", {"altitude": 2.0}))], realtime_factor=8.0)
+    text = _run(session, ["UAV take off \u202effo ekat\x1b[2J now"])
+    assert "\u202e" not in text and "\x1b" not in text
+    assert "\\u202effo ekat\\x1b[2J" in text
