@@ -153,7 +153,7 @@ def test_manual_control_and_trial_questionnaire(dashboard, browser_page):
 def test_with_a_token_the_page_works_and_without_it_nothing_does(tmp_path, browser_page):
     session = Session(seed=2, realtime_factor=2.0, planner=object(),
                       results_path=tmp_path / "trials.jsonl").start()
-    web = WebServer(session, "127.0.0.1", _free_port(), token="s3cret-token").start()
+    web = WebServer(session, "127.0.0.1", _free_port(), token="s3cret-token-0123").start()
     page = browser_page
     try:
         bare = web.url.split("?")[0]
