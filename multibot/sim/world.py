@@ -199,7 +199,7 @@ def from_dict(data: Any) -> WorldSpec:
     size = _num(arena.get("size", DEFAULT_ARENA), "arena.size")
     if not 2.0 <= size <= 1000.0:
         raise ConfigError(f"arena.size: {size} m is outside 2-1000 m")
-    boxes = []
+    boxes: list[Box] = []
     for i, item in enumerate(_items(data.get("obstacles"), "obstacles")):
         where = f"obstacles[{i}]"
         d = _check_keys(item, _BOX_KEYS, where, required=("x", "y", "w", "h"))

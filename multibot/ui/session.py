@@ -378,10 +378,10 @@ class Session:
             where = f"({stop['x']:.2f}, {stop['y']:.2f}" + \
                 (f", {stop['z']:.2f})" if robot == "uav" else ")")
             verb = "holding" if robot == "uav" else "halted"
+            figures: dict[str, Any] = {k: round(v, 3) for k, v in stop.items()}
             self.events.append("halted", f"{robot.upper()} {verb} at {where}, "
                                f"{stop['distance']:.2f} m and {stop['seconds']:.1f} s after the "
-                               "stop.", sim_time=self.runtime.now(), robot=robot,
-                               **{k: round(v, 3) for k, v in stop.items()})
+                               "stop.", sim_time=self.runtime.now(), robot=robot, **figures)
         job = self._current
         if job is not None:
             job.track(self.runtime.robots())
