@@ -1,5 +1,6 @@
 """The dashboard's REST and WebSocket API over a real session (only the model is scripted)."""
 
+import json
 import time
 
 import pytest
@@ -176,3 +177,42 @@ def test_the_dashboard_cannot_be_framed(make_session):
         response = client.get(path)
         assert response.headers["x-frame-options"] == "DENY", path
         assert "frame-ancestors 'none'" in response.headers["content-security-policy"]
+
+
+def test_no_input_gives_a_500(make_session):
+    """Random bodies, JSON or not, at every route that takes one, and random query values."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    session = make_session()
+    client = _client(session)
+    json_values = st.recursive(
+        st.none() | st.booleans() | st.integers(-(10**30), 10**30) | st.floats()
+        | st.text(max_size=20),
+        lambda inner: st.lists(inner, max_size=3) | st.dictionaries(
+            st.sampled_from(["text", "mode", "robot", "vx", "vy", "vz", "wz", "action",
+                             "condition", "participant", "success", "reason",
+                             "self_evaluation", "consumption", "x"]), inner, max_size=4),
+        max_leaves=10)
+    routes = ["/api/command", "/api/mode", "/api/manual", "/api/trial/start",
+              "/api/trial/finish", "/api/trial/answer", "/api/stop"]
+
+    @settings(max_examples=150, deadline=None, suppress_health_check=list(HealthCheck))
+    @given(route=st.sampled_from(routes),
+           body=json_values.map(lambda v: json.dumps(v).encode())
+           | st.binary(max_size=64)
+           | st.sampled_from([b'{"text": "\\ud800"}', b'{"robot": "uav", "vx": 1e999}',
+                              b'{"text": "' + b"\xff" * 10 + b'"}', b"\x00", b"[" * 5000]))
+    def post(route, body):
+        response = client.post(route, content=body, headers={"Content-Type": "application/json"})
+        assert response.status_code < 500, (route, body[:80], response.text[:200])
+
+    @settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+    @given(since=st.text(max_size=30), limit=st.text(max_size=30))
+    def query(since, limit):
+        response = client.get("/api/log", params={"since": since, "limit": limit})
+        assert response.status_code < 500
+
+    post()
+    query()
+    session.stop(source="test")
