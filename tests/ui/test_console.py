@@ -238,3 +238,43 @@ def test_a_bidi_override_or_an_escape_in_a_command_is_shown_escaped(make_session
     text = _run(session, ["UAV take off \u202effo ekat\x1b[2J now"])
     assert "\u202e" not in text and "\x1b" not in text
     assert "\\u202effo ekat\\x1b[2J" in text
+
+
+def test_serve_off_loopback_without_a_token_makes_one_up_and_needs_it(tmp_path):
+    """``--host 127.0.0.2`` is not 127.0.0.1: a token is made up, printed, and required."""
+    import signal
+
+    import httpx
+
+    port = _free_port()
+    env = {k: v for k, v in os.environ.items() if k != "MULTIBOT_TOKEN"}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "multibot.cli", "serve", "--backend", "similarity", "--host",
+         "127.0.0.2", "--port", str(port), "--results", str(tmp_path / "t.jsonl")],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        first = proc.stdout.readline().strip()
+        prefix = f"MultiBotGPT dashboard: http://127.0.0.2:{port}/?token="
+        assert first.startswith(prefix), first
+        token = first[len(prefix):]
+        assert len(token) >= 16
+        base = f"http://127.0.0.2:{port}"
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                bare = httpx.post(base + "/api/stop", headers={"Origin": base}, timeout=2)
+                break
+            except httpx.TransportError:
+                assert time.monotonic() < deadline, "the dashboard never answered"
+                time.sleep(0.2)
+        assert bare.status_code == 403
+        assert httpx.post(base + "/api/stop", headers={"X-Multibot-Token": ""},
+                          timeout=5).status_code == 403
+        ok = httpx.post(base + "/api/stop", headers={"X-Multibot-Token": token}, timeout=5)
+        assert ok.status_code == 200
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=20) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
