@@ -99,20 +99,24 @@ class Console:
     def out(self) -> TextIO:
         return self._out or sys.stdout
 
-    def say(self, text: str) -> None:
+    def say(self, text: str, *, formatted: bool = False) -> None:
+        """Terminal lines; control and bidi characters escaped unless ``formatted`` (a
+        ``format_event`` line: escaped already, its colours intended)."""
+        if not formatted:  # line by line: a text of several lines (help) stays so
+            text = "\n".join(escape_controls(line) for line in text.split("\n"))
         print(text, file=self.out, flush=True)
 
     def _follow(self) -> None:
         while self._printing.is_set():
             for event in self.session.events.wait(self._seen, timeout=0.2):
                 self._seen = event.seq
-                self.say(format_event(event, self.colour))
+                self.say(format_event(event, self.colour), formatted=True)
 
     def flush(self) -> None:
         """Print every log event not printed yet (from the calling thread)."""
         for event in self.session.events.since(self._seen):
             self._seen = event.seq
-            self.say(format_event(event, self.colour))
+            self.say(format_event(event, self.colour), formatted=True)
 
     def banner(self) -> None:
         self.say("MultiBotGPT console. Type a command in plain language; 'help' lists the rest.")
@@ -142,7 +146,7 @@ class Console:
                 f"{m['number']} at ({m['x']:.2f}, {m['y']:.2f})" for m in found) or "none"))
         elif word == "log" and (not rest or rest.isdigit()):
             for event in self.session.events.since(0)[-int(rest or 20):]:
-                self.say(format_event(event, self.colour))
+                self.say(format_event(event, self.colour), formatted=True)
         elif word == "mode" and len(rest.split()) <= 1:
             self._mode(rest.lower())
         elif word == "trial" and rest:
