@@ -125,7 +125,12 @@ def test_the_dashboard_cannot_be_framed(dashboard, attacker, browser_page):  # n
         except Exception:  # noqa: BLE001 - a blocked frame may refuse to run script at all
             shown = False
         assert not shown, f"the dashboard rendered inside a foreign frame ({frame.url})"
-    # the same browser opens the dashboard itself: it works there
+    # the same browser opens the dashboard itself: it works there, within its CSP
+    refused = []
+    page.on("console", lambda m: refused.append(m.text) if "Content Security Policy" in m.text
+            else None)
     page.goto(web.url)
     page.wait_for_function("document.getElementById('conn').textContent === 'live'",
                            timeout=20_000)
+    page.wait_for_timeout(1500)  # the camera and map images load
+    assert refused == []
