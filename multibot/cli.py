@@ -7,7 +7,8 @@ import importlib
 import sys
 
 from multibot.commands import MODULES
-from multibot.commands.args import Parser
+from multibot.commands.args import Parser, one_line
+from multibot.core.errors import MultibotError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -34,6 +35,11 @@ def main(argv: list[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except (MultibotError, OSError) as exc:  # a bad file, library, model...: one line
+        where = " ".join(p for p in ("multibot", args.command, getattr(args, "bench", None),
+                                     getattr(args, "train", None)) if p)
+        print(f"{where}: error: {one_line(str(exc))}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -31,6 +31,10 @@ BAD = [
     ["serve", "--token", ""],
     ["serve", "--token", "short"],
     ["serve", "--host", ""],
+    ["prompt", "--library", "/nonexistent/library.yaml"],
+    ["bench", "perception", "--model", "/nonexistent.onnx", "--frames", "1"],
+    ["sim", "--camera", "/tmp/multibot-never-written.png", "--pose", "0,0,nan"],
+    ["sim", "--world", "/nonexistent/world.yaml"],
 ]
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from multibot.commands.args import real, seed, speed_factor
@@ -22,7 +23,7 @@ def _sim(args: argparse.Namespace) -> int:
     try:
         world = _world(args)
     except (ConfigError, ValueError) as exc:
-        print(f"multibot sim: {exc}", file=sys.stderr)
+        print(f"multibot sim: error: {exc}", file=sys.stderr)
         return 2
     poses = trails = None
     final = None
@@ -50,7 +51,7 @@ def _sim(args: argparse.Namespace) -> int:
             write_png(args.render, render_map(world, px_per_m=args.scale, poses=poses,
                                               trails=trails, title=title))
         except OSError as exc:
-            print(f"multibot sim: {exc}", file=sys.stderr)
+            print(f"multibot sim: error: {exc}", file=sys.stderr)
             return 1
     if args.camera:
         from multibot.robots.interface import Pose
@@ -59,16 +60,18 @@ def _sim(args: argparse.Namespace) -> int:
 
         try:
             values = [float(v) for v in args.pose.split(",")]
-            if len(values) not in (3, 4):
+            if len(values) not in (3, 4) or not all(math.isfinite(v) for v in values) or \
+                    not 0.1 <= values[2] <= 100.0:
                 raise ValueError
         except ValueError:
-            print("multibot sim: --pose takes X,Y,Z or X,Y,Z,YAW (m, m, m, rad)", file=sys.stderr)
+            print("multibot sim: error: --pose takes X,Y,Z or X,Y,Z,YAW (m, m, m, rad; finite, "
+                  "0.1 <= Z <= 100)", file=sys.stderr)
             return 2
         pose = Pose(values[0], values[1], values[2], yaw=values[3] if len(values) == 4 else 0.0)
         try:
             write_png(args.camera, render_downward(world, pose))
         except OSError as exc:
-            print(f"multibot sim: {exc}", file=sys.stderr)
+            print(f"multibot sim: error: {exc}", file=sys.stderr)
             return 1
     if args.json:
         out = world.to_dict()
@@ -98,7 +101,7 @@ def _bench(args: argparse.Namespace) -> int:
     from multibot.bench.sim import format_table, run_benchmark
 
     if not args.seconds > 0:
-        print("multibot bench sim: --seconds must be positive", file=sys.stderr)
+        print("multibot bench sim: error: --seconds must be positive", file=sys.stderr)
         return 2
     result = run_benchmark(seed=args.seed, seconds=args.seconds)
     print(json.dumps(result) if args.json else format_table(result))
