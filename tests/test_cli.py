@@ -35,6 +35,10 @@ BAD = [
     ["bench", "perception", "--model", "/nonexistent.onnx", "--frames", "1"],
     ["sim", "--camera", "/tmp/multibot-never-written.png", "--pose", "0,0,nan"],
     ["sim", "--world", "/nonexistent/world.yaml"],
+    ["sim", "--arena", "nan"],
+    ["sim", "--arena", "1e9"],
+    ["sim", "--boxes", "1,99999999999999999999"],
+    ["run", "UAV take off", "--arena", "1" + "0" * 400],
 ]
 
 

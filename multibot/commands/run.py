@@ -4,6 +4,7 @@
                                               print one JSON object
     multibot run --plan-json '{"tasks":[...]}'  execute given task codes, no language model
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
+                            [--arena SIZE]    ... on generated worlds of that size
 
 Headless and faster than real time unless ``--realtime FACTOR``. Without ``--json`` a readable
 log with the operator messages of the paper's Table 1. A run is a session of the audit log
@@ -18,6 +19,8 @@ import sys
 from typing import Any
 
 from multibot.commands.args import SEED_MAX, integer, seed, speed_factor
+from multibot.commands.world_args import add_arena_args, generated_options, world_from_args
+from multibot.core.errors import ConfigError
 from multibot.core.tasks import Plan, Task
 from multibot.textsafe import escape_controls
 
@@ -40,16 +43,17 @@ def _plan_from_json(text: str) -> Plan:
     return Plan(tasks)
 
 
-def _plan(args: argparse.Namespace, audit: Any) -> Plan:
+def _plan(args: argparse.Namespace, site: Any, audit: Any) -> Plan:
     if args.plan_json is not None:
         return _plan_from_json(args.plan_json)
     if not args.text:
         return Plan(error="no command given (a COMMAND or --plan-json)")
+    from multibot.core.competency import default_library
     from multibot.core.errors import MultibotError
     from multibot.core.planner import make_planner
 
-    try:
-        planner = make_planner(args.backend)
+    try:  # coordinates are checked against the world's arena
+        planner = make_planner(args.backend, default_library().for_site(site))
     except MultibotError as exc:
         return Plan(error=f"language backend failed: {exc}")
     try:
@@ -83,12 +87,18 @@ def cmd_run(args: argparse.Namespace) -> int:
         print('multibot run: error: give a command, e.g. multibot run "UAV take off"',
               file=sys.stderr)
         return 2
+    try:
+        world = world_from_args(args)
+    except ConfigError as exc:
+        print(f"multibot run: error: {exc}", file=sys.stderr)
+        return 2
     from multibot.audit import AuditLog
 
     audit = AuditLog(label="run")
-    audit.record("session", command="run", seed=args.seed, backend=args.backend)
+    audit.record("session", command="run", seed=args.seed, backend=args.backend,
+                 world=args.world, arena=world.size)
     audit.record("command", text=args.text, plan_json=args.plan_json, source="command line")
-    plan = _plan(args, audit)
+    plan = _plan(args, world.site, audit)
     audit.record("plan", plan=plan.to_dict())
     if not args.json:
         print(f"Mission: {escape_controls(args.text or args.plan_json)}")
@@ -99,7 +109,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         if not args.json:
             _log_event(event)
 
-    outcome = run_in_sim(plan, args.seed, on_event=on_event, realtime_factor=args.realtime)
+    outcome = run_in_sim(plan, args.seed, on_event=on_event, realtime_factor=args.realtime,
+                         world=world)
     audit.record("outcome", **outcome.to_dict())
     audit.close()
     if args.json:
@@ -118,9 +129,14 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     if args.first_seed + args.seeds - 1 > SEED_MAX:
         print(f"multibot bench missions: error: the seeds pass {SEED_MAX}", file=sys.stderr)
         return 2
+    try:
+        options = generated_options(args)
+    except ConfigError as exc:
+        print(f"multibot bench missions: error: {exc}", file=sys.stderr)
+        return 2
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
-                           model=args.model)
+                           model=args.model, arena=options["size"], boxes=options["obstacles"])
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
@@ -131,6 +147,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p = commands.add_parser("run", help="plan a command and carry it out in the simulator")
     p.add_argument("text", nargs="?", metavar="COMMAND", help="the operator's command")
     p.add_argument("--seed", type=seed, default=0, help="world and simulation seed")
+    p.add_argument("--world", default=None, metavar="FILE.yaml",
+                   help="a world file instead of the seed's generated world")
+    add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--backend", default=None, help="language backend (default: configured)")
     p.add_argument("--plan-json", default=None, metavar="JSON",
@@ -147,4 +166,5 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--json", action="store_true")
     b.add_argument("--model", default=None, metavar="ONNX",
                    help="digit model file (default: the packaged multibot/data/digits.onnx)")
+    add_arena_args(b)
     b.set_defaults(func=cmd_bench_missions)

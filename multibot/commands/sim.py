@@ -8,20 +8,13 @@ import math
 import sys
 
 from multibot.commands.args import real, seed, speed_factor
+from multibot.commands.world_args import add_arena_args, world_from_args
 from multibot.core.errors import ConfigError
-
-
-def _world(args: argparse.Namespace):
-    from multibot.sim.world import generate_world, load_world
-
-    if args.world:
-        return load_world(args.world)
-    return generate_world(args.seed)
 
 
 def _sim(args: argparse.Namespace) -> int:
     try:
-        world = _world(args)
+        world = world_from_args(args)
     except (ConfigError, ValueError) as exc:
         print(f"multibot sim: error: {exc}", file=sys.stderr)
         return 2
@@ -48,7 +41,8 @@ def _sim(args: argparse.Namespace) -> int:
 
         title = f"seed {args.seed}" if not args.world else str(args.world)
         try:
-            write_png(args.render, render_map(world, px_per_m=args.scale, poses=poses,
+            scale = args.scale if args.scale is not None else min(40.0, 4000.0 / world.size)
+            write_png(args.render, render_map(world, px_per_m=scale, poses=poses,
                                               trails=trails, title=title))
         except OSError as exc:
             print(f"multibot sim: error: {exc}", file=sys.stderr)
@@ -114,11 +108,12 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     src = p.add_mutually_exclusive_group()
     src.add_argument("--seed", type=seed, default=0, help="world seed (default 0)")
     src.add_argument("--world", metavar="FILE.yaml", help="load the world from YAML instead")
+    add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print the world as JSON")
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
-    p.add_argument("--scale", type=real(1.0, 400.0, what="pixels per metre"),
-                   default=40.0, help="pixels per metre of --render")
+    p.add_argument("--scale", type=real(1.0, 400.0, what="pixels per metre"), default=None,
+                   help="pixels per metre of --render (default 40, at most 4000 px a side)")
     p.add_argument("--camera", metavar="FILE.png",
                    help="write what the UAV's downward camera sees from --pose")
     p.add_argument("--pose", default="0,0,5,1.5708", metavar="X,Y,Z[,YAW]",

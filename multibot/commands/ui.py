@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from multibot.commands.args import host, port, seed, speed_factor
+from multibot.commands.world_args import add_arena_args, world_from_args, world_label
 
 if TYPE_CHECKING:  # the session imports the simulator and the robot layer: only when run
     from multibot.ui.session import Session
@@ -27,6 +28,7 @@ def _session_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=seed, default=0, help="world seed (default 0)")
     p.add_argument("--world", default=None, metavar="FILE.yaml",
                    help="a world file instead of the seed's generated world")
+    add_arena_args(p)
     p.add_argument("--speed", type=speed_factor, default=1.0, metavar="N",
                    help="simulator speed: N times real time (default 1)")
     p.add_argument("--backend", default=None, help="language backend (default: embedded)")
@@ -77,20 +79,15 @@ def _token(args: argparse.Namespace) -> str | None:
 
 
 def _session(args: argparse.Namespace) -> Session:
+    from multibot.core.errors import ConfigError
     from multibot.ui.session import Session
 
-    world = None
-    if args.world:
-        from multibot.core.errors import ConfigError
-        from multibot.sim.world import load_world
-
-        try:
-            world = load_world(args.world)
-        except ConfigError as exc:
-            _fail(f"{exc}")
+    try:
+        world = world_from_args(args)
+    except ConfigError as exc:
+        _fail(f"{exc}")
     return Session(seed=args.seed, realtime_factor=args.speed, backend=args.backend,
-                   results_path=args.results, world=world,
-                   world_label=args.world or f"seed {args.seed}")
+                   results_path=args.results, world=world, world_label=world_label(args))
 
 
 def run_console(args: argparse.Namespace) -> int:

@@ -21,6 +21,7 @@ from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import RefusalError
 from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.interface import FlightMode, RobotTeam
+from multibot.robots.site import Site
 
 VERTICAL_SPEED_MAX = 1.0  # [m/s] UAV climb/descent in manual flight
 YAW_RATE_MAX = 1.0  # [rad/s] when the library gives none
@@ -62,7 +63,8 @@ class ManualControl:
         self.team = team
         self._audit = audit  # every change of command and every action (the audit log)
         self.library = library
-        self.limits = SafetyLimits.from_library(library)
+        self.limits = SafetyLimits.from_library(  # the library's arena is the world's site
+            library, Site(library.arena.size, library.arena.margin))
         self.timeout = timeout  # [s]
         self.allowed: frozenset[str] = frozenset()
         self._reason = "manual control is off in this mode"

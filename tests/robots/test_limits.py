@@ -10,6 +10,7 @@ from multibot.core.errors import RefusalError
 from multibot.core.landmarks import LandmarkLibrary
 from multibot.robots.control.limits import SafetyLimits, stopping_speed
 from multibot.robots.layer import RobotLayer
+from multibot.robots.site import Site
 from multibot.sim.simulator import Simulator
 from multibot.sim.world import RobotStart, WorldSpec
 from multibot.ui.manual import ManualControl
@@ -42,7 +43,7 @@ def test_stopping_speed_is_the_braking_curve():
 
 
 def test_the_fence_cuts_only_motion_towards_it(library):
-    limits = SafetyLimits.from_library(library)
+    limits = SafetyLimits.from_library(library, Site())
     h = limits.half_extent
     assert limits.fence_uav(0.0, 0.0, 5.0, 4.0, -4.0, 1.0) == (4.0, -4.0, 1.0)
     vx, vy, vz = limits.fence_uav(h - 0.5, 0.0, 9.6, 4.0, 0.0, 1.0)

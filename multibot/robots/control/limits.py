@@ -2,8 +2,9 @@
 
 Enforced here, in code, whatever the planner said (STYLE.md §5): a task whose parameters fall
 outside a limit is refused with a :class:`~multibot.core.errors.SafetyError` before any robot
-moves, never clamped. The limits come from the competency library (``robots.*.limits``,
-``arena``); the controllers keep their own set-points within the same numbers.
+moves, never clamped. The robots' limits come from the competency library (``robots.*.limits``),
+the geofence from the site the robots work in (``multibot.robots.site``, passed in by whoever
+opens the robots); the controllers keep their own set-points within the same numbers.
 
 The fence is predictive for every velocity command, whoever sends it (a mission's controller,
 manual control, a remote robot's adapter): :meth:`SafetyLimits.fence_uav` and
@@ -23,6 +24,7 @@ from typing import Any
 
 from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import SafetyError
+from multibot.robots.site import Site
 
 
 @dataclass(frozen=True)
@@ -45,9 +47,10 @@ class SafetyLimits:
     fence_margin: float = 0.15  # [m] the UAV aims to stop this far inside (controller bias)
 
     @classmethod
-    def from_library(cls, library: CompetencyLibrary) -> SafetyLimits:
+    def from_library(cls, library: CompetencyLibrary, site: Site) -> SafetyLimits:
+        """The robots' limits of ``library``, the geofence of ``site``."""
         uav, ugv = library.robots["uav"].limits, library.robots["ugv"].limits
-        return cls(half_extent=library.arena.half_extent, arena_half=library.arena.size / 2,
+        return cls(half_extent=site.half_extent, arena_half=site.half,
                    altitude_min=uav.altitude_min if uav.altitude_min is not None else 0.5,
                    altitude_max=uav.altitude_max if uav.altitude_max is not None else 10.0,
                    uav_speed_max=uav.speed_max, ugv_speed_max=ugv.speed_max,
