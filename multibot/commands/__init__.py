@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-MODULES = ("plan", "nlu", "sim", "perception", "run", "ui")
+MODULES = ("plan", "nlu", "sim", "perception", "run", "ui", "safety")
 
 
 def robots_arg(parser: argparse.ArgumentParser) -> None:
@@ -24,5 +24,8 @@ def check_robots(name: str) -> None:
     from multibot.app.robots import robot_backend_names
 
     if name not in robot_backend_names():
-        raise SystemExit(f"multibot: unknown robot backend {name!r}; registered: "
-                         f"{', '.join(robot_backend_names())}")
+        import sys
+
+        print(f"multibot: error: unknown robot backend {name[:40]!r}; registered: "
+              f"{', '.join(robot_backend_names())}", file=sys.stderr)
+        raise SystemExit(2)

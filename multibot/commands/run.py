@@ -8,7 +8,8 @@
                             [--arena SIZE]    ... on generated worlds of that size
 
 Headless and faster than real time unless ``--realtime FACTOR``. Without ``--json`` a readable
-log with the operator messages of the paper's Table 1.
+log with the operator messages of the paper's Table 1. A run is a session of the audit log
+(multibot/audit.py): the command, the backend's replies, the plan, every robot-layer event.
 """
 
 from __future__ import annotations
@@ -19,9 +20,11 @@ import sys
 from typing import TYPE_CHECKING, Any
 
 from multibot.commands import check_robots, robots_arg
+from multibot.commands.args import SEED_MAX, integer, seed, speed_factor
 from multibot.commands.world_args import add_arena_args, generated_options, world_from_args
 from multibot.domain.errors import ConfigError
 from multibot.domain.tasks import Plan, Task
+from multibot.textsafe import escape_controls
 
 if TYPE_CHECKING:
     from multibot.robots.events import MissionEvent
@@ -45,7 +48,7 @@ def _plan_from_json(text: str) -> Plan:
     return Plan(tasks)
 
 
-def _plan(args: argparse.Namespace, site: Any) -> Plan:
+def _plan(args: argparse.Namespace, site: Any, audit: Any) -> Plan:
     if args.plan_json is not None:
         return _plan_from_json(args.plan_json)
     if not args.text:
@@ -59,7 +62,11 @@ def _plan(args: argparse.Namespace, site: Any) -> Plan:
     except MultibotError as exc:
         return Plan(error=f"language backend failed: {exc}")
     try:
-        return planner.plan(args.text)
+        plan = planner.plan(args.text)
+        for raw in getattr(planner, "last_replies", None) or []:
+            audit.record("reply", backend=getattr(planner.backend, "name", args.backend),
+                         command=args.text, reply=raw)
+        return plan
     finally:
         planner.close()
 
@@ -69,28 +76,55 @@ def _log_event(event: MissionEvent) -> None:
 
     if not event.message:
         return
+    message = escape_controls(event.message)
     if isinstance(event, TaskStarted):
-        print(f"  > {event.message}", flush=True)
+        print(f"  > {message}", flush=True)
     elif isinstance(event, TaskFinished):
-        print(f"  < {event.message}", flush=True)
+        print(f"  < {message}", flush=True)
     else:
-        print(f"MultiBotGPT: {event.message}", flush=True)
+        print(f"MultiBotGPT: {message}", flush=True)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
     from multibot.app.mission import run_plan
 
     check_robots(args.robots)  # an unknown name: one line, before any planning
+    if args.text is not None and not args.text.strip():
+        print("multibot run: error: the command is empty", file=sys.stderr)
+        return 2
+    if args.text is not None and args.plan_json is not None:
+        print("multibot run: error: give a COMMAND or --plan-json, not both", file=sys.stderr)
+        return 2
+    if args.text is None and args.plan_json is None:
+        print('multibot run: error: give a command, e.g. multibot run "UAV take off"',
+              file=sys.stderr)
+        return 2
     try:
         world = world_from_args(args)
     except ConfigError as exc:
-        print(f"multibot run: {exc}", file=sys.stderr)
+        print(f"multibot run: error: {exc}", file=sys.stderr)
         return 2
-    plan = _plan(args, world.site)
+    from multibot.audit import AuditLog
+
+    audit = AuditLog(label="run")
+    audit.record("session", command="run", seed=args.seed, backend=args.backend,
+                 world=args.world, arena=world.size)
+    audit.record("command", text=args.text, plan_json=args.plan_json, source="command line")
+    plan = _plan(args, world.site, audit)
+    audit.record("plan", plan=plan.to_dict())
     if not args.json:
-        print(f"Mission: {args.text or args.plan_json}")
-    outcome = run_plan(plan, world, seed=args.seed, robots=args.robots,
-                       on_event=None if args.json else _log_event, realtime_factor=args.realtime)
+        print(f"Mission: {escape_controls(args.text or args.plan_json)}")
+
+    def on_event(event: MissionEvent) -> None:
+        audit.record(str(event.kind), text=event.message, robot=event.robot, task=event.task,
+                     data=event.data())
+        if not args.json:
+            _log_event(event)
+
+    outcome = run_plan(plan, world, seed=args.seed, robots=args.robots, on_event=on_event,
+                       realtime_factor=args.realtime)
+    audit.record("outcome", **outcome.to_dict())
+    audit.close()
     if args.json:
         print(json.dumps(outcome.to_dict()))
     else:
@@ -105,10 +139,13 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
     check_robots(args.robots)
+    if args.first_seed + args.seeds - 1 > SEED_MAX:
+        print(f"multibot bench missions: error: the seeds pass {SEED_MAX}", file=sys.stderr)
+        return 2
     try:
         options = generated_options(args)
     except ConfigError as exc:
-        print(f"multibot bench missions: {exc}", file=sys.stderr)
+        print(f"multibot bench missions: error: {exc}", file=sys.stderr)
         return 2
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
@@ -123,7 +160,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     p = commands.add_parser("run", help="plan a command and carry it out in the simulator")
     p.add_argument("text", nargs="?", metavar="COMMAND", help="the operator's command")
-    p.add_argument("--seed", type=int, default=0, help="world and simulation seed")
+    p.add_argument("--seed", type=seed, default=0, help="world and simulation seed")
     p.add_argument("--world", default=None, metavar="FILE.yaml",
                    help="a world file instead of the seed's generated world")
     add_arena_args(p)
@@ -131,13 +168,14 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.add_argument("--backend", default=None, help="language backend (default: configured)")
     p.add_argument("--plan-json", default=None, metavar="JSON",
                    help='run these task codes without the language model: {"tasks": [...]}')
-    p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
+    p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
     robots_arg(p)
     p.set_defaults(func=cmd_run)
     b = bench.add_parser("missions", help="task and mission success, time, accuracy over seeds")
-    b.add_argument("--seeds", type=int, default=20, help="seeds per scenario (default 20)")
-    b.add_argument("--first-seed", type=int, default=0)
+    b.add_argument("--seeds", type=integer(1, 100_000, "seeds"),
+                   default=20, help="seeds per scenario (default 20)")
+    b.add_argument("--first-seed", type=seed, default=0)
     b.add_argument("--only", default=None,
                    help="comma-separated scenario names (default: all)")
     b.add_argument("--json", action="store_true")

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import SafetyError
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.site import Site
 from multibot.robots.control.limits import SafetyLimits
@@ -70,8 +71,8 @@ class RobotLayer:
         uav_cfg = replace(cfg.uav, speed_max=min(cfg.uav.speed_max, lim.uav_speed_max),
                           climb_max=min(cfg.uav.climb_max, lim.uav_climb_max))
         self.config = replace(cfg, ugv=ugv_cfg, uav=uav_cfg)
-        self.ugv = UgvNavigator(team.ugv, ugv_cfg)
-        self.uav = UavPilot(team.uav, uav_cfg)
+        self.ugv = UgvNavigator(team.ugv, ugv_cfg, self.limits)
+        self.uav = UavPilot(team.uav, uav_cfg, self.limits)
         self._detector = detector
         self._pixel_to_floor = pixel_to_floor
         self._emit = emit
@@ -132,12 +133,15 @@ class RobotLayer:
         was sent; all zero stops a UGV and holds a UAV."""
         with self.lock:
             driver = self.team.robots[robot]
+            odom = driver.odometry()  # the predictive fence works on the robot's own estimate
+            measured = (odom.twist.vx, odom.twist.vy, odom.twist.vz)
             if isinstance(driver, UavDriver):
-                pose = driver.odometry().pose
-                vx, vy, vz, wz = self.limits.limit_velocity("uav", pose, vx, vy, vz, wz)
+                vx, vy, vz, wz = self.limits.limit_velocity("uav", odom.pose, vx, vy, vz, wz,
+                                                            measured=measured)
                 driver.set_velocity(vx, vy, vz, wz)
             else:
-                vx, vy, vz, wz = self.limits.limit_velocity("ugv", None, vx, wz=wz)
+                vx, vy, vz, wz = self.limits.limit_velocity("ugv", odom.pose, vx, wz=wz,
+                                                            measured=measured)
                 if vx == 0.0 and wz == 0.0:
                     driver.stop()
                 else:
@@ -154,11 +158,16 @@ class RobotLayer:
                 driver.stop()
 
     def takeoff_now(self, altitude: float) -> None:
-        """Arm if landed and climb to ``altitude`` [m] (within the altitude limits)."""
+        """Arm if landed and climb to ``altitude`` [m] (within the altitude limits); in the air
+        already, refused: a take-off never sends a flying UAV down to its altitude."""
         self.limits.check_altitude(altitude)
         with self.lock:
             uav = self.team.uav
-            if uav.status().mode in (FlightMode.LANDED, None):
+            mode = uav.status().mode
+            if mode in (FlightMode.FLYING, FlightMode.TAKING_OFF):
+                raise SafetyError(f"the UAV is already in the air "
+                                  f"({uav.odometry().pose.z:.1f} m)")
+            if mode in (FlightMode.LANDED, None):
                 uav.arm()
             uav.takeoff(altitude)
 

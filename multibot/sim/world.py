@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -31,6 +32,10 @@ from multibot.domain.yamlfile import read_yaml, validate
 WALL_HEIGHT = 0.6  # [m] height of the arena's walls (drawn by the cameras, seen by the LiDAR)
 DEFAULT_ARENA = 20.0  # [m]
 DEFAULT_BOX_HEIGHT = 1.0  # [m]
+BOX_HEIGHT_MAX = 100.0  # [m]
+BOXES_MAX = 1000
+YAW_MAX = 1000.0  # [rad] |yaw| of anything (a typo, not an angle, beyond)
+ROBOT_NAME = re.compile(r"[a-z][a-z0-9_]{0,31}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -168,28 +173,28 @@ class _BoxFile(_Strict):
     y: float
     w: float = Field(gt=0)
     h: float = Field(gt=0)
-    yaw: float = 0.0
-    height: float = Field(DEFAULT_BOX_HEIGHT, gt=0)
+    yaw: float = Field(0.0, ge=-YAW_MAX, le=YAW_MAX)
+    height: float = Field(DEFAULT_BOX_HEIGHT, gt=0, le=BOX_HEIGHT_MAX)
 
 
 class _LandmarkFile(_Strict):
     number: int = Field(ge=DIGITS[0], le=DIGITS[-1])
     x: float
     y: float
-    yaw: float = 0.0
+    yaw: float = Field(0.0, ge=-YAW_MAX, le=YAW_MAX)
 
 
 class _StartFile(_Strict):
     x: float
     y: float
-    yaw: float = 0.0
+    yaw: float = Field(0.0, ge=-YAW_MAX, le=YAW_MAX)
 
 
 class WorldFile(_Strict):
     """The world file format (YAML or JSON): what ``to_dict`` writes."""
 
     arena: _ArenaFile = _ArenaFile()
-    obstacles: list[_BoxFile] | None = None
+    obstacles: list[_BoxFile] | None = Field(None, max_length=BOXES_MAX)
     landmarks: list[_LandmarkFile] | None = None
     robots: dict[str, _StartFile] | None = None
 
@@ -199,6 +204,21 @@ class WorldFile(_Strict):
         twice = sorted({n for n in numbers if numbers.count(n) > 1})
         if twice:
             raise ValueError(f"sticker {twice[0]} appears twice")
+        return self
+
+    @model_validator(mode="after")
+    def _boxes_and_names_in_range(self) -> WorldFile:
+        size = self.arena.size
+        for i, b in enumerate(self.obstacles or ()):
+            if max(abs(b.x), abs(b.y)) > size / 2:
+                raise ValueError(f"obstacles.{i}: centre ({b.x:g}, {b.y:g}) is outside the arena")
+            if max(b.w, b.h) > 2 * size:
+                raise ValueError(f"obstacles.{i}: {b.w:g} x {b.h:g} m is larger than the arena "
+                                 f"allows (sides <= {2 * size:g} m)")
+        for name in self.robots or {}:
+            if not ROBOT_NAME.fullmatch(name):
+                raise ValueError(f"robots: {name[:40]!r} is not a robot name (lower-case "
+                                 "letters, digits, _; e.g. uav, ugv1)")
         return self
 
     def spec(self) -> WorldSpec:

@@ -3,9 +3,10 @@
 Participant Control drives both robots by hand; Mix Control lets the operator drive the UGV while
 MultiBotGPT flies the UAV. Commands go through the robot layer (``RobotLayer.drive``), which holds
 them to the same safety limits as the missions (multibot/robots/control/limits.py): speed [m/s],
-turn rate [rad/s], the UAV's altitude ceiling [m] and the arena's geofence [m]. Here only the
-sticks' own range is set (climb and UAV yaw rate), and a dead-man timer stops a robot whose
-commands stop coming (a lost key-up, a closed tab).
+turn rate [rad/s], and the predictive geofence and ceiling (a robot driven at full speed at a wall
+or the ceiling brakes in time). Here only the sticks' own range is set (climb and UAV yaw rate),
+and a dead-man timer stops a robot whose commands stop coming (a lost key-up, a closed tab).
+Every change of command and every action goes to ``audit`` (the session's audit log).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -55,8 +57,10 @@ def _stick(value: float, limit: float) -> float:
 class ManualControl:
     """Clamped velocity commands for the robots the current mode hands to the operator."""
 
-    def __init__(self, layer: RobotLayer, *, timeout: float = DEADMAN_TIMEOUT) -> None:
+    def __init__(self, layer: RobotLayer, *, timeout: float = DEADMAN_TIMEOUT,
+                 audit: Callable[..., None] | None = None) -> None:
         self.layer = layer
+        self._audit = audit  # every change of command and every action (the audit log)
         self.timeout = timeout  # [s]
         self.allowed: frozenset[str] = frozenset()
         self._reason = "manual control is off in this mode"
@@ -83,19 +87,31 @@ class ManualControl:
             vz, wz = _stick(vz, VERTICAL_SPEED_MAX), _stick(wz, YAW_RATE_MAX)
         cmd = ManualCommand(robot, *self.layer.drive(robot, vx, vy, vz, wz))
         with self._lock:
+            changed = self.latest.get(robot) != cmd
             self.latest[robot] = cmd
             if cmd.is_zero:
                 self._last.pop(robot, None)
             else:
                 self._last[robot] = time.monotonic()
+        if changed:
+            self._record(robot, "velocity", asked={"vx": vx, "vy": vy, "vz": vz, "wz": wz},
+                         sent=cmd.to_dict())
         return cmd
 
+    def _record(self, robot: str, action: str, **fields: Any) -> None:
+        if self._audit is not None:
+            self._audit(robot=robot, action=action, **fields)
+
     def takeoff(self, altitude: float = DEFAULT_TAKEOFF_ALTITUDE) -> None:
+        """Lift off to ``altitude`` [m]; in the air already, nothing changes (a take-off
+        never sends a flying UAV down to the take-off altitude)."""
         self._check("uav")
+        self._record("uav", "takeoff", altitude=altitude)
         self.layer.takeoff_now(altitude)
 
     def land(self) -> None:
         self._check("uav")
+        self._record("uav", "land")
         self.layer.land_now()
 
     def tick(self) -> list[str]:
@@ -104,6 +120,7 @@ class ManualControl:
         with self._lock:
             stale = [r for r, t in self._last.items() if now - t > self.timeout]
         for robot in stale:
+            self._record(robot, "dead-man stop", after=self.timeout)
             self._halt(robot)
         return stale
 
