@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from typing import Any
 
+from multibot.commands.args import real, seed, speed_factor
 from multibot.commands.world_args import add_arena_args, world_from_args
 from multibot.domain.errors import ConfigError
 
@@ -15,7 +17,7 @@ def _sim(args: argparse.Namespace) -> int:
     try:
         world = world_from_args(args)
     except (ConfigError, ValueError) as exc:
-        print(f"multibot sim: {exc}", file=sys.stderr)
+        print(f"multibot sim: error: {exc}", file=sys.stderr)
         return 2
     if args.serve:
         return _serve(args, world)
@@ -48,7 +50,7 @@ def _sim(args: argparse.Namespace) -> int:
             write_png(args.render, render_map(world, px_per_m=scale, poses=poses,
                                               trails=trails, title=title))
         except OSError as exc:
-            print(f"multibot sim: {exc}", file=sys.stderr)
+            print(f"multibot sim: error: {exc}", file=sys.stderr)
             return 1
     if args.camera:
         from multibot.robots.interface import Pose
@@ -57,16 +59,18 @@ def _sim(args: argparse.Namespace) -> int:
 
         try:
             values = [float(v) for v in args.pose.split(",")]
-            if len(values) not in (3, 4):
+            if len(values) not in (3, 4) or not all(math.isfinite(v) for v in values) or \
+                    not 0.1 <= values[2] <= 100.0:
                 raise ValueError
         except ValueError:
-            print("multibot sim: --pose takes X,Y,Z or X,Y,Z,YAW (m, m, m, rad)", file=sys.stderr)
+            print("multibot sim: error: --pose takes X,Y,Z or X,Y,Z,YAW (m, m, m, rad; finite, "
+                  "0.1 <= Z <= 100)", file=sys.stderr)
             return 2
         pose = Pose(values[0], values[1], values[2], yaw=values[3] if len(values) == 4 else 0.0)
         try:
             write_png(args.camera, render_downward(world, pose))
         except OSError as exc:
-            print(f"multibot sim: {exc}", file=sys.stderr)
+            print(f"multibot sim: error: {exc}", file=sys.stderr)
             return 1
     if args.json:
         out = world.to_dict()
@@ -103,11 +107,11 @@ def _serve(args: argparse.Namespace, world: Any) -> int:
         if not args.rtf > 0 or (args.camera_rate is not None and not args.camera_rate > 0):
             raise ValueError("--rtf and --camera-rate must be positive")
     except ImportError as exc:
-        print(f"multibot sim: --serve needs the [ros] extra ({exc.name} is missing)",
+        print(f"multibot sim: error: --serve needs the [ros] extra ({exc.name} is missing)",
               file=sys.stderr)
         return 2
     except ValueError as exc:
-        print(f"multibot sim: {exc}", file=sys.stderr)
+        print(f"multibot sim: error: {exc}", file=sys.stderr)
         return 2
     return serve(world, seed=args.seed, protocols=protocols, rtf=args.rtf,
                  camera_rate=args.camera_rate, summary=args.json)
@@ -117,7 +121,7 @@ def _bench(args: argparse.Namespace) -> int:
     from multibot.bench.sim import format_table, run_benchmark
 
     if not args.seconds > 0:
-        print("multibot bench sim: --seconds must be positive", file=sys.stderr)
+        print("multibot bench sim: error: --seconds must be positive", file=sys.stderr)
         return 2
     result = run_benchmark(seed=args.seed, seconds=args.seconds)
     print(json.dumps(result) if args.json else format_table(result))
@@ -128,11 +132,11 @@ def _bench_ros(args: argparse.Namespace) -> int:
     try:
         from multibot.ros.latency import format_latency, run_latency
     except ImportError as exc:
-        print(f"multibot bench ros: needs the [ros] extra ({exc.name} is missing)",
+        print(f"multibot bench ros: error: needs the [ros] extra ({exc.name} is missing)",
               file=sys.stderr)
         return 2
     if not args.rtf > 0 or args.trials < 1:
-        print("multibot bench ros: --rtf must be positive and --trials at least 1",
+        print("multibot bench ros: error: --rtf must be positive and --trials at least 1",
               file=sys.stderr)
         return 2
     result = run_latency(rtf=args.rtf, trials=args.trials)
@@ -144,21 +148,21 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     p = commands.add_parser("sim", help="the simulated world a seed makes (print, draw, run)")
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
+    src.add_argument("--seed", type=seed, default=0, help="world seed (default 0)")
     src.add_argument("--world", metavar="FILE.yaml", help="load the world from YAML instead")
     add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print the world as JSON")
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
-    p.add_argument("--scale", type=float, default=None,
+    p.add_argument("--scale", type=real(1.0, 400.0, what="pixels per metre"), default=None,
                    help="pixels per metre of --render (default 40, at most 4000 px a side)")
     p.add_argument("--camera", metavar="FILE.png",
                    help="write what the UAV's downward camera sees from --pose")
     p.add_argument("--pose", default="0,0,5,1.5708", metavar="X,Y,Z[,YAW]",
                    help="UAV pose for --camera (default 0,0,5,1.5708: 5 m up, facing north)")
-    p.add_argument("--run", type=float, default=0.0, metavar="SECONDS",
+    p.add_argument("--run", type=real(0.0, 3600.0, what="seconds"), default=0.0, metavar="SECONDS",
                    help="fly and drive the demo mission for SECONDS (trails in --render)")
-    p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
+    p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="with --run: pace at FACTOR x real time (default: as fast as it can)")
     p.add_argument("--serve", default=None, metavar="ros2,mavlink",
                    help="run the world as its own process and serve its robots over these "
@@ -170,8 +174,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.set_defaults(func=_sim)
     b = bench.add_parser("sim", help="simulator real-time factor with every sensor on")
     b.add_argument("--json", action="store_true")
-    b.add_argument("--seed", type=int, default=0)
-    b.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per mode")
+    b.add_argument("--seed", type=seed, default=0)
+    b.add_argument("--seconds", type=real(0.0, 3600.0, lo_open=True, what="seconds"),
+                   default=60.0, help="simulated seconds per mode")
     b.set_defaults(func=_bench)
     r = bench.add_parser("ros", help="latency and CPU of the robots over ROS 2 and MAVLink")
     r.add_argument("--json", action="store_true")

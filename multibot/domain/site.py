@@ -30,12 +30,18 @@ DEFAULT_MARGIN = 0.3  # [m] keep-out band inside the walls for goal points
 def check_size(size: object, where: str = "arena.size") -> float:
     """``size`` [m] as a float if it is a finite number within the bounds, else ConfigError
     with a one-line message naming ``where``."""
-    if isinstance(size, bool) or not isinstance(size, int | float) or not math.isfinite(size):
-        raise ConfigError(f"{where}: expected a finite number of metres, got {size!r}")
-    if not SIZE_MIN <= size <= SIZE_MAX:
-        raise ConfigError(f"{where}: {size:g} m is outside {SIZE_MIN:g}-{SIZE_MAX:g} m "
+    value = math.nan
+    if not isinstance(size, bool) and isinstance(size, int | float):
+        try:
+            value = float(size)
+        except OverflowError:  # an integer too large for a float
+            pass
+    if not math.isfinite(value):
+        raise ConfigError(f"{where}: expected a finite number of metres, got {str(size)[:40]}")
+    if not SIZE_MIN <= value <= SIZE_MAX:
+        raise ConfigError(f"{where}: {value:g} m is outside {SIZE_MIN:g}-{SIZE_MAX:g} m "
                           "(a side of the square arena)")
-    return float(size)
+    return value
 
 
 @dataclass(frozen=True)

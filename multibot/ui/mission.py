@@ -28,8 +28,8 @@ from multibot.robots.events import (
 
 ROUTE_REACHED = 1.0  # [m] a search waypoint counts as passed this close
 NEW_GOAL = 0.5  # [m] a path ending this far from the last goal is a new goal, not a re-plan
-STOP_TEXT = {"stop": "robots halted", "hold": "robots holding position",
-             "land": "the UAV lands, the UGV halted"}
+STOP_TEXT = {"stop": "robots braking", "hold": "robots braking to hold position",
+             "land": "the UAV lands, the UGV brakes"}
 @dataclass(frozen=True)
 class Submission:
     """What became of a typed command, at once (the plan itself comes through the log)."""

@@ -35,10 +35,14 @@ def test_uav_speed_is_capped_keeping_the_direction_and_the_fence_cuts_outward_mo
     cmd = control.command("uav", vx=30.0, vy=30.0)
     assert math.hypot(cmd.vx, cmd.vy) == pytest.approx(layer.limits.uav_speed_max)
     assert cmd.vx == pytest.approx(cmd.vy)
-    fake.uav.pos = [layer.limits.half_extent - 0.2, 0.0, layer.limits.altitude_max]
+    fake.uav.pos = [layer.limits.half_extent - 0.05, 0.0, layer.limits.altitude_max]
     cmd = control.command("uav", vx=1.0, vy=1.0, vz=1.0)
-    assert (cmd.vx, cmd.vz) == (0.0, 0.0) and cmd.vy == 1.0  # towards the fence, the ceiling
-    assert fake.uav.sp == ("vel", (0.0, 1.0, 0.0))
+    # at the fence and the ceiling the predictive fence sends it back in, not further
+    assert cmd.vx <= 0.0 and cmd.vz <= 0.0 and cmd.vy == 1.0
+    assert fake.uav.sp == ("vel", (cmd.vx, 1.0, cmd.vz))
+    fake.uav.pos = [layer.limits.half_extent - 2.0, 0.0, 5.0]
+    cmd = control.command("uav", vx=4.0)
+    assert 0.0 < cmd.vx < 4.0  # 2 m short of the fence: no faster than it can stop
 
 
 def test_a_non_number_is_refused_and_nothing_moves(manual):

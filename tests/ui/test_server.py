@@ -1,5 +1,6 @@
 """The dashboard's REST and WebSocket API over a real session (only the model is scripted)."""
 
+import json
 import time
 
 import pytest
@@ -12,7 +13,9 @@ BASE = "http://127.0.0.1:8765"
 
 
 def _client(session, token=None, base=BASE):
-    return TestClient(create_app(session, token=token, rate=20.0), base_url=base)
+    """A client that stands for the dashboard's own page (its Origin is the dashboard's)."""
+    return TestClient(create_app(session, token=token, rate=20.0), base_url=base,
+                      headers={"Origin": base})
 
 
 def _wait_log(client, text, timeout=60.0):
@@ -71,7 +74,7 @@ def test_malformed_commands_are_rejected(make_session, body):
 def test_stop_is_immediate_and_logged(make_session):
     client = _client(make_session())
     assert client.post("/api/stop").json() == {"status": "stopped"}
-    assert _wait_log(client, "STOP (web): robots halted", timeout=2)
+    assert _wait_log(client, "STOP (web): robots braking", timeout=2)
 
 
 def test_modes_and_manual_control(make_session):
@@ -140,9 +143,76 @@ def test_websocket_sends_the_world_then_live_state_with_new_log_lines(make_sessi
 
 
 def test_off_loopback_the_token_is_required_everywhere(make_session):
-    client = _client(make_session(), token="tok", base="http://192.168.0.9:8765")
+    tok = "a-token-of-twenty-chars"
+    client = _client(make_session(), token=tok, base="http://192.168.0.9:8765")
     assert client.get("/api/state").status_code == 403
     assert client.post("/api/stop").status_code == 403
-    assert client.get("/api/state", headers={"X-Multibot-Token": "tok"}).status_code == 200
-    page = client.get("/?token=tok")
-    assert page.status_code == 200 and page.cookies.get("multibot_token") == "tok"
+    assert client.get("/api/state", headers={"X-Multibot-Token": tok}).status_code == 200
+    page = client.get("/?token=" + tok)
+    assert page.status_code == 200 and page.cookies.get("multibot_token") == tok
+
+
+# ---------------------------------------------------------------- issue 13: no input crashes it
+def test_a_lone_surrogate_is_refused_not_a_500(make_session):
+    client = _client(make_session())
+    for body in ('{"text": "\\ud800"}', '{"text": "take off \\udfff"}', '{"mode": "\\ud800"}'):
+        path = "/api/mode" if "mode" in body else "/api/command"
+        response = client.post(path, content=body.encode(),
+                               headers={"Content-Type": "application/json"})
+        assert response.status_code == 422, (body, response.status_code)
+    assert client.get("/api/health").status_code == 200
+
+
+def test_a_10_mb_body_is_refused_and_not_echoed(make_session):
+    client = _client(make_session())
+    huge = client.post("/api/command", json={"text": "x" * 10_000_000})
+    assert huge.status_code == 413 and len(huge.content) < 200
+    long = client.post("/api/command", json={"text": "x" * 60_000})  # under the cap: 422
+    assert long.status_code == 422 and len(long.content) < 2000
+
+
+def test_the_dashboard_cannot_be_framed(make_session):
+    client = _client(make_session())
+    for path in ("/", "/static/app.js", "/api/state", "/api/camera.jpg"):
+        response = client.get(path)
+        assert response.headers["x-frame-options"] == "DENY", path
+        assert "frame-ancestors 'none'" in response.headers["content-security-policy"]
+
+
+def test_no_input_gives_a_500(make_session):
+    """Random bodies, JSON or not, at every route that takes one, and random query values."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    session = make_session()
+    client = _client(session)
+    json_values = st.recursive(
+        st.none() | st.booleans() | st.integers(-(10**30), 10**30) | st.floats()
+        | st.text(max_size=20),
+        lambda inner: st.lists(inner, max_size=3) | st.dictionaries(
+            st.sampled_from(["text", "mode", "robot", "vx", "vy", "vz", "wz", "action",
+                             "condition", "participant", "success", "reason",
+                             "self_evaluation", "consumption", "x"]), inner, max_size=4),
+        max_leaves=10)
+    routes = ["/api/command", "/api/mode", "/api/manual", "/api/trial/start",
+              "/api/trial/finish", "/api/trial/answer", "/api/stop"]
+
+    @settings(max_examples=150, deadline=None, suppress_health_check=list(HealthCheck))
+    @given(route=st.sampled_from(routes),
+           body=json_values.map(lambda v: json.dumps(v).encode())
+           | st.binary(max_size=64)
+           | st.sampled_from([b'{"text": "\\ud800"}', b'{"robot": "uav", "vx": 1e999}',
+                              b'{"text": "' + b"\xff" * 10 + b'"}', b"\x00", b"[" * 5000]))
+    def post(route, body):
+        response = client.post(route, content=body, headers={"Content-Type": "application/json"})
+        assert response.status_code < 500, (route, body[:80], response.text[:200])
+
+    @settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+    @given(since=st.text(max_size=30), limit=st.text(max_size=30))
+    def query(since, limit):
+        response = client.get("/api/log", params={"since": since, "limit": limit})
+        assert response.status_code < 500
+
+    post()
+    query()
+    session.stop(source="test")
