@@ -1,0 +1,151 @@
+"""Offline speech recognition with pocketsphinx (CMU Sphinx), its en-US model from the wheel.
+
+Two language models over the same acoustic model (``en-us``, shipped inside the pocketsphinx
+wheel: nothing is downloaded):
+
+- ``library`` (the default): the trigram of ``multibot/voice/language.py``, generated from the
+  competency library, with a ~400-word dictionary;
+- ``generic``: the general US-English trigram and the full CMU dictionary (134 000 words) that
+  ship with pocketsphinx.
+
+``Recognizer.transcribe(audio)`` decodes a whole utterance and returns the words, a confidence
+and the decoding time. The confidence is the decoder's own: the posterior probability of each
+recognised word in the word lattice (forward-backward), and the utterance's confidence is the
+lowest of them, since one misheard word (a digit, a robot) makes a wrong plan. A decoder is not
+thread-safe: calls are serialised by a lock.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from multibot.core.competency import CompetencyLibrary, default_library
+from multibot.core.errors import MultibotError
+from multibot.voice.audio import SAMPLE_RATE, Audio
+
+LanguageModel = Literal["library", "generic"]
+MODELS: tuple[LanguageModel, ...] = ("library", "generic")
+FILLERS = frozenset({"<s>", "</s>", "<sil>", "[NOISE]", "<unk>"})
+NOISE_FLOOR_DB = 30.0  # [dB] below the recording's power: the floor added before decoding
+DECODER_OPTIONS: dict[str, Any] = {  # tuned on generated commands (bench voice --dev)
+    "lw": 9.0,  # language weight (pocketsphinx's default 6.5: WER 41 % -> 40 %)
+    "beam": 1e-80,  # wider than the defaults (1e-48, 1e-36, 1e-48): 40 % -> 39 %
+    "wbeam": 1e-60,
+    "pbeam": 1e-80,
+    "dither": True,
+}
+
+
+def with_noise_floor(audio: Audio, below_db: float = NOISE_FLOOR_DB) -> np.ndarray:
+    """The samples plus seeded white noise ``below_db`` under their mean power.
+
+    The decoder normalises its features by their mean over the utterance (batch CMN); stretches
+    of digital silence (synthetic speech, a browser's noise suppression, zero padding) drag that
+    mean far down and the words are misheard. A floor such as any microphone has fixes it:
+    measured on generated commands, word error rate 39 % -> 15 %."""
+    x = audio.samples.astype(np.float64)
+    power = float(np.mean(x ** 2))
+    if power <= 0.0:
+        return audio.samples
+    noise = np.random.default_rng(0).standard_normal(len(x)) * np.sqrt(power) \
+        * 10 ** (-below_db / 20)
+    return np.clip(np.round(x + noise), -32768, 32767).astype("<i2")
+
+
+class RecognizerError(MultibotError):
+    """The recogniser could not be started (pocketsphinx missing or its model broken)."""
+
+
+@dataclass(frozen=True)
+class Transcript:
+    """What was heard: the words, the decoder's confidence in [0, 1], decoding time [s]."""
+
+    text: str
+    confidence: float
+    seconds: float
+    words: tuple[tuple[str, float], ...] = field(default=())  # (word, posterior)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"transcript": self.text, "confidence": round(self.confidence, 3),
+                "decode_s": round(self.seconds, 3),
+                "words": [{"word": w, "p": round(p, 3)} for w, p in self.words]}
+
+
+def _decoder_config(model: LanguageModel, library: CompetencyLibrary) -> dict[str, Any]:
+    try:
+        from pocketsphinx import get_model_path
+    except ImportError as exc:
+        raise RecognizerError("voice needs pocketsphinx: pip install 'multibot[voice]' "
+                              f"({exc})") from None
+    base = Path(get_model_path()) / "en-us"
+    config: dict[str, Any] = {"hmm": str(base / "en-us"), "samprate": float(SAMPLE_RATE),
+                              "loglevel": "FATAL", "logfn": os.devnull}
+    if model == "library":
+        from multibot.voice.language import library_language
+
+        files = library_language(library)
+        config.update(lm=str(files.lm), dict=str(files.dictionary), **DECODER_OPTIONS)
+    elif model == "generic":
+        config.update(lm=str(base / "en-us.lm.bin"), dict=str(base / "cmudict-en-us.dict"))
+    else:
+        raise RecognizerError(f"unknown language model {model!r}: one of {', '.join(MODELS)}")
+    return config
+
+
+class Recognizer:
+    """A pocketsphinx decoder with the chosen language model; ``transcribe`` one utterance."""
+
+    def __init__(self, model: LanguageModel = "library",
+                 library: CompetencyLibrary | None = None, *,
+                 noise_floor_db: float | None = NOISE_FLOOR_DB, **options: Any) -> None:
+        self.model = model
+        self.noise_floor_db = noise_floor_db
+        config = _decoder_config(model, library or default_library())
+        config.update(options)
+        from pocketsphinx import Decoder
+
+        try:
+            self._decoder = Decoder(**config)
+        except (RuntimeError, ValueError, OSError) as exc:
+            raise RecognizerError(f"the recogniser could not start: {exc}") from None
+        self._lock = threading.Lock()
+
+    def transcribe(self, audio: Audio) -> Transcript:
+        """Decode one utterance; an empty transcript (confidence 0) when nothing was heard."""
+        with self._lock:
+            t0 = time.perf_counter()
+            d = self._decoder
+            d.start_utt()
+            pcm = audio.pcm() if self.noise_floor_db is None else \
+                with_noise_floor(audio, self.noise_floor_db).tobytes()
+            d.process_raw(pcm, no_search=False, full_utt=True)
+            d.end_utt()
+            hyp = d.hyp()
+            words = tuple((seg.word.split("(")[0], float(seg.prob)) for seg in d.seg()
+                          if seg.word not in FILLERS and not seg.word.startswith("+"))
+            elapsed = time.perf_counter() - t0
+        text = " ".join(w for w, _ in words) if hyp is not None else ""
+        confidence = min((p for _, p in words), default=0.0) if text else 0.0
+        return Transcript(text, confidence, elapsed, words if text else ())
+
+
+_shared: dict[tuple[str, int], Recognizer] = {}
+_shared_lock = threading.Lock()
+
+
+def shared_recognizer(model: LanguageModel = "library",
+                      library: CompetencyLibrary | None = None) -> Recognizer:
+    """One recogniser per model and library for the process (the console and the server)."""
+    lib = library or default_library()
+    key = (model, id(lib))
+    with _shared_lock:
+        if key not in _shared:
+            _shared[key] = Recognizer(model, lib)
+        return _shared[key]
