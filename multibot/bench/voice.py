@@ -104,7 +104,8 @@ def add_noise(audio: Audio, snr_db: float, seed: int) -> Audio:
 
 def recording(utt: Utterance, folder: Path) -> Audio:
     """The recording of ``utt``, generated into ``folder`` on first use."""
-    key = hashlib.sha256(f"{as_said(utt.command)}|{utt.voice}|{utt.speed}".encode()).hexdigest()[:16]
+    said = f"{as_said(utt.command)}|{utt.voice}|{utt.speed}"
+    key = hashlib.sha256(said.encode()).hexdigest()[:16]
     path = folder / f"{key}.wav"
     if not path.is_file():
         folder.mkdir(parents=True, exist_ok=True)

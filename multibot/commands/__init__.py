@@ -5,4 +5,4 @@ subparsers and to the ``bench`` and ``train`` groups, each with ``set_defaults(f
 function takes the parsed namespace and returns the exit code.
 """
 
-MODULES = ("plan", "nlu", "sim", "perception", "run", "ui")
+MODULES = ("plan", "nlu", "sim", "perception", "run", "ui", "voice")

@@ -3,6 +3,8 @@
     multibot plan "COMMAND"            a readable plan, or the refusal (exit code 1)
     multibot plan "COMMAND" --json     {"tasks": [...]} or {"tasks": [], "error": "why"}
     multibot plan --jsonl < FILE       one such object per input line, in order, whatever happens
+    multibot plan --audio FILE.wav     transcribe a recording offline, then plan the words
+                                       (--json adds "transcript" and "confidence")
     multibot prompt                    the rule text sent to the model (Figure 4)
 
 ``--backend NAME`` picks the language backend (default: ``core/config.py``); ``--config PATH``
@@ -75,7 +77,38 @@ def run_jsonl(args: argparse.Namespace, stdin: TextIO, stdout: TextIO) -> int:
     return 0
 
 
+def _transcribe(args: argparse.Namespace, prog: str) -> tuple[str | None, dict[str, Any]]:
+    """The transcript of ``--audio`` and what ``--json`` adds; (None, {}) after saying why it
+    failed on one line of standard error."""
+    from multibot.voice.files import transcribe_file
+
+    try:
+        heard = transcribe_file(args.audio)
+    except MultibotError as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return None, {}
+    return heard.text, {"transcript": heard.text, "confidence": round(heard.confidence, 3)}
+
+
 def cmd_plan(args: argparse.Namespace) -> int:
+    extra: dict[str, Any] = {}
+    if args.audio is not None:
+        if args.text or args.jsonl:
+            print("multibot plan: --audio takes the place of a typed COMMAND", file=sys.stderr)
+            return 2
+        transcript, extra = _transcribe(args, "multibot plan")
+        if transcript is None:
+            return 2
+        if not args.json:
+            print(f"Heard: {transcript or '(nothing)'} (confidence {extra['confidence']:.2f})")
+        args.text = [transcript] if transcript else []
+        if not transcript:
+            plan = Plan(error="nothing was recognised in the recording")
+            if args.json:
+                print(json.dumps({**plan.to_dict(), **extra}))
+                return 0
+            print(format_plan("(nothing heard)", plan))
+            return 1
     if args.jsonl:
         if args.text:
             print("multibot plan: --jsonl reads the commands from standard input", file=sys.stderr)
@@ -99,7 +132,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         finally:
             planner.close()
     if args.json:
-        print(json.dumps(plan.to_dict()))
+        print(json.dumps({**plan.to_dict(), **extra}))
         return 0
     print(format_plan(command, plan))
     return 0 if plan.ok else 1
@@ -139,6 +172,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.add_argument("--backend", metavar="NAME", help="language backend (local, openai, "
                    "similarity, ...); default from the configuration")
     p.add_argument("--config", metavar="PATH", help="configuration file (core/config.py)")
+    p.add_argument("--audio", metavar="FILE.wav", default=None,
+                   help="a spoken command: transcribed offline (multibot[voice]), then planned")
     _common(p)
     p.set_defaults(func=cmd_plan)
 

@@ -3,6 +3,7 @@
     multibot run "COMMAND" --seed N --json     plan (language path), execute in the simulator,
                                               print one JSON object
     multibot run --plan-json '{"tasks":[...]}'  execute given task codes, no language model
+    multibot run --audio FILE.wav --seed N    transcribe a spoken command offline, then as above
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
 
 Headless and faster than real time unless ``--realtime FACTOR``. Without ``--json`` a readable
@@ -66,16 +67,42 @@ def _log_event(event: Any) -> None:
         print(f"MultiBotGPT: {event.message}", flush=True)
 
 
+def _heard(args: argparse.Namespace) -> dict[str, Any] | None:
+    """Transcribe ``--audio`` into ``args.text``; None (after one line on stderr) on failure."""
+    from multibot.core.errors import MultibotError
+    from multibot.voice.files import transcribe_file
+
+    if args.text or args.plan_json is not None:
+        print("multibot run: --audio takes the place of a COMMAND or --plan-json",
+              file=sys.stderr)
+        return None
+    try:
+        heard = transcribe_file(args.audio)
+    except MultibotError as exc:
+        print(f"multibot run: {exc}", file=sys.stderr)
+        return None
+    args.text = heard.text
+    if not args.json:
+        print(f"Heard: {heard.text or '(nothing)'} (confidence {heard.confidence:.2f})")
+    return {"transcript": heard.text, "confidence": round(heard.confidence, 3)}
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from multibot.bench.missions import run_in_sim
 
+    extra: dict[str, Any] = {}
+    if args.audio is not None:
+        heard = _heard(args)
+        if heard is None:
+            return 2
+        extra = heard
     plan = _plan(args)
     if not args.json:
         print(f"Mission: {args.text or args.plan_json}")
     outcome = run_in_sim(plan, args.seed, on_event=None if args.json else _log_event,
                          realtime_factor=args.realtime)
     if args.json:
-        print(json.dumps(outcome.to_dict()))
+        print(json.dumps({**outcome.to_dict(), **extra}))
     else:
         for name, p in outcome.final.items():
             print(f"  {name}: x={p['x']:.2f} y={p['y']:.2f} z={p['z']:.2f} yaw={p['yaw']:.2f}")
@@ -104,6 +131,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.add_argument("--backend", default=None, help="language backend (default: configured)")
     p.add_argument("--plan-json", default=None, metavar="JSON",
                    help='run these task codes without the language model: {"tasks": [...]}')
+    p.add_argument("--audio", default=None, metavar="FILE.wav",
+                   help="a spoken command: transcribed offline (multibot[voice]), then planned")
     p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
     p.set_defaults(func=cmd_run)

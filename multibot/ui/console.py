@@ -34,6 +34,9 @@ Type a command in plain language, e.g.
 Console commands:
   stop | Ctrl-C      halt every robot now (no language model involved)
   hold | land        hover in place / the UAV lands (also at once)
+  voice [S]          speak a command: records S seconds (default 4) from the microphone
+                     (or the WAV file in $MULTIBOT_VOICE_INPUT), shows what it heard, asks
+                     before running it when unsure; a spoken stop / hold / land acts at once
   status             robots, running task, queue
   landmarks          landmarks found so far
   log [N]            the last N log lines (default 20)
@@ -79,12 +82,21 @@ def status_line(state: dict[str, Any], tick: int = 0) -> str:
     return " | ".join(parts)
 
 
+def _is_seconds(text: str) -> bool:
+    try:
+        return 0.5 <= float(text) <= 30.0
+    except ValueError:
+        return False
+
+
 class Console:
     """Reads operator lines, runs them on the session, prints the mission log as it grows."""
 
     def __init__(self, session: Any, *, out: TextIO | None = None, web_url: str | None = None,
-                 colour: bool | None = None) -> None:
+                 colour: bool | None = None, voice: Any = None) -> None:
         self.session = session
+        self._voice_source = voice  # an AudioSource (multibot/voice/sources.py); None: default
+        self._pending_voice: str | None = None  # a low-confidence transcript awaiting yes/no
         self._out = out  # None: whatever sys.stdout is when printing (patch_stdout swaps it)
         self.web_url = web_url
         self.colour = self.out.isatty() if colour is None else colour
@@ -129,6 +141,9 @@ class Console:
             return True
         word, _, rest = text.partition(" ")
         word = word.lower()
+        if self._pending_voice is not None:
+            self._confirm_voice(text)
+            return True
         if word in QUIT_WORDS and not rest:
             return False
         elif word == "help" and not rest:
@@ -146,9 +161,43 @@ class Console:
             self._mode(rest.lower())
         elif word == "trial" and rest:
             self._trial(rest.split())
+        elif word == "voice" and (not rest or _is_seconds(rest)):
+            self._voice(float(rest) if rest else None)
         else:  # the answer (accepted, queued, refused and why) comes through the log
             self.session.submit(text, source="console")
         return True
+
+    def _voice(self, seconds: float | None) -> None:
+        """Record, transcribe, then run, ask, or act on a spoken override at once."""
+        from multibot.core.errors import MultibotError
+        from multibot.voice.listen import listen
+
+        try:
+            heard = listen(self._voice_source, seconds, say=self.say)
+        except MultibotError as exc:
+            self.say(f"voice: {exc}")
+            return
+        if heard.override is not None:
+            self.session.stop(source="voice", action=heard.override)
+        elif not heard.text:
+            self.say("voice: nothing recognised; speak again (voice) or type the command")
+        elif heard.confident:
+            self.session.submit(heard.text, source="voice")
+        else:
+            self._pending_voice = heard.text
+            self.say(f"Not sure I heard that right (confidence {heard.confidence:.2f}). "
+                     "Run it? y / n (or type the command instead)")
+
+    def _confirm_voice(self, answer: str) -> None:
+        text, self._pending_voice = self._pending_voice, None
+        reply = answer.strip().lower()
+        if reply in ("y", "yes") and text:
+            self.session.submit(text, source="voice")
+        elif reply in ("n", "no", ""):
+            self.say("Not run.")
+        else:  # anything else is the operator's own command (an override acts as usual)
+            self.say("Not run; taking what you typed instead.")
+            self.handle(answer)
 
     def _mode(self, name: str) -> None:
         if not name:

@@ -1,9 +1,10 @@
 """Recordings in, 16 kHz mono 16-bit samples out: what the recogniser decodes.
 
 A WAV file (RIFF/WAVE, integer PCM of 8, 16, 24 or 32 bits, or 32-bit float, any rate, any
-number of channels, ``WAVE_FORMAT_EXTENSIBLE`` too, which the standard ``wave`` module refuses on
-3.11) is read by its RIFF chunks, mixed down to mono and resampled to 16 kHz with a polyphase filter (scipy). Anything else is an
-``AudioError`` with a one-line reason: not a WAV, empty, too long, unreadable.
+number of channels, ``WAVE_FORMAT_EXTENSIBLE`` too, which the standard ``wave`` module refuses
+on 3.11) is read by its RIFF chunks, mixed down to mono and resampled to 16 kHz with a
+polyphase filter (scipy). Anything else is an ``AudioError`` with a one-line reason: not a WAV,
+empty, too long, unreadable.
 """
 
 from __future__ import annotations

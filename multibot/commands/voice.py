@@ -1,0 +1,50 @@
+"""``multibot bench voice``: spoken commands (espeak-ng + sox), recognised offline, planned.
+
+    multibot bench voice [--models library,generic] [--snr 10] [--limit N] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+
+def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAction,
+             train: argparse._SubParsersAction) -> None:
+    b = bench.add_parser("voice", help="word error rate, plan accuracy and latency of voice "
+                         "commands (espeak-ng voices, clean and noisy)")
+    b.add_argument("--models", default="library,generic",
+                   help="language models to compare (default library,generic)")
+    b.add_argument("--snr", type=float, default=10.0, metavar="DB",
+                   help="noise condition besides clean speech: pink noise at DB dB SNR")
+    b.add_argument("--limit", type=int, default=None, metavar="N",
+                   help="only the first N typed commands (a quick look)")
+    b.add_argument("--commands", default=None, metavar="FILE",
+                   help="typed commands, one a line (default: the packaged frozen set)")
+    b.add_argument("--generic-every", type=int, default=4, metavar="K",
+                   help="the generic model (ten times slower) hears every K-th recording")
+    b.add_argument("--json", action="store_true", help="the figures as one JSON object")
+    b.set_defaults(func=bench_voice)
+
+
+def bench_voice(args: argparse.Namespace) -> int:
+    from multibot.bench import voice
+
+    missing = voice.tools_missing()
+    if missing:
+        print(f"multibot bench voice: needs {' and '.join(missing)} "
+              "(scripts/install-voice-tools.sh)", file=sys.stderr)
+        return 2
+    commands = voice.load_commands(args.commands)[:args.limit]
+    models = tuple(m.strip() for m in args.models.split(",") if m.strip())
+    report = voice.run_benchmark(commands, models=models, snrs=(None, args.snr),
+                                 generic_every=max(1, args.generic_every),
+                                 progress=lambda line: print(line, file=sys.stderr))
+    if args.json:
+        print(json.dumps({k: v for k, v in report.items() if k != "rows"} | {
+            "failures": {m: [r for r in rows if not r["correct"]]
+                         for m, rows in report["rows"].items()}}))
+    else:
+        print(voice.format_report(report))
+    return 0
