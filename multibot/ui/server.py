@@ -7,7 +7,9 @@ the edge (STYLE.md §6): the session knows nothing of HTTP.
 REST (JSON): ``GET /api/world``, ``GET /api/state``, ``GET /api/log?since=N``,
 ``POST /api/command {text}``, ``POST /api/stop``, ``POST /api/mode {mode}``,
 ``POST /api/manual {robot, vx, vy, vz, wz | action}``, ``POST /api/trial/start|finish|answer``,
-``GET /api/trials``, ``GET /api/camera.jpg``, ``GET /api/grid.png``.
+``GET /api/trials``, ``GET /api/camera.jpg``, ``GET /api/grid.png``,
+``POST /api/voice`` (a WAV recording, at most ``VOICE_BODY_MAX`` bytes: the transcript, or a
+spoken stop / hold / land carried out at once; multibot/ui/voice_route.py).
 WebSocket ``/ws``: a ``hello`` (world + recent log), then ``state`` messages at ``rate`` Hz, each
 with the log events that are new since the last.
 """
@@ -30,6 +32,7 @@ from starlette.concurrency import run_in_threadpool
 
 from multibot.core.errors import RefusalError
 from multibot.ui.auth import COOKIE, TokenGuard, is_loopback, new_token
+from multibot.ui.voice_route import add_voice_route
 
 STATIC = Path(str(resources.files("multibot") / "ui" / "static"))
 STATE_RATE = 10.0  # [Hz] WebSocket state messages
@@ -163,6 +166,8 @@ def create_app(session: Any, *, token: str | None = None,
     @app.get("/api/grid.png")
     def grid() -> Response:
         return _image_response(session.grid_png(), "image/png")
+
+    add_voice_route(app, session)
 
     @app.websocket("/ws")
     async def live(ws: WebSocket) -> None:

@@ -119,7 +119,7 @@ def read_wav(data: bytes) -> Audio:
     if rate != SAMPLE_RATE:
         g = gcd(SAMPLE_RATE, rate)
         mono = resample_poly(mono, SAMPLE_RATE // g, rate // g)
-    return Audio(np.clip(np.round(mono * 32767.0), -32768, 32767).astype(np.int16))
+    return Audio(np.clip(np.round(mono * 32768.0), -32768, 32767).astype(np.int16))
 
 
 def load_wav(path: str | Path) -> Audio:

@@ -1,0 +1,56 @@
+"""The recogniser's language model comes from the competency library, as the GBNF grammar."""
+
+import pytest
+
+from multibot.core.competency import parse_library
+from multibot.voice.language import (
+    corpus_sentences,
+    dictionary_text,
+    library_language,
+    number_words,
+    spoken_words,
+)
+
+
+@pytest.mark.parametrize("typed,said", [
+    ("UAV fly to (3, -4.5)", "uav fly to three minus four point five"),
+    ("the drone takes off to 10m", "the drone takes off to ten meters"),
+    ("Car, go to x=−7, y=12.25!", "car go to x minus seven y twelve point two five"),
+    ("take-off to 42 metres", "take off to forty two metres"),
+    ("drone's position", "drone position"),
+])
+def test_spoken_words_are_what_a_person_says(typed, said):
+    assert " ".join(spoken_words(typed)) == said
+
+
+def test_number_words():
+    assert number_words("-0.5") == ["minus", "zero", "point", "five"]
+    assert number_words("105") == ["one", "hundred", "five"]
+
+
+def test_the_corpus_names_the_library_robots_tasks_digits_and_overrides(library):
+    sentences = corpus_sentences(library)
+    words = {w for s in sentences for w in s.split()}
+    for alias in ("uav", "ugv", "drone", "rover", "quadcopter"):
+        assert alias in words
+    assert {"one", "nine", "minus", "point", "take", "off", "search", "number"} <= words
+    assert "stop" in sentences and "hold" in sentences and "land" in sentences
+    assert len(sentences) > 3000
+
+
+def test_a_new_alias_in_the_library_is_in_the_model(library, tmp_path, monkeypatch):
+    monkeypatch.setenv("MULTIBOT_CACHE", str(tmp_path))
+    data = library.to_dict()
+    data["robots"]["ugv"]["aliases"] = [*data["robots"]["ugv"]["aliases"], "tractor"]
+    files = library_language(parse_library(data))
+    assert files.lm.parent.parent == tmp_path / "voice"
+    assert "\ntractor " in "\n" + files.dictionary.read_text()
+    arpa = files.lm.read_text()
+    assert arpa.startswith("\n\\data\\") or arpa.lstrip().startswith("\\data\\")
+    assert "\ttractor" in arpa
+    assert library_language(parse_library(data)).lm == files.lm  # cached, same key
+
+
+def test_dictionary_pronounces_uav_as_letters():
+    text = dictionary_text(["the uav", "ugv"])
+    assert "uav Y UW EY V IY\n" in text and "ugv Y UW JH IY V IY\n" in text
