@@ -29,9 +29,9 @@ from multibot.core.competency import CompetencyLibrary
 from multibot.voice.overrides import override_phrases
 
 CORPUS_SEED = 7
-CORPUS_SIZE = 6000  # generated commands
+CORPUS_SIZE = 20000  # generated commands (dev WER clean/10 dB: 6000 18.4/32.0 %, 20000 16.6/32.6)
 NGRAM_ORDER = 3
-VERSION = "1"  # bump when the corpus recipe changes
+VERSION = "2"  # bump when the corpus recipe changes
 EXTRA_PRONUNCIATIONS = {  # words the CMU dictionary lacks, as ARPAbet
     "uav": "Y UW EY V IY",
     "ugv": "Y UW JH IY V IY",
