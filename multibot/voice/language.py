@@ -31,7 +31,8 @@ from multibot.voice.overrides import override_phrases
 CORPUS_SEED = 7
 CORPUS_SIZE = 20000  # generated commands (dev WER clean/10 dB: 6000 18.4/32.0 %, 20000 16.6/32.6)
 NGRAM_ORDER = 3
-VERSION = "2"  # bump when the corpus recipe changes
+OVERRIDE_WEIGHT = 40  # stop / hold / land said alone: heard first ("hold" was heard "cold")
+VERSION = "3"  # bump when the corpus recipe changes
 EXTRA_PRONUNCIATIONS = {  # words the CMU dictionary lacks, as ARPAbet
     "uav": "Y UW EY V IY",
     "ugv": "Y UW JH IY V IY",
@@ -124,7 +125,7 @@ def corpus_sentences(library: CompetencyLibrary) -> list[str]:
     the dictionary can pronounce (a typo in a generated command drops the command)."""
     known = cmu_dictionary().keys() | EXTRA_PRONUNCIATIONS.keys()
     sentences = []
-    for command in generated_commands(library) + override_phrases():
+    for command in generated_commands(library) + override_phrases() * OVERRIDE_WEIGHT:
         words = spoken_words(command)
         if words and all(w in known for w in words):
             sentences.append(" ".join(words))
