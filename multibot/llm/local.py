@@ -34,11 +34,11 @@ import threading
 from pathlib import Path
 from typing import Any
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import LLMError
 from multibot.core.rules import REPAIR_PREFIX, few_shot_messages, rule_text
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import LLMError
+from multibot.domain.language import LLMBackend, Message
 from multibot.llm import prefix_cache
-from multibot.llm.base import LLMBackend, Message
 from multibot.llm.constraints import plan_grammar
 from multibot.llm.similarity import extract_numbers, mentioned_robots
 
@@ -115,7 +115,8 @@ class LocalBackend(LLMBackend):
         self.grammar_text = plan_grammar(library) if grammar else None
         self.command_numbers = command_numbers and grammar
         self.command_robots = command_robots and grammar
-        self._grammars: dict[tuple[float, ...], Any] = {}  # per-command grammars, by numbers
+        # per-command grammars, by (numbers, robots) of the command
+        self._grammars: dict[tuple[tuple[float, ...] | None, tuple[str, ...]], Any] = {}
         self._llm = llama if llama is not None else load_llama(
             self.model_path, n_threads=n_threads, n_ctx=n_ctx, seed=seed)
         self._grammar = None

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
 
 MAX_TOKENS = 256  # sentence_bert_config.json max_seq_length
 
@@ -58,7 +58,7 @@ def blas_threads(n: int | None) -> Iterator[None]:
     contended ones (27 ms vs 450 ms per sentence, measured); the previous count is restored.
     """
     lib = _openblas() if n else None
-    if lib is None:
+    if lib is None or n is None:
         yield
         return
     before = int(lib.scipy_openblas_get_num_threads64_())

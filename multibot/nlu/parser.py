@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import RefusalError
-from multibot.core.tasks import Task
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
+from multibot.domain.tasks import Task
 from multibot.nlu.intent import ClauseClassifier
 from multibot.nlu.normalize import Normalizer
 from multibot.nlu.segment import segment
@@ -269,13 +269,13 @@ class SemanticParser:
                 a.numbers) == 1:
             a.altitudes = [float(a.numbers[0])]  # "fly to (3, 4) at 5": the altitude [m]
         if label == "TAKEOFF":
-            params = {"altitude": a.altitudes[0]} if a.altitudes else {}
-            return [Task(robot, "takeoff", params)]
+            altitude = {"altitude": a.altitudes[0]} if a.altitudes else {}
+            return [Task(robot, "takeoff", altitude)]
         if label == "POINT":
             x, y, z = a.points[0]
             if z is None and a.altitudes:
                 z = a.altitudes[0]
-            params: dict = {"x": x, "y": y}
+            params: dict[str, float] = {"x": x, "y": y}
             if z is not None:
                 params["z"] = z
             return [Task(robot, "goPosition" if ground else "goToPoint", params)]
@@ -296,8 +296,7 @@ class SemanticParser:
                 if ref is None:
                     raise RefusalError("which number should the robot go to?")
                 a.numbers = [ref]
-            return [Task(robot, "goToNum" if ground else "goToNum", {"number": n})
-                    for n in a.numbers]
+            return [Task(robot, "goToNum", {"number": n}) for n in a.numbers]
         if label == "UNDER":
             if not ground:
                 raise RefusalError(f"the {robot} cannot go to the point under the UAV")

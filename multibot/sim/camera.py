@@ -2,17 +2,19 @@
 
 Rendering is vectorised (OpenCV), never per pixel in Python:
 
-1. the floor (texture, grid, stickers; ``floor.py``) is the plane z = 0, so its image is one
-   homography of a pre-rendered floor texture: ``H = K [r1 r2 t] A^-1`` (Hartley & Zisserman,
-   *Multiple View Geometry*, §8.1.1), applied with ``cv2.warpPerspective``; the texture level is
-   picked from a mipmap pyramid by the ground sample distance, so stickers stay crisp and
-   unaliased from 1 m to 10 m altitude;
+1. the floor (``floor.py``: a periodic concrete-and-grid tile and one patch per sticker) is the
+   plane z = 0, so its image is one homography ``H = K [r1 r2 t]`` of the arena plane (Hartley
+   & Zisserman, *Multiple View Geometry*, §8.1.1), applied in grey with ``cv2.warpPerspective``
+   to the tile and to the stickers in view; the texture level is picked from a mipmap pyramid by
+   the ground sample distance, so stickers stay crisp and unaliased from 1 m to 10 m altitude;
+   the grey floor becomes the BGR frame, and what lies beyond the walls is painted over it;
 2. above the horizon (front camera) the sky is filled;
 3. boxes and walls are drawn face by face (painter's order, far to near, back faces culled,
    faces clipped in 3D at the near plane, then in the image to a rectangle a little larger
    than the image, Sutherland-Hodgman) with ``cv2.fillConvexPoly``.
 
-Camera conventions follow ``CameraInfo`` (multibot/robots/interface.py): camera x right, y down,
+The camera model is multibot/robots/camera.py (shared with the detector); conventions follow
+``CameraInfo`` (multibot/robots/interface.py): camera x right, y down,
 z along the optical axis; ``rotation_body`` maps camera axes into the body frame. The default
 downward camera is 640 x 480 px with a 90 deg horizontal field of view (fx = fy = 320 px, 73.7 deg
 vertical), mounted at the body origin looking along body -z, with the image's up = body forward.
@@ -22,18 +24,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import cv2
 import numpy as np
 
+from multibot.robots.camera import camera_pose, default_camera_info, intrinsics
 from multibot.robots.interface import CameraInfo, Pose
-from multibot.sim.floor import floor_level, floor_pyramid
+from multibot.sim.floor import OUTSIDE, draw_floor
 from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 
-DOWNWARD_ROTATION = (0, -1, 0, -1, 0, 0, 0, 0, -1)  # cam x = body -y, cam y = body -x, z = -z
-FRONT_ROTATION = (0, 0, 1, -1, 0, 0, 0, -1, 0)  # cam x = body -y, cam y = body -z, z = body x
 SKY = (235, 206, 170)  # BGR
 BOX_TOP = (70, 120, 185)
 WALL_TOP = (150, 150, 150)
@@ -41,53 +42,6 @@ NEAR = 0.05  # [m] near clipping plane
 MIN_LENS_HEIGHT = 0.1  # [m]
 SCREEN_MARGIN = 64.0  # [px] faces are clipped to the image grown by this margin on each side
 FAST_LIMIT = 8.0  # faces within this many image sizes of the origin are filled unclipped
-
-
-def default_camera_info(width: int = 640, height: int = 480, hfov_deg: float = 90.0
-                        ) -> CameraInfo:
-    """The UAV's downward camera: ``width`` x ``height`` px, ``hfov_deg`` horizontal FOV."""
-    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
-    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
-                      DOWNWARD_ROTATION, (0.0, 0.0, 0.0))
-
-
-def front_camera_info(width: int = 320, height: int = 240, hfov_deg: float = 90.0) -> CameraInfo:
-    """The UGV's front camera: forward-looking, 0.2 m ahead of and 0.3 m above the body origin."""
-    f = (width / 2) / math.tan(math.radians(hfov_deg) / 2)
-    return CameraInfo(width, height, f, f, (width - 1) / 2, (height - 1) / 2,
-                      FRONT_ROTATION, (0.2, 0.0, 0.3))
-
-
-def rotation_world_body(pose: Pose) -> np.ndarray:
-    """Body-to-arena rotation from roll, pitch, yaw (Z-Y-X Euler angles) [rad]."""
-    cr, sr = math.cos(pose.roll), math.sin(pose.roll)
-    cp, sp = math.cos(pose.pitch), math.sin(pose.pitch)
-    cy, sy = math.cos(pose.yaw), math.sin(pose.yaw)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
-
-
-def camera_pose(pose: Pose, info: CameraInfo) -> tuple[np.ndarray, np.ndarray]:
-    """The camera's rotation ``R_wc`` (camera axes in the arena frame) and position [m]."""
-    r_wb = rotation_world_body(pose)
-    r_bc = np.asarray(info.rotation_body, float).reshape(3, 3)
-    t_wc = np.array([pose.x, pose.y, pose.z]) + r_wb @ np.asarray(info.offset_body, float)
-    return r_wb @ r_bc, t_wc
-
-
-def intrinsics(info: CameraInfo) -> np.ndarray:
-    return np.array([[info.fx, 0.0, info.cx], [0.0, info.fy, info.cy], [0.0, 0.0, 1.0]])
-
-
-def project(points: np.ndarray, pose: Pose, info: CameraInfo) -> tuple[np.ndarray, np.ndarray]:
-    """Arena points (n, 3) [m] -> pixels (n, 2) and depth (n,) [m] (negative: behind)."""
-    r_wc, t_wc = camera_pose(pose, info)
-    cam = (np.asarray(points, float) - t_wc) @ r_wc
-    z = cam[:, 2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        uv = np.stack([info.fx * cam[:, 0] / z + info.cx, info.fy * cam[:, 1] / z + info.cy], 1)
-    return uv, z
 
 
 # --------------------------------------------------------------------------- geometry helpers
@@ -142,10 +96,12 @@ class BoxSet:
     normals: np.ndarray  # (n, 5, 3) outward face normals
     centres: np.ndarray  # (n, 3) [m]
     colours: np.ndarray  # (n, 5, 3) BGR per face, shaded
+    colour_tuples: tuple[tuple[tuple[int, int, int], ...], ...] = ()  # the same, as ints
+    radii: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [m] sphere about each
 
 
 def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
-    faces, colours, centres = [], [], []
+    faces, colours, centres, radii = [], [], [], []
     for box, colour in items:
         base = box.corners()
         verts = np.vstack([np.column_stack([base, np.zeros(4)]),
@@ -153,12 +109,16 @@ def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
         faces.append(verts[_FACES])
         colours.append(np.outer(_SHADE, colour))
         centres.append((box.x, box.y, box.height / 2))
+        radii.append(math.hypot(box.radius, box.height / 2))
     if not faces:
         empty = np.zeros((0, 5, 3))
         return BoxSet(np.zeros((0, 5, 4, 3)), empty, np.zeros((0, 3)), empty)
     f = np.array(faces)
     normals = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])
-    return BoxSet(f, normals, np.array(centres, float), np.array(colours))
+    shaded = np.array(colours)
+    ints = tuple(tuple((int(face[0]), int(face[1]), int(face[2])) for face in box)
+                 for box in shaded)
+    return BoxSet(f, normals, np.array(centres, float), shaded, ints, np.array(radii))
 
 
 @lru_cache(maxsize=8)
@@ -178,7 +138,21 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
     faces = np.concatenate([b.faces for b in sets]) if len(sets) > 1 else sets[0].faces
     normals = np.concatenate([b.normals for b in sets]) if len(sets) > 1 else sets[0].normals
     centres = np.concatenate([b.centres for b in sets]) if len(sets) > 1 else sets[0].centres
-    colours = np.concatenate([b.colours for b in sets]) if len(sets) > 1 else sets[0].colours
+    radii = np.concatenate([b.radii for b in sets]) if len(sets) > 1 else sets[0].radii
+    colours = [c for b in sets for c in b.colour_tuples]
+    # boxes whose bounding sphere lies wholly outside the view's four side planes are culled
+    # before any face is projected (most of a large arena's boxes)
+    w, h = info.width, info.height
+    planes = np.array([[info.fx, 0.0, info.cx], [-info.fx, 0.0, w - info.cx],
+                       [0.0, info.fy, info.cy], [0.0, -info.fy, h - info.cy]])
+    planes /= np.linalg.norm(planes, axis=1)[:, None]
+    near = (((centres - t_wc) @ r_wc) @ planes.T > -radii[:, None]).all(axis=1)
+    if not near.all():
+        idx = np.flatnonzero(near)
+        if not len(idx):
+            return
+        faces, normals, centres = faces[idx], normals[idx], centres[idx]
+        colours = [colours[i] for i in idx.tolist()]
     k = intrinsics(info)
     cam = (faces - t_wc) @ r_wc  # (n, 5, 4, 3) camera coordinates
     visible = np.einsum("nfk,nfk->nf", normals, faces[:, :, 0] - t_wc) < 0
@@ -206,20 +180,79 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
     uv16 = np.round(np.stack([np.where(inside[..., None], u, 0.0),
                               np.where(inside[..., None], v, 0.0)], -1) * 16).astype(np.int32)
     z_axis = np.array([0.0, 0.0, 1.0])
-    for i in np.argsort(-dist, kind="stable"):
-        for f in np.flatnonzero(keep[i]):
-            col = tuple(int(c) for c in colours[i, f])
-            if inside[i, f]:
-                pts = uv16[i, f]
-            else:
-                poly = cam[i, f] if front[i, f].all() else _clip_poly(cam[i, f], z_axis, NEAR)
-                if len(poly) < 3:
-                    continue
-                pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
-                if len(pix) < 3:
-                    continue
-                pts = np.round(pix * 16).astype(np.int32)
-            cv2.fillConvexPoly(img, pts, col, cv2.LINE_AA, 4)
+    order = np.argsort(-dist, kind="stable")
+    rows, cols = np.nonzero(keep[order])  # far to near, faces in their order within a box
+    boxes = order[rows]
+    for i, f, fast in zip(boxes.tolist(), cols.tolist(), inside[boxes, cols].tolist(),
+                          strict=True):
+        if fast:
+            pts = uv16[i, f]
+        else:
+            poly = cam[i, f] if front[i, f].all() else _clip_poly(cam[i, f], z_axis, NEAR)
+            if len(poly) < 3:
+                continue
+            pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
+            if len(pix) < 3:
+                continue
+            pts = np.round(pix * 16).astype(np.int32)
+        cv2.fillConvexPoly(img, pts, colours[i][f], cv2.LINE_AA, 4)
+
+
+def _floor_centre(r_wc: np.ndarray, t_wc: np.ndarray, kinv: np.ndarray,
+                  info: CameraInfo) -> tuple[float, float]:
+    """The floor point seen at the image centre, or under the lens if that ray misses it."""
+    ray = r_wc @ kinv @ np.array([info.cx, info.cy, 1.0])
+    if ray[2] < -1e-3:
+        t = t_wc[2] / -ray[2]
+        return float(t_wc[0] + t * ray[0]), float(t_wc[1] + t * ray[1])
+    return float(t_wc[0]), float(t_wc[1])
+
+
+OUTSIDE_REACH = 1e4  # [m] the plane beyond the walls, as far as any camera sees
+
+
+def _fill_outside(img: np.ndarray, world: WorldSpec, r_wc: np.ndarray, t_wc: np.ndarray,
+                  kinv: np.ndarray, info: CameraInfo) -> None:
+    """Paint the floor beyond the walls (four bands around the arena square) in ``OUTSIDE``,
+    each clipped to the image grown by SCREEN_MARGIN. Looking down (every image corner sees the
+    floor), the bands are cut to the view's footprint on the floor, all in front of the lens;
+    otherwise they reach ``OUTSIDE_REACH`` and are clipped in 3D at the near plane first."""
+    h = world.half
+    if t_wc[2] < WALL_HEIGHT and abs(t_wc[0]) < h and abs(t_wc[1]) < h:
+        return  # a lens inside the arena below the walls' top never sees past them
+    w_px, h_px = info.width, info.height
+    rays = np.array([[-0.5, -0.5, 1], [w_px - 0.5, -0.5, 1], [w_px - 0.5, h_px - 0.5, 1],
+                     [-0.5, h_px - 0.5, 1]]) @ (r_wc @ kinv).T
+    r = OUTSIDE_REACH
+    lo = np.array([-r, -r])
+    hi = np.array([r, r])
+    if (rays[:, 2] < -1e-6).all():
+        hits = t_wc[:2] + (t_wc[2] / -rays[:, 2])[:, None] * rays[:, :2]
+        if (np.abs(hits) < h).all():  # the footprint is convex, and so is the arena
+            return
+        lo, hi = np.maximum(lo, hits.min(axis=0) - 1.0), np.minimum(hi, hits.max(axis=0) + 1.0)
+    bands = ((lo[0], h, hi[0], hi[1]), (lo[0], lo[1], hi[0], -h),
+             (h, -h, hi[0], h), (lo[0], -h, -h, h))
+    k = intrinsics(info)
+    z_axis = np.array([0.0, 0.0, 1.0])
+    for x0, y0, x1, y1 in bands:
+        if x1 <= x0 or y1 <= y0:
+            continue  # the footprint does not reach this band
+        quad = np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
+        cam = (quad - t_wc) @ r_wc
+        if (cam[:, 2] > NEAR).all():  # in front: fill as projected while near the image
+            pix = (cam @ k.T)[:, :2] / cam[:, 2:3]
+            if (np.abs(pix) > FAST_LIMIT * max(w_px, h_px)).any():
+                pix = _clip_screen(pix, -SCREEN_MARGIN, w_px + SCREEN_MARGIN, -SCREEN_MARGIN,
+                                   h_px + SCREEN_MARGIN)
+        else:
+            poly = _clip_poly(cam, z_axis, NEAR)
+            if len(poly) < 3:
+                continue
+            pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], -SCREEN_MARGIN,
+                               w_px + SCREEN_MARGIN, -SCREEN_MARGIN, h_px + SCREEN_MARGIN)
+        if len(pix) >= 3:
+            cv2.fillConvexPoly(img, np.round(pix * 16).astype(np.int32), OUTSIDE, cv2.LINE_AA, 4)
 
 
 def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
@@ -244,26 +277,27 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     Gaussian pixel noise [grey levels] drawn from ``rng``; ``blur``: Gaussian blur sigma [px].
     A lens never sits lower than ``MIN_LENS_HEIGHT`` (a landed UAV's camera is above its feet).
     """
-    r_wc, t_wc = camera_pose(pose, info)
+    r_wc, t_wc = camera_pose(info, pose)
     t_wc[2] = max(t_wc[2], MIN_LENS_HEIGHT)
     k = intrinsics(info)
     r_cw = r_wc.T
     ext = np.column_stack([r_cw[:, 0], r_cw[:, 1], -r_cw @ t_wc])
     # the finer ground sample distance of two rays (image centre, centre of the lower half)
     # picks the texture level
-    kinv = np.linalg.inv(k)
+    kinv = np.array([[1 / info.fx, 0.0, -info.cx / info.fx], [0.0, 1 / info.fy, -info.cy / info.fy],
+                     [0.0, 0.0, 1.0]])
     gsd = math.inf
-    for v in (info.cy, info.cy + info.height / 4):
-        ray = r_wc @ kinv @ np.array([info.cx, v, 1.0])
-        ray /= np.linalg.norm(ray)
+    for ray in (np.array([[info.cx, info.cy, 1.0], [info.cx, info.cy + info.height / 4, 1.0]])
+                @ (r_wc @ kinv).T):
+        ray /= math.sqrt(ray @ ray)
         if ray[2] < -0.05:  # reaches the floor
             depth = t_wc[2] / -ray[2]
             gsd = min(gsd, depth / info.fx / max(-ray[2], 0.2))
-    level = floor_level(floor_pyramid(world), gsd if math.isfinite(gsd) else 1.0)
-    texture, tex_from_world = level.image, level.tex_from_world
-    m = k @ ext @ np.linalg.inv(tex_from_world)
-    img = cv2.warpPerspective(texture, m, (info.width, info.height), flags=cv2.INTER_LINEAR,
-                              borderMode=cv2.BORDER_CONSTANT, borderValue=level.outside)
+    centre = _floor_centre(r_wc, t_wc, kinv, info)
+    grey = draw_floor(world, k @ ext, (info.width, info.height),
+                      gsd if math.isfinite(gsd) else 1.0, centre)
+    img = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR)
+    _fill_outside(img, world, r_wc, t_wc, kinv, info)
     _fill_sky(img, r_wc, info)
     extra = list(extra_boxes)
     _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
@@ -314,4 +348,5 @@ def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.nda
     k, dy, dx = (int(v) for v in rng.integers(0, (NOISE_FIELDS, NOISE_SHIFT, NOISE_SHIFT)))
     h, w = img.shape[:2]
     pos, neg = bank[k]
-    return cv2.subtract(cv2.add(img, pos[dy:dy + h, dx:dx + w]), neg[dy:dy + h, dx:dx + w])
+    out = cv2.add(img, pos[dy:dy + h, dx:dx + w])
+    return cv2.subtract(out, neg[dy:dy + h, dx:dx + w], dst=out)

@@ -30,7 +30,7 @@ from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.concurrency import run_in_threadpool
 
-from multibot.core.errors import RefusalError
+from multibot.domain.errors import RefusalError
 from multibot.ui.auth import COOKIE, TokenGuard, is_loopback, new_token
 from multibot.ui.voice_route import add_voice_route
 

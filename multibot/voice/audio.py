@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 from scipy.signal import resample_poly
 
-from multibot.core.errors import MultibotError
+from multibot.domain.errors import MultibotError
 
 SAMPLE_RATE = 16000  # [Hz] what the acoustic model was trained on
 MAX_SECONDS = 30.0  # [s] a spoken command is a sentence or two

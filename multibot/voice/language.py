@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
-from multibot.core.competency import CompetencyLibrary
+from multibot.domain.competency import CompetencyLibrary
 from multibot.voice.overrides import override_phrases
 
 CORPUS_SEED = 7

@@ -1,21 +1,19 @@
 """Spoken stop / hold / land: the same override words as typed ones, answered without a model.
 
-The one place the voice package reads the override list from; it points at the list the
-typed path uses (``multibot.ui.mission``), so a word added there is heard here too.
+The voice package's view of the one override list (``multibot.domain.overrides``): a word
+added there is heard here too (it enters the language model's corpus).
 """
 
 from __future__ import annotations
 
-from multibot.ui.mission import OVERRIDES, override_action
-
-PREFIXES = ("please", "all", "robots", "robot", "everyone")  # override_action drops these
+from multibot.domain.overrides import FILLER, OVERRIDE_WORDS, Action, override_action
 
 
-def spoken_override(transcript: str) -> str | None:
+def spoken_override(transcript: str) -> Action | None:
     """``stop``, ``hold`` or ``land`` when the transcript is an override, else None."""
     return override_action(transcript)
 
 
 def override_phrases() -> list[str]:
-    """Every override phrase, bare and after each prefix (for the language model's corpus)."""
-    return [f"{pre} {word}".strip() for word in OVERRIDES for pre in ("", *PREFIXES)]
+    """Every override phrase, bare and after each filler word (for the language model)."""
+    return [f"{pre} {word}".strip() for word in OVERRIDE_WORDS for pre in ("", *FILLER)]

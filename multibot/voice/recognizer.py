@@ -27,8 +27,8 @@ from typing import Any, Literal
 
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary, default_library
-from multibot.core.errors import MultibotError
+from multibot.domain.competency import CompetencyLibrary, default_library
+from multibot.domain.errors import MultibotError
 from multibot.voice.audio import SAMPLE_RATE, Audio
 
 LanguageModel = Literal["library", "generic"]

@@ -2,7 +2,7 @@
 
 import pytest
 
-from multibot.core.competency import parse_library
+from multibot.domain.competency import parse_library
 from multibot.voice.language import (
     corpus_sentences,
     dictionary_text,

@@ -11,45 +11,12 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from enum import StrEnum
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import Any, ClassVar
 
-from multibot.core.tasks import Task
+from multibot.domain.tasks import Task
 from multibot.robots.control.limits import check_params
 from multibot.robots.control.state import NavState
-
-if TYPE_CHECKING:
-    from multibot.robots.layer import RobotLayer
-
-
-class TaskStatus(StrEnum):
-    SUCCEEDED = "succeeded"
-    FAILED = "failed"
-    PREEMPTED = "preempted"
-
-
-@dataclass(frozen=True)
-class TaskResult:
-    task: Task
-    status: TaskStatus
-    reason: str = ""
-    data: dict[str, Any] = field(default_factory=dict)  # e.g. the found x, y of searchNum
-    started: float = 0.0  # [s] sim time
-    finished: float = 0.0  # [s]
-
-    @property
-    def success(self) -> bool:
-        return self.status is TaskStatus.SUCCEEDED
-
-    def to_dict(self) -> dict[str, Any]:
-        """One entry of ``multibot run --json``'s ``results`` (shared/CONTRACT.md)."""
-        out: dict[str, Any] = {"robot": self.task.robot, "task": self.task.task,
-                               "success": self.success, "reason": self.reason,
-                               "status": self.status.value}
-        out.update(self.data)
-        out["seconds"] = round(self.finished - self.started, 3)
-        return out
+from multibot.robots.layer import RobotLayer
 
 
 class TaskFailed(Exception):
@@ -94,14 +61,8 @@ class TaskHandler(ABC):
         """Carry the task out; return the result's data, or raise :class:`TaskFailed`."""
 
     def deadline(self) -> float:
-        return self.layer.now() + self.timeout
-
-
-def handler_for(robot: str, task: str) -> type[TaskHandler] | None:
-    """The registered handler class for a task code (importing the built-in handlers)."""
-    from multibot.robots.missions import uav_tasks, ugv_tasks  # noqa: F401  (registration)
-
-    return TaskHandler.registry.get((robot, task))
+        """``timeout`` from now, longer on a site more than 40 m a side (its distances)."""
+        return self.layer.now() + self.timeout * max(1.0, self.layer.site.size / 40.0)
 
 
 def run_until(layer: RobotLayer, step: Callable[[], NavState], deadline: float,
@@ -119,3 +80,25 @@ def run_until(layer: RobotLayer, step: Callable[[], NavState], deadline: float,
                 layer.halt()
                 raise TaskFailed(f"{what} timed out")
         layer.sleep()
+
+
+def ensure_flying(layer: RobotLayer, deadline: float, altitude: float | None = None,
+                  clear_height: float | None = None) -> None:
+    """A UAV asked to fly while landed takes off by itself (shared/CONTRACT.md).
+
+    Returns once it is flying at ``altitude``, or, with ``clear_height`` [m], as soon as it
+    has climbed that high (the caller's set-points then carry the climb on)."""
+    if layer.uav.flying():
+        return
+    alt = altitude if altitude is not None else layer.config.uav.default_altitude
+    layer.limits.check_altitude(alt)
+    layer.say(f"The UAV is on the ground; taking off to {alt:.1f} m first.", robot="uav")
+    with layer.control():
+        layer.uav.begin_takeoff(alt)
+
+    def step() -> NavState:
+        if clear_height is not None and layer.uav.odometry().pose.z >= clear_height:
+            return NavState.ARRIVED
+        return layer.uav.step_takeoff()
+
+    run_until(layer, step, deadline, "take-off")
