@@ -169,7 +169,7 @@ class Console:
 
     def _voice(self, seconds: float | None) -> None:
         """Record, transcribe, then run, ask, or act on a spoken override at once."""
-        from multibot.core.errors import MultibotError
+        from multibot.domain.errors import MultibotError
         from multibot.voice.listen import listen
 
         try:
