@@ -109,7 +109,11 @@ def _decoder_config(model: LanguageModel, library: CompetencyLibrary) -> dict[st
     if model == "library":
         from multibot.voice.language import library_language
 
-        files = library_language(library)
+        try:
+            files = library_language(library)
+        except ImportError as exc:  # kaldingram: the [voice] extra
+            raise RecognizerError("voice needs kaldingram: pip install 'multibot[voice]' "
+                                  f"({exc})") from None
         config.update(lm=str(files.lm), dict=str(files.dictionary), **DECODER_OPTIONS)
     elif model == "generic":
         config.update(lm=str(base / "en-us.lm.bin"), dict=str(base / "cmudict-en-us.dict"))
