@@ -21,6 +21,7 @@ from typing import Any, TextIO
 
 from multibot.domain.errors import MultibotError
 from multibot.domain.tasks import Plan
+from multibot.textsafe import escape_controls
 
 
 def _error_line(reason: str) -> str:
@@ -40,11 +41,12 @@ def _make_planner(args: argparse.Namespace, **kwargs: Any) -> Any:
 
 def format_plan(command: str, plan: Plan) -> str:
     """The plan for a person: numbered tasks, or the refusal and its reason."""
+    command = escape_controls(command)
     if not plan.ok:
-        return f"Refused: {command}\n  reason: {plan.error}"
+        return f"Refused: {command}\n  reason: {escape_controls(str(plan.error))}"
     lines = [f"Plan for: {command}"]
     for i, task in enumerate(plan.tasks, 1):
-        lines.append(f"  {i}. {task}")
+        lines.append(f"  {i}. {escape_controls(str(task))}")
     return "\n".join(lines)
 
 
@@ -85,7 +87,7 @@ def _transcribe(args: argparse.Namespace, prog: str) -> tuple[str | None, dict[s
     try:
         heard = transcribe_file(args.audio)
     except MultibotError as exc:
-        print(f"{prog}: {exc}", file=sys.stderr)
+        print(f"{prog}: error: {exc}", file=sys.stderr)
         return None, {}
     return heard.text, {"transcript": heard.text, "confidence": round(heard.confidence, 3)}
 

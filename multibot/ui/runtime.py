@@ -14,9 +14,11 @@ know into pictures for the dashboard: the UAV's camera frame with its detections
 from __future__ import annotations
 
 import hashlib
+import math
 import threading
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import cv2
@@ -28,6 +30,7 @@ from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.tasks import Plan
 from multibot.robots.events import MissionEvent, PathPlanned
+from multibot.robots.interface import FlightMode, UavDriver
 from multibot.sim.world import WorldSpec
 from multibot.sim.worldgen import generate_world
 
@@ -38,6 +41,20 @@ OCCUPIED, FREE = 0.645, 0.401  # probability above / below: drawn occupied / fre
 # robot layer's log-odds thresholds 0.6 and -0.4)
 
 EventSink = Callable[[MissionEvent], None]
+AT_REST = {"uav": 0.1, "ugv": 0.02}  # [m/s] measured speed under which a stopped robot is at rest
+MOVING_AGAIN = {"uav": 0.4, "ugv": 0.1}  # [m/s] a halted robot this fast was given a new command
+
+
+@dataclass
+class Halting:
+    """A robot braking after STOP, followed on its own odometry until it is at rest."""
+
+    kind: str  # "uav" or "ugv"
+    since: float  # [s] time of the stop (the robots' clock)
+    x: float  # [m] where it was when the stop came (its estimate)
+    y: float
+    at_rest: bool = False
+    reported: bool = False  # the log has said that it halted
 
 
 class Runtime:
@@ -64,6 +81,7 @@ class Runtime:
         self._last_detect = 0.0
         self._grid: tuple[float, int, bytes, dict[str, Any], bytes] | None = None
         self._view_lock = threading.Lock()
+        self._halting: dict[str, Halting] = {}
 
     # ------------------------------------------------------------------ life cycle
     def start(self) -> None:
@@ -86,12 +104,61 @@ class Runtime:
         """Run ``plan`` to its end (or its first failure, or a stop); results as dicts, one
         per task run, as ``multibot run --json`` gives them."""
         self._path = None
+        self._halting.clear()
         return [r.to_dict() for r in self.dispatcher.execute(plan)]
 
     def stop(self, action: str = "stop") -> None:
-        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``."""
+        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``.
+        The robots brake; :meth:`motion` follows each on its odometry until it is at rest."""
         {"stop": self.dispatcher.stop, "hold": self.dispatcher.hold,
          "land": self.dispatcher.land}[action]()
+        now = self.now()
+        for name, driver in self.team.robots.items():
+            if isinstance(driver, UavDriver):
+                if action == "land" or driver.status().mode in (None, FlightMode.LANDED):
+                    continue  # landing, or on the ground: nothing to brake
+                kind = "uav"
+            else:
+                kind = "ugv"
+            pose = driver.odometry().pose
+            self._halting[name] = Halting(kind, now, pose.x, pose.y)
+
+    def _odometry(self, robot: str) -> Any:
+        return self.team.robots[robot].odometry()
+
+    def _speed(self, robot: str) -> float:
+        """[m/s] the robot's own measured speed (odometry), not the simulator's truth."""
+        t = self._odometry(robot).twist
+        return math.sqrt(t.vx * t.vx + t.vy * t.vy + t.vz * t.vz)
+
+    def motion(self, robot: str) -> str | None:
+        """``braking`` or ``halted`` for a robot stopped by STOP (from its measured speed), None
+        when no stop applies (none came, or it has been given something new to do since)."""
+        halt = self._halting.get(robot)
+        if halt is None:
+            return None
+        speed = self._speed(robot)
+        if halt.at_rest and speed > MOVING_AGAIN[halt.kind]:
+            self._halting.pop(robot, None)
+            return None
+        if speed < AT_REST[halt.kind]:
+            halt.at_rest = True
+            return "halted"
+        return "braking" if not halt.at_rest else "halted"
+
+    def newly_halted(self) -> list[tuple[str, dict[str, float]]]:
+        """Robots that came to rest since the last call: (robot, figures of the stop)."""
+        out = []
+        for robot, halt in list(self._halting.items()):
+            if halt.reported:
+                continue
+            if self.motion(robot) == "halted":
+                halt.reported = True
+                pose = self._odometry(robot).pose
+                out.append((robot, {"x": pose.x, "y": pose.y, "z": pose.z,
+                                    "distance": math.hypot(pose.x - halt.x, pose.y - halt.y),
+                                    "seconds": self.now() - halt.since}))
+        return out
 
     def tick(self) -> None:
         """Between plans, keep the UGV's map and pose estimate current (manual driving)."""
@@ -105,8 +172,12 @@ class Runtime:
 
     # ------------------------------------------------------------------ views
     def robots(self) -> dict[str, dict[str, Any]]:
-        """Each robot as the robot layer sees it: estimated pose, state, battery."""
-        return {name: view.to_dict() for name, view in self.dispatcher.robots().items()}
+        """Each robot as the robot layer sees it: estimated pose, state (``braking`` and
+        ``halted`` after STOP, from its odometry), battery."""
+        out = {name: view.to_dict() for name, view in self.dispatcher.robots().items()}
+        for name, view in out.items():
+            view["state"] = self.motion(name) or view.get("state")
+        return out
 
     def truth(self) -> dict[str, dict[str, float]] | None:
         """The simulator's true poses, for the optional overlay; None with real robots."""

@@ -7,6 +7,9 @@ queue: one plan runs at a time, the next few wait their turn, more are refused, 
 is told which. ``stop()`` halts the robots at once from any thread, through the dispatcher and
 the drivers, never through the language model; a plan still being worked out is dropped.
 
+Every log event, every raw reply of the language backend and every manual command also goes to
+the session's audit log (multibot/audit.py), so an operator can answer "why did the drone move?".
+
 Control modes are the paper's three conditions (§3.2): ``multibotgpt`` (typed commands only),
 ``mix`` (typed commands for the UAV, the operator drives the UGV by hand) and ``participant``
 (both robots by hand, typed commands refused).
@@ -14,6 +17,7 @@ Control modes are the paper's three conditions (§3.2): ``multibotgpt`` (typed c
 
 from __future__ import annotations
 
+import os
 import threading
 import time
 from collections import deque
@@ -23,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from multibot.app.robots import DEFAULT_ROBOTS
+from multibot.audit import AuditLog
 from multibot.domain.competency import CompetencyLibrary, default_library
 from multibot.domain.errors import MultibotError, RefusalError
 from multibot.domain.overrides import override_action
@@ -63,19 +68,23 @@ class Session:
                  results_path: str | Path = DEFAULT_RESULTS, queue_limit: int = QUEUE_LIMIT,
                  planner: Any = None, runtime: Runtime | None = None,
                  world: WorldSpec | None = None, world_label: str | None = None,
-                 robots: str = DEFAULT_ROBOTS) -> None:
+                 robots: str = DEFAULT_ROBOTS, audit: AuditLog | None = None) -> None:
         self.seed = seed
         self.world_label = world_label or f"seed {seed}"
         self.realtime_factor = realtime_factor
         self.library = library or default_library()
-        self.events = EventLog()
+        self.audit = audit or AuditLog()
+        self.audit.record("session", seed=seed, world=self.world_label,
+                          realtime_factor=realtime_factor, backend=backend, pid=os.getpid())
+        self.events = EventLog(sink=self._audit_event)
         self.runtime = runtime or Runtime(seed=seed, realtime_factor=realtime_factor,
                                           library=self.library, on_event=self._on_robot_event,
                                           world=world, robots=robots)
         self._current: Job | None = None
         self.world = self.runtime.world
         self.library = self.library.for_site(self.world.site)  # the world decides the arena
-        self.manual = ManualControl(self.runtime.dispatcher.layer)
+        self.manual = ManualControl(self.runtime.dispatcher.layer,
+                                    audit=lambda **f: self.audit.record("manual", **f))
         self.trials = TrialRecorder(results_path, seed=seed)
         self.queue_limit = queue_limit
         self.mode = "multibotgpt"
@@ -124,6 +133,8 @@ class Session:
             thread.join(timeout=5)
         self.runtime.close()
         self.trials.close()
+        self.audit.record("closed")
+        self.audit.close()
         if self._planner is not None and hasattr(self._planner, "close"):
             self._planner.close()
 
@@ -254,6 +265,9 @@ class Session:
             self.events.append("refused", f"Refused: {self._planner_error}", level="warning")
             return
         plan = self._planner.plan(job.command)
+        for raw in getattr(self._planner, "last_replies", None) or []:
+            self.audit.record("reply", backend=self.backend_name, command=job.command,
+                              reply=raw)
         if job.cancelled:
             self.events.append("stop", f"Dropped \"{job.command}\": stopped while planning.",
                                level="warning")
@@ -275,6 +289,15 @@ class Session:
         ok, text = summary(plan, results, self.runtime.now() - t0)
         self.events.append("done", text, level="success" if ok else "error",
                            sim_time=self.runtime.now(), success=ok, results=results)
+
+    def _audit_event(self, event: Any) -> None:
+        """Every log event into the audit log, with its data (plans, results, positions)."""
+        reserved = ("t", "session", "seq", "kind", "level", "text", "sim_time", "data")
+        fields = {k: v for k, v in event.data.items() if k not in reserved}
+        clashing = {k: v for k, v in event.data.items() if k in reserved}
+        self.audit.record(event.kind, level=event.level, text=event.text,
+                          sim_time=event.sim_time, **fields,
+                          **({"data": clashing} if clashing else {}))
 
     def _on_robot_event(self, event: MissionEvent) -> None:
         """A dispatcher event: keep the running job's progress, log the operator lines."""
@@ -362,6 +385,14 @@ class Session:
         stop races, trial completion."""
         self.manual.tick()
         self.runtime.tick()
+        for robot, stop in self.runtime.newly_halted():
+            where = f"({stop['x']:.2f}, {stop['y']:.2f}" + \
+                (f", {stop['z']:.2f})" if robot == "uav" else ")")
+            verb = "holding" if robot == "uav" else "halted"
+            figures: dict[str, Any] = {k: round(v, 3) for k, v in stop.items()}
+            self.events.append("halted", f"{robot.upper()} {verb} at {where}, "
+                               f"{stop['distance']:.2f} m and {stop['seconds']:.1f} s after the "
+                               "stop.", sim_time=self.runtime.now(), robot=robot, **figures)
         job = self._current
         if job is not None:
             job.track(self.runtime.robots())
@@ -406,6 +437,8 @@ class Session:
                        "route_next": job.route_next}
         for name, robot in robots.items():
             manual = self.manual.latest.get(name)
+            if robot["state"] in ("braking", "halted"):  # after STOP, from its odometry
+                continue
             if current and job is not None and job.code is not None and job.code.robot == name:
                 robot["state"] = job.code.task
             elif manual is not None and not manual.is_zero:

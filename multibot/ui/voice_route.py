@@ -1,7 +1,8 @@
 """``POST /api/voice``: the dashboard's push-to-talk recording in, what was heard out.
 
 The body is the recording itself (a WAV file, ``Content-Type: audio/wav``), at most
-``VOICE_BODY_MAX`` bytes (413 beyond, checked on ``Content-Length`` and again while reading).
+``VOICE_BODY_MAX`` bytes: the server's ``ROUTE_BODY_LIMITS`` gives this route that cap, which
+``TokenGuard`` enforces (413 beyond) before the route reads anything.
 The answer: ``{"status": "heard", "transcript", "confidence", "confident", "override": null}``
 for the operator to accept or edit in the command box (nothing moves yet), or, for a spoken
 stop / hold / land, ``{"status": "stopped", ...}`` after the robots were halted at once,
@@ -21,36 +22,14 @@ from starlette.concurrency import run_in_threadpool
 VOICE_BODY_MAX = 2 * 1024 * 1024  # [bytes] ~60 s of 16 kHz 16-bit mono, ~20 s at 48 kHz
 
 
-class BodyTooLarge(Exception):
-    pass
-
-
-async def read_capped(request: Request, limit: int) -> bytes:
-    """The request body, or ``BodyTooLarge`` as soon as it passes ``limit`` bytes."""
-    declared = request.headers.get("content-length")
-    if declared is not None and declared.isdigit() and int(declared) > limit:
-        raise BodyTooLarge
-    chunks, size = [], 0
-    async for chunk in request.stream():
-        size += len(chunk)
-        if size > limit:
-            raise BodyTooLarge
-        chunks.append(chunk)
-    return b"".join(chunks)
-
-
 def _refusal(reason: str, code: int) -> JSONResponse:
     return JSONResponse({"status": "refused", "reason": reason}, status_code=code)
 
 
-def add_voice_route(app: FastAPI, session: Any, *, limit: int = VOICE_BODY_MAX) -> None:
+def add_voice_route(app: FastAPI, session: Any) -> None:
     @app.post("/api/voice")
     async def voice(request: Request) -> JSONResponse:
-        try:
-            body = await read_capped(request, limit)
-        except BodyTooLarge:
-            return _refusal(f"the recording is over {limit // 1024} KiB", 413)
-        return await run_in_threadpool(_hear, session, body)
+        return await run_in_threadpool(_hear, session, await request.body())
 
 
 def _hear(session: Any, body: bytes) -> JSONResponse:

@@ -51,8 +51,10 @@ def test_a_registered_backend_is_imported_only_when_opened(monkeypatch):
 def test_unknown_robots_option_is_a_one_line_error(argv, capsys):
     with pytest.raises(SystemExit) as exc:
         main(argv)
-    assert str(exc.value) == "multibot: unknown robot backend 'gazebo'; registered: sim"
-    assert capsys.readouterr().out == ""
+    assert exc.value.code == 2  # a bad argument: one line, exit code 2
+    out = capsys.readouterr()
+    assert out.out == ""
+    assert out.err.strip() == "multibot: error: unknown robot backend 'gazebo'; registered: sim"
 
 
 def test_run_on_the_named_backend(capsys):

@@ -28,7 +28,8 @@ def served(make_session):
     def serve(session, token=None):
         web = WebServer(session, "127.0.0.1", _port(), token=token).start()
         servers.append(web)
-        return httpx.Client(base_url=f"http://127.0.0.1:{web.port}", timeout=60)
+        base = f"http://127.0.0.1:{web.port}"  # the dashboard's own page sends its Origin
+        return httpx.Client(base_url=base, headers={"Origin": base}, timeout=60)
 
     yield serve
     for web in servers:
@@ -67,7 +68,7 @@ def test_a_spoken_stop_halts_the_running_plan_without_the_model(make_session, se
     res = client.post("/api/voice", content=wavs("stop"))
     assert res.json()["status"] == "stopped" and res.json()["override"] == "stop"
     log = [e["text"] for e in client.get("/api/log").json()["events"]]
-    assert any(t.startswith("STOP (voice): robots halted") for t in log)
+    assert any(t.startswith("STOP (voice): robots ") for t in log)
     assert len(session.backend.calls) == 1  # the typed command only
 
 
@@ -76,13 +77,16 @@ def test_too_large_bad_and_guarded(make_session, served):
     client = served(session)
     big = encode_wav(np.zeros(VOICE_BODY_MAX // 2 + 16, dtype=np.int16), 16000)
     res = client.post("/api/voice", content=big)
-    assert res.status_code == 413 and "KiB" in res.json()["reason"]
+    assert res.status_code == 413
+    just = encode_wav(np.zeros(VOICE_BODY_MAX // 2 - 64, dtype=np.int16), 16000)
+    assert client.post("/api/voice", content=just).status_code == 400  # over 30 s: read, refused
     res = client.post("/api/voice", content=b"this is not audio")
     assert res.status_code == 400 and "not a WAV" in res.json()["reason"]
     res = client.post("/api/voice", content=b"x", headers={"Origin": "http://evil.example"})
     assert res.status_code == 403
-    guarded = served(make_session(), token="s3cret")
+    token = "s3cret-token-0123456789"
+    guarded = served(make_session(), token=token)
     assert guarded.post("/api/voice", content=b"x").status_code == 403
-    ok = guarded.post("/api/voice", content=b"x", headers={"X-Multibot-Token": "s3cret"})
+    ok = guarded.post("/api/voice", content=b"x", headers={"X-Multibot-Token": token})
     assert ok.status_code == 400
     assert session.backend.calls == []
