@@ -4,6 +4,7 @@
                                               (``--robots NAME``, default the simulator),
                                               print one JSON object
     multibot run --plan-json '{"tasks":[...]}'  execute given task codes, no language model
+    multibot run --audio FILE.wav --seed N    transcribe a spoken command offline, then as above
     multibot bench missions [--seeds N]        the six tasks and 2-/3-step missions over seeds
                             [--arena SIZE]    ... on generated worlds of that size
 
@@ -85,9 +86,38 @@ def _log_event(event: MissionEvent) -> None:
         print(f"MultiBotGPT: {message}", flush=True)
 
 
+def _heard(args: argparse.Namespace) -> dict[str, Any] | None:
+    """Transcribe ``--audio`` into ``args.text``; None (after one line on stderr) on failure."""
+    from multibot.domain.errors import MultibotError
+    from multibot.voice.files import transcribe_file
+
+    if args.text or args.plan_json is not None:
+        print("multibot run: --audio takes the place of a COMMAND or --plan-json",
+              file=sys.stderr)
+        return None
+    try:
+        heard = transcribe_file(args.audio)
+    except MultibotError as exc:
+        print(f"multibot run: error: {exc}", file=sys.stderr)
+        return None
+    if not heard.text:
+        print(f"multibot run: error: nothing was recognised in {args.audio}", file=sys.stderr)
+        return None
+    args.text = heard.text
+    if not args.json:
+        print(f"Heard: {heard.text or '(nothing)'} (confidence {heard.confidence:.2f})")
+    return {"transcript": heard.text, "confidence": round(heard.confidence, 3)}
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from multibot.app.mission import run_plan
 
+    extra: dict[str, Any] = {}
+    if args.audio is not None:
+        heard = _heard(args)
+        if heard is None:
+            return 2
+        extra = heard
     check_robots(args.robots)  # an unknown name: one line, before any planning
     if args.text is not None and not args.text.strip():
         print("multibot run: error: the command is empty", file=sys.stderr)
@@ -136,7 +166,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     audit.record("outcome", **outcome.to_dict())
     audit.close()
     if args.json:
-        print(json.dumps(outcome.to_dict()))
+        print(json.dumps({**outcome.to_dict(), **extra}))
     else:
         for name, p in outcome.final.items():
             print(f"  {name}: x={p['x']:.2f} y={p['y']:.2f} z={p['z']:.2f} yaw={p['yaw']:.2f}")
@@ -208,6 +238,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.add_argument("--backend", default=None, help="language backend (default: configured)")
     p.add_argument("--plan-json", default=None, metavar="JSON",
                    help='run these task codes without the language model: {"tasks": [...]}')
+    p.add_argument("--audio", default=None, metavar="FILE.wav",
+                   help="a spoken command: transcribed offline (multibot[voice]), then planned")
     p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
     robots_arg(p)

@@ -7,7 +7,9 @@ the edge (STYLE.md §6): the session knows nothing of HTTP.
 REST (JSON): ``GET /api/world``, ``GET /api/state``, ``GET /api/log?since=N``,
 ``POST /api/command {text}``, ``POST /api/stop``, ``POST /api/mode {mode}``,
 ``POST /api/manual {robot, vx, vy, vz, wz | action}``, ``POST /api/trial/start|finish|answer``,
-``GET /api/trials``, ``GET /api/camera.jpg``, ``GET /api/grid.png``.
+``GET /api/trials``, ``GET /api/camera.jpg``, ``GET /api/grid.png``,
+``POST /api/voice`` (a WAV recording, at most ``VOICE_BODY_MAX`` bytes: the transcript, or a
+spoken stop / hold / land carried out at once; multibot/ui/voice_route.py).
 WebSocket ``/ws``: a ``hello`` (world + recent log), then ``state`` messages at ``rate`` Hz, each
 with the log events that are new since the last.
 
@@ -35,11 +37,12 @@ from starlette.concurrency import run_in_threadpool
 
 from multibot.domain.errors import RefusalError
 from multibot.ui.auth import BODY_LIMIT, COOKIE, TokenGuard, check_token
+from multibot.ui.voice_route import VOICE_BODY_MAX, add_voice_route
 
 STATIC = Path(str(resources.files("multibot") / "ui" / "static"))
 STATE_RATE = 10.0  # [Hz] WebSocket state messages
 COMMAND_MAX = 500  # characters of one typed command
-VOICE_BODY_LIMIT = 2 * 1024 * 1024  # [bytes] an audio upload (``POST /api/voice``)
+VOICE_BODY_LIMIT = VOICE_BODY_MAX  # [bytes] an audio upload (``POST /api/voice``): 2 MiB
 # [bytes] routes whose bodies may be larger than auth.BODY_LIMIT (64 KiB)
 ROUTE_BODY_LIMITS: dict[str, int] = {"/api/voice": VOICE_BODY_LIMIT}
 ERRORS_SHOWN = 5  # validation errors named in a 422 reply
@@ -191,6 +194,8 @@ def create_app(session: Any, *, token: str | None = None,
     @app.get("/api/grid.png")
     def grid() -> Response:
         return _image_response(session.grid_png(), "image/png")
+
+    add_voice_route(app, session)
 
     @app.websocket("/ws")
     async def live(ws: WebSocket) -> None:
