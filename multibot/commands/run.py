@@ -151,8 +151,18 @@ def cmd_run(args: argparse.Namespace) -> int:
         if not args.json:
             _log_event(event)
 
-    outcome = run_plan(plan, world, seed=args.seed, robots=args.robots, on_event=on_event,
-                       realtime_factor=args.realtime)
+    if args.robots == "ros2":  # its own runner: --config, --record, detection beside the loop
+        outcome = _run_ros2(args, plan, on_event)
+        if outcome is None:
+            audit.close()
+            return 2
+    elif args.record:
+        print("multibot run: error: --record needs --robots ros2", file=sys.stderr)
+        audit.close()
+        return 2
+    else:
+        outcome = run_plan(plan, world, seed=args.seed, robots=args.robots, on_event=on_event,
+                           realtime_factor=args.realtime)
     audit.record("outcome", **outcome.to_dict())
     audit.close()
     if args.json:
@@ -165,6 +175,25 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if outcome.success else 1
 
 
+def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
+    try:
+        from multibot.ros.config import Ros2Settings
+        from multibot.ros.mission import run_over_ros
+    except ImportError as exc:
+        print(f"multibot run: error: --robots ros2 needs the [ros] extra ({exc.name} is "
+              "missing)", file=sys.stderr)
+        return None
+    try:
+        settings = Ros2Settings.load(args.config)
+    except ConfigError as exc:
+        print(f"multibot run: error: {exc}", file=sys.stderr)
+        return None
+    outcome = run_over_ros(plan, settings=settings, on_event=on_event, record=args.record)
+    if not args.json and not outcome.results and outcome.reason:
+        print(f"MultiBotGPT: {outcome.reason}")  # the robots were not there: nothing ran
+    return outcome
+
+
 def cmd_bench_missions(args: argparse.Namespace) -> int:
     from multibot.bench.missions import format_report, run_benchmark
 
@@ -172,6 +201,17 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     if args.first_seed + args.seeds - 1 > SEED_MAX:
         print(f"multibot bench missions: error: the seeds pass {SEED_MAX}", file=sys.stderr)
         return 2
+    if args.robots == "ros2":  # a served simulator per run: multibot/ros/bench.py
+        try:
+            from multibot.ros.bench import run_benchmark as run_ros2
+        except ImportError as exc:
+            print(f"multibot bench missions: --robots ros2 needs the [ros] extra ({exc.name} is "
+                  "missing)", file=sys.stderr)
+            return 2
+        report = run_ros2(range(args.first_seed, args.first_seed + args.seeds), only=args.only,
+                          rtf=args.rtf, progress=None if args.json else sys.stderr)
+        print(json.dumps(report) if args.json else format_report(report))
+        return 0
     try:
         options = generated_options(args)
     except ConfigError as exc:
@@ -203,6 +243,11 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="pace the simulation at FACTOR x real time (default: as fast as it goes)")
     robots_arg(p)
+    p.add_argument("--config", default=None, metavar="FILE.yaml",
+                   help="configuration file (robots.ros2: topics, QoS, MAVLink URL)")
+    p.add_argument("--record", default=None, metavar="FILE.mcap",
+                   help="with --robots ros2: record every topic and the mission events "
+                        "as a rosbag2 bag")
     p.set_defaults(func=cmd_run)
     b = bench.add_parser("missions", help="task and mission success, time, accuracy over seeds")
     b.add_argument("--seeds", type=integer(1, 100_000, "seeds"),
@@ -215,4 +260,7 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="digit model file (default: the packaged multibot/data/digits.onnx)")
     add_arena_args(b)
     robots_arg(b)
+    b.add_argument("--rtf", type=float, default=4.0, metavar="R",
+                   help="with --robots ros2: the served simulator's real-time factor "
+                        "(a `multibot sim --serve` per run)")
     b.set_defaults(func=cmd_bench_missions)

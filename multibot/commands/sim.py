@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import sys
+from typing import Any
 
 from multibot.commands.args import real, seed, speed_factor
 from multibot.commands.world_args import add_arena_args, world_from_args
@@ -18,6 +19,8 @@ def _sim(args: argparse.Namespace) -> int:
     except (ConfigError, ValueError) as exc:
         print(f"multibot sim: error: {exc}", file=sys.stderr)
         return 2
+    if args.serve:
+        return _serve(args, world)
     poses = None
     trails: dict[str, list[tuple[float, float]]] | None = None
     final = None
@@ -93,6 +96,27 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _serve(args: argparse.Namespace, world: Any) -> int:
+    try:
+        from multibot.ros.serve import parse_protocols, serve
+
+        protocols = parse_protocols(args.serve)
+        names = sorted(r.name for r in world.robots)
+        if names != ["uav", "ugv"]:
+            raise ValueError(f"--serve serves one UAV and one UGV (uav, ugv), not {names}")
+        if not args.rtf > 0 or (args.camera_rate is not None and not args.camera_rate > 0):
+            raise ValueError("--rtf and --camera-rate must be positive")
+    except ImportError as exc:
+        print(f"multibot sim: error: --serve needs the [ros] extra ({exc.name} is missing)",
+              file=sys.stderr)
+        return 2
+    except ValueError as exc:
+        print(f"multibot sim: error: {exc}", file=sys.stderr)
+        return 2
+    return serve(world, seed=args.seed, protocols=protocols, rtf=args.rtf,
+                 camera_rate=args.camera_rate, summary=args.json)
+
+
 def _bench(args: argparse.Namespace) -> int:
     from multibot.bench.sim import format_table, run_benchmark
 
@@ -101,6 +125,22 @@ def _bench(args: argparse.Namespace) -> int:
         return 2
     result = run_benchmark(seed=args.seed, seconds=args.seconds)
     print(json.dumps(result) if args.json else format_table(result))
+    return 0
+
+
+def _bench_ros(args: argparse.Namespace) -> int:
+    try:
+        from multibot.ros.latency import format_latency, run_latency
+    except ImportError as exc:
+        print(f"multibot bench ros: error: needs the [ros] extra ({exc.name} is missing)",
+              file=sys.stderr)
+        return 2
+    if not args.rtf > 0 or args.trials < 1:
+        print("multibot bench ros: error: --rtf must be positive and --trials at least 1",
+              file=sys.stderr)
+        return 2
+    result = run_latency(rtf=args.rtf, trials=args.trials)
+    print(json.dumps(result) if args.json else format_latency(result))
     return 0
 
 
@@ -124,6 +164,13 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="fly and drive the demo mission for SECONDS (trails in --render)")
     p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="with --run: pace at FACTOR x real time (default: as fast as it can)")
+    p.add_argument("--serve", default=None, metavar="ros2,mavlink",
+                   help="run the world as its own process and serve its robots over these "
+                        "protocols until interrupted (--json: a summary on exit)")
+    p.add_argument("--rtf", type=float, default=1.0, metavar="R",
+                   help="with --serve: R x real time (default 1)")
+    p.add_argument("--camera-rate", type=float, default=None, metavar="HZ",
+                   help="with --serve: camera frame rate [Hz of sim time] (default: the sim's)")
     p.set_defaults(func=_sim)
     b = bench.add_parser("sim", help="simulator real-time factor with every sensor on")
     b.add_argument("--json", action="store_true")
@@ -131,3 +178,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--seconds", type=real(0.0, 3600.0, lo_open=True, what="seconds"),
                    default=60.0, help="simulated seconds per mode")
     b.set_defaults(func=_bench)
+    r = bench.add_parser("ros", help="latency and CPU of the robots over ROS 2 and MAVLink")
+    r.add_argument("--json", action="store_true")
+    r.add_argument("--rtf", type=float, default=1.0, help="the served simulator's pace")
+    r.add_argument("--trials", type=int, default=10)
+    r.set_defaults(func=_bench_ros)
