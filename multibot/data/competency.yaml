@@ -25,7 +25,8 @@ robots:
   uav:
     kind: aerial
     description: a quadrotor UAV with a downward-looking camera that recognises digit landmarks
-    aliases: [uav, drone, quadcopter, quadrotor, copter, multicopter, aircraft, flyer]
+    aliases: [uav, drone, quadcopter, quadrotor, quad, copter, multicopter, multirotor, aircraft, flyer, uas,
+              aerial robot, aerial vehicle, flying robot, unmanned aerial vehicle]
     limits:
       altitude_min: 0.5     # [m]
       altitude_max: 10.0    # [m] ceiling
@@ -60,11 +61,31 @@ robots:
             tasks: [{robot: uav, task: searchNum, params: {number: 6}}]
           - command: UAV takes off looking for the number 2
             tasks: [{robot: uav, task: takeoff, params: {}}, {robot: uav, task: searchNum, params: {number: 2}}]
+      land:
+        description: land where the UAV is and disarm
+        params: {}
+        examples:
+          - command: the drone lands after searching for the number 3
+            tasks: [{robot: uav, task: searchNum, params: {number: 3}}, {robot: uav, task: land, params: {}}]
+      returnToStart:
+        description: "return to the start like PX4's RTL: climb to a safe altitude, fly to the take-off point, land"
+        params: {}
+        examples:
+          - command: the UAV flies to (3, 4) and then returns to the start
+            tasks: [{robot: uav, task: goToPoint, params: {x: 3, y: 4}}, {robot: uav, task: returnToStart, params: {}}]
+      hold:
+        description: hover in place (or stay landed) for the given time
+        params:
+          seconds: {type: float, unit: s, min: 0.5, max: 600, required: true, description: how long to hold}
+        examples:
+          - command: drone, hover for 5 seconds
+            tasks: [{robot: uav, task: hold, params: {seconds: 5}}]
 
   ugv:
     kind: ground
     description: a four-wheel differential-drive ground vehicle with a 2D LiDAR; it cannot fly
-    aliases: [ugv, car, rover, vehicle, ground robot, ground vehicle, cart, truck, buggy]
+    aliases: [ugv, car, rover, vehicle, ground robot, ground vehicle, cart, truck, buggy, robot car,
+              wheeled robot, mobile robot, ground unit, unmanned ground vehicle]
     limits:
       speed_max: 1.5        # [m/s]
       yaw_rate_max: 2.0     # [rad/s]
@@ -92,3 +113,16 @@ robots:
             tasks: [{robot: ugv, task: goToNum, params: {number: 6}}]
           - command: The UAV finds the number 3 and then the car moves to the position of the number 6
             tasks: [{robot: uav, task: searchNum, params: {number: 3}}, {robot: ugv, task: goToNum, params: {number: 6}}]
+      returnToStart:
+        description: drive back to the UGV's start position, planning around obstacles
+        params: {}
+        examples:
+          - command: the car goes back to where it started
+            tasks: [{robot: ugv, task: returnToStart, params: {}}]
+      hold:
+        description: stop and wait where the UGV is for the given time
+        params:
+          seconds: {type: float, unit: s, min: 0.5, max: 600, required: true, description: how long to wait}
+        examples:
+          - command: the car waits for 10 seconds
+            tasks: [{robot: ugv, task: hold, params: {seconds: 10}}]

@@ -79,6 +79,10 @@ class RobotLayer:
         self.config = replace(cfg, ugv=ugv_cfg, uav=uav_cfg)
         self.ugv = UgvNavigator(team.ugv, ugv_cfg)
         self.uav = UavPilot(team.uav, uav_cfg)
+        # where each robot started (its own estimate): the home of ``returnToStart``
+        u = self.uav.odometry().pose
+        self.start: dict[str, tuple[float, float]] = {"uav": (u.x, u.y),
+                                                      "ugv": (self.ugv.pose.x, self.ugv.pose.y)}
         self._detector = detector
         self._pixel_to_floor = pixel_to_floor
         self._emit = emit

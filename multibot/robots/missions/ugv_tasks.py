@@ -1,4 +1,5 @@
-"""UGV tasks (paper Figure 7): ``goPosition``, ``goToUavLoc``, ``goToNum``.
+"""UGV tasks (paper Figure 7): ``goPosition``, ``goToUavLoc``, ``goToNum``; and ``returnToStart``
+and ``hold`` (wait N seconds).
 
 All three are "drive to a point" with Theta*-APF on the UGV's own map; they differ in where the
 point comes from: the task code, the UAV's state estimate, or the shared landmark library (and, for
@@ -109,3 +110,28 @@ class GoToNum(_Drive):
         data = self.drive((mark.x, mark.y), f"number {number} at ({mark.x:.2f}, {mark.y:.2f})")
         data["searched"] = searched
         return data
+
+
+class ReturnToStart(_Drive):
+    """Drive back to where the UGV started (its own estimate at the layer's start)."""
+
+    task = "returnToStart"
+
+    def run(self) -> dict[str, Any]:
+        x, y = self.layer.start["ugv"]
+        return self.drive((x, y), f"the start ({x:.2f}, {y:.2f})")
+
+
+class Hold(TaskHandler):
+    """Stop and wait where the UGV is for ``seconds``."""
+
+    robot = "ugv"
+    task = "hold"
+    timeout = 700.0
+
+    def run(self) -> dict[str, Any]:
+        from multibot.robots.missions.uav_tasks import hold_for
+
+        nav = self.layer.ugv
+        hold_for(self.layer, float(self.params["seconds"]), nav.halt)
+        return {"x": round(nav.pose.x, 3), "y": round(nav.pose.y, 3)}
