@@ -25,10 +25,10 @@ from typing import Any
 
 import numpy as np
 
-SETS = ("dev", "heldout")
+SETS = ("dev", "heldout", "heldout2", "zh")
 TOLERANCE = 1e-6
 CATEGORIES = ("takeoff", "goToPoint", "searchNum", "goPosition", "goToUavLoc", "goToNum",
-              "multi", "refuse")
+              "land", "returnToStart", "hold", "multi", "refuse")
 
 
 def set_path(name: str) -> Path:
@@ -70,6 +70,25 @@ def tasks_match(expected: list[dict], got: list[dict]) -> bool:
     return True
 
 
+FAILURE_CLASSES = ("moved, should refuse", "refused, should act", "steps lost or added",
+                   "wrong robot", "wrong task", "wrong value")
+
+
+def failure_class(expected: list[dict], got: list[dict]) -> str:
+    """Which kind of miss a failed command is (the unsafe one first)."""
+    if not expected:
+        return FAILURE_CLASSES[0]
+    if not got:
+        return FAILURE_CLASSES[1]
+    if len(expected) != len(got):
+        return FAILURE_CLASSES[2]
+    if any(e["robot"] != g["robot"] for e, g in zip(expected, got, strict=True)):
+        return FAILURE_CLASSES[3]
+    if any(e["task"] != g["task"] for e, g in zip(expected, got, strict=True)):
+        return FAILURE_CLASSES[4]
+    return FAILURE_CLASSES[5]
+
+
 def _percentile(values: list[float], q: float) -> float:
     return float(np.percentile(values, q)) if values else float("nan")
 
@@ -90,7 +109,8 @@ def score(records: list[dict], plans: list[dict], latencies: list[float]) -> dic
             refused_ok += int(not plan["tasks"])
         if not ok:
             failures.append({"command": rec["command"], "expected": rec["tasks"],
-                             "got": plan["tasks"], "error": plan.get("error")})
+                             "got": plan["tasks"], "error": plan.get("error"),
+                             "class": failure_class(rec["tasks"], plan["tasks"])})
     n = len(records)
     return {
         "n": n, "correct": correct, "accuracy": correct / n if n else float("nan"),
@@ -100,6 +120,8 @@ def score(records: list[dict], plans: list[dict], latencies: list[float]) -> dic
         "latency_ms": {"median": _percentile(latencies, 50), "p95": _percentile(latencies, 95),
                        "mean": float(np.mean(latencies)) if latencies else float("nan")},
         "failures": failures,
+        "failure_classes": {c: sum(f["class"] == c for f in failures) for c in FAILURE_CLASSES
+                            if any(f["class"] == c for f in failures)},
     }
 
 
@@ -194,9 +216,16 @@ def table(result: dict) -> str:
             cells = " ".join(f"{100 * pc[c]['accuracy']:>7.1f}" if c in pc else f"{'-':>7}"
                              for c in cats)
             lines.append(
-                f"{name[:15]:<16}{set_name[:8]:<9}{s['n']:>5}{100 * s['accuracy']:>7.1f}"
+                f"{name[:15]:<16}{Path(set_name).stem[:8]:<9}{s['n']:>5}{100 * s['accuracy']:>7.1f}"
                 f"{s['refused']:>4}/{s['must_refuse']:<3}{s['latency_ms']['median']:>8.1f}"
                 f"{s['latency_ms']['p95']:>8.1f}{res['cold_load_s']:>7.2f}  {cells}")
+    lines.append("")
+    lines.append("remaining failure classes (backend / set: count per class)")
+    for name, res in result["backends"].items():
+        for set_name, s in res.get("sets", {}).items():
+            classes = s.get("failure_classes", {})
+            text = ", ".join(f"{c}: {n}" for c, n in classes.items()) or "none"
+            lines.append(f"  {name[:15]} / {Path(set_name).stem}: {text}")
     return "\n".join(lines)
 
 

@@ -14,7 +14,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--backend", action="append", metavar="NAME",
                    help="backend to measure, NAME[:KEY=VALUE,...] (repeatable; "
                         "default: tuned, similarity)")
-    b.add_argument("--set", choices=("dev", "heldout", "both"), default="both")
+    b.add_argument("--set", choices=("dev", "heldout", "heldout2", "zh", "probe", "all"),
+                   action="append", help="command set(s) to measure (repeatable; default: all "
+                   "of dev, heldout, heldout2, zh)")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
     b.add_argument("--limit", type=int, metavar="N",
                    help="N commands of each set, spread evenly over it")
@@ -39,7 +41,8 @@ def bench_nlu(args: argparse.Namespace) -> int:
     from multibot.bench import nlu
 
     backends = args.backend or ["tuned", "similarity"]
-    sets = [args.file] if args.file else (list(nlu.SETS) if args.set == "both" else [args.set])
+    chosen = args.set or ["all"]
+    sets = [args.file] if args.file else (list(nlu.SETS) if "all" in chosen else chosen)
 
     def progress(line: str) -> None:
         if not args.quiet:

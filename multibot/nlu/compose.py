@@ -17,7 +17,9 @@ from multibot.nlu.datagen import SEARCH_IT, Clause, Generator
 SIX = ("takeoff", "goToPoint", "searchNum", "goPosition", "goToUavLoc", "goToNum")
 LABEL_KINDS = {"TAKEOFF": ["takeoff"], "POINT": ["goToPoint", "goPosition"],
                "SEARCH": ["searchNum"], "NUMGO": ["goToNum"], "UNDER": ["goToUavLoc"],
-               "REF": ["ref"], "NONE": ["none"], "UNKNOWN": ["unknown"]}
+               "REF": ["ref"], "NONE": ["none"], "UNKNOWN": ["unknown"], "LAND": ["land"],
+               "HOME": ["home"], "HOLD": ["hold"]}
+EXTRA = ("land", "home", "hold")  # the tasks beyond the paper's six
 WRAP_PRE = ["", "", "", "", "please ", "could you ", "can you ", "I'd like you to ",
             "kindly ", "ok, ", "hey, ", "now ", "I want to "]
 WRAP_POST = ["", "", "", ".", ".", "!", " please", "?", "。", " now", ", thanks", "！"]
@@ -25,13 +27,15 @@ JOIN = [" then ", ", then ", " and then ", ". Then ", "; ", ", after that ", " a
         ". After that, ", " and ", ", and then ", "，然后 ", ", afterwards ", "，then ",
         ". Next, ", " and finally "]
 ROBOT_OF = {"takeoff": "uav", "goToPoint": "uav", "searchNum": "uav", "goPosition": "ugv",
-            "goToUavLoc": "ugv", "goToNum": "ugv"}
+            "goToUavLoc": "ugv", "goToNum": "ugv", "land": "uav"}
 FOLLOW = {  # plausible next steps
     "takeoff": ["searchNum", "goToPoint"], "searchNum": ["goToNum", "ref", "goToPoint",
                                                          "searchNum", "goToUavLoc"],
     "goToPoint": ["goToUavLoc", "searchNum", "goPosition", "ref"],
     "goPosition": ["takeoff", "goToPoint", "searchNum", "goPosition"],
-    "goToUavLoc": ["goToPoint", "searchNum"], "goToNum": ["searchNum", "goToUavLoc"],
+    "goToUavLoc": ["goToPoint", "searchNum", "home"], "goToNum": ["searchNum", "goToUavLoc", "home"],
+    "home": ["searchNum", "goPosition"], "hold": ["land", "goToPoint", "goPosition"],
+    "land": ["goPosition", "goToUavLoc"],
 }
 
 
@@ -79,8 +83,16 @@ class Composer:
     def single(self, kind: str) -> dict:
         c = self.g.clause(kind)
         robot = ROBOT_OF[kind] if kind == "goPosition" else None
+        if kind in ("home", "hold") and c.tasks:
+            robot = c.tasks[0]["robot"]
+        category = {"land": "land", "home": "returnToStart", "hold": "hold"}.get(kind, kind)
+        if c.refuse or not c.tasks:
+            return {"command": self._finish(self._wrap(c.text, robot)), "tasks": [],
+                    "category": "refuse"}
+        if len(c.tasks) > 1:
+            category = "multi"
         return {"command": self._finish(self._wrap(c.text, robot)), "tasks": list(c.tasks),
-                "category": kind}
+                "category": category}
 
     def _finish(self, text: str) -> str:
         text = typo(self.rng, text, 0.04)
@@ -95,9 +107,11 @@ class Composer:
         tasks: list[dict] = []
         prev_robot = None
         for kind in kinds:
-            robot = ROBOT_OF.get(kind, "ugv")
+            robot = ROBOT_OF.get(kind) or ("ugv" if kind == "ref" else str(g.pick(["uav", "ugv"])))
             same = robot == prev_robot
             c = g.clause(kind, robot)
+            while c.refuse:  # a hold without a duration: not a step of a valid sequence
+                c = g.clause(kind, robot)
             text = c.text
             if same and g.p(0.5):  # pronoun subject or implicit subject
                 for name in g.names[robot] + [robot.upper()]:
@@ -177,6 +191,7 @@ def dev_records(library: CompetencyLibrary, seed: int = 1, per_task: int = 50,
     """The dev set: ``per_task`` commands per task, sequences and refusals."""
     comp = Composer(library, seed)
     out = [comp.single(k) for k in SIX for _ in range(per_task)]
+    out += [comp.single(k) for k in EXTRA for _ in range(per_task // 2)]
     out += [comp.sequence(2 if comp.g.p(0.6) else 3) for _ in range(multi)]
     out += [comp.refusal() for _ in range(refuse)]
     return out

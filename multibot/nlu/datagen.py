@@ -11,6 +11,7 @@ multi-step commands with sequence words, and perturbed with typos. ``training_cl
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -55,7 +56,9 @@ POINT = [
     "could {r} {go0} to {p}", "{r} needs to {go0} to {p}", "navigate {r} to {p}",
     "{r} heads for {p}", "{r} makes its way to {p}", "have {r} {go0} to {p}",
     "let {r} {go0} to {p}", "{r}, {go0} to {p}", "{r} {go} to {p} now",
-    "position {r} at {p}", "i need {r} at {p}",
+    "position {r} at {p}", "i need {r} at {p}", "{r} arrives at {p}", "{r} relocates to {p}",
+    "{r} repositions to {p}", "{r} visits {p}", "{r} goes over to the point {p}",
+    "{r} should be at {p}", "{r} {go} for {p}", "{r} moving to {p}", "{r} go {p}", "{r} {p}",
 ]
 GO_ANY = [("goes", "go"), ("moves", "move"), ("heads", "head"), ("travels", "travel"),
           ("navigates", "navigate"), ("proceeds", "proceed"), ("gets", "get"),
@@ -81,7 +84,10 @@ SEARCH = [
     "{r} looks around for {n}", "{r} scouts for {n}", "{r} tries to locate {n}",
     "{r} figures out where {n} is", "{r} works out the location of {n}",
     "{r} searches around for {n}", "{r} goes and finds {n}",
-    "{r} has found {n}", "{r} found {n}", "{r} has located {n}",
+    "{r} has found {n}", "{r} found {n}", "{r} has located {n}", "searchnum {n}",
+    "{r} searchnum {n}", "{r} searches for the digital signage landmark {n}",
+    "{r} looks for the digital signage with {n}", "{r} searching for {n}", "{r} find {n}",
+    "{r} look around for {n}", "{r} go find {n}", "{r} has a look for {n}",
 ]
 SEARCH_IT = [  # subordinate clauses that refer to a search ("once it has found it")
     "{r} has found it", "{r} has located it", "{r} finds it", "{r} has spotted it",
@@ -96,6 +102,9 @@ NUMGO = [
     "{r} should {go0} to {n}", "{r} {go} to the spot of {n}", "{r} to {n}",
     "{r} {go} to the position where {n} was found", "bring {r} to {n}",
     "{r} approaches {n}", "{r} {go} up to {n}", "{r} {go} toward {n}", "{r} makes its way to {n}",
+    "{r} visits {n}", "{r} arrives at {n}", "{r} arrives at the digital signage landmark {n}",
+    "{r} reaches the digital signage landmark {n}", "{r} {go} to the digital signage of {n}",
+    "gotonum {n}", "{r} gotonum {n}", "{r} {go} where {n} is located", "{r} goes and visits {n}",
 ]
 UNDER = [
     "{r} {go} under {u}", "{r} {go} below {u}", "{r} {go} beneath {u}",
@@ -109,6 +118,8 @@ UNDER = [
     "{r} {go} to where {u} is hovering", "{r} {go} to the position of {u} now",
     "{r} parks under {u}", "{r} waits below {u}", "{r} sits beneath {u}",
     "{r} stops underneath {u}", "{r} gets below {u}", "{r} moves itself under {u}",
+    "{r} arrives below {u}", "{r} arrives under {u}", "gotouavloc", "{r} gotouavloc",
+    "{r} {go} to the spot right below {u}", "{r} positions itself beneath {u}",
 ]
 REF = [
     "{r} {go} there", "{r} {go} to it", "{r} {go} to that position", "{r} {go} over there",
@@ -124,33 +135,80 @@ NONE = [
     "at {a}", "hold {a}", "stay at {a}", "altitude {a}", "and keep {a}", "at a height of {a}",
     "climb to {a}", "keep an altitude of {a}", "{a} high", "hover at {a}", "rise to {a}",
     "the {d}", "number {d}", "{d}", "the number {d} too", "and the {d}", "digit {d}",
-    "if you can", "when ready", "robots", "ok then", "good",
+    "if you can", "when ready", "robots", "ok then", "good", "over", "over and out", "roger",
+    "copy that", "do you copy", "this is the operator", "as soon as possible",
+    "when you are ready", "for me", "right now",
 ]
 UNKNOWN = [
-    "{r} picks up the box", "{r} lands", "{r} takes a photo", "{r} takes a picture of the arena",
+    "{r} picks up the box", "{r} takes a photo", "{r} takes a picture of the arena",
     "{r} records a video", "{r} honks", "{r} opens the gate", "{r} charges its battery",
     "{r} sprays water", "{r} does a flip", "{r} dances", "{r} sings a song",
-    "{r} rotates 90 degrees", "{r} spins around", "{r} follows {u}", "{r} returns home",
+    "{r} rotates 90 degrees", "{r} spins around", "{r} follows {u}", 
     "{r} drops the package", "{r} delivers the parcel", "{r} grabs the ball", "{r} lands on {v}",
     "{r} carries the box", "{r} pushes the crate", "{r} tows the trailer", "{r} parks",
     "{r} patrols the arena", "{r} circles around", "{r} orbits the tower", "{r} beeps",
     "{r} flashes its lights", "{r} measures the temperature", "{r} reads the QR code",
     "{r} plays music", "{r} tells a joke", "what is the weather like", "how are you",
-    "what time is it", "{r} waits for ten seconds", "{r} shuts down", "{r} turns left",
-    "{r} reverses", "{r} counts the numbers", "{r} picks up {n}", "{r} lands at {p}",
+    "what time is it", "{r} shuts down", "{r} turns left",
+    "{r} reverses", "{r} counts the numbers", "{r} picks up {n}",
     "{r} takes a photo of {p}", "{r} drops the box at {p}", "{r} paints {n}",
     "{r} erases {n}", "{r} moves {n} to {p}", "{r} destroys {n}", "{r} cleans the floor",
     "{r} mows the lawn", "{r} scans the QR code", "{r} reports its battery level",
-    "{r} hovers in place for a minute", "{r} lowers the gripper", "{r} shoots the target",
+    "{r} lowers the gripper", "{r} shoots the target",
     "{r} attacks {v}", "{r} docks", "{r} opens its gripper", "{r} turns on the camera",
     "{r} loads the cargo", "{r} digs a hole", "{r} recharges", "{r} lifts the box",
     "{r} pick it up", "tell me a story", "{r} self-destructs", "{r} calls home",
-    "{r} waits", "wait there", "{r} stops", "stop", "{r} stays there", "{r} follows it",
-    "{r} hovers in place", "{r} goes home", "{r} comes back home", "{r} turns around",
+    "{r} follows it", "{r} turns around",
     "{r} photographs {n}", "{r} films {n}", "{r} records {n}", "{r} marks {n}",
     "{r} covers {n}", "{r} lands on {n}", "{r} delivers {n} to {v}", "{r} brings {n} to {v}",
     "{r} carries {n} to {p}", "{r} repaints {n}", "{r} lifts {n}", "{r} flips {n} over",
 ]
+
+
+LAND = [
+    "{r} lands", "{r} land", "land", "land {r}", "{r} lands now", "{r} touches down",
+    "touch down", "{r} comes down and lands", "bring {r} down", "put {r} down on the ground",
+    "{r} goes down and lands", "{r} descends and lands", "{r} lands where it is",
+    "{r} lands in place", "{r} should land", "have {r} land", "let {r} land", "make {r} land",
+    "{r} performs a landing", "{r} lands safely", "get {r} back on the ground", "{r} sets down",
+    "{r} lands on the ground", "{r} initiates landing", "{r} does a landing", "{r} go and land",
+    "{r} please land", "{r} lands immediately", "{r} has landed", "{r} is landing",
+    "descend and land", "{r} comes down", "{r} landing", "{r} gets down to the ground",
+]
+LAND_AT = ["{r} lands at {p}", "land at {p}", "{r} touches down at {p}", "land {r} at {p}",
+           "{r} goes to {p} and lands", "{r} sets down at {p}"]
+HOME = [
+    "{r} returns to the start", "{r} returns home", "{r} {go} home", "{r} comes back home",
+    "{r} {go} back to the start", "{r} returns to its starting point",
+    "{r} returns to the starting position", "{r} {go} back to where it started", "{r} comes back",
+    "{r} returns to base", "return to base", "return home", "go home", "come back",
+    "{r} returns to launch", "rtl", "{r} rtl", "return to launch", "{r} heads back home",
+    "{r} {go} back home", "{r} returns to its start position",
+    "{r} {go} back to its initial position", "{r} {go} back", "go back to the start",
+    "{r} returns to where it took off", "{r} comes back to the start", "bring {r} back home",
+    "send {r} home", "{r} heads back to base", "{r} {go} back to its home position",
+    "return {r} to the start", "{r} {go} back where it came from", "{r} returns to the beginning",
+    "{r} {go} back to the launch point", "{r} returns to its original position",
+    "{r} returntostart", "returntostart", "{r} {go} back to base", "{r} has to come back home",
+    "{r} returns", "come back to the start point", "{r} return to home",
+]
+HOLD = [
+    "{r} hovers for {d}", "{r} holds position for {d}", "{r} waits for {d}", "{r} waits {d}",
+    "wait {d}", "hold for {d}", "hover for {d}", "{r} stays where it is for {d}",
+    "{r} stays in place for {d}", "{r} pauses for {d}", "pause for {d}", "{r} holds for {d}",
+    "{r} remains in place for {d}", "{r} stops for {d}", "{r} stands still for {d}",
+    "{r} keeps its position for {d}", "{r} hovers in place for {d}", "{r} waits there for {d}",
+    "stay there for {d}", "{r} holds its position for {d}", "{r} loiters for {d}",
+    "{r} idles for {d}", "hold position {d}", "{r} stays put for {d}",
+    "{r} hangs in the air for {d}", "{r} holds on for {d}", "{r} waits here {d}",
+    "{r} hover {d}", "{r} hold {d}", "{r} waits for {d} there", "{r} stays still {d}",
+    "{r} stops and waits for {d}", "{r} keeps hovering for {d}", "{r} remains for {d}",
+    "let {r} wait for {d}", "have {r} hover for {d}", "{r} rests for {d}",
+]
+HOLD_BARE = ["{r} hovers in place", "{r} waits", "{r} holds position", "{r} stops",
+             "{r} stays there", "hover", "{r} pauses", "{r} keeps still", "{r} waits a bit"]
+DURATIONS = [("{v} seconds", 1), ("{v} s", 1), ("{v} sec", 1), ("{v} secs", 1),
+             ("{v} second", 1), ("{v} minutes", 60), ("{v} min", 60)]
 
 
 @dataclass(frozen=True)
@@ -242,6 +300,18 @@ class Generator:
                               "the number {d} sign", "the digit {d} on the ground"]))
         return form.format(d=d)
 
+    def duration(self, valid: bool = True) -> tuple[float, str]:
+        """(seconds, text): ``5 seconds``, ``ten s``, ``2 minutes``, ``a minute``."""
+        if self.p(0.08):
+            return (60.0, "a minute") if valid else (3600.0, "an hour")
+        form, scale = self.pick(DURATIONS)
+        if scale == 60:
+            v = float(self.pick([1, 2, 3, 5, 10])) if valid else float(self.pick([15, 20, 30]))
+        else:
+            v = float(self.pick([1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 30, 45, 90])) if valid \
+                else float(self.pick([700, 1000, 2000, 5000]))
+        return v * scale, str(form).format(v=self.num_text(v, words_ok=v <= 20))
+
     def altitude(self, valid: bool = True) -> float:
         if valid:
             return float(self.pick([1, 1.5, 2, 2.5, 3, 3, 4, 5, 5, 6, 7, 8, 9, 10]))
@@ -316,6 +386,39 @@ class Generator:
         if kind == "ref":
             go = GO_ANY + GO_GROUND
             return Clause(self._fill(str(self.pick(REF)), robot or "ugv", go=go), "REF", ())
+        if kind == "land":
+            if self.p(0.2):
+                x, y = self.coord(valid), self.coord()
+                text = self._fill(str(self.pick(LAND_AT)), robot or "uav",
+                                  p=self.point_phrase(self.point_text(x, y)))
+                return Clause(text, "LAND", ({"robot": "uav", "task": "goToPoint",
+                                              "params": {"x": x, "y": y}},
+                                             {"robot": "uav", "task": "land", "params": {}}),
+                              not valid)
+            text = self._fill(str(self.pick(LAND)), robot or "uav")
+            return Clause(text, "LAND", ({"robot": "uav", "task": "land", "params": {}},))
+        if kind == "home":
+            rname = robot or str(self.pick(["uav", "ugv"]))
+            go = GO_ANY + (GO_AIR if rname == "uav" else GO_GROUND)
+            tpl = str(self.pick(HOME))
+            while rname == "ugv" and "took off" in tpl:
+                tpl = str(self.pick(HOME))
+            text = self._fill(tpl, rname, go=go)
+            return Clause(text, "HOME", ({"robot": rname, "task": "returnToStart",
+                                          "params": {}},))
+        if kind == "hold":
+            rname = robot or str(self.pick(["uav", "ugv"]))
+            if self.p(0.1):
+                text = self._fill(str(self.pick(HOLD_BARE)), rname)
+                return Clause(text, "HOLD", (), True)
+            secs, text_d = self.duration(valid)
+            tpl = str(self.pick(HOLD))
+            if rname == "ugv":
+                tpl = tpl.replace("hovers", "waits").replace("hover", "wait").replace(
+                    "hangs in the air", "waits")
+            text = self._fill(tpl, rname, d=text_d)
+            return Clause(text, "HOLD", ({"robot": rname, "task": "hold",
+                                          "params": {"seconds": secs}},), not valid)
         if kind == "none":
             text = self._fill(str(self.pick(NONE)), robot or str(self.pick(["uav", "ugv"])),
                               a=self.alt_text(self.altitude()), d=self.num_text(self.digit()))
@@ -363,3 +466,13 @@ def imperative(phrase: str) -> str:
 
 
 Templater = Callable[[Generator], Clause]
+
+
+def template_words() -> frozenset[str]:
+    """Every word of the phrase templates (the parser reads them as known words)."""
+    words: set[str] = set()
+    for value in globals().values():
+        if isinstance(value, list) and value and all(isinstance(v, str) for v in value):
+            for text in value:
+                words.update(w for w in re.findall(r"[a-z]+", text.lower()))
+    return frozenset(words)

@@ -25,7 +25,8 @@ from multibot.nlu.encoder import SentenceEncoder, shared_encoder
 BOW_DIM = 2048  # hashed unigram + bigram indicator features
 BOW_SCALE = 0.25  # their weight next to the unit-length embedding
 _WORD = re.compile(r"[a-z]+|\d+|[()]")
-LABELS = ("TAKEOFF", "POINT", "SEARCH", "NUMGO", "UNDER", "REF", "NONE", "UNKNOWN")
+LABELS = ("TAKEOFF", "POINT", "SEARCH", "NUMGO", "UNDER", "REF", "NONE", "UNKNOWN", "LAND", "HOME",
+          "HOLD")
 DEFAULT_PATH = Path(str(resources.files("multibot") / "data" / "nlu" / "clause_classifier.npz"))
 
 

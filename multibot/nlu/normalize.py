@@ -1,7 +1,11 @@
 """Command text normalisation for the semantic parser (deterministic, no model).
 
 Steps, in order: Unicode NFKC plus the CJK / typographic punctuation table of the Clue Core
-(``multibot.core.preprocess.normalize_punctuation``), lower case, tokenisation into numbers,
+(``multibot.core.preprocess.normalize_punctuation``), Chinese words to English
+(``multibot.nlu.chinese``), lower case, task codes as words (``searchNum(3)`` ->
+``searchnum 3``, ``uav.land``), a robot name glued to a number (``drone3``, ``uav #2``) as a
+robot index token (``ridx`` + the digits as letters a-j, read back by the parser, so that the
+number is never an altitude or a digit), tokenisation into numbers,
 words and marks, spelling correction of domain words (Damerau-Levenshtein distance, Damerau
 1964, against a domain lexicon; only words that are not English words themselves), and number
 words to numerals (``minus three point five`` -> ``-3.5``, ``twenty five`` -> ``25``).
@@ -13,6 +17,7 @@ import re
 from functools import cache
 
 from multibot.core.preprocess import normalize_punctuation
+from multibot.nlu.chinese import to_english
 
 _TOKEN = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?|\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[^\sa-z0-9]")
 
@@ -40,10 +45,32 @@ then after before once finally first next afterwards please
 drone drones quadcopter quadrotor copter multicopter aircraft flyer uav
 car rover vehicle ground robot cart truck buggy ugv
 equals equal there where it your our the my
+land lands landing landed touch hover hovers hovering hold holds wait waits waiting pause
+return returns home start starting back seconds second minutes minute stay stays
 """.split())
 
 # Words that the tokenizer knows as English words but are common typos here.
 _FORCED = {"tak": "take", "of": None, "flys": "flies", "dron": "drone", "numbr": "number"}
+
+# Task codes of the competency library typed as verbs (lower case, as the tokenizer sees them).
+TASK_CODES = frozenset({"takeoff", "gotopoint", "searchnum", "goposition", "gotouavloc",
+                        "gotonum", "returntostart", "land", "hold", "rtl"})
+INDEX_PREFIX = "ridx"  # robot index token: ridx + digits as letters (drone3 -> drone ridxd)
+_UNIT_AFTER = r"(?!\s*(?:m\b|meters?\b|metres?\b|mtrs?\b|,\s*-?\d|and\b|then\b|\.\d|\d))"
+
+
+def index_token(number: str) -> str:
+    return INDEX_PREFIX + "".join("abcdefghij"[int(c)] for c in number)
+
+
+def index_value(token: str) -> int | None:
+    """The robot index a token of ``index_token`` stands for, else None."""
+    if not token.startswith(INDEX_PREFIX) or len(token) == len(INDEX_PREFIX):
+        return None
+    rest = token[len(INDEX_PREFIX):]
+    if any(c not in "abcdefghij" for c in rest):
+        return None
+    return int("".join(str("abcdefghij".index(c)) for c in rest))
 
 
 @cache
@@ -77,15 +104,30 @@ def damerau_levenshtein(a: str, b: str) -> int:
 class Normalizer:
     """Text -> list of normalised tokens. ``lexicon`` is extended with the robot aliases."""
 
-    def __init__(self, extra_words: set[str] | frozenset[str] = frozenset()) -> None:
+    def __init__(self, extra_words: set[str] | frozenset[str] = frozenset(),
+                 robot_names: set[str] | frozenset[str] | None = None) -> None:
         self.lexicon = frozenset(LEXICON | {w for a in extra_words for w in a.lower().split()}
-                                 | set(UNITS) | set(TENS) | NEGATIVE)
+                                 | set(UNITS) | set(TENS) | NEGATIVE | TASK_CODES)
+        names_given = extra_words if robot_names is None else robot_names
+        heads = sorted({a.lower().split()[-1] for a in names_given} | {"uav", "ugv"},
+                       key=len, reverse=True)
+        names = "|".join(re.escape(h) for h in heads)
+        # "drone3", "uav-2", "ugv_1", "uav #2", "drone number 2", "drone no. 2", "drone 2 flies"
+        self._index = re.compile(
+            rf"\b({names})(?:(?:[-_#]|\s*#\s*|\s+(?:number|no\.?|nr\.?|num\.?)\s*)?(\d+)\b"
+            rf"|\s+(\d)(?=\s*,\s*[a-z]|\s+[a-z]){_UNIT_AFTER})")
         self._english = _english_words()
         self._cache: dict[str, str] = {}
 
+    @property
+    def english(self) -> frozenset[str]:
+        """Whole words of the encoder's vocabulary (what reads as English)."""
+        return self._english
+
     def correct(self, word: str) -> str:
         """The lexicon word ``word`` is a typo of, else ``word`` itself."""
-        if word in self.lexicon or not word.isalpha() or len(word) < 3:
+        if word in self.lexicon or not word.isalpha() or len(word) < 3 or index_value(word) \
+                is not None:
             return word
         if word in _FORCED and _FORCED[word]:
             return _FORCED[word]
@@ -106,7 +148,14 @@ class Normalizer:
 
     def tokens(self, text: str) -> list[str]:
         """Normalised tokens of ``text`` (see the module docstring)."""
-        text = normalize_punctuation(text).lower().replace("’", "'")
+        text = to_english(normalize_punctuation(text)).lower().replace("’", "'")
+        text = re.sub(r"(?<=[a-z])_(?=[a-z])", "", text)  # go_to_num -> gotonum
+        text = re.sub(r"\b(uav|ugv)\.(?=[a-z])", r"\1 ", text)  # uav.searchNum
+        text = re.sub(r"\b(gotonum|searchnum|gotopoint|goposition|takeoff|hold)\s*\(\s*"
+                      r"(-?\d+(?:\.\d+)?)\s*\)", r"\1 \2", text)  # searchNum(3)
+        text = re.sub(r"\(\s*\)", " ", text)  # goToUavLoc()
+        text = self._index.sub(lambda m: f"{m.group(1)} {index_token(m.group(2) or m.group(3))}",
+                               text)
         text = re.sub(r"(?<=[a-z])-(?=[a-z])", "", text)  # take-off -> takeoff
         text = re.sub(r"\bgoto\b", "go to", text)
         text = re.sub(r"\b(?:no|nr|num)\.\s*(?=\d)", "number ", text)  # "No. 3"

@@ -16,8 +16,10 @@ from dataclasses import dataclass, field
 from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import RefusalError
 from multibot.core.tasks import Task
+from multibot.nlu.datagen import template_words
+from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
 from multibot.nlu.intent import ClauseClassifier
-from multibot.nlu.normalize import Normalizer
+from multibot.nlu.normalize import TASK_CODES, Normalizer, index_value
 from multibot.nlu.segment import segment
 from multibot.nlu.slots import Slots, canonical_text, extract, placeholder_kind
 
@@ -36,7 +38,43 @@ NEGATIONS = frozenset({"not", "never", "dont", "without"})
 DETERMINERS = frozenset({"the", "our", "your", "my", "a", "this", "that"})
 PRONOUNS = frozenset({"it", "its", "itself"})
 DEFAULT_ROBOT = {"TAKEOFF": "uav", "POINT": "uav", "SEARCH": "uav", "NUMGO": "ugv",
-                 "UNDER": "ugv", "REF": "ugv"}
+                 "UNDER": "ugv", "REF": "ugv", "LAND": "uav", "HOME": "uav", "HOLD": "uav"}
+# A task code typed as a verb: the words the classifier sees, and the robot it implies.
+CODE_WORDS = {"takeoff": ("takeoff", "uav"), "gotopoint": ("go to point", "uav"),
+              "searchnum": ("search for number", "uav"), "goposition": ("go to position", "ugv"),
+              "gotouavloc": ("go under the drone", "ugv"), "gotonum": ("go to number", "ugv"),
+              "returntostart": ("return to the start", None), "rtl": ("return to launch", "uav"),
+              "land": ("land", None), "hold": ("hold", None)}
+SUBJECT_VERBS = frozenset({"fly", "flies", "go", "goes", "drive", "drives", "move", "moves",
+                           "dive", "dives", "walk", "walks", "run", "runs", "swim", "swims",
+                           "sail", "sails", "search", "searches", "find", "finds", "look", "looks",
+                           "take", "takes", "land", "lands", "return", "returns", "head", "heads",
+                           "travel", "travels", "roll", "rolls", "hover", "hovers", "navigate",
+                           "navigates", "climb", "climbs", "rise", "rises", "reach", "reaches",
+                           "proceed", "proceeds", "wait", "waits", "crawl", "crawls", "jump",
+                           "jumps", "ride", "rides", "arrive", "arrives", "should", "must",
+                           "will", "can", "needs", "has", "is"})
+SPLIT_CUES = OBJECT_CUES | {"from", "behind", "beside", "by", "for", "follow", "follows", "over",
+                            "above", "around", "than", "and", "like", "next", "using", "use",
+                            "have", "let", "make", "send", "get", "bring", "tell", "ask"}
+RELATIVE_WORDS = frozenset({"north", "south", "east", "west", "northeast", "northwest",
+                            "southeast", "southwest", "forward", "forwards", "backward",
+                            "backwards", "leftward", "leftwards", "rightward", "rightwards",
+                            "sideways", "higher", "lower"})
+NONE_WORDS = FILLER_WORDS | frozenset("""
+number numbers digit digits landmark landmarks marker sign sticker altitude height elevation
+level point position coordinates coordinate location spot place meters metres meter metre m
+high seconds second sec secs minutes minute min x y z keep maintain hold stay remain climb
+rise hover there here same look see check up descend descends down""".split())
+CARRY_VERBS = frozenset({"bring", "brings", "carry", "carries", "deliver", "delivers", "fetch",
+                         "fetches", "move", "moves", "push", "pushes", "pick", "picks", "grab",
+                         "grabs", "lift", "lifts", "drag", "drags", "take", "takes"})
+VALUE_WORDS = frozenset({"the", "at", "and", "then", "also", "too", "number", "numbers",
+                         "digit", "digits", "point", "points", "position", "coordinates",
+                         "landmark", "marker", "of", "please", "now", "finally", "next", "again",
+                         "as", "well", "a", "same", "for", "with", "over", "out"})
+CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise", "rises", "ascend", "ascends", "up", "go",
+                         "goes", "fly", "flies", "get", "gets", "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
 
 
@@ -52,10 +90,13 @@ class Piece:
     points: list[tuple[float, float, float | None]] = field(default_factory=list)
     altitudes: list[float] = field(default_factory=list)
     numbers: list[float | int] = field(default_factory=list)
+    durations: list[float] = field(default_factory=list)  # [s]
     aerial: bool = False
     robot: str | None = None
     explicit: bool = False
-
+    surface: str = ""  # the piece as the operator wrote it (values as typed), for refusals
+    implied: str | None = None  # the robot a task-code verb implies (goPosition: ugv)
+    words: list[str] = field(default_factory=list)  # tokens with robot names canonical
 
 class SemanticParser:
     """``parse(command) -> list[Task]`` (unvalidated) or a ``RefusalError`` with a reason."""
@@ -66,11 +107,17 @@ class SemanticParser:
         self._classifier = classifier
         self.min_confidence = min_confidence
         aliases = {r: {a.lower() for a in spec.aliases} | {r} for r, spec in library.robots.items()}
-        self.normalizer = Normalizer({a for names in aliases.values() for a in names})
+        names = {a for group in aliases.values() for a in group}
+        self.normalizer = Normalizer(names | NONE_WORDS, names)
         self._alias: dict[tuple[str, ...], str] = {}
         for r, names in aliases.items():
             for a in names:
                 self._alias[tuple(a.split())] = r
+        self.robot_words = frozenset(w for key in self._alias for w in key)
+        self._names = frozenset(k[0] for k in self._alias if len(k) == 1) | set(CANON_NAME.values())
+        self._known = (self.normalizer.lexicon | self.robot_words | NONE_WORDS | RELATIVE_WORDS
+                       | template_words() | frozenset(CODE_WORDS))
+        self._longest = max(len(k) for k in self._alias)
 
     @property
     def classifier(self) -> ClauseClassifier:
@@ -82,41 +129,104 @@ class SemanticParser:
     def pieces(self, command: str) -> list[Piece]:
         """Pieces of ``command`` in execution order, with robot names and slot values."""
         masked, slots = extract(self.normalizer.tokens(command))
-        return [self._piece(toks, slots) for toks in segment(masked)]
+        return [self._piece(toks, slots) for seg in segment(masked)
+                for toks in self._split_run_on(seg)]
+
+    def _alias_at(self, toks: list[str], i: int) -> tuple[str, int] | None:
+        """(robot, length) if a robot name starts at ``toks[i]`` ("drones" too)."""
+        for n in range(self._longest, 0, -1):
+            key = tuple(toks[i:i + n])
+            if len(key) < n:
+                continue
+            if key in self._alias:
+                return self._alias[key], n
+            last = key[-1]
+            if last.endswith("s") and key[:-1] + (last[:-1],) in self._alias:
+                return self._alias[key[:-1] + (last[:-1],)], n
+        return None
+
+    def _split_run_on(self, toks: list[str]) -> list[list[str]]:
+        """Two clauses with no connective between them ("the UAV searches for 5 the car goes to
+        1,1"): split before the second subject, a robot name that follows a value or a clause
+        with its own subject and verb, is not after a preposition and is followed by a verb."""
+        subject_seen = False
+        i = 0
+        while i < len(toks):
+            found = self._alias_at(toks, i)
+            if not found:
+                i += 1
+                continue
+            start = i - 1 if i > 0 and toks[i - 1] in DETERMINERS else i
+            before = toks[:start]
+            after = toks[i + found[1]:]
+            cue = bool(before) and (before[-1] in SPLIT_CUES or (
+                len(before) > 1 and before[-1] in DETERMINERS and before[-2] in SPLIT_CUES))
+            valued = any(placeholder_kind(t) for t in before)
+            verbed = subject_seen and len(before) >= 3
+            if before and not cue and (valued or verbed) and after and (
+                    after[0] in SUBJECT_VERBS or after[0] in TASK_CODES or after[0] == ","):
+                return [before, *self._split_run_on(toks[start:])]
+            subject_seen = True
+            i += found[1]
+        return [toks]
 
     def _piece(self, toks: list[str], slots: Slots) -> Piece:
         piece = Piece(toks)
         words: list[str] = []
+        shown: list[str] = []
         i = 0
         while i < len(toks):
-            for n in (2, 1):
-                key = tuple(t[:-1] if n == 1 and t.endswith("s") and tuple([t[:-1]]) in
-                            self._alias and tuple([t]) not in self._alias else t
-                            for t in toks[i:i + n])
-                if len(key) == n and key in self._alias:
-                    piece.robots.append(self._alias[key])
-                    if words and (words[-1] in OBJECT_CUES or (
-                            len(words) > 1 and words[-1] in DETERMINERS
-                            and words[-2] in OBJECT_CUES)):
-                        piece.objects.append(self._alias[key])
-                    words.append(CANON_NAME.get(self._alias[key], self._alias[key]))
-                    i += n
-                    break
+            found = self._alias_at(toks, i)
+            if found:
+                robot, n = found
+                if i + n < len(toks) and index_value(toks[i + n]) is not None:
+                    robot = self._indexed(robot, index_value(toks[i + n]) or 0, toks[i:i + n])
+                    n += 1
+                piece.robots.append(robot)
+                if words and (words[-1] in OBJECT_CUES or (
+                        len(words) > 1 and words[-1] in DETERMINERS
+                        and words[-2] in OBJECT_CUES)):
+                    piece.objects.append(robot)
+                words.append(CANON_NAME.get(robot, robot))
+                shown.extend(toks[i:i + n])
+                i += n
+                continue
+            tok = toks[i]
+            kind = placeholder_kind(tok)
+            if kind == "p":
+                piece.points.append(slots.points[tok])
+            elif kind == "a":
+                piece.altitudes.append(slots.altitudes[tok])
+            elif kind == "n":
+                piece.numbers.append(slots.numbers[tok])
+            elif kind == "d":
+                piece.durations.append(slots.durations[tok])
+            if tok in AERIAL_WORDS or (tok == "off" and words and words[-1] in LIFT_VERBS):
+                piece.aerial = True
+            if tok in CODE_WORDS:
+                text, implied = CODE_WORDS[tok]
+                piece.implied = piece.implied or implied
+                words.extend(text.split())
             else:
-                tok = toks[i]
-                kind = placeholder_kind(tok)
-                if kind == "p":
-                    piece.points.append(slots.points[tok])
-                elif kind == "a":
-                    piece.altitudes.append(slots.altitudes[tok])
-                elif kind == "n":
-                    piece.numbers.append(slots.numbers[tok])
-                if tok in AERIAL_WORDS or (tok == "off" and words and words[-1] in LIFT_VERBS):
-                    piece.aerial = True
                 words.append(tok)
-                i += 1
+            shown.append(slots.surface.get(tok, tok))
+            i += 1
+        piece.words = words
         piece.text = canonical_text(words)
+        piece.surface = canonical_text(shown)
         return piece
+
+    def _indexed(self, robot: str, index: int, name: list[str]) -> str:
+        """The robot a name with an index stands for ("uav2"), or a refusal if there is none."""
+        kind = self.library.robots[robot].kind if robot in self.library.robots else ""
+        base = robot.rstrip("0123456789")
+        candidates = [r for r, spec in self.library.robots.items() if spec.kind == kind]
+        if f"{base}{index}" in self.library.robots:
+            return f"{base}{index}"
+        if index == 1 and len(candidates) == 1:
+            return candidates[0]
+        raise RefusalError(f"there is no {' '.join(name)} {index}; the robots are "
+                           f"{', '.join(self.library.robots)}")
 
     # -- stage 2: learned clause classes -------------------------------------------------------
     def classify(self, pieces: list[Piece]) -> None:
@@ -135,28 +245,92 @@ class SemanticParser:
         for piece in pieces:
             if piece.robots and set(piece.text.split()) <= VOCATIVE_WORDS:
                 piece.label, piece.prob = "NONE", 1.0
+            if all(placeholder_kind(w) or not w.isalpha() or w in VALUE_WORDS
+                   for w in piece.words):  # "(3, 4)", "then number 5": values for a neighbour
+                piece.label, piece.prob = "NONE", 1.0
             if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
                 piece.label, piece.prob = "NEGATED", 1.0
+            elif piece.label == "NONE" and content_words(piece.words, self.robot_words
+                                                         | NONE_WORDS):
+                piece.label = "UNREAD"  # words that ask for something the parser cannot say
 
     # -- stage 3: deterministic resolution -----------------------------------------------------
     def parse(self, command: str) -> list[Task]:
-        pieces = self.pieces(command)
-        if not pieces:
+        tokens = self.normalizer.tokens(command)
+        if not tokens:
             raise RefusalError("the command is empty")
+        self._guard(command, tokens)
+        masked, slots = extract(tokens)
+        pieces = [self._piece(toks, slots) for seg in segment(masked)
+                  for toks in self._split_run_on(seg)]
+        if not pieces:
+            raise RefusalError("the command asks for no task the robots know")
+        self._guard_subjects(pieces)
+        self._guard_transport(pieces)
         self.classify(pieces)
         return self.resolve(pieces)
+
+    def _guard(self, command: str, tokens: list[str]) -> None:
+        """Refuse what cannot be read, robots that are not ours and relative moves."""
+        quoted = command.strip()
+        quoted = repr(quoted if len(quoted) <= 80 else quoted[:77] + "...")
+        special = frozenset(t for t in tokens if index_value(t) is not None)
+        bad = unreadable(tokens, self._known, self.normalizer.english, special)
+        if bad is not None:
+            raise RefusalError(f"cannot read {bad!r} in {quoted}: nothing is done")
+        alien = foreign_agent(tokens)
+        if alien is not None:
+            raise RefusalError(f"unknown robot {alien!r}: the robots are {self._roster()}")
+        rel = RELATIVE_WORDS & set(tokens)
+        if rel:
+            raise RefusalError(f"relative moves ({sorted(rel)[0]!r}) are not supported: "
+                               "give a point (x, y) in the arena frame")
+
+    def _guard_subjects(self, pieces: list[Piece]) -> None:
+        """``the zork flies ...``: an unknown noun where a robot's name goes."""
+        for p in pieces:
+            t = p.tokens
+            if (len(t) >= 3 and t[0] in DETERMINERS and t[1].isalpha() and t[2] in SUBJECT_VERBS
+                    and t[1] not in self.robot_words and t[1] not in NONE_WORDS):
+                raise RefusalError(f"unknown robot {t[1]!r}: the robots are {self._roster()}")
+
+    def _guard_transport(self, pieces: list[Piece]) -> None:
+        """``bring the 3 to the car``: a digit carried somewhere, which no robot can do."""
+        for p in pieces:
+            t = [w for w in p.tokens if w not in DETERMINERS]
+            for i, w in enumerate(t[:-1]):
+                if w in CARRY_VERBS and (placeholder_kind(t[i + 1]) == "n" or t[i + 1] in (
+                        "number", "digit", "landmark", "marker", "sticker", "sign")):
+                    raise RefusalError(f"the robots cannot carry or move a landmark "
+                                       f"({p.surface!r})")
+
+    def _roster(self) -> str:
+        return "; ".join(f"{r} ({', '.join(spec.aliases[:3])})"
+                         for r, spec in self.library.robots.items())
 
     def resolve(self, pieces: list[Piece]) -> list[Task]:
         for p in pieces:
             if p.label == "UNKNOWN":
-                raise RefusalError(f"no robot has the skill asked for in {p.text!r}")
+                raise RefusalError(f"no robot has the skill asked for in {p.surface!r}")
+            if p.label == "UNREAD":
+                raise RefusalError(f"not understood: {p.surface!r} (nothing is done)")
             if p.prob < self.min_confidence:
-                raise RefusalError(f"not understood: {p.text!r}")
+                raise RefusalError(f"not understood: {p.surface!r}")
+            if p.label not in ("NONE", "NEGATED") and not self._asks(p):
+                raise RefusalError(f"not understood: {p.surface!r} (no word asks for a task)")
         actions = self._merge(pieces)
         if not actions:
             raise RefusalError("the command asks for no task the robots know")
         self._assign_robots(actions)
         return self._tasks(actions)
+
+    def _asks(self, p: Piece) -> bool:
+        """Whether a piece has the words an action needs: a word that is not a filler, a
+        determiner or a robot's name, or, with a value, any word ("go to (3, 4)", "drone (3, 4)")."""
+        words = [w for w in p.words if w.isalpha() and len(w) > 1 and w not in self._names]
+        if p.points or p.numbers or p.altitudes or p.durations:
+            return bool(words) or bool(p.robots and p.points)
+        return bool(p.objects and words) or any(w not in FILLER_WORDS for w in words)
 
     def _merge(self, pieces: list[Piece]) -> list[Piece]:
         """Fold pieces without an action into their neighbours."""
@@ -170,26 +344,30 @@ class SemanticParser:
                     p.points += q.points
                     p.altitudes += q.altitudes
                     p.numbers += q.numbers
+                    p.durations += q.durations
                     if q.robots:  # a vocative names the subject: "car, go under the drone"
                         p.robots = q.robots[:1] + p.robots
                 pending = []
                 actions.append(p)
                 continue
             later_action = any(q.label != "NONE" for q in pieces[idx + 1:])
-            if actions and (p.points or p.altitudes or p.numbers):
+            if actions and (p.points or p.altitudes or p.numbers or p.durations):
                 last = actions[-1]
                 last.points += p.points
                 last.altitudes += p.altitudes
                 last.numbers += p.numbers
+                last.durations += p.durations
                 if p.robots:
                     vocative_back.append((len(actions), p.robots[0]))
             elif later_action:
                 pending.append(p)
             elif p.robots and actions:
                 vocative_back.append((len(actions), p.robots[0]))
-            elif p.altitudes:  # "climb to 5 m" alone: a takeoff to that altitude
+            elif p.altitudes and CLIMB_WORDS & set(p.tokens):  # "climb to 5 m": a takeoff
                 p.label = "TAKEOFF"
                 actions.append(p)
+            elif p.points or p.altitudes or p.numbers or p.durations:
+                raise RefusalError(f"not understood: {p.surface!r} (a value without a task)")
         for upto, robot in vocative_back:  # "fly to (4, 4), drone": name the steps before it
             for a in reversed(actions[:upto]):
                 if a.robots:
@@ -224,6 +402,8 @@ class SemanticParser:
                     robot = current
             elif a.robots:
                 robot = (subjects or a.robots)[0]
+            elif a.implied and a.implied in self.library.robots:  # goPosition(1, 2): the UGV
+                robot = a.implied
             a.explicit = robot is not None
             a.robot = robot or current or DEFAULT_ROBOT.get(a.label, "uav")
             current = a.robot
@@ -235,6 +415,8 @@ class SemanticParser:
             new = self._action_tasks(a, tasks, later)
             if a.label == "REF" and new and tasks and new == tasks[-1:]:
                 continue  # "the car to ... drive to it": one reference, said twice
+            if new and tasks and new == tasks[-1:] and new[0].task in ("land", "returnToStart"):
+                continue  # "goes down and lands": one landing
             tasks.extend(new)
         if not tasks:
             raise RefusalError("the command asks for no task the robots know")
@@ -247,10 +429,31 @@ class SemanticParser:
     def _action_tasks(self, a: Piece, done: list[Task], later: list[Piece]) -> list[Task]:
         robot = a.robot or "uav"
         ground = self._kind(robot) == "ground"
-        if ground and (a.label == "TAKEOFF" or (a.aerial and a.label in ("POINT", "NUMGO")
-                                                 and "uav" not in a.robots)):
+        if ground and (a.label in ("TAKEOFF", "LAND") or (
+                a.aerial and a.label in ("POINT", "NUMGO", "HOME", "HOLD")
+                and not any(self._kind(r) == "aerial" for r in a.robots))):
             raise RefusalError(f"the {robot} is a ground robot and cannot fly")
+        if a.label == "LAND" and "on" in a.tokens:
+            after_on = a.tokens[a.tokens.index("on") + 1:]
+            if any(placeholder_kind(t) for t in after_on) or a.objects or set(after_on) & (
+                    self.robot_words - {"ground"}):
+                raise RefusalError(f"the {robot} can only land on the ground, where it is "
+                                   f"({a.surface!r})")
+        if a.label == "LAND":
+            pre = [Task(robot, "goToPoint", {"x": x, "y": y}) for x, y, _ in a.points[:1]]
+            return [*pre, Task(robot, "land", {})]  # "land at (2, 3)": fly there, land
+        if a.label == "HOME":
+            return [Task(robot, "returnToStart", {})]
+        if a.label == "HOLD":
+            if not a.durations:
+                raise RefusalError(f"for how long should the {robot} hold? (say e.g. 'for 10 "
+                                   "seconds')")
+            pre = [Task(robot, "takeoff", {"altitude": a.altitudes[0]})] if (
+                a.altitudes and not ground) else []
+            return [*pre, Task(robot, "hold", {"seconds": a.durations[0]})]
         label = a.label
+        if not ground and label == "NUMGO" and a.numbers:
+            label = "SEARCH"  # a UAV sent to a digit searches for it and hovers over it
         if ground and label == "SEARCH" and MOTION_WORDS & set(a.tokens) and a.scores.get(
                 "NUMGO", 0.0) >= 0.2:
             label = "NUMGO"  # "car, go to the location of digit 3": the ground robot's reading
@@ -271,14 +474,16 @@ class SemanticParser:
         if label == "TAKEOFF":
             params = {"altitude": a.altitudes[0]} if a.altitudes else {}
             return [Task(robot, "takeoff", params)]
-        if label == "POINT":
-            x, y, z = a.points[0]
-            if z is None and a.altitudes:
-                z = a.altitudes[0]
-            params: dict = {"x": x, "y": y}
-            if z is not None:
-                params["z"] = z
-            return [Task(robot, "goPosition" if ground else "goToPoint", params)]
+        if label == "POINT":  # one task per point: "go to A, then B, then C"
+            out = []
+            for x, y, z in a.points:
+                if z is None and a.altitudes:
+                    z = a.altitudes[0]
+                params: dict = {"x": x, "y": y}
+                if z is not None:
+                    params["z"] = z
+                out.append(Task(robot, "goPosition" if ground else "goToPoint", params))
+            return out
         if label == "SEARCH":
             if not a.numbers:
                 if done and done[-1].task == "searchNum":

@@ -7,7 +7,11 @@ in a table, so that the clause classifier sees the words of the command with can
 - points: ``(3, -4)``, ``[3, -4]``, ``(3 -4)``, ``3, -4``, ``x 3 y -4``, ``x = 3, y = -4``,
   ``x: 3 and y: -4``, ``point 3 and -4``, and a third value as altitude ``(3, -4, 2)``;
 - altitudes [m]: ``5 m``, ``5 meters``/``metres``, ``altitude 5``, ``height of 5``, ``z = 5``;
+- durations [s]: ``5 s``, ``5 seconds``/``sec``/``secs``, ``2 minutes``/``min``, ``a minute``;
 - digits: any other number (its range is checked by the Clue Core's validation).
+
+Each placeholder also keeps its surface form (the numbers as the operator wrote them), so that a
+refusal quotes the command's own values, never the canonical ones the classifier sees.
 """
 
 from __future__ import annotations
@@ -16,6 +20,8 @@ import re
 from dataclasses import dataclass, field
 
 UNIT_WORDS = frozenset({"m", "meter", "meters", "metre", "metres", "mtr", "mtrs"})
+SECOND_WORDS = {"s": 1.0, "sec": 1.0, "secs": 1.0, "second": 1.0, "seconds": 1.0,
+                "min": 60.0, "mins": 60.0, "minute": 60.0, "minutes": 60.0}
 ALT_WORDS = frozenset({"altitude", "height", "z", "elevation"})
 POINT_WORDS = frozenset({"point", "coordinate", "coordinates", "coords", "position", "location",
                          "spot", "place", "to", "at", "pos"})
@@ -40,21 +46,25 @@ class Slots:
     points: dict[str, tuple[float, float, float | None]] = field(default_factory=dict)
     altitudes: dict[str, float] = field(default_factory=dict)
     numbers: dict[str, float | int] = field(default_factory=dict)
+    durations: dict[str, float] = field(default_factory=dict)
+    surface: dict[str, str] = field(default_factory=dict)  # placeholder -> text as written
 
 
-CANONICAL = {"p": "(3, 4)", "a": "5 meters", "n": "7"}
+CANONICAL = {"p": "(3, 4)", "a": "5 meters", "n": "7", "d": "5 seconds"}
 
 
 def placeholder_kind(tok: str) -> str | None:
     """``"p"``, ``"a"`` or ``"n"`` for a placeholder token, else None."""
-    if len(tok) >= 3 and tok[0] + tok[-1] == "<>" and tok[1] in "pan" and tok[2:-1].isdigit():
+    if len(tok) >= 3 and tok[0] + tok[-1] == "<>" and tok[1] in "pand" and tok[2:-1].isdigit():
         return tok[1]
     return None
 
 
-def canonical_text(tokens: list[str]) -> str:
-    """The clause as the classifier sees it: placeholders as canonical values."""
-    words = [CANONICAL.get(placeholder_kind(t) or "", t) for t in tokens]
+def canonical_text(tokens: list[str], surface: dict[str, str] | None = None) -> str:
+    """The clause as the classifier sees it: placeholders as canonical values (or, with
+    ``surface``, as the operator wrote them)."""
+    words = [surface[t] if surface and t in surface else CANONICAL.get(placeholder_kind(t) or "", t)
+             for t in tokens]
     text = " ".join(words)
     return re.sub(r" ([,.;:?!)\]])", r"\1", text).replace("( ", "(")
 
@@ -158,13 +168,23 @@ def extract(tokens: list[str]) -> tuple[list[str], Slots]:
             key = f"<p{len(slots.points)}>"
             z = float(vals[2]) if len(vals) > 2 else None
             slots.points[key] = (float(vals[0]), float(vals[1]), z)
+            slots.surface[key] = "(" + ", ".join(vals) + ")"
             out.append(key)
+            continue
+        if tok in ("a", "an", "half") and i + 1 < len(tokens) and tokens[i + 1] in SECOND_WORDS \
+                and len(tokens[i + 1]) > 3:  # "a minute"
+            key = f"<d{len(slots.durations)}>"
+            slots.durations[key] = SECOND_WORDS[tokens[i + 1]] * (0.5 if tok == "half" else 1)
+            slots.surface[key] = f"{tok} {tokens[i + 1]}"
+            out.append(key)
+            i += 2
             continue
         if tok in ALT_WORDS:
             k = _skip_links(tokens, i + 1)
             if k < len(tokens) and is_num(tokens[k]):
                 key = f"<a{len(slots.altitudes)}>"
                 slots.altitudes[key] = float(tokens[k])
+                slots.surface[key] = tokens[k]
                 out.extend([tok, key])
                 i = k + 1 + (1 if _unit_after(tokens, k + 1) else 0)
                 continue
@@ -172,11 +192,20 @@ def extract(tokens: list[str]) -> tuple[list[str], Slots]:
             if _unit_after(tokens, i + 1):
                 key = f"<a{len(slots.altitudes)}>"
                 slots.altitudes[key] = float(tok)
+                slots.surface[key] = f"{tok} {tokens[i + 1]}"
+                out.append(key)
+                i += 2
+                continue
+            if i + 1 < len(tokens) and tokens[i + 1] in SECOND_WORDS:
+                key = f"<d{len(slots.durations)}>"
+                slots.durations[key] = float(tok) * SECOND_WORDS[tokens[i + 1]]
+                slots.surface[key] = f"{tok} {tokens[i + 1]}"
                 out.append(key)
                 i += 2
                 continue
             key = f"<n{len(slots.numbers)}>"
             slots.numbers[key] = _value(tok)
+            slots.surface[key] = tok
             out.append(key)
             i += 1
             continue
