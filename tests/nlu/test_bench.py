@@ -59,11 +59,13 @@ def test_sets_are_well_formed(name: str, library) -> None:
 def test_cli_writes_figures(tmp_path, capsys) -> None:
     out = tmp_path / "nlu.json"
     assert main(["bench", "nlu", "--backend", "tuned", "--limit", "6", "--json", str(out),
-                 "--plot", str(tmp_path / "nlu.png"), "--quiet"]) == 0
+                 "--plot", str(tmp_path / "nlu.png"), "--quiet", "--set", "dev",
+                 "--set", "heldout"]) == 0
     data = json.loads(out.read_text())
     res = data["backends"]["tuned"]["sets"]
     assert set(res) == {"dev", "heldout"} and res["dev"]["n"] == 6 and res["heldout"]["n"] == 6
-    assert "tuned" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "tuned" in printed and "remaining failure classes" in printed
     assert (tmp_path / "nlu.png").stat().st_size > 1000
 
 

@@ -25,7 +25,8 @@ ACTION_WORDS = re.compile(
     r"take|launch|lift|airborne|up|fly|flies|flew|go|goes|went|gone|going|move|drive|head|"
     r"travel|navigat|proceed|reach|arriv|visit|reposition|relocat|search|find|found|look|locat|"
     r"scout|seek|hunt|land|touch|return|back|home|rtl|hover|hold|wait|stay|pause|climb|ascend|"
-    r"rise|get|send|bring|come|put|position|under|below|beneath|there|to|"
+    r"rise|get|send|bring|come|put|position|under|below|beneath|there|to|want|need|like|"
+    r"place|park|sit|visit|"
     r"起飞|升空|飞|去|前往|到|找|搜|寻|移动|开|降落|着陆|返|回|悬停|等|停留",
     re.IGNORECASE)
 NAMING = re.compile(r"\d|uav|ugv|drone|car|rover|copter|quad|robot|vehicle|aircraft|truck|"
