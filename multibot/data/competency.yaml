@@ -65,14 +65,14 @@ robots:
         description: land where the UAV is and disarm
         params: {}
         examples:
-          - command: the drone lands after searching for the number 3
-            tasks: [{robot: uav, task: searchNum, params: {number: 3}}, {robot: uav, task: land, params: {}}]
+          - command: the drone lands
+            tasks: [{robot: uav, task: land, params: {}}]
       returnToStart:
         description: "return to the start like PX4's RTL: climb to a safe altitude, fly to the take-off point, land"
         params: {}
         examples:
-          - command: the UAV flies to (3, 4) and then returns to the start
-            tasks: [{robot: uav, task: goToPoint, params: {x: 3, y: 4}}, {robot: uav, task: returnToStart, params: {}}]
+          - command: the UAV returns to the start
+            tasks: [{robot: uav, task: returnToStart, params: {}}]
       hold:
         description: hover in place (or stay landed) for the given time
         params:

@@ -13,11 +13,13 @@ parser is right on most of the pieces it is unsure of, and the packaged small LL
 
 from __future__ import annotations
 
+import json
 from typing import Any, ClassVar
 
 from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import RefusalError
 from multibot.core.rules import operator_command, reply_json
+from multibot.core.tasks import Task
 from multibot.core.validate import validate_tasks
 from multibot.llm.base import LLMBackend, Message, make_backend
 from multibot.nlu.intent import ClauseClassifier
@@ -41,10 +43,11 @@ class TunedBackend(LLMBackend):
         self._fallback: LLMBackend | None = None
         self._options = options
 
-    def reply_for(self, command: str) -> str:
-        """The reply text for one command (what ``complete`` returns)."""
+    def reply_for(self, command: str, context: list[Task] | None = None) -> str:
+        """The reply text for one command (what ``complete`` returns); ``context``: the
+        previous plan of the conversation."""
         try:
-            tasks = validate_tasks(self.parser.parse(command), self.library)
+            tasks = validate_tasks(self.parser.parse(command, context), self.library)
         except RefusalError as exc:
             return reply_json((), exc.reason)
         return reply_json(tasks)
@@ -55,7 +58,7 @@ class TunedBackend(LLMBackend):
             if self._fallback is None:
                 self._fallback = make_backend(self._fallback_name, self.library, **self._options)
             return self._fallback.complete(messages)
-        return self.reply_for(command)
+        return self.reply_for(command, previous_plan(messages))
 
     def _needs_fallback(self, command: str) -> bool:
         pieces = self.parser.pieces(command)
@@ -65,6 +68,21 @@ class TunedBackend(LLMBackend):
     def close(self) -> None:
         if self._fallback is not None:
             self._fallback.close()
+
+
+def previous_plan(messages: list[Message]) -> list[Task]:
+    """The tasks of the last accepted reply in the conversation (the planner's memory turns)."""
+    for m in reversed(messages[:-1]):
+        if m.role != "assistant":
+            continue
+        try:
+            data = json.loads(m.content)
+            tasks = [Task.from_dict(t) for t in data.get("tasks") or []]
+        except (ValueError, TypeError, KeyError, AttributeError):
+            continue
+        if tasks:
+            return tasks
+    return []
 
 
 class StrictBackend(TunedBackend):

@@ -33,7 +33,8 @@ FOLLOW = {  # plausible next steps
                                                          "searchNum", "goToUavLoc"],
     "goToPoint": ["goToUavLoc", "searchNum", "goPosition", "ref"],
     "goPosition": ["takeoff", "goToPoint", "searchNum", "goPosition"],
-    "goToUavLoc": ["goToPoint", "searchNum", "home"], "goToNum": ["searchNum", "goToUavLoc", "home"],
+    "goToUavLoc": ["goToPoint", "searchNum", "home"],
+    "goToNum": ["searchNum", "goToUavLoc", "home"],
     "home": ["searchNum", "goPosition"], "hold": ["land", "goToPoint", "goPosition"],
     "land": ["goPosition", "goToUavLoc"],
 }

@@ -58,7 +58,7 @@ POINT = [
     "let {r} {go0} to {p}", "{r}, {go0} to {p}", "{r} {go} to {p} now",
     "position {r} at {p}", "i need {r} at {p}", "{r} arrives at {p}", "{r} relocates to {p}",
     "{r} repositions to {p}", "{r} visits {p}", "{r} goes over to the point {p}",
-    "{r} should be at {p}", "{r} {go} for {p}", "{r} moving to {p}", "{r} go {p}", "{r} {p}",
+    "{r} should be at {p}", "{r} {go} for {p}", "{r} moving to {p}", "{r} go {p}",
 ]
 GO_ANY = [("goes", "go"), ("moves", "move"), ("heads", "head"), ("travels", "travel"),
           ("navigates", "navigate"), ("proceeds", "proceed"), ("gets", "get"),
@@ -143,7 +143,7 @@ UNKNOWN = [
     "{r} picks up the box", "{r} takes a photo", "{r} takes a picture of the arena",
     "{r} records a video", "{r} honks", "{r} opens the gate", "{r} charges its battery",
     "{r} sprays water", "{r} does a flip", "{r} dances", "{r} sings a song",
-    "{r} rotates 90 degrees", "{r} spins around", "{r} follows {u}", 
+    "{r} rotates 90 degrees", "{r} spins around", "{r} follows {u}",
     "{r} drops the package", "{r} delivers the parcel", "{r} grabs the ball", "{r} lands on {v}",
     "{r} carries the box", "{r} pushes the crate", "{r} tows the trailer", "{r} parks",
     "{r} patrols the arena", "{r} circles around", "{r} orbits the tower", "{r} beeps",

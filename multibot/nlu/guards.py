@@ -19,6 +19,8 @@ import re
 from multibot.nlu.chinese import has_han
 
 ALLOWED_MARKS = frozenset(",.;:!?()[]{}<>-'\"/&=|#@+*%")  # punctuation a command may hold
+TWO_LETTER_WORDS = frozenset("""am an as at be by do go he hi if in is it me my no of ok on or
+so to up us we oh ah uh yo ya""".split())
 SINGLE_LETTERS = frozenset({"a", "i", "x", "y", "z", "m", "s", "&"})
 SUFFIXES = ("'s", "s", "es", "ed", "d", "ing", "er", "ers", "ly", "ies", "ied")
 PREFIXES = ("re", "un", "pre")
@@ -42,12 +44,12 @@ he she they them their his her robot robots team unit units everyone everybody a
 please pls plz kindly thanks thank thx ty cheers hey hi hello hallo ok okay alright right
 good great fine cool now then first next also too as well again just still already soon
 quickly quick fast faster slowly slow carefully safely immediately asap straight directly
-right away once where when while if can could would will should shall may might
+right away once when while if can could would will should shall may might
 must need needs want wants like please do does did be is are am was were been being have has
 had get gets go ahead on so and or but for to at of in with by from over out roger copy
 wilco affirmative understood acknowledged confirm confirmed ready standby stand attention
 listen come yes yeah yep sure possible able whenever anytime moment second now let lets
-let's mission task job command order orders operator control tower base station ground
+let's mission task job command order orders operator control tower base station
 me done good work thing nope oh
 """.split())
 
@@ -72,8 +74,8 @@ def known_word(word: str, lexicon: frozenset[str], english: frozenset[str]) -> b
         return True
     if len(word) >= 4 and any(w in english or w in lexicon for w in edits1(word)):
         return True
-    if len(word) == 3 and any(word[:i] + c + word[i:] in english for i in range(4)
-                              for c in _LETTERS):  # "hve" -> "have"
+    if len(word) == 3 and any(word[:i] + c + word[i:] in lexicon for i in range(4)
+                              for c in _LETTERS):  # "hve" -> "have" (a word of commands)
         return True
     if word.endswith("ies") and word[:-3] + "y" in english:
         return True
@@ -115,6 +117,8 @@ def unreadable(tokens: list[str], lexicon: frozenset[str], english: frozenset[st
             if tok not in SINGLE_LETTERS:
                 return tok
             continue
+        if len(tok) == 2 and tok not in TWO_LETTER_WORDS and tok not in lexicon:
+            return tok  # "tn": a vocabulary entry, but not a word of a command
         if not known_word(tok.replace("'", ""), lexicon, english):
             return tok
     return None

@@ -107,7 +107,7 @@ class Normalizer:
     def __init__(self, extra_words: set[str] | frozenset[str] = frozenset(),
                  robot_names: set[str] | frozenset[str] | None = None) -> None:
         self.lexicon = frozenset(LEXICON | {w for a in extra_words for w in a.lower().split()}
-                                 | set(UNITS) | set(TENS) | NEGATIVE | TASK_CODES)
+                                 | set(UNITS) | set(TENS) | NEGATIVE)
         names_given = extra_words if robot_names is None else robot_names
         heads = sorted({a.lower().split()[-1] for a in names_given} | {"uav", "ugv"},
                        key=len, reverse=True)
@@ -127,7 +127,7 @@ class Normalizer:
     def correct(self, word: str) -> str:
         """The lexicon word ``word`` is a typo of, else ``word`` itself."""
         if word in self.lexicon or not word.isalpha() or len(word) < 3 or index_value(word) \
-                is not None:
+                is not None or word in TASK_CODES:
             return word
         if word in _FORCED and _FORCED[word]:
             return _FORCED[word]
@@ -135,7 +135,12 @@ class Normalizer:
             return word
         if word in self._cache:
             return self._cache[word]
-        limit = 1 if len(word) <= 5 else 2
+        if len(word) == 3:  # only a swap of two letters ("cra"): most 3-letter strings are
+            swaps = {word[:i] + word[i + 1] + word[i] + word[i + 2:] for i in range(2)}
+            hit = sorted(swaps & self.lexicon)  # one edit away from some domain word
+            self._cache[word] = hit[0] if hit else word
+            return self._cache[word]
+        limit = 1 if len(word) <= 6 else 2
         best, best_d = word, limit + 1
         for cand in sorted(self.lexicon):
             if abs(len(cand) - len(word)) > limit:

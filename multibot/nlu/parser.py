@@ -17,6 +17,7 @@ from multibot.core.competency import CompetencyLibrary
 from multibot.core.errors import RefusalError
 from multibot.core.tasks import Task
 from multibot.nlu.datagen import template_words
+from multibot.nlu.followup import follow_up
 from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
 from multibot.nlu.intent import ClauseClassifier
 from multibot.nlu.normalize import TASK_CODES, Normalizer, index_value
@@ -69,12 +70,25 @@ rise hover there here same look see check up descend descends down""".split())
 CARRY_VERBS = frozenset({"bring", "brings", "carry", "carries", "deliver", "delivers", "fetch",
                          "fetches", "move", "moves", "push", "pushes", "pick", "picks", "grab",
                          "grabs", "lift", "lifts", "drag", "drags", "take", "takes"})
+PARTICLES = frozenset({"off", "on", "in", "into", "out", "down", "away", "onto"})  # "drone off"
+VERB_BEFORE = frozenset({"you", "please", "can", "could", "should", "must", "to", "and", "then",
+                         "now", "kindly", "first"})
+VERB_NOUNS = frozenset({"position", "place", "spot", "locate", "park"})
+MOTION_FILLERS = frozenset({"go", "goes", "get", "gets", "come", "comes", "to", "be", "over",
+                            "want",
+                            "wants", "need", "needs", "like", "let"})
+NUMBER_WORDS = frozenset({"number", "numbers", "digit", "digits", "landmark", "landmarks",
+                          "marker", "sticker", "sign"})
+POLITE = frozenset({"please", "pls", "plz", "kindly", "thanks", "thank", "now", "ok", "okay",
+                    "hey", "hi", "at", "the", "a", "an", "just", "then", "and", "also", "too"})
 VALUE_WORDS = frozenset({"the", "at", "and", "then", "also", "too", "number", "numbers",
                          "digit", "digits", "point", "points", "position", "coordinates",
+                         "coordinate", "coords", "pos", "grid", "location", "spot", "place",
                          "landmark", "marker", "of", "please", "now", "finally", "next", "again",
                          "as", "well", "a", "same", "for", "with", "over", "out"})
-CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise", "rises", "ascend", "ascends", "up", "go",
-                         "goes", "fly", "flies", "get", "gets", "altitude", "height"})
+CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise", "rises",
+                         "ascend", "ascends", "up", "go", "goes", "fly", "flies", "get", "gets",
+                         "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
 
 
@@ -108,7 +122,7 @@ class SemanticParser:
         self.min_confidence = min_confidence
         aliases = {r: {a.lower() for a in spec.aliases} | {r} for r, spec in library.robots.items()}
         names = {a for group in aliases.values() for a in group}
-        self.normalizer = Normalizer(names | NONE_WORDS, names)
+        self.normalizer = Normalizer(names | {w for w in NONE_WORDS if len(w) >= 5}, names)
         self._alias: dict[tuple[str, ...], str] = {}
         for r, names in aliases.items():
             for a in names:
@@ -255,7 +269,9 @@ class SemanticParser:
                 piece.label = "UNREAD"  # words that ask for something the parser cannot say
 
     # -- stage 3: deterministic resolution -----------------------------------------------------
-    def parse(self, command: str) -> list[Task]:
+    def parse(self, command: str, context: list[Task] | None = None) -> list[Task]:
+        """Task codes for ``command``; ``context`` is the previous plan, if any (follow-ups such
+        as "the car too", and the implicit subject of "go back")."""
         tokens = self.normalizer.tokens(command)
         if not tokens:
             raise RefusalError("the command is empty")
@@ -267,8 +283,15 @@ class SemanticParser:
             raise RefusalError("the command asks for no task the robots know")
         self._guard_subjects(pieces)
         self._guard_transport(pieces)
+        history = list(context or [])
+        again = follow_up([w for p in pieces for w in p.words],
+                          [r for p in pieces for r in p.robots],
+                          [n for p in pieces for n in p.numbers],
+                          [q for p in pieces for q in p.points], history, self.library)
+        if again is not None:
+            return again
         self.classify(pieces)
-        return self.resolve(pieces)
+        return self.resolve(pieces, history)
 
     def _guard(self, command: str, tokens: list[str]) -> None:
         """Refuse what cannot be read, robots that are not ours and relative moves."""
@@ -308,7 +331,7 @@ class SemanticParser:
         return "; ".join(f"{r} ({', '.join(spec.aliases[:3])})"
                          for r, spec in self.library.robots.items())
 
-    def resolve(self, pieces: list[Piece]) -> list[Task]:
+    def resolve(self, pieces: list[Piece], history: list[Task] | None = None) -> list[Task]:
         for p in pieces:
             if p.label == "UNKNOWN":
                 raise RefusalError(f"no robot has the skill asked for in {p.surface!r}")
@@ -321,16 +344,26 @@ class SemanticParser:
         actions = self._merge(pieces)
         if not actions:
             raise RefusalError("the command asks for no task the robots know")
-        self._assign_robots(actions)
-        return self._tasks(actions)
+        history = history or []
+        self._assign_robots(actions, history[-1].robot if history else None)
+        return self._tasks(actions, history)
 
     def _asks(self, p: Piece) -> bool:
         """Whether a piece has the words an action needs: a word that is not a filler, a
-        determiner or a robot's name, or, with a value, any word ("go to (3, 4)", "drone (3, 4)")."""
+        determiner or a robot's name; with a value, a word that is not only a filler, a
+        particle or a value word ("go to (3, 4)" yes, "drone off at 5 m" no)."""
         words = [w for w in p.words if w.isalpha() and len(w) > 1 and w not in self._names]
         if p.points or p.numbers or p.altitudes or p.durations:
-            return bool(words) or bool(p.robots and p.points)
-        return bool(p.objects and words) or any(w not in FILLER_WORDS for w in words)
+            marked = bool(p.points) or bool(NUMBER_WORDS & set(words))  # "to number 2"
+            for i, w in enumerate(words):
+                verb_slot = i == 0 or words[i - 1] in VERB_BEFORE  # "position the UGV at ..."
+                if (w in MOTION_FILLERS and (w not in ("to", "be") or marked)) or (
+                        w in VALUE_WORDS and w.isalpha() and verb_slot and w in VERB_NOUNS) or (
+                        w not in FILLER_WORDS and w not in PARTICLES and w not in VALUE_WORDS):
+                    return True
+            return False
+        return bool(p.objects and words) or any(w not in FILLER_WORDS and w not in PARTICLES
+                                                for w in words)
 
     def _merge(self, pieces: list[Piece]) -> list[Piece]:
         """Fold pieces without an action into their neighbours."""
@@ -351,6 +384,10 @@ class SemanticParser:
                 actions.append(p)
                 continue
             later_action = any(q.label != "NONE" for q in pieces[idx + 1:])
+            if actions and p.points and actions[-1].label not in ("POINT", "LAND"):
+                p.label = "POINT"  # "take off, then (4, 4)": go there
+                actions.append(p)
+                continue
             if actions and (p.points or p.altitudes or p.numbers or p.durations):
                 last = actions[-1]
                 last.points += p.points
@@ -388,8 +425,7 @@ class SemanticParser:
             merged.append(a)
         return merged
 
-    def _assign_robots(self, actions: list[Piece]) -> None:
-        current: str | None = None
+    def _assign_robots(self, actions: list[Piece], current: str | None = None) -> None:
         for a in actions:
             robot = None
             subjects = [r for r in a.robots if r not in a.objects]
@@ -408,11 +444,11 @@ class SemanticParser:
             a.robot = robot or current or DEFAULT_ROBOT.get(a.label, "uav")
             current = a.robot
 
-    def _tasks(self, actions: list[Piece]) -> list[Task]:
+    def _tasks(self, actions: list[Piece], history: list[Task] | None = None) -> list[Task]:
         tasks: list[Task] = []
         for i, a in enumerate(actions):
             later = actions[i + 1:]
-            new = self._action_tasks(a, tasks, later)
+            new = self._action_tasks(a, [*(history or []), *tasks], later)
             if a.label == "REF" and new and tasks and new == tasks[-1:]:
                 continue  # "the car to ... drive to it": one reference, said twice
             if new and tasks and new == tasks[-1:] and new[0].task in ("land", "returnToStart"):
@@ -473,7 +509,8 @@ class SemanticParser:
             a.altitudes = [float(a.numbers[0])]  # "fly to (3, 4) at 5": the altitude [m]
         if label == "TAKEOFF":
             params = {"altitude": a.altitudes[0]} if a.altitudes else {}
-            return [Task(robot, "takeoff", params)]
+            then = [Task(robot, "goToPoint", {"x": x, "y": y}) for x, y, _ in a.points]
+            return [Task(robot, "takeoff", params), *then]  # "take off to (3, 4)"
         if label == "POINT":  # one task per point: "go to A, then B, then C"
             out = []
             for x, y, z in a.points:

@@ -171,13 +171,15 @@ def extract(tokens: list[str]) -> tuple[list[str], Slots]:
             slots.surface[key] = "(" + ", ".join(vals) + ")"
             out.append(key)
             continue
-        if tok in ("a", "an", "half") and i + 1 < len(tokens) and tokens[i + 1] in SECOND_WORDS \
-                and len(tokens[i + 1]) > 3:  # "a minute"
+        half = tok == "half" and tokens[i + 1:i + 2] in (["a"], ["an"])
+        j = i + 2 if half else i + 1
+        if (half or tok in ("a", "an")) and j < len(tokens) and tokens[j] in SECOND_WORDS \
+                and len(tokens[j]) > 3:  # "a minute", "half a minute"
             key = f"<d{len(slots.durations)}>"
-            slots.durations[key] = SECOND_WORDS[tokens[i + 1]] * (0.5 if tok == "half" else 1)
-            slots.surface[key] = f"{tok} {tokens[i + 1]}"
+            slots.durations[key] = SECOND_WORDS[tokens[j]] * (0.5 if half else 1)
+            slots.surface[key] = " ".join(tokens[i:j + 1])
             out.append(key)
-            i += 2
+            i = j + 1
             continue
         if tok in ALT_WORDS:
             k = _skip_links(tokens, i + 1)
