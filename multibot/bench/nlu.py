@@ -260,3 +260,30 @@ def plot(result: dict, path: str | Path) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def garbage(backend: str, n: int = 2000, seed: int = 0) -> dict:
+    """Lines of random bytes (decoded as UTF-8 with replacement, and as Latin-1) and random
+    printable ASCII through the planner: how many plans have tasks (each one is motion nobody
+    asked for)."""
+    from multibot.core.planner import make_planner
+
+    rng = np.random.default_rng(seed)
+    planner = make_planner(*parse_spec(backend)[:1], **parse_spec(backend)[1])
+    moved: list[str] = []
+    try:
+        for i in range(n):
+            size = int(rng.integers(1, 48))
+            if i % 3 == 2:
+                text = "".join(chr(int(c)) for c in rng.integers(32, 127, size))
+            else:
+                data = bytes(int(b) for b in rng.integers(0, 256, size))
+                text = data.decode("utf-8", errors="replace") if i % 3 == 0 else \
+                    data.decode("latin-1")
+            text = text.replace("\n", " ").replace("\r", " ")
+            planner.reset()
+            if planner.plan(text).tasks:
+                moved.append(text)
+    finally:
+        planner.close()
+    return {"n": n, "moved": len(moved), "examples": moved[:10]}

@@ -25,6 +25,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--plot", metavar="FILE.png", help="also draw accuracy per category")
     b.add_argument("--failures", action="store_true", help="print every failed command")
     b.add_argument("--quiet", action="store_true", help="no progress lines")
+    b.add_argument("--garbage", type=int, metavar="N",
+                   help="also plan N lines of random bytes / ASCII and count the plans with tasks")
     b.set_defaults(func=bench_nlu)
 
     t = train.add_parser("nlu", help="reproduce the clause classifier and the dev set (seeded)")
@@ -50,6 +52,12 @@ def bench_nlu(args: argparse.Namespace) -> int:
 
     result = nlu.run(backends, sets, limit=args.limit, progress=progress)
     print(nlu.table(result))
+    if args.garbage:
+        result["garbage"] = {}
+        for name in backends:
+            g = nlu.garbage(name, args.garbage)
+            result["garbage"][name] = g
+            print(f"random lines: {name}: {g['moved']} of {g['n']} gave a plan with tasks")
     if args.failures:
         for name, res in result["backends"].items():
             for set_name, s in res.get("sets", {}).items():

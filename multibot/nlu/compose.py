@@ -150,7 +150,6 @@ class Composer:
         if len(texts) == 2 and form < 0.15 and kinds[0] == "searchNum" and kinds[1] == "goToNum":
             n = tasks[0]["params"]["number"]
             sub = f"{g.robot('uav')} has found {g.num_text(n)}"
-            tasks[1] = {"robot": "ugv", "task": "goToNum", "params": {"number": n}}
             main = texts[1]
             text = (f"once {sub}, {main}" if g.p(0.5) else f"{main} once {sub}") if g.p(0.5) \
                 else (f"after {sub}, {main}" if g.p(0.5) else f"{main} after {sub}")

@@ -131,7 +131,7 @@ class Normalizer:
             return word
         if word in _FORCED and _FORCED[word]:
             return _FORCED[word]
-        if word in self._english or word in UNITS or word in TENS:
+        if word in self._english or word in UNITS or word in TENS or self._inflected(word):
             return word
         if word in self._cache:
             return self._cache[word]
@@ -150,6 +150,14 @@ class Normalizer:
                 best, best_d = cand, dist
         self._cache[word] = best
         return best
+
+    def _inflected(self, word: str) -> bool:
+        """An English word with an inflection ("hurries", "zooms", "relocated")."""
+        e = self._english
+        return (word.endswith("ies") and word[:-3] + "y" in e) or (
+            word.endswith(("s", "d")) and word[:-1] in e) or (
+            word.endswith(("es", "ed")) and word[:-2] in e) or (
+            word.endswith("ing") and (word[:-3] in e or word[:-3] + "e" in e))
 
     def tokens(self, text: str) -> list[str]:
         """Normalised tokens of ``text`` (see the module docstring)."""

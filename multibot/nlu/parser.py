@@ -44,7 +44,7 @@ DEFAULT_ROBOT = {"TAKEOFF": "uav", "POINT": "uav", "SEARCH": "uav", "NUMGO": "ug
 CODE_WORDS = {"takeoff": ("takeoff", "uav"), "gotopoint": ("go to point", "uav"),
               "searchnum": ("search for number", "uav"), "goposition": ("go to position", "ugv"),
               "gotouavloc": ("go under the drone", "ugv"), "gotonum": ("go to number", "ugv"),
-              "returntostart": ("return to the start", None), "rtl": ("return to launch", "uav"),
+              "returntostart": ("return to the start", None), "rtl": ("return to launch", None),
               "land": ("land", None), "hold": ("hold", None)}
 SUBJECT_VERBS = frozenset({"fly", "flies", "go", "goes", "drive", "drives", "move", "moves",
                            "dive", "dives", "walk", "walks", "run", "runs", "swim", "swims",
@@ -71,6 +71,22 @@ CARRY_VERBS = frozenset({"bring", "brings", "carry", "carries", "deliver", "deli
                          "fetches", "move", "moves", "push", "pushes", "pick", "picks", "grab",
                          "grabs", "lift", "lifts", "drag", "drags", "take", "takes"})
 PARTICLES = frozenset({"off", "on", "in", "into", "out", "down", "away", "onto"})  # "drone off"
+# Verbs of things no robot here does: a piece with one is refused whatever its class.
+NEVER_TASK_VERBS = frozenset("""
+follow follows following chase chases chasing attack attacks attacking hit hits ram rams crash
+crashes push pushes pushing carry carries carrying tow tows deliver delivers photograph
+photographs film films record records spray sprays paint paints painting dig digs digging grab
+grabs pick picks drop drops shoot shoots honk honks sing sings dance dances flip flips spin
+spins rotate rotates orbit orbits circle circles patrol patrols dock docks charge charges
+recharge recharges open opens close closes destroy destroys kill kills explode explodes
+""".split())
+LAND_CUES = frozenset({"land", "lands", "landing", "landed", "touch", "touches", "descend",
+                       "descends", "down"})
+TAKEOFF_CUES = frozenset({"takeoff", "take", "takes", "lift", "lifts", "launch", "launches",
+                          "airborne", "leave", "leaves", "leaving", "up", "ascend", "ascends",
+                          "climb", "climbs", "rise", "rises"})
+UNDER_CUES = frozenset({"under", "underneath", "below", "beneath"})
+REF_WORDS = frozenset({"it", "there", "here", "that", "its"})
 VERB_BEFORE = frozenset({"you", "please", "can", "could", "should", "must", "to", "and", "then",
                          "now", "kindly", "first"})
 VERB_NOUNS = frozenset({"position", "place", "spot", "locate", "park"})
@@ -122,7 +138,8 @@ class SemanticParser:
         self.min_confidence = min_confidence
         aliases = {r: {a.lower() for a in spec.aliases} | {r} for r, spec in library.robots.items()}
         names = {a for group in aliases.values() for a in group}
-        self.normalizer = Normalizer(names | {w for w in NONE_WORDS if len(w) >= 5}, names)
+        self.normalizer = Normalizer(names | {w for w in NONE_WORDS if len(w) >= 5}
+                                     | NEVER_TASK_VERBS, names)
         self._alias: dict[tuple[str, ...], str] = {}
         for r, names in aliases.items():
             for a in names:
@@ -264,9 +281,18 @@ class SemanticParser:
                 piece.label, piece.prob = "NONE", 1.0
             if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
                 piece.label, piece.prob = "NEGATED", 1.0
+            elif NEVER_TASK_VERBS & set(piece.tokens):
+                piece.label = "UNKNOWN"  # "follows the UAV", "digs a hole there"
             elif piece.label == "NONE" and content_words(piece.words, self.robot_words
                                                          | NONE_WORDS):
                 piece.label = "UNREAD"  # words that ask for something the parser cannot say
+            words = set(piece.tokens)
+            if piece.label == "LAND" and TAKEOFF_CUES & words and not LAND_CUES & words:
+                piece.label = "TAKEOFF"  # opposites: "leaves the ground" is no landing
+            elif piece.label == "TAKEOFF" and LAND_CUES & words and not TAKEOFF_CUES & words:
+                piece.label = "LAND"
+            elif piece.label == "HOLD" and not piece.durations and UNDER_CUES & words:
+                piece.label = "UNDER"  # "stops underneath it"
 
     # -- stage 3: deterministic resolution -----------------------------------------------------
     def parse(self, command: str, context: list[Task] | None = None) -> list[Task]:
@@ -362,8 +388,9 @@ class SemanticParser:
                         w not in FILLER_WORDS and w not in PARTICLES and w not in VALUE_WORDS):
                     return True
             return False
-        return bool(p.objects and words) or any(w not in FILLER_WORDS and w not in PARTICLES
-                                                for w in words)
+        goes = {"go", "goes", "get", "gets", "come", "comes"} & set(words)
+        return bool(p.objects and words) or bool(goes and REF_WORDS & set(words)) or any(
+            w not in FILLER_WORDS and w not in PARTICLES for w in words)
 
     def _merge(self, pieces: list[Piece]) -> list[Piece]:
         """Fold pieces without an action into their neighbours."""
