@@ -30,6 +30,7 @@ UNITS = {
 TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70,
         "eighty": 80, "ninety": 90, "hundred": 100}
 NEGATIVE = {"minus", "negative"}
+_LETTERS = "abcdefghijklmnopqrstuvwxyz"
 
 # Words of the domain that typos are corrected to (robot aliases are added from the library).
 LEXICON = frozenset("""
@@ -135,9 +136,10 @@ class Normalizer:
             return word
         if word in self._cache:
             return self._cache[word]
-        if len(word) == 3:  # only a swap of two letters ("cra"): most 3-letter strings are
+        if len(word) == 3:  # a swap ("cra") or a dropped letter ("tae"): most 3-letter strings
             swaps = {word[:i] + word[i + 1] + word[i] + word[i + 2:] for i in range(2)}
-            hit = sorted(swaps & self.lexicon)  # one edit away from some domain word
+            swaps |= {word[:i] + c + word[i:] for i in range(4) for c in _LETTERS}
+            hit = sorted(swaps & self.lexicon)  # are one other edit away from some domain word
             self._cache[word] = hit[0] if hit else word
             return self._cache[word]
         limit = 1 if len(word) <= 6 else 2

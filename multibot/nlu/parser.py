@@ -25,6 +25,7 @@ from multibot.nlu.segment import segment
 from multibot.nlu.slots import Slots, canonical_text, extract, placeholder_kind
 
 AERIAL_WORDS = frozenset({"fly", "flies", "flying", "flew", "hover", "hovers", "hovering",
+                          "launch", "launches",
                           "soar", "soars", "climb", "climbs", "climbing", "ascend", "ascends",
                           "airborne", "takeoff"})
 LIFT_VERBS = frozenset({"take", "takes", "taking", "took", "lift", "lifts", "lifting"})
@@ -80,6 +81,18 @@ grabs pick picks drop drops shoot shoots honk honks sing sings dance dances flip
 spins rotate rotates orbit orbits circle circles patrol patrols dock docks charge charges
 recharge recharges open opens close closes destroy destroys kill kills explode explodes
 """.split())
+def never_task(token: str, english: frozenset[str]) -> bool:
+    """``token`` is a never-task verb, or a typo of one that is no English word ("attaacks")."""
+    if token in NEVER_TASK_VERBS:
+        return True
+    if len(token) < 5 or not token.isalpha() or token in english:
+        return False
+    splits = [(token[:i], token[i:]) for i in range(len(token) + 1)]
+    variants = {a + b[1:] for a, b in splits if b} | {
+        a + b[1] + b[0] + b[2:] for a, b in splits if len(b) > 1}
+    return bool(variants & NEVER_TASK_VERBS)
+
+
 LAND_CUES = frozenset({"land", "lands", "landing", "landed", "touch", "touches", "descend",
                        "descends", "down"})
 TAKEOFF_CUES = frozenset({"takeoff", "take", "takes", "lift", "lifts", "launch", "launches",
@@ -138,8 +151,7 @@ class SemanticParser:
         self.min_confidence = min_confidence
         aliases = {r: {a.lower() for a in spec.aliases} | {r} for r, spec in library.robots.items()}
         names = {a for group in aliases.values() for a in group}
-        self.normalizer = Normalizer(names | {w for w in NONE_WORDS if len(w) >= 5}
-                                     | NEVER_TASK_VERBS, names)
+        self.normalizer = Normalizer(names | {w for w in NONE_WORDS if len(w) >= 5}, names)
         self._alias: dict[tuple[str, ...], str] = {}
         for r, names in aliases.items():
             for a in names:
@@ -232,7 +244,9 @@ class SemanticParser:
                 piece.numbers.append(slots.numbers[tok])
             elif kind == "d":
                 piece.durations.append(slots.durations[tok])
-            if tok in AERIAL_WORDS or (tok == "off" and words and words[-1] in LIFT_VERBS):
+            launch_point = tok.startswith("launch") and words and words[-1] in ("to", "the")
+            if (tok in AERIAL_WORDS and not launch_point) or (
+                    tok == "off" and words and words[-1] in LIFT_VERBS):
                 piece.aerial = True
             if tok in CODE_WORDS:
                 text, implied = CODE_WORDS[tok]
@@ -281,7 +295,7 @@ class SemanticParser:
                 piece.label, piece.prob = "NONE", 1.0
             if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
                 piece.label, piece.prob = "NEGATED", 1.0
-            elif NEVER_TASK_VERBS & set(piece.tokens):
+            elif any(never_task(t, self.normalizer.english) for t in piece.tokens):
                 piece.label = "UNKNOWN"  # "follows the UAV", "digs a hole there"
             elif piece.label == "NONE" and content_words(piece.words, self.robot_words
                                                          | NONE_WORDS):
@@ -293,6 +307,9 @@ class SemanticParser:
                 piece.label = "LAND"
             elif piece.label == "HOLD" and not piece.durations and UNDER_CUES & words:
                 piece.label = "UNDER"  # "stops underneath it"
+            elif piece.label == "HOME" and len(piece.tokens) > 1 and piece.tokens[-2] == "to" \
+                    and piece.tokens[-1] in ("it", "there", "that"):
+                piece.label = "REF"  # "returns to it": where the last step went
 
     # -- stage 3: deterministic resolution -----------------------------------------------------
     def parse(self, command: str, context: list[Task] | None = None) -> list[Task]:
