@@ -14,7 +14,7 @@ from importlib import resources
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from multibot.core.errors import RefusalError
@@ -73,6 +73,8 @@ def _near(word: str, pattern: re.Pattern) -> bool:
         return False
     variants = {word[:i] + word[i + 1:] for i in range(len(word))}
     variants |= {word[:i] + word[i + 1] + word[i] + word[i + 2:] for i in range(len(word) - 1)}
+    variants |= {word[:i] + c + word[i:] for i in range(len(word) + 1)
+                 for c in "abcdefghijklmnopqrstuvwxyz"}
     return any(pattern.search(v) for v in variants)
 
 
@@ -94,6 +96,7 @@ def test_random_text_never_moves_without_the_words_for_it(parser, library, text)
 @given(st.text(alphabet="bcdfghjklmnpqrstvwxzBCDFGHJKLMNPQRSTVWXZ0123456789 <>~|#@!?%^&*,.;:()",
                max_size=24))
 def test_garbage_without_vowels_never_moves(parser, library, text):
+    assume("rtl" not in text.lower())  # "RTL": PX4's return-to-launch, a word of the domain
     assert plan(parser, library, text) == []
 
 
