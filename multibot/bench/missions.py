@@ -12,81 +12,19 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, TextIO
 
 import numpy as np
 
-from multibot.core.competency import default_library
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan, Task
+from multibot.app.mission import run_plan
+from multibot.app.robots import DEFAULT_ROBOTS
+from multibot.domain.angles import wrap_angle
+from multibot.domain.tasks import Plan, Task
+from multibot.robots.control.uav import DEFAULT_TAKEOFF_ALTITUDE
+from multibot.robots.interface import Pose, RobotBackend
 
 CLIMB = 1.5  # [m/s] the layer's vertical speed limit (oracle)
-DEFAULT_ALT = 3.0  # [m] implicit take-off altitude (oracle)
-
-
-@dataclass
-class Outcome:
-    """What one run of a plan did (JSON of ``multibot run``, plus bench-only fields)."""
-
-    plan: Plan
-    success: bool
-    reason: str
-    results: list[dict[str, Any]]
-    sim_seconds: float
-    wall_seconds: float
-    final: dict[str, dict[str, float]]
-    collisions: int = 0
-    landmarks: dict[str, Any] = field(default_factory=dict)
-    extra: dict[str, Any] = field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"success": self.success, "reason": self.reason, "plan": self.plan.to_dict(),
-                "results": self.results, "sim_seconds": round(self.sim_seconds, 3),
-                "wall_seconds": round(self.wall_seconds, 3), "final": self.final,
-                "collisions": self.collisions, "landmarks": self.landmarks}
-
-
-def run_in_sim(plan: Plan, seed: int, *, on_event: Callable[[Any], None] | None = None,
-               realtime_factor: float | None = None,
-               setup: Callable[[Any, Any], None] | None = None,
-               score: Callable[[Any, Any], dict[str, Any]] | None = None,
-               detector: Any = None) -> Outcome:
-    """Execute ``plan`` on the generated world of ``seed``; ``setup(sim, dispatcher)`` before,
-    ``score(sim, dispatcher)`` after (bench only)."""
-    from multibot.core.dispatch import Dispatcher
-    from multibot.sim.simulator import Simulator
-    from multibot.sim.world import generate_world
-
-    wall, cpu = time.perf_counter(), time.process_time()
-    sim = Simulator(generate_world(seed), seed=seed, realtime_factor=realtime_factor)
-    landmarks = LandmarkLibrary()
-    dispatcher = Dispatcher(sim.team(), default_library(), landmarks, on_event=on_event,
-                            detector=detector)
-    try:
-        if setup is not None:
-            setup(sim, dispatcher)
-        t0 = sim.time
-        results = dispatcher.execute(plan)
-        extra = score(sim, dispatcher) if score is not None else {}
-    finally:
-        dispatcher.close()
-        sim.close()
-    out = [r.to_dict() for r in results]
-    for task in plan.tasks[len(results):]:
-        out.append({"robot": task.robot, "task": task.task, "success": False,
-                    "status": "skipped", "reason": "not run: an earlier task did not succeed"})
-    ok = plan.error is None and bool(plan.tasks) and len(results) == len(plan.tasks) and \
-        all(r.success for r in results)
-    reason = plan.error or next((r.reason for r in results if not r.success), "")
-    if not plan.tasks and not reason:
-        reason = "the plan has no tasks"
-    truth = sim.truth()
-    final = {name: {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
-                    "yaw": round(p.yaw, 4)} for name, p in truth.items()}
-    extra["cpu_seconds"] = time.process_time() - cpu
-    return Outcome(plan, ok, reason, out, sim.time - t0, time.perf_counter() - wall, final,
-                   sim.ugv.collisions, landmarks.to_dict(), extra)
 
 
 # --------------------------------------------------------------------------- oracle
@@ -114,10 +52,10 @@ def shortest_ugv_path(world: Any, start: tuple[float, float], goal: tuple[float,
 
 
 # --------------------------------------------------------------------------- scoring
-def map_quality(sim: Any, dispatcher: Any) -> dict[str, float]:
+def map_quality(world: Any, truth: dict[str, Pose] | None,
+                dispatcher: Any) -> dict[str, float]:
     """UGV map against the true world: precision of occupied cells (within one cell of a true
-    surface), agreement over observed cells, and the pose estimate's error."""
-    world = sim.world
+    surface), agreement over observed cells, and the pose estimate's error (with ``truth``)."""
     nav = dispatcher.layer.ugv
     grid = nav.slam.grid
     g = grid.geometry
@@ -143,12 +81,12 @@ def map_quality(sim: Any, dispatcher: Any) -> dict[str, float]:
     mapped = occ & inside
     union = (surf | mapped).sum()
     iou = float((surf & mapped).sum() / union) if union else 1.0
-    truth = sim.truth()["ugv"]
-    pose = nav.pose
-    return {"map_precision": precision, "map_agreement": agree, "map_iou": iou,
-            "pose_error": math.hypot(pose.x - truth.x, pose.y - truth.y),
-            "yaw_error": abs(math.atan2(math.sin(pose.yaw - truth.yaw),
-                                        math.cos(pose.yaw - truth.yaw)))}
+    out = {"map_precision": precision, "map_agreement": agree, "map_iou": iou}
+    if truth is not None:
+        true, pose = truth["ugv"], nav.pose
+        out["pose_error"] = math.hypot(pose.x - true.x, pose.y - true.y)
+        out["yaw_error"] = abs(wrap_angle(pose.yaw - true.yaw))
+    return out
 
 
 # --------------------------------------------------------------------------- scenarios
@@ -162,8 +100,9 @@ def _free_point(world: Any, rng: np.random.Generator) -> tuple[float, float]:
     """A random point the UGV can reach with room to spare."""
     from multibot.sim.worldgen import reachable
 
+    lim = world.half - 1.5
     for _ in range(200):
-        x, y = (float(v) for v in np.round(rng.uniform(-8.5, 8.5, 2), 2))
+        x, y = (float(v) for v in np.round(rng.uniform(-lim, lim, 2), 2))
         if all(b.distance(x, y) > 0.9 for b in world.obstacles) and reachable(world, [(x, y)])[0]:
             return x, y
     raise RuntimeError("no free point found")
@@ -179,7 +118,8 @@ def _takeoff(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
 
 
 def _goto_point(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
-    x, y = (float(v) for v in np.round(rng.uniform(-8.0, 8.0, 2), 2))
+    lim = world.half - 2.0
+    x, y = (float(v) for v in np.round(rng.uniform(-lim, lim, 2), 2))
     z = float(np.round(rng.uniform(3.0, 6.0), 1))
     s = world.start("uav")
     oracle = z / CLIMB + math.hypot(x - s.x, y - s.y) / 4.0
@@ -189,7 +129,7 @@ def _goto_point(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None
 def _search(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
     mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
     s = world.start("uav")
-    oracle = DEFAULT_ALT / CLIMB + math.hypot(mark.x - s.x, mark.y - s.y) / 4.0
+    oracle = DEFAULT_TAKEOFF_ALTITUDE / CLIMB + math.hypot(mark.x - s.x, mark.y - s.y) / 4.0
     return Plan((Task("uav", "searchNum", {"number": mark.number}),)), oracle, None
 
 
@@ -203,7 +143,7 @@ def _go_position(world: Any, rng: np.random.Generator) -> tuple[Plan, float, Non
 def _go_uav_loc(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
     x, y = _free_point(world, rng)
     su, sg = world.start("uav"), world.start("ugv")
-    fly = DEFAULT_ALT / CLIMB + math.hypot(x - su.x, y - su.y) / 4.0
+    fly = DEFAULT_TAKEOFF_ALTITUDE / CLIMB + math.hypot(x - su.x, y - su.y) / 4.0
     drive = shortest_ugv_path(world, (sg.x, sg.y), (x, y)) / 1.5
     plan = Plan((Task("uav", "goToPoint", {"x": x, "y": y}), Task("ugv", "goToUavLoc", {})))
     return plan, fly + drive, None
@@ -214,24 +154,25 @@ def _go_num(world: Any, rng: np.random.Generator) -> tuple[Plan, float, Callable
     s = world.start("ugv")
     oracle = shortest_ugv_path(world, (s.x, s.y), (mark.x, mark.y)) / 1.5
 
-    def setup(sim: Any, dispatcher: Any) -> None:  # "found earlier": the library knows it
+    def setup(robots: Any, dispatcher: Any) -> None:  # "found earlier": the library knows it
         dispatcher.landmarks.add(mark.number, mark.x, mark.y, "bench")
 
     return Plan((Task("ugv", "goToNum", {"number": mark.number}),)), oracle, setup
 
 
-def _mission(steps: int) -> Callable[[Any, np.random.Generator], tuple[Plan, float, None]]:
+def _mission(steps: int, then: str = "goToUavLoc"
+             ) -> Callable[[Any, np.random.Generator], tuple[Plan, float, None]]:
     def build(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
         mark = world.landmarks[int(rng.integers(len(world.landmarks)))]
         su, sg = world.start("uav"), world.start("ugv")
-        fly = DEFAULT_ALT / CLIMB + math.hypot(mark.x - su.x, mark.y - su.y) / 4.0
+        fly = DEFAULT_TAKEOFF_ALTITUDE / CLIMB + math.hypot(mark.x - su.x, mark.y - su.y) / 4.0
         drive = shortest_ugv_path(world, (sg.x, sg.y), (mark.x, mark.y)) / 1.5
-        tasks = [Task("uav", "searchNum", {"number": mark.number}),
-                 Task("ugv", "goToUavLoc", {})]
+        params = {"number": mark.number} if then == "goToNum" else {}
+        tasks = [Task("uav", "searchNum", {"number": mark.number}), Task("ugv", then, params)]
         if steps == 3:
             tasks[1] = Task("ugv", "goToNum", {"number": mark.number})
             tasks.insert(0, Task("uav", "takeoff", {"altitude": 5.0}))
-            fly += (5.0 - DEFAULT_ALT) / CLIMB
+            fly += (5.0 - DEFAULT_TAKEOFF_ALTITUDE) / CLIMB
         return Plan(tuple(tasks)), fly + drive, None
 
     return build
@@ -246,20 +187,45 @@ SCENARIOS = (
     Scenario("goToNum", _go_num),
     Scenario("mission2_search_then_below_uav", _mission(2)),
     Scenario("mission3_takeoff_search_then_goToNum", _mission(3)),
+    # the paper's two-step mission as the operator says it: "the UAV searches for N, then the
+    # UGV goes to N" (appended: each scenario's random stream is keyed by its index)
+    Scenario("mission2_search_then_goToNum", _mission(2, "goToNum")),
 )
 
 
-def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
-    def score(sim: Any, dispatcher: Any) -> dict[str, Any]:
-        out: dict[str, Any] = {}
+def _timed_planning(setup: Callable | None, times: list[float]) -> Callable[[Any, Any], None]:
+    """``setup``, and the UGV navigator's planning calls timed into ``times`` [s] (CPU time of
+    the costmap and Lazy Theta* on the map the UGV has built by then)."""
+    def wrapped(robots: RobotBackend, dispatcher: Any) -> None:
+        nav = dispatcher.layer.ugv
+        inner = nav._plan
+
+        def timed_plan() -> Any:
+            t0 = time.process_time()
+            try:
+                return inner()
+            finally:
+                times.append(time.process_time() - t0)
+
+        nav._plan = timed_plan
+        if setup is not None:
+            setup(robots, dispatcher)
+
+    return wrapped
+
+
+def _score(plan: Plan, world: Any,
+           plan_times: list[float]) -> Callable[[RobotBackend, Any], dict[str, Any]]:
+    def score(robots: RobotBackend, dispatcher: Any) -> dict[str, Any]:
+        out: dict[str, Any] = {"plan_seconds": list(plan_times)}
         if any(t.robot == "ugv" for t in plan.tasks):
-            out.update(map_quality(sim, dispatcher))
+            out.update(map_quality(world, robots.truth(), dispatcher))
         errors = []
         for t in plan.tasks:
             if t.task == "searchNum":
                 mark = dispatcher.landmarks.get(int(t.params["number"]))
                 if mark is not None:
-                    true = sim.world.landmark(int(t.params["number"]))
+                    true = world.landmark(int(t.params["number"]))
                     errors.append(math.hypot(mark.x - true.x, mark.y - true.y))
         if errors:
             out["landmark_error"] = max(errors)
@@ -269,10 +235,17 @@ def _score(plan: Plan) -> Callable[[Any, Any], dict[str, Any]]:
 
 
 def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
-                  progress: TextIO | None = None, model: str | None = None) -> dict[str, Any]:
+                  progress: TextIO | None = None, model: str | None = None,
+                  arena: float | None = None, boxes: tuple[int, int] | None = None,
+                  robots: str = DEFAULT_ROBOTS) -> dict[str, Any]:
     """Every scenario on every seed; per-scenario aggregates (see module docstring).
-    ``model``: a digit model file other than the packaged one."""
-    from multibot.sim.world import generate_world
+    ``model``: a digit model file other than the packaged one; ``arena`` [m] and ``boxes``
+    (min, max): the generated worlds' size and box count (default 20 m, the default density);
+    ``robots``: the backend."""
+    from multibot.sim.world import DEFAULT_ARENA
+    from multibot.sim.worldgen import generate_world
+
+    size = DEFAULT_ARENA if arena is None else arena
 
     detector = None
     if model is not None:
@@ -281,15 +254,18 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
         detector = DigitDetector(model)
     names = None if not only else {n.strip() for n in only.split(",")}
     seeds = list(seeds)
-    report: dict[str, Any] = {"seeds": len(seeds), "scenarios": {}}
+    report: dict[str, Any] = {"seeds": len(seeds), "arena": size, "scenarios": {}}
     for k, sc in enumerate(SCENARIOS):
         if names is not None and sc.name not in names:
             continue
         rows = []
         for seed in seeds:
-            world = generate_world(seed)
+            world = generate_world(seed, size=size, obstacles=boxes)
             plan, oracle, setup = sc.build(world, np.random.default_rng([seed, k]))
-            out = run_in_sim(plan, seed, setup=setup, score=_score(plan), detector=detector)
+            plan_times: list[float] = []
+            out = run_plan(plan, world, seed=seed, robots=robots,
+                           setup=_timed_planning(setup, plan_times),
+                           score=_score(plan, world, plan_times), detector=detector)
             rows.append({"seed": seed, "success": out.success, "reason": out.reason,
                          "sim_seconds": out.sim_seconds, "oracle_seconds": oracle,
                          "wall_seconds": out.wall_seconds, "collisions": out.collisions,
@@ -325,6 +301,12 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "cpu_seconds_mean": _mean([r["cpu_seconds"] for r in rows]),
         "cpu_seconds_max": round(max(r["cpu_seconds"] for r in rows), 3) if rows else None,
     }
+    plans = [t for r in rows for t in r.get("plan_seconds", [])]
+    if plans:
+        agg["plans"] = len(plans)
+        agg["plan_ms_median"] = round(1e3 * float(np.median(plans)), 2)
+        agg["plan_ms_p95"] = round(1e3 * float(np.percentile(plans, 95)), 2)
+        agg["plan_ms_max"] = round(1e3 * max(plans), 2)
     for key in ("landmark_error", "map_precision", "map_agreement", "map_iou", "pose_error",
                 "yaw_error"):
         vals = [r[key] for r in rows if key in r]
@@ -337,10 +319,11 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def format_report(report: dict[str, Any]) -> str:
-    lines = [f"bench missions: {report['seeds']} seeds per scenario",
+    lines = [f"bench missions: {report['seeds']} seeds per scenario, "
+             f"{report.get('arena', 20.0):g} m arena",
              f"{'scenario':40s} {'success':>8s} {'time':>7s} {'oracle':>7s} {'ratio':>6s} "
              f"{'lm err':>7s} {'lm max':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s} {'cpu':>6s} "
-             f"{'cpumax':>6s}"]
+             f"{'cpumax':>6s} {'plan ms':>7s} {'p95':>6s}"]
     for name, a in report["scenarios"].items():
         def f(v: Any, spec: str = ".2f") -> str:
             return "-" if v is None else format(v, spec)
@@ -350,7 +333,9 @@ def format_report(report: dict[str, Any]) -> str:
                      f"{f(a.get('landmark_error_mean'), '.3f'):>7s} "
                      f"{f(a.get('landmark_error_max'), '.3f'):>7s} {a['collisions']:5d} "
                      f"{f(a['wall_seconds_mean']):>6s} {f(a['wall_seconds_max']):>7s} "
-                     f"{f(a['cpu_seconds_mean']):>6s} {f(a['cpu_seconds_max']):>6s}")
+                     f"{f(a['cpu_seconds_mean']):>6s} {f(a['cpu_seconds_max']):>6s} "
+                     f"{f(a.get('plan_ms_median'), '.1f'):>7s} "
+                     f"{f(a.get('plan_ms_p95'), '.1f'):>6s}")
         for fail in a["failures"]:
             lines.append(f"    seed {fail['seed']}: {fail['reason']}")
     return "\n".join(lines)

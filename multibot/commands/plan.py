@@ -17,8 +17,9 @@ import json
 import sys
 from typing import Any, TextIO
 
-from multibot.core.errors import MultibotError
-from multibot.core.tasks import Plan
+from multibot.domain.errors import MultibotError
+from multibot.domain.tasks import Plan
+from multibot.textsafe import escape_controls
 
 
 def _error_line(reason: str) -> str:
@@ -26,9 +27,9 @@ def _error_line(reason: str) -> str:
 
 
 def _make_planner(args: argparse.Namespace, **kwargs: Any) -> Any:
-    from multibot.core.competency import load_library
     from multibot.core.config import load_config
     from multibot.core.planner import Planner, make_planner
+    from multibot.domain.competency import load_library
 
     config = load_config(args.config)
     library = load_library(args.library) if args.library else None
@@ -38,11 +39,12 @@ def _make_planner(args: argparse.Namespace, **kwargs: Any) -> Any:
 
 def format_plan(command: str, plan: Plan) -> str:
     """The plan for a person: numbered tasks, or the refusal and its reason."""
+    command = escape_controls(command)
     if not plan.ok:
-        return f"Refused: {command}\n  reason: {plan.error}"
+        return f"Refused: {command}\n  reason: {escape_controls(str(plan.error))}"
     lines = [f"Plan for: {command}"]
     for i, task in enumerate(plan.tasks, 1):
-        lines.append(f"  {i}. {task}")
+        lines.append(f"  {i}. {escape_controls(str(task))}")
     return "\n".join(lines)
 
 
@@ -106,8 +108,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def cmd_prompt(args: argparse.Namespace) -> int:
-    from multibot.core.competency import default_library, load_library
     from multibot.core.rules import few_shot_messages, rule_text
+    from multibot.domain.competency import default_library, load_library
 
     library = load_library(args.library) if args.library else default_library()
     if args.json:

@@ -4,34 +4,31 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
-from multibot.core.errors import ConfigError
-
-
-def _world(args: argparse.Namespace):
-    from multibot.sim.world import generate_world, load_world
-
-    if args.world:
-        return load_world(args.world)
-    return generate_world(args.seed)
+from multibot.commands.args import real, seed, speed_factor
+from multibot.commands.world_args import add_arena_args, world_from_args
+from multibot.domain.errors import ConfigError
 
 
 def _sim(args: argparse.Namespace) -> int:
     try:
-        world = _world(args)
+        world = world_from_args(args)
     except (ConfigError, ValueError) as exc:
-        print(f"multibot sim: {exc}", file=sys.stderr)
+        print(f"multibot sim: error: {exc}", file=sys.stderr)
         return 2
-    poses = trails = None
+    poses = None
+    trails: dict[str, list[tuple[float, float]]] | None = None
     final = None
     if args.run:
         from multibot.bench.sim import run_mission
+        from multibot.sim.drivers import sim_team
         from multibot.sim.simulator import Simulator
 
         sim = Simulator(world, seed=args.seed, realtime_factor=args.realtime)
         trails = {"uav": [], "ugv": []}
-        team = sim.team()
+        team = sim_team(sim)
 
         def record() -> None:
             for name, pose in sim.truth().items():
@@ -46,10 +43,11 @@ def _sim(args: argparse.Namespace) -> int:
 
         title = f"seed {args.seed}" if not args.world else str(args.world)
         try:
-            write_png(args.render, render_map(world, px_per_m=args.scale, poses=poses,
+            scale = args.scale if args.scale is not None else min(40.0, 4000.0 / world.size)
+            write_png(args.render, render_map(world, px_per_m=scale, poses=poses,
                                               trails=trails, title=title))
         except OSError as exc:
-            print(f"multibot sim: {exc}", file=sys.stderr)
+            print(f"multibot sim: error: {exc}", file=sys.stderr)
             return 1
     if args.camera:
         from multibot.robots.interface import Pose
@@ -58,16 +56,18 @@ def _sim(args: argparse.Namespace) -> int:
 
         try:
             values = [float(v) for v in args.pose.split(",")]
-            if len(values) not in (3, 4):
+            if len(values) not in (3, 4) or not all(math.isfinite(v) for v in values) or \
+                    not 0.1 <= values[2] <= 100.0:
                 raise ValueError
         except ValueError:
-            print("multibot sim: --pose takes X,Y,Z or X,Y,Z,YAW (m, m, m, rad)", file=sys.stderr)
+            print("multibot sim: error: --pose takes X,Y,Z or X,Y,Z,YAW (m, m, m, rad; finite, "
+                  "0.1 <= Z <= 100)", file=sys.stderr)
             return 2
         pose = Pose(values[0], values[1], values[2], yaw=values[3] if len(values) == 4 else 0.0)
         try:
             write_png(args.camera, render_downward(world, pose))
         except OSError as exc:
-            print(f"multibot sim: {exc}", file=sys.stderr)
+            print(f"multibot sim: error: {exc}", file=sys.stderr)
             return 1
     if args.json:
         out = world.to_dict()
@@ -97,7 +97,7 @@ def _bench(args: argparse.Namespace) -> int:
     from multibot.bench.sim import format_table, run_benchmark
 
     if not args.seconds > 0:
-        print("multibot bench sim: --seconds must be positive", file=sys.stderr)
+        print("multibot bench sim: error: --seconds must be positive", file=sys.stderr)
         return 2
     result = run_benchmark(seed=args.seed, seconds=args.seconds)
     print(json.dumps(result) if args.json else format_table(result))
@@ -108,23 +108,26 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     p = commands.add_parser("sim", help="the simulated world a seed makes (print, draw, run)")
     src = p.add_mutually_exclusive_group()
-    src.add_argument("--seed", type=int, default=0, help="world seed (default 0)")
+    src.add_argument("--seed", type=seed, default=0, help="world seed (default 0)")
     src.add_argument("--world", metavar="FILE.yaml", help="load the world from YAML instead")
+    add_arena_args(p)
     p.add_argument("--json", action="store_true", help="print the world as JSON")
     p.add_argument("--yaml", action="store_true", help="print the world as YAML")
     p.add_argument("--render", metavar="FILE.png", help="draw the world from above")
-    p.add_argument("--scale", type=float, default=40.0, help="pixels per metre of --render")
+    p.add_argument("--scale", type=real(1.0, 400.0, what="pixels per metre"), default=None,
+                   help="pixels per metre of --render (default 40, at most 4000 px a side)")
     p.add_argument("--camera", metavar="FILE.png",
                    help="write what the UAV's downward camera sees from --pose")
     p.add_argument("--pose", default="0,0,5,1.5708", metavar="X,Y,Z[,YAW]",
                    help="UAV pose for --camera (default 0,0,5,1.5708: 5 m up, facing north)")
-    p.add_argument("--run", type=float, default=0.0, metavar="SECONDS",
+    p.add_argument("--run", type=real(0.0, 3600.0, what="seconds"), default=0.0, metavar="SECONDS",
                    help="fly and drive the demo mission for SECONDS (trails in --render)")
-    p.add_argument("--realtime", type=float, default=None, metavar="FACTOR",
+    p.add_argument("--realtime", type=speed_factor, default=None, metavar="FACTOR",
                    help="with --run: pace at FACTOR x real time (default: as fast as it can)")
     p.set_defaults(func=_sim)
     b = bench.add_parser("sim", help="simulator real-time factor with every sensor on")
     b.add_argument("--json", action="store_true")
-    b.add_argument("--seed", type=int, default=0)
-    b.add_argument("--seconds", type=float, default=60.0, help="simulated seconds per mode")
+    b.add_argument("--seed", type=seed, default=0)
+    b.add_argument("--seconds", type=real(0.0, 3600.0, lo_open=True, what="seconds"),
+                   default=60.0, help="simulated seconds per mode")
     b.set_defaults(func=_bench)

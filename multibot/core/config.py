@@ -9,6 +9,7 @@ Sources, later ones win: the defaults below; a YAML file (``--config PATH``, els
     local: {model_path: /path/to/model.gguf, n_threads: 2}
     planner: {repair_attempts: 2, memory_turns: 4}
     backends: {tuned: {any: option}}   # options for backends registered by other areas
+    audit_dir: /var/log/multibot     # the audit log (multibot/audit.py; $MULTIBOT_AUDIT_DIR wins)
 
 Environment: ``MULTIBOT_BACKEND``, ``MULTIBOT_OPENAI_BASE_URL``, ``MULTIBOT_OPENAI_MODEL``,
 ``OPENAI_API_KEY`` (or ``MULTIBOT_OPENAI_API_KEY``), ``MULTIBOT_LOCAL_MODEL`` (a GGUF path).
@@ -21,11 +22,10 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import pydantic
-import yaml
 from pydantic import BaseModel, ConfigDict, Field
 
-from multibot.core.errors import ConfigError
+from multibot.domain.errors import ConfigError
+from multibot.domain.yamlfile import read_yaml, validate
 
 # The embedded, offline default (shared/CONTRACT.md): the trained semantic parser of
 # multibot/nlu (docs/nlu.md), measured best on the held-out set; `local` runs the LLM.
@@ -70,6 +70,7 @@ class Config(_Strict):
     local: LocalSettings = LocalSettings()
     planner: PlannerSettings = PlannerSettings()
     backends: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    audit_dir: str | None = None  # where the audit log goes (multibot/audit.py)
 
     def backend_options(self, name: str) -> dict[str, Any]:
         """The constructor options that this configuration gives backend ``name``."""
@@ -87,10 +88,7 @@ def default_config_path(env: Mapping[str, str]) -> Path:
 
 
 def _read_file(path: Path) -> dict[str, Any]:
-    try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(f"{path}: cannot read configuration: {exc}") from None
+    data = read_yaml(path, "configuration")
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -129,17 +127,14 @@ def load_config(path: str | Path | None = None, env: Mapping[str, str] | None = 
                 **overrides: Any) -> Config:
     """The configuration from file, environment and ``overrides`` (e.g. ``backend="openai"``)."""
     env = os.environ if env is None else env
-    data: dict[str, Any] = {}
+    file: Path | None = None  # none: defaults, environment and options only
     if path is not None:
-        data = _read_file(Path(path))
+        file = Path(path)
     elif env.get("MULTIBOT_CONFIG"):
-        data = _read_file(Path(env["MULTIBOT_CONFIG"]))
+        file = Path(env["MULTIBOT_CONFIG"])
     elif default_config_path(env).is_file():
-        data = _read_file(default_config_path(env))
+        file = default_config_path(env)
+    data = _read_file(file) if file is not None else {}
     data = _merge(data, _env_overrides(env))
     data = _merge(data, {k: v for k, v in overrides.items() if v is not None})
-    try:
-        return Config.model_validate(data)
-    except pydantic.ValidationError as exc:
-        lines = [f"{'.'.join(map(str, e['loc'])) or '<root>'}: {e['msg']}" for e in exc.errors()]
-        raise ConfigError("invalid configuration:\n  " + "\n  ".join(lines)) from None
+    return validate(Config, data, str(file or "the configuration"), "configuration")

@@ -20,9 +20,9 @@ import json
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from multibot.core.competency import CompetencyLibrary, ParamSpec
-from multibot.core.tasks import Task
-from multibot.llm.base import Message
+from multibot.domain.competency import CompetencyLibrary, ParamSpec
+from multibot.domain.language import Message
+from multibot.domain.tasks import Task
 
 REPLY_FORMAT = (
     'Reply with one JSON object and nothing else: {"tasks": [{"robot": ROBOT, "task": TASK, '
@@ -58,7 +58,7 @@ def _number(value: float) -> str:
 
 def describe_param(name: str, spec: ParamSpec, library: CompetencyLibrary) -> str:
     """One line of the Parameters section, e.g. ``number (int, 1 to 9, required): ...``."""
-    parts = [spec.type]
+    parts: list[str] = [spec.type]
     if spec.unit:
         parts.append(spec.unit)
     if spec.bounds == "arena":

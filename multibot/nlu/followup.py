@@ -16,9 +16,9 @@ subject ("go back" after the car's drive is the car's).
 
 from __future__ import annotations
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import RefusalError
-from multibot.core.tasks import Task
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
+from multibot.domain.tasks import Task
 
 SAME_WORDS = frozenset({"same", "again", "repeat", "likewise", "ditto"})
 TOO_WORDS = frozenset({"too", "also", "well", "as"})

@@ -130,8 +130,9 @@ class Normalizer:
         if word in self.lexicon or not word.isalpha() or len(word) < 3 or index_value(word) \
                 is not None or word in TASK_CODES:
             return word
-        if word in _FORCED and _FORCED[word]:
-            return _FORCED[word]
+        forced = _FORCED.get(word)
+        if forced:
+            return forced
         if word in self._english or word in UNITS or word in TENS or self._inflected(word):
             return word
         if word in self._cache:

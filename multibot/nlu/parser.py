@@ -13,9 +13,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.errors import RefusalError
-from multibot.core.tasks import Task
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
+from multibot.domain.tasks import Task
 from multibot.nlu.datagen import template_words
 from multibot.nlu.followup import follow_up
 from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
@@ -552,15 +552,15 @@ class SemanticParser:
                 a.numbers) == 1:
             a.altitudes = [float(a.numbers[0])]  # "fly to (3, 4) at 5": the altitude [m]
         if label == "TAKEOFF":
-            params = {"altitude": a.altitudes[0]} if a.altitudes else {}
+            altitude = {"altitude": a.altitudes[0]} if a.altitudes else {}
             then = [Task(robot, "goToPoint", {"x": x, "y": y}) for x, y, _ in a.points]
-            return [Task(robot, "takeoff", params), *then]  # "take off to (3, 4)"
+            return [Task(robot, "takeoff", altitude), *then]  # "take off to (3, 4)"
         if label == "POINT":  # one task per point: "go to A, then B, then C"
             out = []
             for x, y, z in a.points:
                 if z is None and a.altitudes:
                     z = a.altitudes[0]
-                params: dict = {"x": x, "y": y}
+                params: dict[str, float] = {"x": x, "y": y}
                 if z is not None:
                     params["z"] = z
                 out.append(Task(robot, "goPosition" if ground else "goToPoint", params))
@@ -582,8 +582,7 @@ class SemanticParser:
                 if ref is None:
                     raise RefusalError("which number should the robot go to?")
                 a.numbers = [ref]
-            return [Task(robot, "goToNum" if ground else "goToNum", {"number": n})
-                    for n in a.numbers]
+            return [Task(robot, "goToNum", {"number": n}) for n in a.numbers]
         if label == "UNDER":
             if not ground:
                 raise RefusalError(f"the {robot} cannot go to the point under the UAV")

@@ -15,13 +15,16 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.landmarks import LandmarkLibrary
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import SafetyError
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.site import Site
 from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.uav import UavConfig, UavPilot
 from multibot.robots.control.ugv import UgvConfig, UgvNavigator
-from multibot.robots.interface import RobotTeam
-from multibot.robots.missions.detection import DetectionWorker
+from multibot.robots.events import MissionEvent, Note
+from multibot.robots.interface import FlightMode, RobotTeam, UavDriver
+from multibot.robots.perception.worker import DetectionWorker
 
 
 class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
@@ -32,17 +35,6 @@ class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
         self.reason = reason
 
 
-@dataclass(frozen=True)
-class Event:
-    """Something an operator interface may show: a Table 1 message, progress, a path."""
-
-    kind: str  # "plan", "task", "message", "result", "landmark", "path", "done", "stop"
-    message: str = ""
-    robot: str | None = None
-    task: str | None = None
-    data: dict[str, Any] = field(default_factory=dict)
-
-
 class Detector(Protocol):
     def detect(self, image: Any) -> list[Any]: ...
 
@@ -50,7 +42,6 @@ class Detector(Protocol):
 @dataclass(frozen=True)
 class LayerConfig:
     dt: float = 0.05  # [s] control period (20 Hz)
-    search_altitude: float | None = None  # [m] None: from the camera and detector
     sync_detection: bool = True  # wait for each frame's detections (deterministic, headless)
     ugv: UgvConfig = field(default_factory=UgvConfig)
     uav: UavConfig = field(default_factory=UavConfig)
@@ -61,24 +52,27 @@ class RobotLayer:
 
     def __init__(self, team: RobotTeam, library: CompetencyLibrary, landmarks: LandmarkLibrary,
                  *, detector: Detector | None = None, config: LayerConfig | None = None,
-                 emit: Callable[[Event], None] | None = None,
-                 pixel_to_floor: Callable[..., tuple[float, float]] | None = None) -> None:
+                 emit: Callable[[MissionEvent], None] | None = None,
+                 pixel_to_floor: Callable[..., tuple[float, float]] | None = None,
+                 site: Site | None = None) -> None:
         self.team = team
         self.clock = team.clock
         self.library = library
         self.landmarks = landmarks
-        self.limits = SafetyLimits.from_library(library)
+        self.site = site or Site()  # where the robots are: geofence, map and planner extent
+        self.limits = SafetyLimits.from_library(library, self.site)
         cfg = config or LayerConfig()
         lim = self.limits
         follower = replace(cfg.ugv.follower, speed_max=min(cfg.ugv.follower.speed_max,
                                                            lim.ugv_speed_max),
                            yaw_rate_max=min(cfg.ugv.follower.yaw_rate_max, lim.ugv_yaw_rate_max))
-        ugv_cfg = replace(cfg.ugv, follower=follower, arena_half=library.arena.size / 2)
+        ugv_cfg = replace(cfg.ugv, follower=follower, arena_half=self.site.half,
+                          slam=cfg.ugv.slam.for_arena(self.site.half))
         uav_cfg = replace(cfg.uav, speed_max=min(cfg.uav.speed_max, lim.uav_speed_max),
                           climb_max=min(cfg.uav.climb_max, lim.uav_climb_max))
         self.config = replace(cfg, ugv=ugv_cfg, uav=uav_cfg)
-        self.ugv = UgvNavigator(team.ugv, ugv_cfg)
-        self.uav = UavPilot(team.uav, uav_cfg)
+        self.ugv = UgvNavigator(team.ugv, ugv_cfg, self.limits)
+        self.uav = UavPilot(team.uav, uav_cfg, self.limits)
         # where each robot started (its own estimate): the home of ``returnToStart``
         u = self.uav.odometry().pose
         self.start: dict[str, tuple[float, float]] = {"uav": (u.x, u.y),
@@ -91,13 +85,14 @@ class RobotLayer:
         self._worker: DetectionWorker | None = None
 
     # ------------------------------------------------------------------ events
-    def emit(self, kind: str, message: str = "", **data: Any) -> None:
+    def emit(self, event: MissionEvent) -> None:
+        """Tell the operator interfaces (multibot/robots/events.py)."""
         if self._emit is not None:
-            self._emit(Event(kind, message, data.pop("robot", None), data.pop("task", None), data))
+            self._emit(event)
 
-    def say(self, message: str, **data: Any) -> None:
+    def say(self, message: str, robot: str | None = None, task: str | None = None) -> None:
         """An operator-facing message (paper Table 1)."""
-        self.emit("message", message, **data)
+        self.emit(Note(message=message, robot=robot, task=task))
 
     # ------------------------------------------------------------------ detector
     @property
@@ -117,7 +112,7 @@ class RobotLayer:
             try:
                 from multibot.robots.perception import pixel_to_floor
             except ImportError:
-                from multibot.robots.perception.geometry import pixel_to_floor
+                from multibot.robots.camera import pixel_to_floor
 
             self._pixel_to_floor = pixel_to_floor
         return self._pixel_to_floor(u, v, info, pose)
@@ -134,30 +129,55 @@ class RobotLayer:
             self._worker.close()
             self._worker = None
 
-    # ------------------------------------------------------------------ flying
-    def ensure_flying(self, deadline: float, altitude: float | None = None,
-                      clear_height: float | None = None) -> None:
-        """A UAV asked to fly while landed takes off by itself (shared/CONTRACT.md).
+    # ------------------------------------------------------------------ manual control
+    def drive(self, robot: str, vx: float = 0.0, vy: float = 0.0, vz: float = 0.0,
+              wz: float = 0.0) -> tuple[float, float, float, float]:
+        """A velocity command from an operator's sticks, within the safety limits (UAV: arena
+        frame vx, vy, vz [m/s], yaw rate wz [rad/s]; UGV: forward vx, turn wz). Returns what
+        was sent; all zero stops a UGV and holds a UAV."""
+        with self.lock:
+            driver = self.team.robots[robot]
+            odom = driver.odometry()  # the predictive fence works on the robot's own estimate
+            measured = (odom.twist.vx, odom.twist.vy, odom.twist.vz)
+            if isinstance(driver, UavDriver):
+                vx, vy, vz, wz = self.limits.limit_velocity("uav", odom.pose, vx, vy, vz, wz,
+                                                            measured=measured)
+                driver.set_velocity(vx, vy, vz, wz)
+            else:
+                vx, vy, vz, wz = self.limits.limit_velocity("ugv", odom.pose, vx, wz=wz,
+                                                            measured=measured)
+                if vx == 0.0 and wz == 0.0:
+                    driver.stop()
+                else:
+                    driver.cmd_vel(vx, wz)
+        return vx, vy, vz, wz
 
-        Returns once it is flying at ``altitude``, or, with ``clear_height`` [m], as soon as it
-        has climbed that high (the caller's set-points then carry the climb on)."""
-        if self.uav.flying():
-            return
-        from multibot.robots.control.state import NavState
-        from multibot.robots.missions.base import run_until
+    def halt_robot(self, robot: str) -> None:
+        """Stop one robot now: a UGV halts, a UAV holds where it is."""
+        with self.lock:
+            driver = self.team.robots[robot]
+            if isinstance(driver, UavDriver):
+                driver.hold()
+            else:
+                driver.stop()
 
-        alt = altitude if altitude is not None else self.config.uav.default_altitude
-        self.limits.check_altitude(alt)
-        self.say(f"The UAV is on the ground; taking off to {alt:.1f} m first.", robot="uav")
-        with self.control():
-            self.uav.begin_takeoff(alt)
+    def takeoff_now(self, altitude: float) -> None:
+        """Arm if landed and climb to ``altitude`` [m] (within the altitude limits); in the air
+        already, refused: a take-off never sends a flying UAV down to its altitude."""
+        self.limits.check_altitude(altitude)
+        with self.lock:
+            uav = self.team.uav
+            mode = uav.status().mode
+            if mode in (FlightMode.FLYING, FlightMode.TAKING_OFF):
+                raise SafetyError(f"the UAV is already in the air "
+                                  f"({uav.odometry().pose.z:.1f} m)")
+            if mode in (FlightMode.LANDED, None):
+                uav.arm()
+            uav.takeoff(altitude)
 
-        def step() -> NavState:
-            if clear_height is not None and self.uav.odometry().pose.z >= clear_height:
-                return NavState.ARRIVED
-            return self.uav.step_takeoff()
-
-        run_until(self, step, deadline, "take-off")
+    def land_now(self) -> None:
+        with self.lock:
+            self.team.uav.land()
 
     # ------------------------------------------------------------------ beat
     def now(self) -> float:

@@ -1,30 +1,38 @@
-"""The robots an operator session drives: world, simulator in real time, dispatcher, views.
+"""The robots an operator session drives: world, robots, dispatcher, views.
 
-The simulator (multibot/sim/simulator.py) runs in its own background thread at
-``realtime_factor`` x real time, so the world moves whether a plan runs, an operator drives by
-hand, or nobody does. The dispatcher (multibot/core/dispatch.py) executes plans on the same
-``RobotTeam`` and writes what the UAV finds into the shared ``LandmarkLibrary``. This module also
-turns what the robots know into pictures for the dashboard: the UAV's camera frame with its
-detections drawn on it (JPEG), and the UGV's occupancy grid as it grows (PNG, north up).
+The robots come from the backend named by ``robots`` (multibot/app/robots.py; the built-in
+simulator runs in its own background thread at ``realtime_factor`` x real time, so the world
+moves whether a plan runs, an operator drives by hand, or nobody does). Every view shows what
+the robot layer believes (its pose estimates, its map, the landmarks it found); the simulator's
+ground truth is there only as ``truth()``, for an optional overlay, and None with real robots.
+The dispatcher (multibot/core/dispatch.py) executes plans on the same ``RobotTeam`` and writes
+what the UAV finds into the shared ``LandmarkLibrary``. This module also turns what the robots
+know into pictures for the dashboard: the UAV's camera frame with its detections drawn on it
+(JPEG), and the UGV's occupancy grid as it grows (PNG, north up).
 """
 
 from __future__ import annotations
 
 import hashlib
+import math
 import threading
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import cv2
 import numpy as np
 
-from multibot.core.competency import CompetencyLibrary
-from multibot.core.dispatch import Dispatcher, Event
-from multibot.core.landmarks import LandmarkLibrary
-from multibot.core.tasks import Plan
-from multibot.sim.simulator import Simulator
-from multibot.sim.world import WorldSpec, generate_world
+from multibot.app.robots import DEFAULT_ROBOTS, open_robots
+from multibot.core.dispatch import Dispatcher
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.landmarks import LandmarkLibrary
+from multibot.domain.tasks import Plan
+from multibot.robots.events import MissionEvent, PathPlanned
+from multibot.robots.interface import FlightMode, UavDriver
+from multibot.sim.world import WorldSpec
+from multibot.sim.worldgen import generate_world
 
 DETECT_PERIOD = 0.5  # [s] at most this often the camera view runs the digit detector
 GRID_PERIOD = 1.0  # [s] at most this often the occupancy grid picture is redrawn
@@ -32,22 +40,38 @@ JPEG_QUALITY = 80
 OCCUPIED, FREE = 0.645, 0.401  # probability above / below: drawn occupied / free (the
 # robot layer's log-odds thresholds 0.6 and -0.4)
 
-EventSink = Callable[[str, str, str | None, str | None, dict[str, Any]], None]
+EventSink = Callable[[MissionEvent], None]
+AT_REST = {"uav": 0.1, "ugv": 0.02}  # [m/s] measured speed under which a stopped robot is at rest
+MOVING_AGAIN = {"uav": 0.4, "ugv": 0.1}  # [m/s] a halted robot this fast was given a new command
+
+
+@dataclass
+class Halting:
+    """A robot braking after STOP, followed on its own odometry until it is at rest."""
+
+    kind: str  # "uav" or "ugv"
+    since: float  # [s] time of the stop (the robots' clock)
+    x: float  # [m] where it was when the stop came (its estimate)
+    y: float
+    at_rest: bool = False
+    reported: bool = False  # the log has said that it halted
 
 
 class Runtime:
-    """Simulator + team + dispatcher + landmark library for one session."""
+    """Robots + team + dispatcher + landmark library for one session."""
 
     def __init__(self, *, seed: int, realtime_factor: float, library: CompetencyLibrary,
-                 on_event: EventSink, world: WorldSpec | None = None) -> None:
+                 on_event: EventSink, world: WorldSpec | None = None,
+                 robots: str = DEFAULT_ROBOTS) -> None:
         self.world = world or generate_world(seed)
-        self.library = library
-        self.sim = Simulator(self.world, seed=seed, realtime_factor=realtime_factor)
-        self.team = self.sim.team()
+        self.library = library.for_site(self.world.site)
+        self.realtime_factor = realtime_factor
+        self.backend = open_robots(robots, self.world, seed=seed, realtime_factor=realtime_factor)
+        self.team = self.backend.team
         self.landmarks = LandmarkLibrary()
         self._on_event = on_event
-        self.dispatcher = Dispatcher(self.team, library, self.landmarks,
-                                     on_event=self._dispatch_event)
+        self.dispatcher = Dispatcher(self.team, self.library, self.landmarks,
+                                     on_event=self._dispatch_event, site=self.world.site)
         self._path: list[list[float]] | None = None
         self._detector: Any = None
         self._detector_tried = False
@@ -57,60 +81,110 @@ class Runtime:
         self._last_detect = 0.0
         self._grid: tuple[float, int, bytes, dict[str, Any], bytes] | None = None
         self._view_lock = threading.Lock()
+        self._halting: dict[str, Halting] = {}
 
     # ------------------------------------------------------------------ life cycle
     def start(self) -> None:
-        self.sim.start(self.sim.realtime_factor)
+        self.backend.start(self.realtime_factor)
 
     def close(self) -> None:
         self.stop()
         self.dispatcher.close()
-        self.sim.close()
+        self.backend.close()
 
     def now(self) -> float:
-        return self.sim.time
+        return self.team.clock.now()
 
     # ------------------------------------------------------------------ plans
+    def vet(self, plan: Plan) -> Plan:
+        """``plan``, or the same tasks with ``error`` where the robot layer refuses them."""
+        return self.dispatcher.vet(plan)
+
     def execute(self, plan: Plan) -> list[dict[str, Any]]:
         """Run ``plan`` to its end (or its first failure, or a stop); results as dicts, one
         per task run, as ``multibot run --json`` gives them."""
         self._path = None
+        self._halting.clear()
         return [r.to_dict() for r in self.dispatcher.execute(plan)]
 
     def stop(self, action: str = "stop") -> None:
-        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``."""
+        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``.
+        The robots brake; :meth:`motion` follows each on its odometry until it is at rest."""
         {"stop": self.dispatcher.stop, "hold": self.dispatcher.hold,
          "land": self.dispatcher.land}[action]()
+        now = self.now()
+        for name, driver in self.team.robots.items():
+            if isinstance(driver, UavDriver):
+                if action == "land" or driver.status().mode in (None, FlightMode.LANDED):
+                    continue  # landing, or on the ground: nothing to brake
+                kind = "uav"
+            else:
+                kind = "ugv"
+            pose = driver.odometry().pose
+            self._halting[name] = Halting(kind, now, pose.x, pose.y)
+
+    def _odometry(self, robot: str) -> Any:
+        return self.team.robots[robot].odometry()
+
+    def _speed(self, robot: str) -> float:
+        """[m/s] the robot's own measured speed (odometry), not the simulator's truth."""
+        t = self._odometry(robot).twist
+        return math.sqrt(t.vx * t.vx + t.vy * t.vy + t.vz * t.vz)
+
+    def motion(self, robot: str) -> str | None:
+        """``braking`` or ``halted`` for a robot stopped by STOP (from its measured speed), None
+        when no stop applies (none came, or it has been given something new to do since)."""
+        halt = self._halting.get(robot)
+        if halt is None:
+            return None
+        speed = self._speed(robot)
+        if halt.at_rest and speed > MOVING_AGAIN[halt.kind]:
+            self._halting.pop(robot, None)
+            return None
+        if speed < AT_REST[halt.kind]:
+            halt.at_rest = True
+            return "halted"
+        return "braking" if not halt.at_rest else "halted"
+
+    def newly_halted(self) -> list[tuple[str, dict[str, float]]]:
+        """Robots that came to rest since the last call: (robot, figures of the stop)."""
+        out = []
+        for robot, halt in list(self._halting.items()):
+            if halt.reported:
+                continue
+            if self.motion(robot) == "halted":
+                halt.reported = True
+                pose = self._odometry(robot).pose
+                out.append((robot, {"x": pose.x, "y": pose.y, "z": pose.z,
+                                    "distance": math.hypot(pose.x - halt.x, pose.y - halt.y),
+                                    "seconds": self.now() - halt.since}))
+        return out
 
     def tick(self) -> None:
         """Between plans, keep the UGV's map and pose estimate current (manual driving)."""
-        layer = self.dispatcher.layer
-        if self.dispatcher.running is None and layer.lock.acquire(blocking=False):
-            try:
-                layer.ugv.update()
-            finally:
-                layer.lock.release()
+        self.dispatcher.refresh()
 
-    def _dispatch_event(self, event: Event) -> None:
+    def _dispatch_event(self, event: MissionEvent) -> None:
         """A dispatcher event (paper Table 1 messages, progress, path) to the session."""
-        data = dict(event.data)
-        if event.kind == "path":
-            self._path = [[round(float(p[0]), 3), round(float(p[1]), 3)]
-                          for p in data.get("path") or []] or None
-        self._on_event(event.kind, event.message, event.robot, event.task, data)
+        if isinstance(event, PathPlanned):
+            self._path = [[round(x, 3), round(y, 3)] for x, y in event.path] or None
+        self._on_event(event)
 
     # ------------------------------------------------------------------ views
     def robots(self) -> dict[str, dict[str, Any]]:
-        snap = self.sim.snapshot()["robots"]
-        uav, ugv = snap["uav"], snap["ugv"]
-        moving = abs(ugv["v"]) > 0.02 or abs(ugv["w"]) > 0.02
-        return {
-            "uav": {"x": uav["x"], "y": uav["y"], "z": uav["z"], "yaw": uav["yaw"],
-                    "state": uav["mode"], "battery": uav["battery"]},
-            "ugv": {"x": ugv["x"], "y": ugv["y"], "z": 0.0, "yaw": ugv["yaw"],
-                    "state": "driving" if moving else "idle", "battery": ugv["battery"],
-                    "collisions": ugv["collisions"]},
-        }
+        """Each robot as the robot layer sees it: estimated pose, state (``braking`` and
+        ``halted`` after STOP, from its odometry), battery."""
+        out = {name: view.to_dict() for name, view in self.dispatcher.robots().items()}
+        for name, view in out.items():
+            view["state"] = self.motion(name) or view.get("state")
+        return out
+
+    def truth(self) -> dict[str, dict[str, float]] | None:
+        """The simulator's true poses, for the optional overlay; None with real robots."""
+        truth = self.backend.truth()
+        if truth is None:
+            return None
+        return {name: {"x": p.x, "y": p.y, "z": p.z, "yaw": p.yaw} for name, p in truth.items()}
 
     def planned_path(self) -> list[list[float]] | None:
         """The UGV's latest planned path [m] (Theta*-APF), as its last ``path`` event gave it."""

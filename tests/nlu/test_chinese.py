@@ -2,8 +2,8 @@
 
 import pytest
 
-from multibot.core.errors import RefusalError
 from multibot.core.validate import validate_tasks
+from multibot.domain.errors import RefusalError
 from multibot.nlu.chinese import read_numeral, to_english
 from multibot.nlu.parser import SemanticParser
 

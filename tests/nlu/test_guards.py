@@ -2,8 +2,8 @@
 
 import pytest
 
-from multibot.core.errors import RefusalError
 from multibot.core.validate import validate_tasks
+from multibot.domain.errors import RefusalError
 from multibot.nlu.guards import known_word, unreadable
 from multibot.nlu.normalize import _english_words
 from multibot.nlu.parser import SemanticParser

@@ -17,8 +17,8 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from multibot.core.errors import RefusalError
 from multibot.core.validate import validate_tasks
+from multibot.domain.errors import RefusalError
 from multibot.nlu.parser import SemanticParser
 
 ACTION_WORDS = re.compile(

@@ -2,9 +2,8 @@
 
 import math
 
-from multibot.core.tasks import Plan, Task
+from multibot.domain.tasks import Plan, Task, TaskStatus
 from multibot.robots.interface import FlightMode
-from multibot.robots.missions.base import TaskStatus
 
 
 def run(d, *tasks):
@@ -55,6 +54,7 @@ def test_hold_waits_the_time_asked_and_stays_put(dispatcher, fake):
 
 
 def test_hold_outside_its_range_is_refused_before_anything_moves(dispatcher, fake):
-    [r] = run(dispatcher, ("uav", "hold", {"seconds": 5000.0}))
-    assert not r.success and "seconds" in r.reason
+    plan = Plan((Task("uav", "hold", {"seconds": 5000.0}),))
+    assert "seconds" in (dispatcher.vet(plan).error or "")
+    assert run(dispatcher, ("uav", "hold", {"seconds": 5000.0})) == []
     assert fake.uav.mode == FlightMode.LANDED

@@ -4,7 +4,8 @@ in the paper, §2.2.2): take-off, fly to a point within the speed limit, hold, l
 Cruise uses velocity set-points from a braking-curve profile ``v = min(v_max, sqrt(2 a d), k d)``,
 so the layer, not the flight controller, enforces the horizontal and vertical speed limits; the
 last few decimetres use a position set-point to settle. State comes from the UAV's own estimate
-(``odometry()``), never from ground truth.
+(``odometry()``), never from ground truth. Every velocity set-point passes the predictive
+geofence of ``SafetyLimits`` (multibot/robots/control/limits.py) on its way to the driver.
 """
 
 from __future__ import annotations
@@ -12,8 +13,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from multibot.domain.angles import wrap_angle
+from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.state import NavState
 from multibot.robots.interface import FlightMode, Odometry, UavDriver
+
+DEFAULT_TAKEOFF_ALTITUDE = 3.0  # [m] take-off without an altitude (CONTRACT: takeoff default)
 
 
 @dataclass(frozen=True)
@@ -27,15 +32,17 @@ class UavConfig:
     settle_speed: float = 0.25  # [m/s] ... and this slow
     takeoff_tolerance: float = 0.15  # [m]
     yaw_rate_max: float = 1.5  # [rad/s]
-    default_altitude: float = 3.0  # [m] implicit take-off altitude
+    default_altitude: float = DEFAULT_TAKEOFF_ALTITUDE  # [m] implicit take-off altitude
 
 
 class UavPilot:
     """Offboard control of one quadrotor."""
 
-    def __init__(self, driver: UavDriver, config: UavConfig | None = None) -> None:
+    def __init__(self, driver: UavDriver, config: UavConfig | None = None,
+                 limits: SafetyLimits | None = None) -> None:
         self.driver = driver
         self.config = config or UavConfig()
+        self.limits = limits
         self.target: tuple[float, float, float] | None = None
         self.speed = self.config.speed_max
         self.yaw: float | None = None
@@ -99,7 +106,7 @@ class UavPilot:
         d = math.sqrt(dxy * dxy + dz * dz)
         v = odom.twist
         speed = math.sqrt(v.vx * v.vx + v.vy * v.vy + v.vz * v.vz)
-        yaw_err = math.atan2(math.sin(self.yaw - p.yaw), math.cos(self.yaw - p.yaw)) \
+        yaw_err = wrap_angle(self.yaw - p.yaw) \
             if self.yaw is not None else 0.0
         if d < cfg.tolerance and speed < cfg.settle_speed and abs(yaw_err) < 0.1:
             self.driver.set_position(*t, yaw=self.yaw)
@@ -111,6 +118,9 @@ class UavPilot:
         vh = min(self.speed, math.sqrt(2 * self.brake * dxy), cfg.gain * dxy)
         vz = max(-cfg.climb_max, min(cfg.climb_max, cfg.gain * dz))
         vx, vy = (vh * dx / dxy, vh * dy / dxy) if dxy > 1e-6 else (0.0, 0.0)
+        if self.limits is not None:
+            vx, vy, vz = self.limits.fence_uav(p.x, p.y, p.z, vx, vy, vz,
+                                               measured=(v.vx, v.vy, v.vz))
         self.driver.set_velocity(vx, vy, vz, max(-cfg.yaw_rate_max,
                                                  min(cfg.yaw_rate_max, 2.0 * yaw_err)))
         return NavState.RUNNING

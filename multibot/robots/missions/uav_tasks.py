@@ -12,7 +12,7 @@ from typing import Any
 
 from multibot.robots.control.state import NavState
 from multibot.robots.interface import FlightMode
-from multibot.robots.missions.base import TaskFailed, TaskHandler, run_until
+from multibot.robots.missions.base import TaskFailed, TaskHandler, ensure_flying, run_until
 from multibot.robots.missions.search import search_for
 
 POSITION_TOLERANCE = 0.3  # [m]
@@ -25,7 +25,13 @@ class Takeoff(TaskHandler):
 
     def run(self) -> dict[str, Any]:
         layer = self.layer
-        alt = float(self.params.get("altitude", layer.config.uav.default_altitude))
+        if "altitude" in self.params:
+            alt = float(self.params["altitude"])
+        elif layer.uav.flying():  # "take off" in the air: stay at this altitude (within limits)
+            z = layer.uav.odometry().pose.z
+            alt = min(max(z, layer.limits.altitude_min), layer.limits.altitude_max)
+        else:
+            alt = layer.config.uav.default_altitude
         layer.limits.check_altitude(alt)
         with layer.control():
             layer.uav.begin_takeoff(alt)
@@ -55,7 +61,7 @@ class GoToPoint(TaskHandler):
             z = layer.config.uav.default_altitude
         layer.limits.check_point("uav", x, y)
         layer.limits.check_altitude(z)
-        layer.ensure_flying(deadline, z)
+        ensure_flying(layer, deadline, z)
         with layer.control():
             layer.uav.begin_goto(x, y, z)
         run_until(layer, layer.uav.step_goto, deadline, f"flying to ({x:g}, {y:g}, {z:g})")
@@ -117,7 +123,7 @@ class ReturnToStart(TaskHandler):
             return {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3)}
         alt = min(layer.limits.altitude_max, max(RTL_ALTITUDE, p.z))
         layer.limits.check_altitude(alt)
-        layer.ensure_flying(deadline, alt)
+        ensure_flying(layer, deadline, alt)
         p = layer.uav.odometry().pose
         for goal, what in (((p.x, p.y, alt), f"climbing to {alt:g} m"),
                            ((hx, hy, alt), f"flying home to ({hx:g}, {hy:g})")):
