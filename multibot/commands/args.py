@@ -23,8 +23,8 @@ class Parser(argparse.ArgumentParser):
 
 
 def one_line(text: str) -> str:
-    """``text`` on one line, control and bidi characters escaped (multibot.textsafe)."""
-    from multibot.textsafe import escape_controls
+    """``text`` on one line, control and bidi characters escaped (multibot.domain.textsafe)."""
+    from multibot.domain.textsafe import escape_controls
 
     return escape_controls(" ".join(str(text).split()))
 

@@ -21,7 +21,7 @@ from typing import Any, TextIO
 
 from multibot.domain.errors import MultibotError
 from multibot.domain.tasks import Plan
-from multibot.textsafe import escape_controls
+from multibot.domain.textsafe import escape_controls
 
 
 def _error_line(reason: str) -> str:

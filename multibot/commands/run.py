@@ -25,7 +25,7 @@ from multibot.commands.args import SEED_MAX, integer, seed, speed_factor
 from multibot.commands.world_args import add_arena_args, generated_options, world_from_args
 from multibot.domain.errors import ConfigError
 from multibot.domain.tasks import Plan, Task
-from multibot.textsafe import escape_controls
+from multibot.domain.textsafe import escape_controls
 
 if TYPE_CHECKING:
     from multibot.robots.events import MissionEvent

@@ -18,6 +18,7 @@ import yaml
 from pydantic import BaseModel
 
 from multibot.domain.errors import ConfigError
+from multibot.domain.textsafe import escape_controls
 
 M = TypeVar("M", bound=BaseModel)
 
@@ -58,7 +59,7 @@ def validate(model: type[M], data: Any, source: str, what: str) -> M:
             path = ".".join(str(p) for p in err["loc"]) or "<root>"
             hint = _hint(model, err["loc"]) if err["type"] == "extra_forbidden" else ""
             msg = err["msg"].removeprefix("Value error, ")  # a validator's own sentence
-            lines.append(f"{path}: {msg}{hint}")
+            lines.append(escape_controls(f"{path}: {msg}{hint}"))  # a key may hold a newline
         raise ConfigError(f"{source}: invalid {what}: {'; '.join(lines)}") from None
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from multibot.domain.errors import RefusalError
-from multibot.textsafe import escape_controls
+from multibot.domain.textsafe import escape_controls
 from multibot.ui.events import Event
 
 SPINNER = "⠋⠙⠹⠸⠼⠴⠦⠧⠇⠏"

@@ -18,7 +18,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from typing import Any, Literal
 
-from multibot.textsafe import escape_controls
+from multibot.domain.textsafe import escape_controls
 
 Level = Literal["info", "success", "warning", "error"]
 LEVELS: tuple[str, ...] = ("info", "success", "warning", "error")

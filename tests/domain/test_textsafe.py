@@ -3,7 +3,7 @@
 from hypothesis import given
 from hypothesis import strategies as st
 
-from multibot.textsafe import escape_controls, is_safe
+from multibot.domain.textsafe import escape_controls, is_safe
 
 
 def test_the_dangerous_characters_are_escaped():
