@@ -32,7 +32,7 @@ CORPUS_SEED = 7
 CORPUS_SIZE = 20000  # generated commands (dev WER clean/10 dB: 6000 18.4/32.0 %, 20000 16.6/32.6)
 NGRAM_ORDER = 3
 OVERRIDE_WEIGHT = 40  # stop / hold / land said alone: heard first ("hold" was heard "cold")
-VERSION = "3"  # bump when the corpus recipe changes
+VERSION = "4"  # bump when the corpus recipe changes
 EXTRA_PRONUNCIATIONS = {  # words the CMU dictionary lacks, as ARPAbet
     "uav": "Y UW EY V IY",
     "ugv": "Y UW JH IY V IY",
@@ -40,6 +40,9 @@ EXTRA_PRONUNCIATIONS = {  # words the CMU dictionary lacks, as ARPAbet
     "quadrotor": "K W AA D R OW T ER",
     "multicopter": "M AH L T IY K AA P T ER",
 }
+BRITISH_VARIANTS = True
+VOWELS = frozenset({"AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER", "EY", "IH", "IY", "OW", "OY",
+                    "UH", "UW"})
 ONES = ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
         "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
         "eighteen", "nineteen"]
@@ -107,17 +110,55 @@ def generated_commands(library: CompetencyLibrary, n: int = CORPUS_SIZE,
 
 
 @cache
-def cmu_dictionary() -> dict[str, str]:
-    """The CMU pronouncing dictionary that pocketsphinx ships: word -> first pronunciation."""
+def cmu_pronunciations() -> dict[str, tuple[str, ...]]:
+    """The CMU pronouncing dictionary that pocketsphinx ships: word -> its pronunciations."""
     from pocketsphinx import get_model_path
 
-    out: dict[str, str] = {}
+    out: dict[str, list[str]] = {}
     path = Path(get_model_path()) / "en-us" / "cmudict-en-us.dict"
     for line in path.read_text(encoding="utf-8").splitlines():
         word, _, phones = line.partition(" ")
-        if word and "(" not in word:
-            out.setdefault(word, phones.strip())
-    return out
+        if word:
+            out.setdefault(word.split("(")[0], []).append(phones.strip())
+    return {w: tuple(p) for w, p in out.items()}
+
+
+@cache
+def cmu_dictionary() -> dict[str, str]:
+    """word -> its first pronunciation in the CMU dictionary."""
+    return {w: p[0] for w, p in cmu_pronunciations().items()}
+
+
+def british_variant(phones: str) -> str:
+    """A non-rhotic, trap-bath reading of a US-English pronunciation (ARPAbet, no stress):
+    an ``R`` not before a vowel is not said (``car K AA R`` -> ``K AA``; after ``EH IH UH`` a
+    schwa is left: ``where W EH R`` -> ``W EH AH``), ``ER`` not before a vowel becomes ``AH``
+    (``meters ... T ER Z`` -> ``... T AH Z``), and ``AE`` before ``F S TH`` becomes ``AA``
+    (``after``). The en-US acoustic model then hears British speakers' words as words."""
+    p = phones.split()
+    out: list[str] = []
+    for i, ph in enumerate(p):
+        before_vowel = i + 1 < len(p) and p[i + 1] in VOWELS
+        if ph == "R" and out and out[-1] in VOWELS and not before_vowel:
+            if out[-1] in ("EH", "IH", "UH"):
+                out.append("AH")
+        elif ph == "ER" and not before_vowel:
+            out.append("AH")
+        elif ph == "AE" and i + 1 < len(p) and p[i + 1] in ("F", "S", "TH"):
+            out.append("AA")
+        else:
+            out.append(ph)
+    return " ".join(out)
+
+
+def pronunciations(word: str) -> list[str]:
+    """Every pronunciation the recogniser accepts for ``word``: the CMU dictionary's (or the
+    extra ones), then their British variants, without repeats."""
+    base = [EXTRA_PRONUNCIATIONS[word]] if word in EXTRA_PRONUNCIATIONS \
+        else list(cmu_pronunciations()[word])
+    if BRITISH_VARIANTS:
+        base += [british_variant(p) for p in base]
+    return list(dict.fromkeys(base))
 
 
 def corpus_sentences(library: CompetencyLibrary) -> list[str]:
@@ -149,10 +190,13 @@ def arpa_text(sentences: list[str], order: int = NGRAM_ORDER) -> str:
 
 
 def dictionary_text(sentences: list[str]) -> str:
-    """Pronunciations of every word of ``sentences``, one ``word PHONES`` a line."""
-    cmu = cmu_dictionary()
-    words = sorted({w for s in sentences for w in s.split()})
-    return "".join(f"{w} {EXTRA_PRONUNCIATIONS.get(w) or cmu[w]}\n" for w in words)
+    """Pronunciations of every word of ``sentences``, one ``word PHONES`` a line, variants
+    as ``word(2) PHONES``."""
+    lines = []
+    for w in sorted({w for s in sentences for w in s.split()}):
+        for i, phones in enumerate(pronunciations(w)):
+            lines.append(f"{w}{f'({i + 1})' if i else ''} {phones}\n")
+    return "".join(lines)
 
 
 @dataclass(frozen=True)
