@@ -126,8 +126,9 @@ def word_errors(reference: list[str], hypothesis: list[str]) -> int:
     return row[-1]
 
 
-def utterances(commands: list[str], snrs: tuple[float | None, ...]) -> list[Utterance]:
-    return [Utterance(c, v, s, snr) for snr in snrs for c in commands for v, s in VOICES]
+def utterances(commands: list[str], snrs: tuple[float | None, ...],
+               voices: tuple[tuple[str, int], ...] = VOICES) -> list[Utterance]:
+    return [Utterance(c, v, s, snr) for snr in snrs for c in commands for v, s in voices]
 
 
 def _outcome(text: str, planner: Any) -> dict[str, Any]:
@@ -152,6 +153,7 @@ def _same(a: dict[str, Any], b: dict[str, Any]) -> bool:
 def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", "generic"),
                   snrs: tuple[float | None, ...] = (None, DEFAULT_SNR),
                   generic_every: int = 4, folder: Path | None = None,
+                  voices: tuple[tuple[str, int], ...] = VOICES,
                   progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Figures per language model and noise condition (see the module docstring)."""
     from multibot.core.planner import make_planner
@@ -168,7 +170,7 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
             t0 = time.perf_counter()
             rec = Recognizer(model)  # type: ignore[arg-type]
             load_s = time.perf_counter() - t0
-            todo = utterances(commands, snrs)
+            todo = utterances(commands, snrs, voices)
             if model == "generic":  # ten times slower: a spread subset
                 todo = todo[::generic_every]
             for i, utt in enumerate(todo):
@@ -189,8 +191,8 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
                     progress(f"  {model}: {i + 1}/{len(todo)}")
     finally:
         planner.close()
-    return {"commands": len(commands), "voices": [f"{v} {s} wpm" for v, s in VOICES],
-            "summary": summarise(rows), "rows": rows}
+    return {"commands": len(commands), "voices": [f"{v} {s} wpm" for v, s in voices],
+            "summary": summarise(rows), "per_voice": per_voice(rows), "rows": rows}
 
 
 def summarise(rows: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:
@@ -213,6 +215,19 @@ def summarise(rows: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:
     return out
 
 
+def per_voice(rows: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:
+    """Plan accuracy and word error rate per language model, voice and noise condition."""
+    groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
+    for model, items in rows.items():
+        for r in items:
+            groups.setdefault((model, f"{r['voice']} {r['speed']} wpm", r["condition"]),
+                              []).append(r)
+    return [{"model": m, "voice": v, "condition": c, "utterances": len(sel),
+             "plan_accuracy": sum(r["correct"] for r in sel) / len(sel),
+             "wer": sum(r["errors"] for r in sel) / max(1, sum(r["words"] for r in sel))}
+            for (m, v, c), sel in groups.items()]
+
+
 def format_report(report: dict[str, Any]) -> str:
     lines = [f"{report['commands']} typed commands x {len(report['voices'])} voices "
              f"({', '.join(report['voices'])})", "",
@@ -226,4 +241,9 @@ def format_report(report: dict[str, Any]) -> str:
                      f"{s['wer'] * 100:.1f} % | {s['plan_accuracy'] * 100:.1f} % | "
                      f"{s['decode_median_s']:.2f} / {s['decode_max_s']:.2f} | "
                      f"{s['total_p95_s']:.2f} | {conf} | {s['load_s']:.2f} |")
+    lines += ["", "| language model | voice | condition | utterances | WER | plan accuracy |",
+              "|---|---|---|---|---|---|"]
+    lines += [f"| {v['model']} | {v['voice']} | {v['condition']} | {v['utterances']} | "
+              f"{v['wer'] * 100:.1f} % | {v['plan_accuracy'] * 100:.1f} % |"
+              for v in report.get("per_voice", [])]
     return "\n".join(lines)

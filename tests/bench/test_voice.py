@@ -39,3 +39,23 @@ def test_noise_is_added_at_the_asked_snr(snr):
     assert measured == pytest.approx(snr, abs=0.3)
     other = add_noise(Audio(speech), snr, seed=2)
     assert not np.array_equal(other.samples, noisy.samples)
+
+
+def test_figures_per_voice_and_a_subset_of_voices():
+    from multibot.bench.voice import format_report, per_voice, summarise, utterances
+
+    assert {u.voice for u in utterances(["stop"], (None,), (("en-gb", 145),))} == {"en-gb"}
+    row = {"command": "stop", "speed": 160, "condition": "clean", "transcript": "stop",
+           "confidence": 0.9, "errors": 0, "words": 1, "decode_s": 0.1, "total_s": 0.1,
+           "audio_s": 1.0, "load_s": 1.0}
+    rows = {"library": [row | {"voice": "en-us", "correct": True},
+                        row | {"voice": "en-us", "correct": False, "errors": 1},
+                        row | {"voice": "en-gb", "correct": True}]}
+    by_voice = {v["voice"]: v for v in per_voice(rows)}
+    assert by_voice["en-us 160 wpm"]["plan_accuracy"] == 0.5
+    assert by_voice["en-us 160 wpm"]["wer"] == 0.5
+    assert by_voice["en-gb 160 wpm"]["plan_accuracy"] == 1.0
+    report = {"commands": 1, "voices": ["en-us 160 wpm", "en-gb 160 wpm"],
+              "summary": summarise(rows), "per_voice": per_voice(rows)}
+    text = format_report(report)
+    assert "| library | en-us 160 wpm | clean | 2 | 50.0 % | 50.0 % |" in text

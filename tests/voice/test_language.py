@@ -4,6 +4,7 @@ import pytest
 
 from multibot.domain.competency import parse_library
 from multibot.voice.language import (
+    british_variant,
     corpus_sentences,
     dictionary_text,
     library_language,
@@ -54,3 +55,23 @@ def test_a_new_alias_in_the_library_is_in_the_model(library, tmp_path, monkeypat
 def test_dictionary_pronounces_uav_as_letters():
     text = dictionary_text(["the uav", "ugv"])
     assert "uav Y UW EY V IY\n" in text and "ugv Y UW JH IY V IY\n" in text
+
+
+@pytest.mark.parametrize("us,british", [
+    ("K AA R", "K AA"),  # car
+    ("M IY T ER Z", "M IY T AH Z"),  # meters
+    ("W EH R", "W EH AH"),  # where
+    ("AE F T ER", "AA F T AH"),  # after
+    ("Z IH R OW", "Z IH R OW"),  # zero: the R is before a vowel
+    ("R OW V ER", "R OW V AH"),  # rover
+    ("S ER CH", "S AH CH"),  # search
+])
+def test_british_variants_drop_the_r_and_lengthen_the_bath_vowel(us, british):
+    assert british_variant(us) == british
+
+
+def test_the_dictionary_holds_every_variant_once():
+    text = dictionary_text(["car zero", "uav"])
+    assert "car K AA R\ncar(2) K AA\n" in text
+    assert "zero Z IH R OW\nzero(2) Z IY R OW\n" in text and "zero(3)" not in text
+    assert text.count("uav") == 1  # nothing British to change

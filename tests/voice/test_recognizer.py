@@ -6,6 +6,7 @@ import pytest
 from multibot.bench.nlu import tasks_match
 from multibot.voice.audio import SAMPLE_RATE, Audio, load_wav
 from multibot.voice.overrides import spoken_override
+from multibot.voice.recognizer import HIGH_VOICE_WARP
 from tests.voice.speech import needs_tools, spoken
 
 pytestmark = needs_tools
@@ -15,6 +16,7 @@ COMMANDS = [
     ("the UAV searches for the number seven", "en-us", 170),
     ("the car drives to the point two, minus three", "en-us", 150),
     ("UGV go to the number four", "en-gb", 140),
+    ("the drone searches for the number nine", "en-us+f3", 180),  # high voice: warped
 ]
 
 
@@ -46,3 +48,11 @@ def test_the_generic_model_is_there_for_comparison(wav_dir):
 
     heard = Recognizer("generic").transcribe(load_wav(spoken(wav_dir, "stop")))
     assert isinstance(heard.text, str) and heard.seconds >= 0.0
+
+
+def test_a_high_voice_is_decoded_with_the_warped_decoder(recognizer, wav_dir):
+    high = load_wav(spoken(wav_dir, "drone take off", "en-us+f3", 180))
+    low = load_wav(spoken(wav_dir, "drone take off", "en-us", 160))
+    assert recognizer._decoder_for(high) is recognizer._high_decoder
+    assert recognizer._decoder_for(low) is recognizer._decoder
+    assert recognizer._high_decoder.config["warp_params"] == HIGH_VOICE_WARP
