@@ -2,11 +2,21 @@
 
 A plan's tasks run in order; each waits for its completion flag (the handler returning) and
 yields a typed :class:`TaskResult`. The first failure stops the rest of the plan and says why.
+
+A plan whose tasks say which tasks they wait for (``after``, shared/CONTRACT.md) runs as a
+graph: every task whose dependencies succeeded starts at once, in a thread of its own (one task
+per robot at a time, in plan order), so branches run in parallel on the robots' one clock; a
+failed task stops only the tasks that depend on it (``skipped``), and every task still gets its
+typed result. UAVs looking for the same digit at the same time split the area between them.
+
+In a fleet, a task for a robot type (``uav``) goes to the robot that can finish it soonest
+(``multibot.core.allocate``); the plan keeps the choice (``Plan.assigned``).
 Before anything moves, every task is checked against the competency library and the robot layer's
 safety limits; one refusal refuses the whole plan (no robot moves).
 
 ``stop()``, ``hold()`` and ``land()`` pre-empt a running plan at once, from any thread, and never
 go through the language model; :meth:`Dispatcher.override` recognises them in operator text.
+``stop("uav2")`` stops one robot: the tasks it drives end as pre-empted, the others go on.
 Events (operator messages as in the paper's Table 1, progress, the UGV's path, found landmarks)
 go to ``on_event``.
 """
@@ -18,14 +28,17 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from multibot.core.allocate import allocate
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError, SafetyError
+from multibot.domain.fleet import robot_type
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.domain.overrides import override_action
 from multibot.domain.site import Site
 from multibot.domain.tasks import Plan, Task, TaskResult, TaskStatus
 from multibot.robots.events import (
     MissionEvent,
+    Note,
     PlanDone,
     PlanStarted,
     Stopped,
@@ -77,7 +90,8 @@ class Dispatcher:
         self.layer = RobotLayer(team, library, landmarks, detector=detector, config=config,
                                 emit=self._emit, pixel_to_floor=pixel_to_floor, site=site)
         self._run_lock = threading.Lock()
-        self.running: Task | None = None
+        self.running: Task | None = None  # the task started last, while one runs
+        self.active: dict[str, Task] = {}  # the task each robot is carrying out now
         self.events: list[MissionEvent] = []
 
     def _emit(self, event: MissionEvent) -> None:
@@ -89,8 +103,16 @@ class Dispatcher:
     def handlers(self, plan: Plan) -> list[TaskHandler]:
         """One handler per task; raises :class:`SafetyError` if any task is refused."""
         out = []
+        robots = self.layer.team.robots
         for i, code in enumerate(plan.tasks, 1):
-            cls = handler_for(code.robot, code.task)
+            if code.robot not in robots:
+                raise SafetyError(f"task {i} ({code.robot}.{code.task}): no robot "
+                                  f"{code.robot!r} here; the robots are {', '.join(robots)}")
+            for j in plan.waits_for(i - 1):
+                if not (isinstance(j, int) and 0 <= j < i - 1):
+                    raise SafetyError(f"task {i} ({code}): it can only wait for a task before "
+                                      f"it, not {j!r}")
+            cls = handler_for(robot_type(code.robot), code.task)
             if cls is None:
                 raise SafetyError(f"task {i} ({code.robot}.{code.task}): no such robot task")
             handler = cls(self.layer, code)
@@ -107,16 +129,38 @@ class Dispatcher:
         planner's or the robot layer's, always has this one shape: a plan with ``error``."""
         if plan.error is not None:
             return plan
+        plan = self.allocate(plan)
         try:
             self.handlers(plan)
         except SafetyError as exc:
-            return Plan(plan.tasks, error=exc.reason)
+            return Plan(plan.tasks, error=exc.reason, assigned=plan.assigned)
         return plan
+
+    def allocate(self, plan: Plan) -> Plan:
+        """``plan`` with each task for a robot type given to one robot of that type: the one
+        that can finish it soonest, from the robot layer's pose estimates and landmarks."""
+        names = list(self.layer.team.robots)
+        if all(t.robot in names for t in plan.tasks):
+            return plan
+        poses = self.poses()
+
+        def pose(name: str) -> tuple[float, float] | None:
+            p = poses.get(name)
+            return None if p is None else (p.x, p.y)
+
+        def landmark(number: int) -> tuple[float, float] | None:
+            mark = self.landmarks.get(number)
+            return None if mark is None else (mark.x, mark.y)
+
+        with self.layer.lock:
+            busy = frozenset(self.layer.busy)
+        return allocate(plan, self.library, names, pose, landmark, busy)
 
     # ------------------------------------------------------------------ execution
     def execute(self, plan: Plan) -> list[TaskResult]:
-        """Run ``plan`` in order; the results of the tasks run (the last one the failure, if any).
-        A refused plan (see :meth:`vet`) returns no results and moves nothing."""
+        """Run ``plan``; the results of the tasks run (in order: the last one the failure, if
+        any). A plan with ``after`` runs as a graph and has a result for every task (those not
+        run ``skipped``). A refused plan (see :meth:`vet`) returns no results, moves nothing."""
         with self._run_lock:
             self.layer.clear_preempt()
             plan = self.vet(plan)
@@ -126,21 +170,119 @@ class Dispatcher:
                 return []
             handlers = self.handlers(plan)
             self._emit(PlanStarted(message="Obtained the task, executing.", tasks=plan.tasks))
-            results = []
-            for handler in handlers:
-                result = self._run_one(handler)
-                results.append(result)
-                if not result.success:
-                    break
+            for line in plan.assigned:
+                self._emit(Note(message=f"Assigned {line}."))
+            with self.layer.lock:
+                self.layer.found.clear()
+            if plan.sequential:
+                results = []
+                for handler in handlers:
+                    result = self._run_one(handler)
+                    results.append(result)
+                    if not result.success:
+                        break
+            else:
+                results = self._run_graph(plan, handlers)
             ok = len(results) == len(plan.tasks) and all(r.success for r in results)
-            last = results[-1]
+            last = next((r for r in results if not r.success and
+                         r.status is not TaskStatus.SKIPPED), results[-1])
             msg = "All tasks completed." if ok else f"Stopped at {last.task}: {last.reason}"
             self._emit(PlanDone(message=msg, success=ok))
             return results
 
+    def _run_graph(self, plan: Plan, handlers: list[TaskHandler]) -> list[TaskResult]:
+        """Every task whose dependencies succeeded, at once, one thread each (a robot does one
+        task at a time, in plan order); a task whose dependency failed is skipped."""
+        n = len(handlers)
+        waits = [plan.waits_for(i) for i in range(n)]
+        _split_searches(plan, handlers, waits, self.poses())
+        results: list[TaskResult | None] = [None] * n
+        started: set[int] = set()
+        finished: list[tuple[int, TaskResult, threading.Event]] = []
+        cond = threading.Condition()
+        clock, layer = self.layer.clock, self.layer
+
+        def worker(i: int, release: threading.Event) -> None:
+            try:
+                result = self._run_one(handlers[i])
+            except BaseException as exc:  # noqa: BLE001 - never lose a branch's result
+                result = TaskResult(handlers[i].code, TaskStatus.FAILED,
+                                    f"internal error: {exc}")
+            with cond:
+                finished.append((i, result, release))
+                cond.notify_all()
+            release.wait()  # the scheduler has started what depended on it: now let time run
+            clock.leave_branch()
+
+        with cond:
+            while True:
+                for i, result, _ in finished:
+                    results[i] = result
+                    with layer.lock:
+                        layer.busy.difference_update(handlers[i].robots)
+                done_now = [release for _, _, release in finished]
+                finished.clear()
+                self._skip_blocked(plan, handlers, waits, results, started)
+                claimed: set[str] = set()
+                for i in range(n):
+                    if i in started:
+                        continue
+                    robots = set(handlers[i].robots)
+                    ready = all(results[j] is not None and results[j].success  # type: ignore[union-attr]
+                                for j in waits[i])
+                    with layer.lock:
+                        free = not (robots & (layer.busy | claimed))
+                        if ready and free and layer.preempted is None:
+                            layer.busy.update(robots)
+                            started.add(i)
+                            clock.enter_branch()
+                            release = threading.Event()
+                            threading.Thread(target=worker, args=(i, release), daemon=True,
+                                             name=f"multibot-task-{i}").start()
+                    claimed |= robots
+                for release in done_now:
+                    release.set()
+                if all(r is not None for r in results):
+                    break
+                if len(started) == sum(r is not None for r in results) and not finished:
+                    # nothing runs and nothing can start (pre-empted): the rest is skipped
+                    for i in range(n):
+                        if results[i] is None:
+                            results[i] = _skipped(handlers[i].code, layer.preempted or
+                                                  "not run: the plan was stopped")
+                            started.add(i)
+                    break
+                cond.wait(0.2)
+        return [r for r in results if r is not None]
+
+    def _skip_blocked(self, plan: Plan, handlers: list[TaskHandler],
+                      waits: list[tuple[int, ...]], results: list[TaskResult | None],
+                      started: set[int]) -> None:
+        """Mark skipped every task not started that waits (directly or not) for a task that
+        did not succeed."""
+        changed = True
+        while changed:
+            changed = False
+            for i, result in enumerate(results):
+                if result is not None or i in started:
+                    continue
+                bad = next((j for j in waits[i] if results[j] is not None and
+                            not results[j].success), None)  # type: ignore[union-attr]
+                if bad is not None:
+                    code = handlers[bad].code
+                    skipped = _skipped(handlers[i].code, f"not run: task {bad + 1} "
+                                       f"({code.robot}.{code.task}) did not succeed")
+                    results[i] = skipped
+                    started.add(i)
+                    self._emit(TaskFinished(message=f"{handlers[i].code}: skipped",
+                                            robot=handlers[i].code.robot,
+                                            task=handlers[i].code.task, result=skipped))
+                    changed = True
+
     def _run_one(self, handler: TaskHandler) -> TaskResult:
         code, layer = handler.code, self.layer
         self.running = code
+        self.active[code.robot] = code
         start = layer.now()
         self._emit(TaskStarted(message=f"Executing {code}.", robot=code.robot, task=code.task,
                                code=code))
@@ -151,24 +293,42 @@ class Dispatcher:
             status, reason = TaskStatus.PREEMPTED, exc.reason
         except TaskFailed as exc:
             status, reason = TaskStatus.FAILED, exc.reason
-            layer.halt()
+            self._halt(handler)
         except RefusalError as exc:
             status, reason = TaskStatus.FAILED, f"refused: {exc.reason}"
-            layer.halt()
+            self._halt(handler)
         except Exception as exc:  # noqa: BLE001 - a fault in a handler stops the robots too
             status, reason = TaskStatus.FAILED, f"internal error: {type(exc).__name__}: {exc}"
-            layer.halt()
+            self._halt(handler)
         finally:
-            self.running = None
+            self.active.pop(code.robot, None)
+            self.running = next(iter(self.active.values()), None)
         result = TaskResult(code, status, reason, data, start, layer.now())
         text = "done" if result.success else f"{status.value}: {reason}"
         self._emit(TaskFinished(message=f"{code}: {text}", robot=code.robot, task=code.task,
                                 result=result))
         return result
 
+    def _halt(self, handler: TaskHandler) -> None:
+        """After a failure: the robots of that task stop (all of them in a plain plan)."""
+        if len(self.layer.team.robots) <= 2:
+            self.layer.halt()
+        else:
+            for name in handler.robots:
+                self.layer.halt(robot=name)
+
     # ------------------------------------------------------------------ pre-emption
-    def stop(self) -> None:
-        """Stop now: the UGV halts, the UAV holds; a running plan ends as pre-empted."""
+    def stop(self, robot: str | None = None) -> None:
+        """Stop now: UGVs halt, UAVs hold; a running plan ends as pre-empted. ``robot``: only
+        that one (and the tasks it drives)."""
+        if robot is not None:
+            if robot not in self.layer.team.robots:
+                raise LookupError(f"no robot {robot!r}; the robots are "
+                                  f"{', '.join(self.layer.team.robots)}")
+            self.layer.preempt(f"{robot} stopped by the operator", "stop", robot)
+            self._emit(Stopped(message=f"{robot} stopped by the operator.", action="stop",
+                               robot=robot))
+            return
         self._preempt("stopped by the operator", "stop")
 
     def hold(self) -> None:
@@ -193,20 +353,23 @@ class Dispatcher:
         return True
 
     # ------------------------------------------------------------------ views for UIs
-    def occupancy(self) -> tuple[Any, tuple[float, float], float]:
-        """The UGV's map: probability grid (numpy, ``[row=y, col=x]``), origin [m], resolution
-        [m]. Safe from any thread (a copy)."""
+    def occupancy(self, robot: str | None = None) -> tuple[Any, tuple[float, float], float]:
+        """A UGV's map (``robot``, default the first UGV): probability grid (numpy,
+        ``[row=y, col=x]``), origin [m], resolution [m]. Safe from any thread (a copy)."""
         with self.layer.lock:
-            grid, origin, res = self.layer.ugv.occupancy()
+            navs = self.layer.navigators
+            nav = navs[robot] if robot is not None else next(iter(navs.values()))
+            grid, origin, res = nav.occupancy()
             return grid.copy(), origin, res
 
     def poses(self) -> dict[str, Pose]:
-        """Each robot's pose as the robot layer estimates it (the UAV's state estimate, the
-        UGV's SLAM pose), by robot name. Never ground truth."""
+        """Each robot's pose as the robot layer estimates it (the UAVs' state estimates, the
+        UGVs' SLAM poses), by robot name. Never ground truth."""
         layer = self.layer
         with layer.lock:
-            return {layer.uav.driver.name: layer.uav.odometry().pose,
-                    layer.ugv.driver.name: layer.ugv.pose}
+            out = {n: p.odometry().pose for n, p in layer.pilots.items()}
+            out.update({n: nav.pose for n, nav in layer.navigators.items()})
+            return {n: out[n] for n in layer.team.robots}
 
     def robots(self) -> dict[str, RobotView]:
         """Every robot as the robot layer sees it (estimates and driver status), by name."""
@@ -230,16 +393,19 @@ class Dispatcher:
         layer = self.layer
         if self.running is None and layer.lock.acquire(blocking=False):
             try:
-                layer.ugv.update()
+                for nav in layer.navigators.values():
+                    nav.update()
             finally:
                 layer.lock.release()
 
     def status(self) -> dict[str, Any]:
         """What the robot layer believes now (its estimates, not ground truth), JSON-able."""
         with self.layer.lock:
-            nav = self.layer.ugv
+            nav = next(iter(self.layer.navigators.values()))
             p = nav.pose
             return {"running": None if self.running is None else self.running.to_dict(),
+                    "tasks": {name: code.to_dict() for name, code in self.active.items()},
+                    "robots": {name: view.to_dict() for name, view in self.robots().items()},
                     "preempted": self.layer.preempted,
                     "ugv_estimate": {"x": p.x, "y": p.y, "yaw": p.yaw},
                     "ugv_path": [list(q) for q in nav.path] if nav.path else None,
@@ -255,3 +421,38 @@ class Dispatcher:
     def __exit__(self, *exc: Any) -> None:
         self.close()
 
+
+
+def _skipped(code: Task, reason: str) -> TaskResult:
+    return TaskResult(code, TaskStatus.SKIPPED, reason)
+
+
+def _ancestors(waits: list[tuple[int, ...]]) -> list[set[int]]:
+    """For each task, every task it waits for, directly or not (``after`` points backwards)."""
+    out: list[set[int]] = []
+    for deps in waits:
+        seen: set[int] = set()
+        for j in deps:
+            seen |= {j} | out[j]
+        out.append(seen)
+    return out
+
+
+def _split_searches(plan: Plan, handlers: list[TaskHandler], waits: list[tuple[int, ...]],
+                    poses: dict[str, Pose]) -> None:
+    """UAVs told to look for the same digit at the same time (neither task waits for the
+    other) split the area: strips side by side along x, the westmost UAV the westmost strip."""
+    anc = _ancestors(waits)
+    groups: dict[int, list[int]] = {}
+    for i, code in enumerate(plan.tasks):
+        if code.task == "searchNum" and robot_type(code.robot) == "uav":
+            groups.setdefault(int(code.params["number"]), []).append(i)
+    for members in groups.values():
+        for i in members:
+            together = [j for j in members if j == i or (j not in anc[i] and i not in anc[j])]
+            robots = sorted({plan.tasks[j].robot for j in together},
+                            key=lambda r: (poses[r].x, r) if r in poses else (0.0, r))
+            if len(robots) > 1:
+                me = plan.tasks[i].robot
+                handlers[i].part = (robots.index(me), len(robots))
+                handlers[i].partners = tuple(r for r in robots if r != me)

@@ -1,5 +1,9 @@
 """Task codes: the public contract between planner and dispatcher (shared/CONTRACT.md), and
-what became of a task once run (``TaskResult``, judged by the robot layer)."""
+what became of a task once run (``TaskResult``, judged by the robot layer).
+
+A task may carry ``after``, the 0-based indices of the tasks it waits for; without it, it waits
+for the task before it, as in a plain ordered plan (``Plan.waits_for``). Tasks whose
+dependencies are done may run at the same time."""
 
 from __future__ import annotations
 
@@ -17,13 +21,19 @@ class Task:
     robot: str
     task: str
     params: dict[str, ParamValue] = field(default_factory=dict)
+    after: tuple[int, ...] | None = None  # indices of the tasks it waits for (None: the one before)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"robot": self.robot, "task": self.task, "params": dict(self.params)}
+        out: dict[str, Any] = {"robot": self.robot, "task": self.task, "params": dict(self.params)}
+        if self.after is not None:
+            out["after"] = list(self.after)
+        return out
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> Task:
-        return cls(str(data["robot"]), str(data["task"]), dict(data.get("params") or {}))
+        after = data.get("after")
+        return cls(str(data["robot"]), str(data["task"]), dict(data.get("params") or {}),
+                   None if after is None else tuple(after))
 
     def __str__(self) -> str:
         args = ", ".join(f"{k}={v}" for k, v in self.params.items())
@@ -37,15 +47,31 @@ class Plan:
 
     tasks: tuple[Task, ...] = ()
     error: str | None = None
+    # which robot the core chose for a task that named only a type, and why (one line each)
+    assigned: tuple[str, ...] = ()
 
     @property
     def ok(self) -> bool:
         return self.error is None
 
+    def waits_for(self, index: int) -> tuple[int, ...]:
+        """The indices of the tasks task ``index`` waits for."""
+        after = self.tasks[index].after
+        if after is not None:
+            return after
+        return (index - 1,) if index > 0 else ()
+
+    @property
+    def sequential(self) -> bool:
+        """Whether every task waits for exactly the one before it (a plain ordered plan)."""
+        return all(self.waits_for(i) == ((i - 1,) if i else ()) for i in range(len(self.tasks)))
+
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"tasks": [t.to_dict() for t in self.tasks]}
         if self.error is not None:
             out["error"] = self.error
+        if self.assigned:
+            out["assigned"] = list(self.assigned)
         return out
 
 
@@ -53,6 +79,7 @@ class TaskStatus(StrEnum):
     SUCCEEDED = "succeeded"
     FAILED = "failed"
     PREEMPTED = "preempted"
+    SKIPPED = "skipped"  # not run: a task it waits for did not succeed
 
 
 @dataclass(frozen=True)

@@ -122,6 +122,14 @@ class Clock(ABC):
     def sleep(self, duration: float) -> None:
         """Let ``duration`` seconds pass (simulated or real)."""
 
+    def enter_branch(self) -> None:  # noqa: B027  (real time needs nothing: a no-op default)
+        """A thread more drives robots on this clock (a parallel branch of a plan): a simulated
+        clock then lets time pass only once every branch sleeps. Call before starting the
+        thread; the thread calls :meth:`leave_branch` when done."""
+
+    def leave_branch(self) -> None:  # noqa: B027
+        """The branch of the calling thread is done (see :meth:`enter_branch`)."""
+
 
 class UavDriver(ABC):
     """Basic control of a quadrotor, as PX4 offers it (offboard setpoints)."""

@@ -5,6 +5,13 @@ the UAV's pilot, the shared landmark library, the digit detector -- and the cont
 The loop runs on the seam only: read sensors, command, ``clock.sleep(dt)``. Commands are issued
 under ``lock`` after a pre-emption check, so :meth:`preempt` (from any thread) halts the robots at
 once and no later command of the running task gets through.
+
+A fleet: one pilot per UAV (``pilots``), one navigator per UGV (``navigators``), by robot name;
+``uav`` / ``ugv`` are the only ones of a fleet of one UAV and one UGV. Tasks of parallel branches
+run in their own threads and take turns on ``lock`` step by step; ``control(name, ...)`` checks
+the pre-emption of the whole layer and of each robot it names (``preempt(..., robot=...)`` stops
+one robot), and updates the named UGVs' maps, plus those of the UGVs no task drives (``busy``).
+UAVs of a fleet fly at their own altitude layer (``altitude_for``), so that two never meet.
 """
 
 from __future__ import annotations
@@ -32,6 +39,9 @@ class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
     def __init__(self, reason: str) -> None:
         super().__init__(reason)
         self.reason = reason
+
+
+UAV_LAYER = 1.5  # [m] altitude between the layers of two UAVs of a fleet
 
 
 class Detector(Protocol):
@@ -70,14 +80,54 @@ class RobotLayer:
         uav_cfg = replace(cfg.uav, speed_max=min(cfg.uav.speed_max, lim.uav_speed_max),
                           climb_max=min(cfg.uav.climb_max, lim.uav_climb_max))
         self.config = replace(cfg, ugv=ugv_cfg, uav=uav_cfg)
-        self.ugv = UgvNavigator(team.ugv, ugv_cfg)
-        self.uav = UavPilot(team.uav, uav_cfg)
+        self.navigators = {n: UgvNavigator(d, ugv_cfg) for n, d in team.ugvs().items()}
+        self.pilots = {n: UavPilot(d, uav_cfg) for n, d in team.uavs().items()}
+        # UAV k of a fleet of several: its layer, k * UAV_LAYER away from the others
+        self.layers = {n: (k * UAV_LAYER if len(self.pilots) > 1 else 0.0)
+                       for k, n in enumerate(self.pilots)}
+        self.busy: set[str] = set()  # robots a running task drives (guarded by ``lock``)
+        self.found: dict[int, str] = {}  # digits found in the running plan, by which UAV
+        self.searching: dict[int, set[str]] = {}  # UAVs searching for each digit now
+        self._preempt_robots: dict[str, str] = {}
         self._detector = detector
         self._pixel_to_floor = pixel_to_floor
         self._emit = emit
         self.lock = threading.RLock()
         self._preempt: str | None = None
         self._worker: DetectionWorker | None = None
+
+    # ------------------------------------------------------------------ robots
+    @property
+    def uav(self) -> UavPilot:
+        """The pilot of the only UAV (``LookupError`` in a fleet of several)."""
+        return _only(self.pilots, "UAV")
+
+    @property
+    def ugv(self) -> UgvNavigator:
+        """The navigator of the only UGV (``LookupError`` in a fleet of several)."""
+        return _only(self.navigators, "UGV")
+
+    def pilot(self, name: str) -> UavPilot:
+        try:
+            return self.pilots[name]
+        except KeyError:
+            raise LookupError(f"no UAV named {name!r}; the UAVs are "
+                              f"{', '.join(self.pilots)}") from None
+
+    def navigator(self, name: str) -> UgvNavigator:
+        try:
+            return self.navigators[name]
+        except KeyError:
+            raise LookupError(f"no UGV named {name!r}; the UGVs are "
+                              f"{', '.join(self.navigators)}") from None
+
+    def altitude_for(self, name: str, altitude: float, high: bool = False) -> float:
+        """``altitude`` [m] moved to UAV ``name``'s layer: up from a low default, down from a
+        ``high`` one (the search altitude), within the limits."""
+        shift = self.layers.get(name, 0.0)
+        z = altitude - shift if high else altitude + shift
+        return max(self.limits.altitude_min, min(self.limits.altitude_max - 0.5, z)) \
+            if shift else altitude
 
     # ------------------------------------------------------------------ events
     def emit(self, event: MissionEvent) -> None:
@@ -153,30 +203,41 @@ class RobotLayer:
             else:
                 driver.stop()
 
-    def takeoff_now(self, altitude: float) -> None:
-        """Arm if landed and climb to ``altitude`` [m] (within the altitude limits)."""
+    def takeoff_now(self, altitude: float, robot: str | None = None) -> None:
+        """Arm if landed and climb to ``altitude`` [m] (within the altitude limits); ``robot``:
+        which UAV (default: the only one)."""
         self.limits.check_altitude(altitude)
         with self.lock:
-            uav = self.team.uav
+            uav = self.team.uav if robot is None else self.pilot(robot).driver
             if uav.status().mode in (FlightMode.LANDED, None):
                 uav.arm()
             uav.takeoff(altitude)
 
-    def land_now(self) -> None:
+    def land_now(self, robot: str | None = None) -> None:
+        """``robot`` lands now (default: every UAV)."""
         with self.lock:
-            self.team.uav.land()
+            for name, pilot in self.pilots.items():
+                if robot is None or name == robot:
+                    pilot.driver.land()
 
     # ------------------------------------------------------------------ beat
     def now(self) -> float:
         return self.clock.now()
 
     @contextmanager
-    def control(self) -> Iterator[None]:
-        """One control step: under the lock, refuse to go on if pre-empted, update the sensors."""
+    def control(self, *robots: str) -> Iterator[None]:
+        """One control step of a task driving ``robots``: under the lock, refuse to go on if
+        the layer or one of them is pre-empted, update the maps (theirs, and those of the UGVs
+        no task drives)."""
         with self.lock:
             if self._preempt is not None:
                 raise Preempted(self._preempt)
-            self.ugv.update()
+            for name in robots:
+                if name in self._preempt_robots:
+                    raise Preempted(self._preempt_robots[name])
+            for name, nav in self.navigators.items():
+                if name in robots or name not in self.busy:
+                    nav.update()
             yield
 
     def sleep(self, duration: float | None = None) -> None:
@@ -188,22 +249,44 @@ class RobotLayer:
     def preempted(self) -> str | None:
         return self._preempt
 
-    def preempt(self, reason: str, action: str = "stop") -> None:
-        """Halt the robots now (any thread); the running task ends as pre-empted.
-        ``action``: ``stop``/``hold`` (UGV stops, UAV holds) or ``land`` (UAV lands)."""
-        with self.lock:
-            self._preempt = reason
-            self.halt(action)
+    def robot_preempted(self, robot: str) -> str | None:
+        """Why ``robot`` was stopped (it alone, or the whole layer), or None."""
+        return self._preempt or self._preempt_robots.get(robot)
 
-    def halt(self, action: str = "stop") -> None:
+    def preempt(self, reason: str, action: str = "stop", robot: str | None = None) -> None:
+        """Halt the robots now (any thread), or only ``robot``; the tasks driving them end as
+        pre-empted. ``action``: ``stop``/``hold`` (UGVs stop, UAVs hold) or ``land`` (UAVs
+        land)."""
         with self.lock:
-            self.ugv.halt()
-            if action == "land":
-                self.uav.land()
-            elif not self.uav.landed():
-                self.uav.hold()
+            if robot is None:
+                self._preempt = reason
+            else:
+                self._preempt_robots[robot] = reason
+            self.halt(action, robot)
+
+    def halt(self, action: str = "stop", robot: str | None = None) -> None:
+        """Stop every robot (or only ``robot``): UGVs halt, UAVs hold (or land)."""
+        with self.lock:
+            for name, nav in self.navigators.items():
+                if robot is None or name == robot:
+                    nav.halt()
+            for name, pilot in self.pilots.items():
+                if robot is not None and name != robot:
+                    continue
+                if action == "land":
+                    pilot.land()
+                elif not pilot.landed():
+                    pilot.hold()
 
     def clear_preempt(self) -> None:
         with self.lock:
             self._preempt = None
+            self._preempt_robots.clear()
+
+
+def _only(items: dict[str, Any], kind: str) -> Any:
+    if len(items) != 1:
+        raise LookupError(f"the team has {len(items)} {kind}s ({', '.join(items) or 'none'}); "
+                          "name one")
+    return next(iter(items.values()))
 

@@ -5,16 +5,18 @@ efficient and robust ray-box intersection algorithm", JGT 2005): each beam is ex
 box's frame and clipped against the box's two slabs; the nearest positive entry is the range.
 The walls are the inside of the arena square. Beams that hit nothing within ``range_max``
 return ``inf``; returns are corrupted by Gaussian noise and quantised to millimetres.
-The scan plane is at ``height`` above the floor: boxes lower than it are not seen.
+The scan plane is at ``height`` above the floor: boxes lower than it are not seen. Moving
+boxes (the other robots) are passed per scan and intersected the same way.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from multibot.sim.world import WorldSpec
+from multibot.sim.world import Box, WorldSpec
 
 
 @dataclass(frozen=True)
@@ -45,8 +47,10 @@ class Lidar:
         self.angle_min = -np.pi
         self.angles = self.angle_min + np.arange(self.p.beams) * self.angle_increment
 
-    def true_ranges(self, x: float, y: float, yaw: float) -> np.ndarray:
-        """Noise-free ranges [m] (inf beyond ``range_max``) from a sensor at (x, y, yaw)."""
+    def true_ranges(self, x: float, y: float, yaw: float,
+                    others: Sequence[Box] = ()) -> np.ndarray:
+        """Noise-free ranges [m] (inf beyond ``range_max``) from a sensor at (x, y, yaw), with
+        ``others`` (moving boxes: the other robots) in the scene too."""
         a = self.angles + yaw
         dx, dy = np.cos(a), np.sin(a)
         dx[dx == 0.0] = 1e-300  # no exact zeros: the slab divisions below stay finite
@@ -57,24 +61,41 @@ class Lidar:
         best = np.minimum(tx, ty)
         near = np.hypot(x - self.bx, y - self.by) < self.reach  # cull boxes out of range
         if near.any():
-            bc, bs, hw, hh = self.bc[near], self.bs[near], self.hw[near], self.hh[near]
-            ox, oy = x - self.bx[near], y - self.by[near]  # (m,)
-            lox = bc * ox + bs * oy  # sensor in the box frames
-            loy = -bs * ox + bc * oy
-            with np.errstate(divide="ignore", invalid="ignore"):  # a beam along a box side
-                inv_x = 1.0 / (np.outer(dx, bc) + np.outer(dy, bs))  # (n, m) beam dirs
-                inv_y = 1.0 / (np.outer(dy, bc) - np.outer(dx, bs))
-                t1x, t2x = (-hw - lox) * inv_x, (hw - lox) * inv_x
-                t1y, t2y = (-hh - loy) * inv_y, (hh - loy) * inv_y
-                t_near = np.maximum(np.minimum(t1x, t2x), np.minimum(t1y, t2y))
-                t_far = np.minimum(np.maximum(t1x, t2x), np.maximum(t1y, t2y))
-                t_hit = np.where((t_near <= t_far) & (t_far > 0), np.maximum(t_near, 0.0), np.inf)
-            best = np.minimum(best, t_hit.min(axis=1))
+            best = np.minimum(best, _slab(x, y, dx, dy, self.bx[near], self.by[near],
+                                          self.bc[near], self.bs[near], self.hw[near],
+                                          self.hh[near]))
+        moving = [b for b in others if b.height > self.p.height and
+                  np.hypot(x - b.x, y - b.y) < b.radius + self.p.range_max]
+        if moving:
+            best = np.minimum(best, _slab(
+                x, y, dx, dy, np.array([b.x for b in moving]), np.array([b.y for b in moving]),
+                np.cos([b.yaw for b in moving]), np.sin([b.yaw for b in moving]),
+                np.array([b.w / 2 for b in moving]), np.array([b.h / 2 for b in moving])))
         return np.where(best <= self.p.range_max, best, np.inf)
 
-    def scan(self, x: float, y: float, yaw: float, rng: np.random.Generator) -> np.ndarray:
+    def scan(self, x: float, y: float, yaw: float, rng: np.random.Generator,
+             others: Sequence[Box] = ()) -> np.ndarray:
         """Noisy ranges [m] as float32: Gaussian noise, clipped to ``range_min``, mm steps."""
-        r = self.true_ranges(x, y, yaw)
+        r = self.true_ranges(x, y, yaw, others)
         noisy = r + rng.normal(0.0, self.p.noise, r.shape)
         noisy = np.where(np.isfinite(r), np.clip(noisy, self.p.range_min, self.p.range_max), r)
         return np.round(noisy, 3).astype(np.float32)
+
+
+def _slab(x: float, y: float, dx: np.ndarray, dy: np.ndarray, bx: np.ndarray, by: np.ndarray,
+          bc: np.ndarray, bs: np.ndarray, hw: np.ndarray, hh: np.ndarray) -> np.ndarray:
+    """Nearest entry distance [m] of each beam (direction ``dx``, ``dy``) from (x, y) into any
+    of the boxes (centres ``bx``, ``by``, yaw cos/sin ``bc``, ``bs``, half sides ``hw``,
+    ``hh``); inf where a beam enters none."""
+    ox, oy = x - bx, y - by  # (m,)
+    lox = bc * ox + bs * oy  # sensor in the box frames
+    loy = -bs * ox + bc * oy
+    with np.errstate(divide="ignore", invalid="ignore"):  # a beam along a box side
+        inv_x = 1.0 / (np.outer(dx, bc) + np.outer(dy, bs))  # (n, m) beam dirs
+        inv_y = 1.0 / (np.outer(dy, bc) - np.outer(dx, bs))
+        t1x, t2x = (-hw - lox) * inv_x, (hw - lox) * inv_x
+        t1y, t2y = (-hh - loy) * inv_y, (hh - loy) * inv_y
+        t_near = np.maximum(np.minimum(t1x, t2x), np.minimum(t1y, t2y))
+        t_far = np.minimum(np.maximum(t1x, t2x), np.maximum(t1y, t2y))
+        t_hit = np.where((t_near <= t_far) & (t_far > 0), np.maximum(t_near, 0.0), np.inf)
+    return t_hit.min(axis=1)

@@ -13,6 +13,16 @@ it (the operator interfaces). ``snapshot()`` is safe to call from any thread.
 Sensor rates are divisors of the physics rate, each sampled on its tick: UAV state estimate
 60 Hz, LiDAR 10 Hz, downward camera 30 Hz, front camera 10 Hz. Scans and frames are computed
 when asked for (from the pose stored at their tick) unless ``eager_sensors`` is set.
+
+Any fleet the world names (``uav``, ``ugv``, or ``uav1`` ... ``ugv2``): every robot has its own
+vehicle, estimator, sensors and noise streams (the first robot of each type keeps the streams a
+one-UAV, one-UGV world has always had, so its runs are unchanged). Each UGV's LiDAR and cameras
+see the other UGVs, and a UGV touching another counts a collision, as one touching a box does;
+two UAVs closer than ``UAV_SEPARATION`` count one too.
+
+Parallel branches (``enter_branch``/``leave_branch``, headless only): while several threads
+drive robots, time advances only once every one of them sleeps, to the earliest wake-up, so
+the branches see one world at one pace, deterministically.
 """
 
 from __future__ import annotations
@@ -25,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from multibot.domain.angles import wrap_angle
+from multibot.domain.fleet import robot_type
 from multibot.robots.camera import project, rotation_world_body
 from multibot.robots.interface import CameraImage, CameraInfo, FlightMode, Imu, Pose
 from multibot.sim.camera import add_noise, render
@@ -38,6 +49,13 @@ from multibot.sim.worldgen import generate_world
 __all__ = ["SimConfig", "SimEvent", "Simulator", "TickRng"]
 
 G = 9.81  # [m/s^2]
+UAV_SEPARATION = 0.8  # [m] two UAVs closer than this (centres) have collided
+EXTRA_STREAM = 16  # noise streams of the k-th robot of a type: the first one's + 16 k
+
+
+def _extra_seed(seed: int, what: str, k: int) -> np.random.SeedSequence:
+    """The seed of the k-th (k >= 1) robot's ``what`` generator."""
+    return np.random.SeedSequence([seed, STREAM[what], k])
 
 
 class Simulator:
@@ -59,35 +77,67 @@ class Simulator:
         self._cond = threading.Condition(self.lock)
         self.step_count = 0
         seeds = np.random.SeedSequence(self.seed).spawn(len(STREAM) + 1)
-        self._rng_est = np.random.default_rng(seeds[STREAM["uav_est"]])
         self._rng_wind = np.random.default_rng(seeds[len(STREAM)])
-        self._tick_rng = {name: TickRng(self.seed, STREAM[name])
-                          for name in ("lidar", "camera", "front", "imu")}
-        s_uav, s_ugv = world.start("uav"), world.start("ugv")
-        self.quad = Quadrotor(s_uav.x, s_uav.y, s_uav.yaw, cfg.quad)
-        self.ugv = Ugv(world, s_ugv.x, s_ugv.y, s_ugv.yaw,
-                       np.random.default_rng(seeds[STREAM["ugv"]]), cfg.ugv)
+        self._tick_rngs: dict[tuple[str, str], TickRng] = {}
+        self.quads: dict[str, Quadrotor] = {}
+        self.ugvs: dict[str, Ugv] = {}
+        self._est_rng: dict[str, np.random.Generator] = {}
+        for start in world.robots:
+            kind = robot_type(start.name)
+            if kind == "uav":
+                k = len(self.quads)
+                self.quads[start.name] = Quadrotor(start.x, start.y, start.yaw, cfg.quad)
+                self._est_rng[start.name] = np.random.default_rng(
+                    seeds[STREAM["uav_est"]] if k == 0 else _extra_seed(self.seed, "uav_est", k))
+            elif kind == "ugv":
+                k = len(self.ugvs)
+                rng = np.random.default_rng(seeds[STREAM["ugv"]] if k == 0
+                                            else _extra_seed(self.seed, "ugv", k))
+                self.ugvs[start.name] = Ugv(world, start.x, start.y, start.yaw, rng, cfg.ugv)
+        if not self.quads or not self.ugvs:
+            raise ValueError("the world needs at least one UAV and one UGV")
+        for name, u in self.ugvs.items():
+            u.others = [o for n, o in self.ugvs.items() if n != name]
+        # the first robot of each type under its old attribute (tests, benchmarks)
+        self.quad = next(iter(self.quads.values()))
+        self.ugv = next(iter(self.ugvs.values()))
+        self._index = {name: i for names in (list(self.quads), list(self.ugvs))
+                       for i, name in enumerate(names)}
         self.lidar = Lidar(world, cfg.lidar)
         self._div_est = cfg.divisor(cfg.estimator_rate)
         self._div_cam = cfg.divisor(cfg.camera_rate)
         self._div_front = cfg.divisor(cfg.front_camera_rate)
         self._div_lidar = cfg.divisor(cfg.lidar.rate)
         self._div_tick = math.gcd(self._div_est, self._div_cam, self._div_front, self._div_lidar)
-        self._est_bias = [0.0, 0.0, 0.0, 0.0]  # x, y, z, yaw
+        self._est_bias = {name: [0.0, 0.0, 0.0, 0.0] for name in self.quads}  # x, y, z, yaw
         self._gust = (0.0, 0.0)  # [m/s]
-        self._est: tuple[float, Pose, tuple[float, float, float]] | None = None
-        self._ticks: dict[str, tuple[int, Any]] = {}
+        self._est: dict[str, tuple[float, Pose, tuple[float, float, float]]] = {}
+        self._ticks: dict[tuple[str, str], tuple[int, Any]] = {}
         # [s] spent and count, per part: physics steps and each sensor produced (benchmarks)
         self.timing: dict[str, tuple[float, int]] = {
             k: (0.0, 0) for k in ("physics", "lidar", "camera", "front")}
-        self._cache: dict[str, tuple[int, Any]] = {}
-        self._clean: dict[str, tuple[Any, np.ndarray]] = {}
-        self._was_airborne = False
-        self._battery_warned = False
+        self._cache: dict[tuple[str, str], tuple[int, Any]] = {}
+        self._clean: dict[tuple[str, str], tuple[Any, np.ndarray]] = {}
+        self._was_airborne = {name: False for name in self.quads}
+        self._battery_warned = {name: False for name in self.quads}
+        self._close_uavs: set[tuple[str, str]] = set()
+        self.uav_collisions = 0
+        self._branches = 0  # threads stepping the world together (enter_branch)
+        self._waiting: dict[int, float] = {}  # their wake-up times [s], by thread
         self._sample(0)
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
         self._pace: tuple[float, float, float] | None = None  # (wall, sim, factor) anchor
+
+    def _rng(self, sensor: str, robot: str) -> TickRng:
+        """The counter-based generator of ``sensor`` on ``robot`` (the first robot of a type
+        keeps the one-robot stream)."""
+        key = (sensor, robot)
+        rng = self._tick_rngs.get(key)
+        if rng is None:
+            rng = TickRng(self.seed, STREAM[sensor] + EXTRA_STREAM * self._index[robot])
+            self._tick_rngs[key] = rng
+        return rng
 
     @classmethod
     def from_seed(cls, seed: int, **options: Any) -> Simulator:
@@ -106,15 +156,21 @@ class Simulator:
         with self.lock:
             t0 = time.perf_counter()
             before = dict(self.timing)
-            quad_step, ugv, tick = self.quad.step, self.ugv, self._div_tick
+            quads, ugvs, tick = list(self.quads.values()), list(self.ugvs.items()), self._div_tick
+            several = len(quads) > 1
             for _ in range(n):
-                quad_step(dt)
-                ugv.step(dt)
+                for quad in quads:
+                    quad.step(dt)
+                for _, ugv in ugvs:
+                    ugv.step(dt)
                 self.step_count += 1
-                if ugv.new_collision is not None:
-                    x, y = ugv.new_collision
-                    self.events.append(SimEvent(self.time, "ugv", "collision", x, y))
-                    ugv.new_collision = None
+                for name, ugv in ugvs:
+                    if ugv.new_collision is not None:
+                        x, y = ugv.new_collision
+                        self.events.append(SimEvent(self.time, name, "collision", x, y))
+                        ugv.new_collision = None
+                if several:
+                    self._uav_separation()
                 if self.step_count % tick == 0:
                     self._after_tick()
             # physics time = the batch minus the sensors it produced (eager mode)
@@ -154,8 +210,19 @@ class Simulator:
         if due > now:
             time.sleep(due - now)
 
+    def enter_branch(self) -> None:
+        """One thread more drives robots on this world (a parallel branch of a plan)."""
+        with self._cond:
+            self._branches += 1
+
+    def leave_branch(self) -> None:
+        with self._cond:
+            self._branches -= 1
+            self._cond.notify_all()
+
     def sleep(self, duration: float) -> None:
-        """What ``Clock.sleep`` does: let ``duration`` [s] pass from now."""
+        """What ``Clock.sleep`` does: let ``duration`` [s] pass from now. With several
+        branches (headless), the world advances only when every branch sleeps."""
         if not duration > 0:
             return
         target = self.time + duration
@@ -164,7 +231,24 @@ class Simulator:
                 while self.time < target - 1e-9 and self._thread is not None:
                     self._cond.wait(0.5)
             return
+        with self._cond:
+            if self._branches > 1:
+                self._sleep_in_step(target)
+                return
         self.advance_to(target)
+
+    def _sleep_in_step(self, target: float) -> None:
+        me = threading.get_ident()
+        self._waiting[me] = target
+        try:
+            while self.time < target - 1e-9:
+                if len(self._waiting) >= self._branches:
+                    self.advance_to(min(self._waiting.values()))
+                    self._cond.notify_all()
+                else:
+                    self._cond.wait(0.5)
+        finally:
+            del self._waiting[me]
 
     def start(self, realtime_factor: float | None = None) -> None:
         """Run the world in a background thread at ``realtime_factor`` x real time."""
@@ -206,112 +290,144 @@ class Simulator:
             self._estimate()
         if s % self._div_lidar == 0 or s % self._div_cam == 0 or s % self._div_front == 0:
             self._sample(s)
-        q = self.quad
-        airborne = q.pos[2] > 0.05
-        if airborne != self._was_airborne:
-            self.events.append(SimEvent(self.time, "uav", "takeoff" if airborne else "landed",
-                                        q.pos[0], q.pos[1]))
-            self._was_airborne = airborne
-        if not self._battery_warned and self.uav_battery() <= 0.0:
-            self._battery_warned = True
-            self.events.append(SimEvent(self.time, "uav", "battery_empty", q.pos[0], q.pos[1]))
-            if not q.on_ground:
-                q.mode = FlightMode.LANDING
+        for name, q in self.quads.items():
+            airborne = q.pos[2] > 0.05
+            if airborne != self._was_airborne[name]:
+                self.events.append(SimEvent(self.time, name, "takeoff" if airborne else "landed",
+                                            q.pos[0], q.pos[1]))
+                self._was_airborne[name] = airborne
+            if not self._battery_warned[name] and self.uav_battery(name) <= 0.0:
+                self._battery_warned[name] = True
+                self.events.append(SimEvent(self.time, name, "battery_empty", q.pos[0], q.pos[1]))
+                if not q.on_ground:
+                    q.mode = FlightMode.LANDING
+
+    def _uav_separation(self) -> None:
+        """Two UAVs in the air closer than ``UAV_SEPARATION``: a collision (counted once)."""
+        items = list(self.quads.items())
+        for i, (a, qa) in enumerate(items):
+            for b, qb in items[i + 1:]:
+                close = qa.pos[2] > 0.05 and qb.pos[2] > 0.05 and math.dist(
+                    qa.pos, qb.pos) < UAV_SEPARATION
+                if close and (a, b) not in self._close_uavs:
+                    self._close_uavs.add((a, b))
+                    self.uav_collisions += 1
+                    self.events.append(SimEvent(self.time, a, "collision", qa.pos[0], qa.pos[1]))
+                elif not close:
+                    self._close_uavs.discard((a, b))
 
     def _estimate(self) -> None:
-        """The UAV's state estimate: truth + Gauss-Markov error (as an EKF with GPS drifts)."""
+        for name in self.quads:
+            self._estimate_one(name)
         cfg = self.config
-        a = math.exp(-self._div_est * cfg.dt / cfg.pose_noise_tau)
-        k = math.sqrt(1 - a * a)
-        e = self._rng_est.standard_normal(7)
-        b = self._est_bias
-        sig = (cfg.pose_noise, cfg.pose_noise, cfg.pose_noise * 0.5, cfg.yaw_noise)
-        for i in range(4):
-            b[i] = a * b[i] + k * sig[i] * float(e[i])
-        q = self.quad
-        pose = Pose(q.pos[0] + b[0], q.pos[1] + b[1], max(q.pos[2] + b[2], 0.0),
-                    q.att[0], q.att[1], wrap_angle(q.att[2] + b[3]))
-        vn = cfg.velocity_noise
-        vel = tuple(q.vel[i] + vn * float(e[4 + i]) for i in range(3))
-        self._est = (self.time, pose, vel)  # type: ignore[assignment]
-        # wind: mean + gusts (first-order Gauss-Markov, as the Dryden model's low-pass)
+        # wind: mean + gusts (first-order Gauss-Markov, as the Dryden model's low-pass), one
+        # field for every UAV
         if cfg.gust > 0:
             g = math.exp(-self._div_est * cfg.dt / cfg.gust_tau)
             gk = math.sqrt(1 - g * g) * cfg.gust
             n = self._rng_wind.standard_normal(2)
             gx, gy = self._gust
             self._gust = (g * gx + gk * float(n[0]), g * gy + gk * float(n[1]))
-        q.wind[0], q.wind[1] = cfg.wind[0] + self._gust[0], cfg.wind[1] + self._gust[1]
+        for q in self.quads.values():
+            q.wind[0], q.wind[1] = cfg.wind[0] + self._gust[0], cfg.wind[1] + self._gust[1]
+
+    def _estimate_one(self, name: str) -> None:
+        """A UAV's state estimate: truth + Gauss-Markov error (as an EKF with GPS drifts)."""
+        cfg = self.config
+        a = math.exp(-self._div_est * cfg.dt / cfg.pose_noise_tau)
+        k = math.sqrt(1 - a * a)
+        e = self._est_rng[name].standard_normal(7)
+        b = self._est_bias[name]
+        sig = (cfg.pose_noise, cfg.pose_noise, cfg.pose_noise * 0.5, cfg.yaw_noise)
+        for i in range(4):
+            b[i] = a * b[i] + k * sig[i] * float(e[i])
+        q = self.quads[name]
+        pose = Pose(q.pos[0] + b[0], q.pos[1] + b[1], max(q.pos[2] + b[2], 0.0),
+                    q.att[0], q.att[1], wrap_angle(q.att[2] + b[3]))
+        vn = cfg.velocity_noise
+        vel = (q.vel[0] + vn * float(e[4]), q.vel[1] + vn * float(e[5]),
+               q.vel[2] + vn * float(e[6]))
+        self._est[name] = (self.time, pose, vel)
 
     def _sample(self, s: int) -> None:
         """Store the poses a sensor due at step ``s`` sees; compute it at once if eager."""
-        q, u = self.quad, self.ugv
-        uav_true = Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2])
-        ugv_true = Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw)
-        if self._est is None:
-            self._estimate()
-        assert self._est is not None
-        for name, div in (("lidar", self._div_lidar), ("camera", self._div_cam),
-                          ("front", self._div_front)):
-            if s % div == 0:
-                est = self._est[1] if name == "camera" else self.ugv_odometry_pose()
-                self._ticks[name] = (s // div, (s * self.config.dt, uav_true, ugv_true, est))
+        for name in self.quads:
+            if name not in self._est:
+                self._estimate_one(name)
+        ugvs = self._ugv_poses()
+        stamp = s * self.config.dt
+        for sensor, div in (("lidar", self._div_lidar), ("camera", self._div_cam),
+                            ("front", self._div_front)):
+            if s % div:
+                continue
+            for name in self.quads if sensor == "camera" else self.ugvs:
+                if sensor == "camera":
+                    q = self.quads[name]
+                    own = Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2])
+                    est = self._est[name][1]
+                else:
+                    own, est = ugvs[name], self.ugv_odometry_pose(name)
+                self._ticks[(sensor, name)] = (s // div, (stamp, own, ugvs, est))
                 if self.config.eager_sensors:
-                    self.produce(name)
+                    self.produce(sensor, name)
+
+    def _ugv_poses(self) -> dict[str, Pose]:
+        return {n: Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw) for n, u in self.ugvs.items()}
 
     # ------------------------------------------------------------------ sensors
-    def produce(self, name: str) -> Any:
-        """The sensor output of ``name`` for its latest tick (cached per tick)."""
-        tick, (stamp, uav_true, ugv_true, est) = self._ticks[name]
-        cached = self._cache.get(name)
+    def produce(self, sensor: str, robot: str | None = None) -> Any:
+        """The output of ``sensor`` on ``robot`` (default: the first of its type) for its
+        latest tick (cached per tick)."""
+        if robot is None:
+            robot = next(iter(self.quads if sensor == "camera" else self.ugvs))
+        key = (sensor, robot)
+        tick, (stamp, own, ugvs, est) = self._ticks[key]
+        cached = self._cache.get(key)
         if cached is not None and cached[0] == tick:
             return cached[1]
         t0 = time.perf_counter()
-        rng = self._tick_rng[name].at(tick)
-        if name == "lidar":
-            ranges = self.lidar.scan(ugv_true.x, ugv_true.y, ugv_true.yaw, rng)
+        rng = self._rng(sensor, robot).at(tick)
+        if sensor == "lidar":
+            others = [self._ugv_box(p)[0] for n, p in ugvs.items() if n != robot]
+            ranges = self.lidar.scan(own.x, own.y, own.yaw, rng, others)
             ranges.setflags(write=False)
             out: Any = (stamp, ranges)
         else:
             cfg = self.config
-            if name == "camera":
-                pose, info = uav_true, cfg.camera_info
-            else:
-                pose, info = ugv_true, cfg.front_info
-            img = self._clean_frame(name, pose, info, ugv_true if name == "camera" else None)
+            info = cfg.camera_info if sensor == "camera" else cfg.front_info
+            seen = {n: p for n, p in ugvs.items() if n != robot}
+            img = self._clean_frame(key, own, info, seen)
             if cfg.camera_noise > 0:
                 img = add_noise(img, cfg.camera_noise, rng)
             else:
                 img = img.copy()
             img.setflags(write=False)
             out = CameraImage(stamp, img, info, est)
-        self._cache[name] = (tick, out)
-        self._account(name, time.perf_counter() - t0)
+        self._cache[key] = (tick, out)
+        self._account(sensor, time.perf_counter() - t0)
         return out
 
-    def _clean_frame(self, name: str, pose: Pose, info: CameraInfo,
-                     ugv: Pose | None) -> np.ndarray:
-        """The noise-free frame of camera ``name``, rendered from the pose quantised to 1 mm
+    def _clean_frame(self, key: tuple[str, str], pose: Pose, info: CameraInfo,
+                     ugvs: dict[str, Pose]) -> np.ndarray:
+        """The noise-free frame of camera ``key``, rendered from the pose quantised to 1 mm
         and 0.1 mrad (0.03 px at 640 px), so the frame is a pure function of that key and is
         reused, not re-rendered, while nothing in view moves (a landed or hovering UAV, a
-        parked UGV). The UGV enters the key only while it can be in view."""
+        parked UGV). The UGVs enter the key only while they can be in view."""
         q = Pose(round(pose.x, 3), round(pose.y, 3), round(pose.z, 3), round(pose.roll, 4),
                  round(pose.pitch, 4), round(pose.yaw, 4))
-        extra = []
-        if ugv is not None:
-            ugv = Pose(round(ugv.x, 3), round(ugv.y, 3), round(ugv.z, 3), 0.0, 0.0,
-                       round(ugv.yaw, 4))
-            box = self._ugv_box(ugv)
+        extra, shown = [], []
+        for p in ugvs.values():
+            p = Pose(round(p.x, 3), round(p.y, 3), round(p.z, 3), 0.0, 0.0, round(p.yaw, 4))
+            box = self._ugv_box(p)
             if self._in_view(box[0], q, info):
-                extra = [box]
-            else:
-                ugv = None
-        key = (q, ugv)
-        cached = self._clean.get(name)
-        if cached is not None and cached[0] == key:
+                extra.append(box)
+                shown.append(p)
+        frame_key = (q, tuple(shown))
+        cached = self._clean.get(key)
+        if cached is not None and cached[0] == frame_key:
             return cached[1]
         img = render(self.world, q, info, extra_boxes=extra, blur=self.config.camera_blur)
-        self._clean[name] = (key, img)
+        self._clean[key] = (frame_key, img)
         return img
 
     @staticmethod
@@ -330,24 +446,30 @@ class Simulator:
         length, width, height = UGV_BODY
         return Box(pose.x, pose.y, length, width, pose.yaw, height), UGV_COLOUR
 
-    def camera_frame(self, name: str) -> Any:
+    def camera_frame(self, sensor: str, robot: str | None = None) -> Any:
         with self.lock:
-            return self.produce(name)
+            return self.produce(sensor, robot)
 
-    def ugv_odometry_pose(self) -> Pose:
-        o = self.ugv.odo
+    @staticmethod
+    def _first(robot: str | None, robots: dict[str, Any]) -> str:
+        return robot if robot is not None else next(iter(robots))
+
+    def ugv_odometry_pose(self, robot: str | None = None) -> Pose:
+        o = self.ugvs[self._first(robot, self.ugvs)].odo
         return Pose(o[0], o[1], 0.0, 0.0, 0.0, o[2])
 
-    def uav_estimate(self) -> tuple[float, Pose, tuple[float, float, float]]:
-        assert self._est is not None
-        return self._est
+    def uav_estimate(self, robot: str | None = None
+                     ) -> tuple[float, Pose, tuple[float, float, float]]:
+        return self._est[self._first(robot, self.quads)]
 
-    def uav_imu(self) -> Imu:
-        """The UAV's IMU sample at the current step (gyro and accelerometer with noise)."""
+    def uav_imu(self, robot: str | None = None) -> Imu:
+        """A UAV's IMU sample at the current step (gyro and accelerometer with noise)."""
         with self.lock:
-            q, cfg = self.quad, self.config
-            e = self._tick_rng["imu"].at(self.step_count).standard_normal(6)
-            r = rotation_world_body(self.truth()["uav"])
+            name = self._first(robot, self.quads)
+            q, cfg = self.quads[name], self.config
+            e = self._rng("imu", name).at(self.step_count).standard_normal(6)
+            r = rotation_world_body(Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1],
+                                         q.att[2]))
             f = (q.acc[0], q.acc[1], q.acc[2] + G) if q.armed or not q.on_ground else (0, 0, G)
             body = r.T @ np.asarray(f, float)
             gyro = (float(q.rates[0] + cfg.imu_gyro_noise * e[0]),
@@ -358,21 +480,29 @@ class Simulator:
                    float(body[2] + cfg.imu_accel_noise * e[5]))
             return Imu(self.time, gyro, acc)
 
-    def uav_battery(self) -> float:
+    def uav_battery(self, robot: str | None = None) -> float:
         hover = self.config.quad.mass * 9.81
-        return max(0.0, 1.0 - self.quad.energy / (hover * self.config.uav_endurance))
+        q = self.quads[self._first(robot, self.quads)]
+        return max(0.0, 1.0 - q.energy / (hover * self.config.uav_endurance))
 
-    def ugv_battery(self) -> float:
-        return max(0.0, 1.0 - self.ugv.distance / (self.config.ugv.speed_max * 0.5
-                                                    * self.config.ugv_endurance))
+    def ugv_battery(self, robot: str | None = None) -> float:
+        u = self.ugvs[self._first(robot, self.ugvs)]
+        return max(0.0, 1.0 - u.distance / (self.config.ugv.speed_max * 0.5
+                                             * self.config.ugv_endurance))
+
+    @property
+    def collisions(self) -> int:
+        """Collision events so far: UGVs against boxes, walls or each other; UAVs too close."""
+        return sum(u.collisions for u in self.ugvs.values()) + self.uav_collisions
 
     # ------------------------------------------------------------------ public views
     def truth(self) -> dict[str, Pose]:
         """Ground-truth poses (for tests, benchmarks and the UIs; never for the robot layer)."""
         with self.lock:
-            q, u = self.quad, self.ugv
-            return {"uav": Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2]),
-                    "ugv": Pose(u.x, u.y, 0.0, 0.0, 0.0, u.yaw)}
+            out = {n: Pose(q.pos[0], q.pos[1], q.pos[2], q.att[0], q.att[1], q.att[2])
+                   for n, q in self.quads.items()}
+            out.update(self._ugv_poses())
+            return out
 
     def events_since(self, index: int) -> list[dict[str, Any]]:
         """Events from position ``index`` of ``events`` on, as dicts (for UIs that poll)."""
@@ -383,20 +513,22 @@ class Simulator:
     def snapshot(self) -> dict[str, Any]:
         """A consistent JSON-able copy of the state, safe to take while another thread steps."""
         with self.lock:
-            q, u = self.quad, self.ugv
+            robots: dict[str, dict[str, Any]] = {}
+            for name, q in self.quads.items():
+                robots[name] = {
+                    "x": q.pos[0], "y": q.pos[1], "z": q.pos[2], "roll": q.att[0],
+                    "pitch": q.att[1], "yaw": q.att[2], "vx": q.vel[0], "vy": q.vel[1],
+                    "vz": q.vel[2], "mode": q.mode.value, "armed": q.armed,
+                    "battery": self.uav_battery(name)}
+            for name, u in self.ugvs.items():
+                robots[name] = {"x": u.x, "y": u.y, "yaw": u.yaw, "v": u.v, "w": u.w,
+                                "collision": u.collision, "collisions": u.collisions,
+                                "battery": self.ugv_battery(name)}
             return {
                 "time": self.time,
                 "realtime_factor": self.realtime_factor,
                 "running": self._thread is not None,
-                "robots": {
-                    "uav": {"x": q.pos[0], "y": q.pos[1], "z": q.pos[2], "roll": q.att[0],
-                            "pitch": q.att[1], "yaw": q.att[2], "vx": q.vel[0], "vy": q.vel[1],
-                            "vz": q.vel[2], "mode": q.mode.value, "armed": q.armed,
-                            "battery": self.uav_battery()},
-                    "ugv": {"x": u.x, "y": u.y, "yaw": u.yaw, "v": u.v, "w": u.w,
-                            "collision": u.collision, "collisions": u.collisions,
-                            "battery": self.ugv_battery()},
-                },
+                "robots": robots,
                 "events": [{"time": e.time, "robot": e.robot, "kind": e.kind, "x": e.x,
                             "y": e.y} for e in self.events[-20:]],
                 "event_count": len(self.events),

@@ -10,6 +10,9 @@ its command is cleared, and a collision is counted (on the first step of each co
 Wheel odometry integrates the wheels' measured velocities, with per-run scale errors (tyre
 radius, and skid on turning, larger) and per-step noise proportional to the distance rolled, so
 it drifts with distance as a real skid-steer's odometry does.
+
+Other UGVs (``others``, set by the simulator) are discs of their own radius: touching one is a
+collision like touching a box.
 """
 
 from __future__ import annotations
@@ -56,6 +59,7 @@ class Ugv:
         self.new_collision: tuple[float, float] | None = None  # where, set on a new contact
         self._blocked = False  # the current contact has been counted
         self.distance = 0.0  # [m] rolled
+        self.others: list[Ugv] = []  # the other UGVs of the world
         self.rng = rng
         self.scale_v = 1.0 + rng.normal(0.0, self.p.odo_scale_std)
         self.scale_w = 1.0 + rng.normal(0.0, self.p.odo_turn_scale_std)
@@ -87,6 +91,10 @@ class Ugv:
         best = min(lim - abs(x), lim - abs(y))
         r = self.p.radius
         n = self._n
+        for o in self.others:
+            d = math.hypot(x - o.x, y - o.y) - r - o.p.radius
+            if d < best:
+                best = d
         i, j = int(y + self.world.half), int(x + self.world.half)
         if not (0 <= i < n and 0 <= j < n):
             return best

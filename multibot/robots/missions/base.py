@@ -13,9 +13,11 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable
 from typing import Any, ClassVar
 
+from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task
 from multibot.robots.control.limits import check_params
 from multibot.robots.control.state import NavState
+from multibot.robots.control.uav import UavPilot
 from multibot.robots.layer import RobotLayer
 
 
@@ -50,11 +52,19 @@ class TaskHandler(ABC):
         self.layer = layer
         self.code = code
         self.params = code.params
+        self.name = code.robot  # the robot that carries it out (``uav``, ``uav2``, ...)
+        self.part = (0, 1)  # searchNum: the share of the area this UAV searches (k of n)
+        self.partners: tuple[str, ...] = ()  # searchNum: the other UAVs of the same search
+
+    @property
+    def robots(self) -> tuple[str, ...]:
+        """The robots this task drives (pre-empting one of them ends it)."""
+        return (self.name,)
 
     def check(self) -> None:
         """Refuse (``SafetyError``) a task the robot layer must not start; no robot moves."""
-        check_params(self.layer.library, self.layer.limits, self.code.robot, self.code.task,
-                     dict(self.params))
+        check_params(self.layer.library, self.layer.limits, robot_type(self.code.robot),
+                     self.code.task, dict(self.params))
 
     @abstractmethod
     def run(self) -> dict[str, Any]:
@@ -66,39 +76,43 @@ class TaskHandler(ABC):
 
 
 def run_until(layer: RobotLayer, step: Callable[[], NavState], deadline: float,
-              what: str) -> None:
-    """Call ``step`` once per control period until it reports ARRIVED; raise
-    :class:`TaskFailed` on FAILED or past ``deadline`` [s]."""
+              what: str, robot: str) -> None:
+    """Call ``step`` once per control period (a step of ``robot``) until it reports ARRIVED;
+    raise :class:`TaskFailed` on FAILED or past ``deadline`` [s]."""
     while True:
-        with layer.control():
+        with layer.control(robot):
             state = step()
             if state is NavState.ARRIVED:
                 return
             if state is NavState.FAILED:
                 raise TaskFailed(f"{what} failed")
             if layer.now() > deadline:
-                layer.halt()
+                layer.halt(robot=robot)
                 raise TaskFailed(f"{what} timed out")
         layer.sleep()
 
 
-def ensure_flying(layer: RobotLayer, deadline: float, altitude: float | None = None,
-                  clear_height: float | None = None) -> None:
+def ensure_flying(layer: RobotLayer, uav: UavPilot, deadline: float,
+                  altitude: float | None = None, clear_height: float | None = None) -> None:
     """A UAV asked to fly while landed takes off by itself (shared/CONTRACT.md).
 
-    Returns once it is flying at ``altitude``, or, with ``clear_height`` [m], as soon as it
-    has climbed that high (the caller's set-points then carry the climb on)."""
-    if layer.uav.flying():
+    Returns once it is flying at ``altitude`` (default: the default altitude, on its layer),
+    or, with ``clear_height`` [m], as soon as it has climbed that high (the caller's
+    set-points then carry the climb on)."""
+    if uav.flying():
         return
-    alt = altitude if altitude is not None else layer.config.uav.default_altitude
+    name = uav.driver.name
+    alt = altitude if altitude is not None else \
+        layer.altitude_for(name, layer.config.uav.default_altitude)
     layer.limits.check_altitude(alt)
-    layer.say(f"The UAV is on the ground; taking off to {alt:.1f} m first.", robot="uav")
-    with layer.control():
-        layer.uav.begin_takeoff(alt)
+    which = "The UAV" if len(layer.pilots) == 1 else name
+    layer.say(f"{which} is on the ground; taking off to {alt:.1f} m first.", robot=name)
+    with layer.control(name):
+        uav.begin_takeoff(alt)
 
     def step() -> NavState:
-        if clear_height is not None and layer.uav.odometry().pose.z >= clear_height:
+        if clear_height is not None and uav.odometry().pose.z >= clear_height:
             return NavState.ARRIVED
-        return layer.uav.step_takeoff()
+        return uav.step_takeoff()
 
-    run_until(layer, step, deadline, "take-off")
+    run_until(layer, step, deadline, "take-off", name)

@@ -11,6 +11,10 @@ stored in the shared landmark library (pixel + pose -> floor, ``pixel_to_floor``
 digit appears the UAV flies over it and refines the fix with near-nadir looks (sightings are
 merged, weighted by confidence / altitude^2). A digit the library already holds is not searched
 again: the UAV flies to it (at ``confirm_altitude``) and looks once more.
+
+In a fleet, UAVs that look for the same digit at the same time split the area: UAV k of n flies
+the pattern over the k-th of n strips side by side (``part``), each on its own altitude layer;
+the first to confirm the digit ends the search of the others ("found by").
 """
 
 from __future__ import annotations
@@ -30,7 +34,16 @@ from multibot.robots.interface import CameraImage, CameraInfo
 from multibot.robots.missions.base import TaskFailed, ensure_flying
 
 if TYPE_CHECKING:
+    from multibot.robots.control.uav import UavPilot
     from multibot.robots.layer import RobotLayer
+
+
+class FoundElsewhere(Exception):  # noqa: N818  (a control-flow signal, not an error)
+    """Another UAV of the same search confirmed the digit."""
+
+    def __init__(self, by: str) -> None:
+        super().__init__(by)
+        self.by = by
 
 
 
@@ -81,24 +94,37 @@ def search_altitude(info: CameraInfo, cfg: SearchConfig, floor: float, ceiling: 
     return max(floor, min(ceiling - 0.5, f * STICKER_SIZE / cfg.min_sticker_px))
 
 
+def strip(half: float, part: tuple[int, int]) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The (x range, y range) [m] of strip k of n (``part``) side by side along x over
+    ``[-half, half]^2``; the whole square for (0, 1)."""
+    k, n = part
+    width = 2 * half / n
+    return (-half + k * width, -half + (k + 1) * width), (-half, half)
+
+
 def coverage(start: tuple[float, float], half: float, extent: tuple[float, float],
-             cfg: SearchConfig) -> list[tuple[float, float]]:
-    """Waypoints [m] of a lawn-mower pattern covering ``[-half, half]^2`` with a footprint of
-    ``extent`` (x, y) [m]; the shortest of the candidate patterns from ``start``."""
+             cfg: SearchConfig, part: tuple[int, int] = (0, 1)) -> list[tuple[float, float]]:
+    """Waypoints [m] of a lawn-mower pattern covering ``[-half, half]^2`` (or its strip
+    ``part``, see :func:`strip`) with a footprint of ``extent`` (x, y) [m]; the shortest of the
+    candidate patterns from ``start``."""
     inset = STICKER_SIZE * math.sqrt(2) + cfg.margin
+    ranges = strip(half, part)
     best: list[tuple[float, float]] = []
     best_len = math.inf
     for along in (0, 1):  # lanes along x, or along y
+        (lo_a, hi_a), (lo_c, hi_c) = ranges[along], ranges[1 - along]
+        span_a, span_c, mid_a = hi_a - lo_a, hi_c - lo_c, (lo_a + hi_a) / 2
         eff_along = max(extent[along] - inset, 0.5)
         eff_across = max(extent[1 - along] - inset, 0.5)
-        n = max(1, math.ceil(2 * half / eff_across))
-        end = max(0.0, half - eff_along / 2)
-        lanes = [-half + eff_across * (i + 0.5) * (2 * half / (eff_across * n)) for i in range(n)]
+        n = max(1, math.ceil(span_c / eff_across))
+        end = max(0.0, span_a / 2 - eff_along / 2)
+        lanes = [lo_c + eff_across * (i + 0.5) * (span_c / (eff_across * n)) for i in range(n)]
         for flip_lanes, flip_dir in itertools.product((False, True), repeat=2):
             order = lanes[::-1] if flip_lanes else lanes
             pts: list[tuple[float, float]] = []
             for k, c in enumerate(order):
-                a, b = (-end, end) if (k % 2 == 0) != flip_dir else (end, -end)
+                a, b = (mid_a - end, mid_a + end) if (k % 2 == 0) != flip_dir else \
+                    (mid_a + end, mid_a - end)
                 for s in (a, b) if end > 0 else (a,):
                     pts.append((s, c) if along == 0 else (c, s))
             length = math.dist(start, pts[0]) + sum(
@@ -111,8 +137,12 @@ def coverage(start: tuple[float, float], half: float, extent: tuple[float, float
 class Searcher:
     """Frames -> detections -> landmarks, for one search (or one flight)."""
 
-    def __init__(self, layer: RobotLayer, cfg: SearchConfig) -> None:
+    def __init__(self, layer: RobotLayer, uav: UavPilot, cfg: SearchConfig,
+                 partners: tuple[str, ...] = ()) -> None:
         self.layer = layer
+        self.uav = uav
+        self.name = uav.driver.name
+        self.partners = partners  # the other UAVs searching for the same digit
         self.cfg = cfg
         self._last_stamp = -math.inf
         self._next_frame = -math.inf
@@ -128,10 +158,13 @@ class Searcher:
         """Send a frame if one is due, collect finished detections; the wanted digit's floor
         position if it was seen in this step."""
         layer, now = self.layer, self.layer.now()
+        by = layer.found.get(wanted) if wanted is not None else None
+        if by is not None and by in self.partners:
+            raise FoundElsewhere(by)
         # real-time mode: no new frame while two wait, so none is dropped unseen
         busy = not layer.config.sync_detection and len(self._pending) >= 2
         if now >= self._next_frame and not busy:
-            frame = layer.team.uav.camera()
+            frame = self.uav.driver.camera()
             if frame is not None and frame.stamp > self._last_stamp:
                 self._last_stamp = frame.stamp
                 self._next_frame = now + self.cfg.frame_period
@@ -177,28 +210,28 @@ class Searcher:
                 if weight <= old.weight:  # a conflicting, weaker sighting: not merged
                     continue
                 replace = True  # a conflicting, better sighting: it replaces the old fix
-            mark = self.layer.landmarks.add(int(det.number), x, y, "uav", weight=weight,
+            mark = self.layer.landmarks.add(int(det.number), x, y, self.name, weight=weight,
                                             replace=replace)
             if mark.sightings == 1:
                 self.layer.emit(LandmarkFound(
                     message=f"Saw number {mark.number} at ({mark.x:.2f}, {mark.y:.2f}).",
-                    robot="uav", task="searchNum", landmark=mark))
+                    robot=self.name, task="searchNum", landmark=mark))
             out.append((int(det.number), x, y))
         return out
 
 
-def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: float, y: float,
-         z: float, deadline: float, within: float = 0.0,
+def _fly(layer: RobotLayer, uav: UavPilot, searcher: Searcher | None, wanted: int | None,
+         x: float, y: float, z: float, deadline: float, within: float = 0.0,
          brake: float | None = None) -> tuple[float, float] | None:
     """Fly to (x, y, z); with a ``searcher``, stop early when ``wanted`` is seen; with
     ``within`` [m], return once that close horizontally; ``brake`` [m/s^2]: the approach
     profile's deceleration (default: the searcher's)."""
-    uav = layer.uav
+    name = uav.driver.name
     if brake is None and searcher is not None:
         brake = searcher.cfg.brake
     uav.begin_goto(x, y, z, yaw=0.0, brake=brake)
     while True:
-        with layer.control():
+        with layer.control(name):
             state = uav.step_goto()
             p = uav.odometry().pose
             if within > 0 and math.hypot(p.x - x, p.y - y) < within:
@@ -209,15 +242,15 @@ def _fly(layer: RobotLayer, searcher: Searcher | None, wanted: int | None, x: fl
             if state is NavState.ARRIVED and (searcher is None or not searcher.pending):
                 return None  # (and every frame sent on the way has been looked at)
             if layer.now() > deadline:
-                layer.halt()
+                layer.halt(robot=name)
                 raise TaskFailed("the search timed out")
         layer.sleep()
 
 
-def _hover_altitude(layer: RobotLayer, alt: float, cfg: SearchConfig) -> float:
+def _hover_altitude(layer: RobotLayer, uav: UavPilot, alt: float, cfg: SearchConfig) -> float:
     """Altitude [m] to look again and hover at once a digit is seen: where the UAV is now (plus
     its stopping distance while climbing), clear of the boxes, at most the search altitude."""
-    odom = layer.uav.odometry()
+    odom = uav.odometry()
     climb = max(odom.twist.vz, 0.0)
     z = odom.pose.z + climb * climb / (2 * layer.config.uav.brake)
     floor = max(layer.limits.altitude_min, cfg.clear_height)
@@ -229,13 +262,14 @@ def _confirm(layer: RobotLayer, searcher: Searcher, number: int, z: float, deadl
     """Fly over the stored fix of ``number`` and look again; whether the digit is there."""
     mark = layer.landmarks.get(number)
     assert mark is not None
-    _fly(layer, searcher, None, mark.x, mark.y, z, deadline,
+    uav = searcher.uav
+    _fly(layer, uav, searcher, None, mark.x, mark.y, z, deadline,
          within=cfg.confirm_radius if within is None else within)
     for _ in range(cfg.confirm_looks):
         before, seen = searcher.frames, None
         while searcher.frames == before or searcher.pending:
-            with layer.control():
-                layer.uav.step_goto()
+            with layer.control(searcher.name):
+                uav.step_goto()
                 seen = searcher.poll(number) or seen
                 if layer.now() > deadline:
                     raise TaskFailed("the search timed out")
@@ -245,40 +279,82 @@ def _confirm(layer: RobotLayer, searcher: Searcher, number: int, z: float, deadl
     return False
 
 
-def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) -> dict[str, Any]:
-    """Find ``number``, hover over it, store it; returns its ``x``, ``y`` [m]."""
-    cfg = cfg or SearchConfig()
+def search_for(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig | None = None,
+               *, part: tuple[int, int] = (0, 1),
+               partners: tuple[str, ...] = ()) -> dict[str, Any]:
+    """UAV ``uav`` finds ``number``, hovers over it, stores it; returns its ``x``, ``y`` [m].
+    With ``partners`` (the other UAVs of a search for the same digit) it searches strip
+    ``part`` only and ends as soon as one of them has confirmed the digit."""
+    name = uav.driver.name
+    with layer.lock:
+        layer.searching.setdefault(number, set()).add(name)
+    try:
+        return _search(layer, uav, number, cfg or SearchConfig(), part, partners)
+    except FoundElsewhere as exc:
+        with layer.lock:
+            uav.hold()  # where it is, on its layer
+        mark = layer.landmarks.get(number)
+        layer.say(f"{exc.by} found number {number}; {name} stops searching.", robot=name,
+                  task="searchNum")
+        if mark is None:
+            raise TaskFailed(f"{exc.by} found number {number} but lost it") from None
+        return {"x": round(mark.x, 3), "y": round(mark.y, 3), "number": number,
+                "found_by": exc.by}
+    finally:
+        with layer.lock:
+            layer.searching.get(number, set()).discard(name)
+
+
+def _wait_for_partners(layer: RobotLayer, searcher: Searcher, number: int,
+                       deadline: float) -> None:
+    """Hover until a partner confirms ``number`` (``FoundElsewhere``) or all have given up."""
+    while True:
+        with layer.control(searcher.name):
+            searcher.uav.step_goto()
+            searcher.poll(number)
+            if not layer.searching.get(number, set()) & set(searcher.partners):
+                return
+            if layer.now() > deadline:
+                raise TaskFailed("the search timed out")
+        layer.sleep()
+
+
+def _search(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig,
+            part: tuple[int, int], partners: tuple[str, ...]) -> dict[str, Any]:
+    name = uav.driver.name
     deadline = layer.now() + cfg.timeout
     lim = layer.limits
     known = layer.landmarks.get(number)
-    searcher = Searcher(layer, cfg)
-    frame = layer.team.uav.camera()
+    searcher = Searcher(layer, uav, cfg, partners)
+    frame = uav.driver.camera()
     while frame is None:
-        with layer.control():
-            frame = layer.team.uav.camera()
+        with layer.control(name):
+            frame = uav.driver.camera()
         layer.sleep()
-    alt = search_altitude(frame.info, cfg, lim.altitude_min, lim.altitude_max)
-    z_confirm = max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max))
+    alt = layer.altitude_for(name, search_altitude(frame.info, cfg, lim.altitude_min,
+                                                   lim.altitude_max), high=True)
+    z_confirm = layer.altitude_for(
+        name, max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max)))
     # take off straight to the altitude the task flies at; head off once clear of the boxes
-    ensure_flying(layer, deadline, alt if known is None else z_confirm, cfg.clear_height)
+    ensure_flying(layer, uav, deadline, alt if known is None else z_confirm, cfg.clear_height)
     z = alt
     if known is not None:
         layer.say(f"Number {number} is known at ({known.x:.2f}, {known.y:.2f}); flying there.",
-                  robot="uav", task="searchNum")
+                  robot=name, task="searchNum")
         if _confirm(layer, searcher, number, z_confirm, deadline, cfg):
             z = z_confirm
         else:
             layer.say(f"Number {number} is not where it was recorded; searching for it.",
-                      robot="uav", task="searchNum")
+                      robot=name, task="searchNum")
             layer.landmarks.remove(number)
             known = None
     if known is None:
-        p = layer.uav.odometry().pose
-        route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg)
+        p = uav.odometry().pose
+        route = coverage((p.x, p.y), lim.half_extent, footprint(frame.info, alt), cfg, part)
         # a larger site takes longer to cover: every pass at the speed limit, and half again
         length = sum(math.dist(a, b) for a, b in zip([(p.x, p.y), *route], route, strict=False))
         deadline = max(deadline, layer.now() + 1.5 * cfg.passes * length / lim.uav_speed_max)
-        layer.emit(SearchRoute(message="Searching for target…", robot="uav", task="searchNum",
+        layer.emit(SearchRoute(message="Searching for target…", robot=name, task="searchNum",
                                number=number, altitude=round(alt, 2),
                                waypoints=tuple((float(x), float(y)) for x, y in route)))
         i, false_sightings, passes = 0, 0, 1
@@ -286,19 +362,23 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
             if i >= len(route) and passes < cfg.passes:  # back along the pattern, at altitude
                 route, i, passes = route[::-1], 1, passes + 1
                 layer.say(f"Number {number} not seen yet; searching again on the way back.",
-                          robot="uav", task="searchNum")
+                          robot=name, task="searchNum")
             if i >= len(route):
+                if partners:
+                    _wait_for_partners(layer, searcher, number, deadline)
+                    raise TaskFailed(f"number {number} was not found in the arena (searched by "
+                                     f"{', '.join((name, *partners))})")
                 raise TaskFailed(f"number {number} was not found in the arena")
             wx, wy = route[i]
-            layer.emit(WaypointProgress(robot="uav", task="searchNum", waypoint=i,
+            layer.emit(WaypointProgress(robot=name, task="searchNum", waypoint=i,
                                         waypoints=len(route), frames=searcher.frames))
             last = i == len(route) - 1  # corners are cut: no stop at inner waypoints
-            seen = _fly(layer, searcher, number, wx, wy, alt, deadline,
+            seen = _fly(layer, uav, searcher, number, wx, wy, alt, deadline,
                         within=0.0 if last else cfg.corner_radius)
             if seen is None:
                 i += 1
                 continue
-            z_look = _hover_altitude(layer, alt, cfg) if cfg.hover_where_seen else alt
+            z_look = _hover_altitude(layer, uav, alt, cfg) if cfg.hover_where_seen else alt
             if _confirm(layer, searcher, number, z_look, deadline, cfg, cfg.resight_radius):
                 z = z_look
                 break
@@ -309,7 +389,9 @@ def search_for(layer: RobotLayer, number: int, cfg: SearchConfig | None = None) 
                                  "confirmed on a second look")
     mark = layer.landmarks.get(number)
     assert mark is not None
-    _fly(layer, None, None, mark.x, mark.y, z, deadline, brake=cfg.brake)
+    with layer.lock:
+        layer.found[number] = name
+    _fly(layer, uav, None, None, mark.x, mark.y, z, deadline, brake=cfg.brake)
     layer.say(f"Searching for target with coordinates ({mark.x:.2f},{mark.y:.2f}).",
-              robot="uav", task="searchNum")
+              robot=name, task="searchNum")
     return {"x": round(mark.x, 3), "y": round(mark.y, 3), "number": number}

@@ -22,13 +22,14 @@ class Takeoff(TaskHandler):
     timeout = 60.0
 
     def run(self) -> dict[str, Any]:
-        layer = self.layer
-        alt = float(self.params.get("altitude", layer.config.uav.default_altitude))
+        layer, uav = self.layer, self.layer.pilot(self.name)
+        alt = float(self.params.get("altitude", layer.altitude_for(
+            self.name, layer.config.uav.default_altitude)))
         layer.limits.check_altitude(alt)
-        with layer.control():
-            layer.uav.begin_takeoff(alt)
-        run_until(layer, layer.uav.step_takeoff, self.deadline(), "take-off")
-        odom, status = layer.uav.odometry(), layer.team.uav.status()
+        with layer.control(self.name):
+            uav.begin_takeoff(alt)
+        run_until(layer, uav.step_takeoff, self.deadline(), "take-off", self.name)
+        odom, status = uav.odometry(), uav.driver.status()
         if status.mode != FlightMode.FLYING or abs(odom.pose.z - alt) > POSITION_TOLERANCE:
             raise TaskFailed(f"the UAV is {status.mode} at {odom.pose.z:.2f} m, not flying at "
                              f"{alt:g} m")
@@ -41,23 +42,23 @@ class GoToPoint(TaskHandler):
     timeout = 120.0
 
     def run(self) -> dict[str, Any]:
-        layer = self.layer
+        layer, uav = self.layer, self.layer.pilot(self.name)
         x, y = float(self.params["x"]), float(self.params["y"])
         deadline = self.deadline()
         z_param = self.params.get("z")
         if z_param is not None:
             z = float(z_param)
-        elif layer.uav.flying():
-            z = max(layer.limits.altitude_min, layer.uav.odometry().pose.z)
+        elif uav.flying():
+            z = max(layer.limits.altitude_min, uav.odometry().pose.z)
         else:
-            z = layer.config.uav.default_altitude
-        layer.limits.check_point("uav", x, y)
+            z = layer.altitude_for(self.name, layer.config.uav.default_altitude)
+        layer.limits.check_point(self.name, x, y)
         layer.limits.check_altitude(z)
-        ensure_flying(layer, deadline, z)
-        with layer.control():
-            layer.uav.begin_goto(x, y, z)
-        run_until(layer, layer.uav.step_goto, deadline, f"flying to ({x:g}, {y:g}, {z:g})")
-        p = layer.uav.odometry().pose
+        ensure_flying(layer, uav, deadline, z)
+        with layer.control(self.name):
+            uav.begin_goto(x, y, z)
+        run_until(layer, uav.step_goto, deadline, f"flying to ({x:g}, {y:g}, {z:g})", self.name)
+        p = uav.odometry().pose
         err = math.dist((p.x, p.y, p.z), (x, y, z))
         if err > POSITION_TOLERANCE:
             raise TaskFailed(f"the UAV stopped {err:.2f} m from ({x:g}, {y:g}, {z:g})")
@@ -70,4 +71,5 @@ class SearchNum(TaskHandler):
     timeout = 200.0
 
     def run(self) -> dict[str, Any]:
-        return search_for(self.layer, int(self.params["number"]))
+        return search_for(self.layer, self.layer.pilot(self.name), int(self.params["number"]),
+                          part=self.part, partners=self.partners)

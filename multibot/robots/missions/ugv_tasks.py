@@ -11,6 +11,7 @@ import math
 from typing import Any
 
 from multibot.robots.control.state import NavState
+from multibot.robots.control.uav import UavPilot
 from multibot.robots.events import GoalProgress, PathPlanned
 from multibot.robots.missions.base import TaskFailed, TaskHandler, run_until
 
@@ -27,15 +28,15 @@ class _Drive(TaskHandler):
     robot = "ugv"
 
     def drive(self, goal: tuple[float, float], label: str) -> dict[str, Any]:
-        layer, nav = self.layer, self.layer.ugv
-        with layer.control():
+        layer, nav, me = self.layer, self.layer.navigator(self.name), self.name
+        with layer.control(me):
             why = nav.goal_blocked(goal)
             if why is not None:
                 raise TaskFailed(f"cannot drive to {label}: {why}")
             plan = nav.start(goal)
         if plan.path is None:
             raise TaskFailed(f"cannot drive to {label}: {plan.reason}")
-        layer.emit(PathPlanned(robot="ugv", task=self.code.task, path=_points(plan.path)))
+        layer.emit(PathPlanned(robot=me, task=self.code.task, path=_points(plan.path)))
         shown = plan.path
         next_report = layer.now()
 
@@ -45,17 +46,17 @@ class _Drive(TaskHandler):
             if layer.now() >= next_report:  # progress for operator interfaces, 2 Hz
                 next_report = layer.now() + 0.5
                 p = nav.pose
-                layer.emit(GoalProgress(robot="ugv", task=self.code.task, x=p.x, y=p.y,
+                layer.emit(GoalProgress(robot=me, task=self.code.task, x=p.x, y=p.y,
                                         yaw=p.yaw,
                                         remaining=math.hypot(goal[0] - p.x, goal[1] - p.y)))
             if nav.path is not None and nav.path is not shown:
                 shown = nav.path
-                layer.emit(PathPlanned(robot="ugv", task=self.code.task, path=_points(shown),
+                layer.emit(PathPlanned(robot=me, task=self.code.task, path=_points(shown),
                                        replans=nav.replans))
             return state
 
         try:
-            run_until(layer, step, self.deadline(), f"driving to {label}")
+            run_until(layer, step, self.deadline(), f"driving to {label}", me)
         except TaskFailed as exc:
             if nav.enclosed(goal):
                 raise TaskFailed(f"{label} is inside an obstacle: the map shows it walled off "
@@ -84,19 +85,47 @@ class GoPosition(_Drive):
 class GoToUavLoc(_Drive):
     task = "goToUavLoc"
 
+    def _uav(self) -> UavPilot:
+        """The UAV to drive under: the only one; in a fleet, the one flying nearest (the one
+        that worked last, when none flies)."""
+        layer = self.layer
+        if len(layer.pilots) == 1:
+            return layer.uav
+        me = layer.navigator(self.name).pose
+        flying = [p for p in layer.pilots.values() if p.flying()] or list(layer.pilots.values())
+        return min(flying, key=lambda p: math.hypot(p.odometry().pose.x - me.x,
+                                                    p.odometry().pose.y - me.y))
+
     def run(self) -> dict[str, Any]:
-        p = self.layer.uav.odometry().pose  # the UAV's own state estimate, shared
+        uav = self._uav()
+        p = uav.odometry().pose  # the UAV's own state estimate, shared
         try:
-            self.layer.limits.check_point("ugv", p.x, p.y)
+            self.layer.limits.check_point(self.name, p.x, p.y)
         except Exception as exc:
             raise TaskFailed(f"the point under the UAV is not reachable: {exc}") from None
         self.layer.say(f"Driving to the point under the UAV ({p.x:.2f}, {p.y:.2f}).",
-                       robot="ugv", task=self.task)
+                       robot=self.name, task=self.task)
         return self.drive((p.x, p.y), f"the point under the UAV ({p.x:.2f}, {p.y:.2f})")
 
 
 class GoToNum(_Drive):
     task = "goToNum"
+
+    def _free_uav(self) -> UavPilot:
+        """The UAV that searches for a digit nobody has found: the only one; in a fleet, the
+        nearest one no task drives (it is this task's until the search ends)."""
+        layer = self.layer
+        if len(layer.pilots) == 1:
+            return layer.uav
+        me = layer.navigator(self.name).pose
+        with layer.lock:
+            free = [p for n, p in layer.pilots.items() if n not in layer.busy]
+            if not free:
+                raise TaskFailed("every UAV is busy: none is free to search for the number")
+            uav = min(free, key=lambda p: (math.hypot(p.odometry().pose.x - me.x,
+                                                      p.odometry().pose.y - me.y)))
+            layer.busy.add(uav.driver.name)
+        return uav
 
     def run(self) -> dict[str, Any]:
         number = int(self.params["number"])
@@ -105,9 +134,16 @@ class GoToNum(_Drive):
         if mark is None:
             from multibot.robots.missions.search import search_for
 
+            uav = self._free_uav()
+            which = "the UAV" if len(self.layer.pilots) == 1 else uav.driver.name
             self.layer.say(f"The position of number {number} is not known yet; "
-                           "the UAV searches for it first.", robot="ugv", task=self.task)
-            search_for(self.layer, number)
+                           f"{which} searches for it first.", robot=self.name, task=self.task)
+            try:
+                search_for(self.layer, uav, number)
+            finally:
+                if len(self.layer.pilots) > 1:
+                    with self.layer.lock:
+                        self.layer.busy.discard(uav.driver.name)
             mark = self.layer.landmarks.get(number)
             searched = True
             if mark is None:
