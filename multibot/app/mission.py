@@ -16,7 +16,7 @@ from multibot.app.robots import DEFAULT_ROBOTS, open_robots
 from multibot.core.dispatch import Dispatcher
 from multibot.domain.competency import default_library
 from multibot.domain.landmarks import LandmarkLibrary
-from multibot.domain.tasks import Plan
+from multibot.domain.tasks import Plan, TaskStatus
 from multibot.robots.events import MissionEvent
 from multibot.robots.interface import RobotBackend
 from multibot.robots.layer import Detector
@@ -58,7 +58,8 @@ def run_plan(plan: Plan, world: Any, *, seed: int = 0, robots: str = DEFAULT_ROB
     team = backend.team
     landmarks = LandmarkLibrary()
     site = world.site  # the site, not the competency library, decides the arena
-    dispatcher = Dispatcher(team, default_library().for_site(site), landmarks,
+    library = default_library().for_site(site).for_fleet(team.robots)
+    dispatcher = Dispatcher(team, library, landmarks,
                             on_event=on_event, detector=detector, site=site)
     try:
         if setup is not None:
@@ -68,7 +69,8 @@ def run_plan(plan: Plan, world: Any, *, seed: int = 0, robots: str = DEFAULT_ROB
         results = dispatcher.execute(plan)
         extra = score(backend, dispatcher) if score is not None else {}
         poses = backend.truth() or dispatcher.poses()
-        collisions = sum(ugv.status().collisions for ugv in team.ugvs().values())
+        # collision events, summed over the robots (a contact of two robots counts for each)
+        collisions = sum(robot.status().collisions for robot in team.robots.values())
         seconds = team.clock.now() - t0
     finally:
         dispatcher.close()
@@ -80,7 +82,8 @@ def run_plan(plan: Plan, world: Any, *, seed: int = 0, robots: str = DEFAULT_ROB
                     "status": "refused" if plan.error else "skipped", "reason": why})
     ok = plan.error is None and bool(plan.tasks) and len(results) == len(plan.tasks) and \
         all(r.success for r in results)
-    reason = plan.error or next((r.reason for r in results if not r.success), "")
+    reason = plan.error or next((r.reason for r in results if not r.success and
+                                 r.status is not TaskStatus.SKIPPED), "")
     if not plan.tasks and not reason:
         reason = "the plan has no tasks"
     final = {name: {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),

@@ -45,7 +45,7 @@ def _plan_from_json(text: str) -> Plan:
     return Plan(tasks)
 
 
-def _plan(args: argparse.Namespace, site: Any) -> Plan:
+def _plan(args: argparse.Namespace, world: Any) -> Plan:
     if args.plan_json is not None:
         return _plan_from_json(args.plan_json)
     if not args.text:
@@ -54,8 +54,9 @@ def _plan(args: argparse.Namespace, site: Any) -> Plan:
     from multibot.domain.competency import default_library
     from multibot.domain.errors import MultibotError
 
-    try:  # coordinates are checked against the world's arena
-        planner = make_planner(args.backend, default_library().for_site(site))
+    try:  # coordinates are checked against the world's arena, robot names its fleet
+        library = default_library().for_site(world.site).for_fleet(r.name for r in world.robots)
+        planner = make_planner(args.backend, library)
     except MultibotError as exc:
         return Plan(error=f"language backend failed: {exc}")
     try:
@@ -86,7 +87,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     except ConfigError as exc:
         print(f"multibot run: {exc}", file=sys.stderr)
         return 2
-    plan = _plan(args, world.site)
+    plan = _plan(args, world)
     if not args.json:
         print(f"Mission: {args.text or args.plan_json}")
     outcome = run_plan(plan, world, seed=args.seed, robots=args.robots,

@@ -25,8 +25,8 @@ def _sim(args: argparse.Namespace) -> int:
         from multibot.sim.simulator import Simulator
 
         sim = Simulator(world, seed=args.seed, realtime_factor=args.realtime)
-        trails = {"uav": [], "ugv": []}
         team = sim_team(sim)
+        trails = {name: [] for name in team.robots}
 
         def record() -> None:
             for name, pose in sim.truth().items():
@@ -35,7 +35,8 @@ def _sim(args: argparse.Namespace) -> int:
         run_mission(sim, args.run, cameras=False, on_loop=record)
         poses = sim.truth()
         final = {name: {"x": p.x, "y": p.y, "z": p.z, "yaw": p.yaw} for name, p in poses.items()}
-        final["collisions"] = team.ugv.status().collisions  # type: ignore[assignment]
+        final["collisions"] = sum(  # type: ignore[assignment]
+            r.status().collisions for r in team.robots.values())
     if args.render:
         from multibot.sim.render import render_map, write_png
 

@@ -1,6 +1,6 @@
 """The world options shared by ``sim``, ``run``, ``console``, ``serve`` and ``bench missions``
-(shared/CONTRACT.md, "Sites and fleets"): ``--arena SIZE`` and ``--boxes MIN,MAX`` for generated
-worlds, ``--world FILE.yaml`` instead of one."""
+(shared/CONTRACT.md, "Sites and fleets"): ``--arena SIZE``, ``--boxes MIN,MAX`` and
+``--fleet uav=K,ugv=M`` for generated worlds, ``--world FILE.yaml`` instead of one."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import argparse
 from typing import Any
 
 from multibot.domain.errors import ConfigError
+from multibot.domain.fleet import parse_fleet
 
 
 def _boxes(text: str) -> tuple[int, int]:
@@ -25,6 +26,9 @@ def add_arena_args(p: argparse.ArgumentParser) -> None:
                    help="generated world: side of the square arena in m (default 20)")
     p.add_argument("--boxes", type=_boxes, default=None, metavar="MIN,MAX",
                    help="generated world: box count (default: 6-10 per 20 m x 20 m)")
+    p.add_argument("--fleet", default=None, metavar="uav=K,ugv=M",
+                   help="generated world: robots per type, named uav1..uavK, ugv1..ugvM "
+                        "(default: one of each, named uav and ugv)")
 
 
 def generated_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -35,7 +39,9 @@ def generated_options(args: argparse.Namespace) -> dict[str, Any]:
 
     size = check_size(args.arena, "--arena") if args.arena is not None else DEFAULT_ARENA
     boxes = check_boxes(args.boxes, size) if args.boxes is not None else None
-    return {"size": size, "obstacles": boxes}
+    fleet = getattr(args, "fleet", None)
+    return {"size": size, "obstacles": boxes,
+            "fleet": parse_fleet(fleet) if fleet is not None else None}
 
 
 def world_from_args(args: argparse.Namespace) -> Any:
@@ -45,8 +51,10 @@ def world_from_args(args: argparse.Namespace) -> Any:
     from multibot.sim.worldgen import generate_world
 
     if getattr(args, "world", None):
-        if args.arena is not None or args.boxes is not None:
-            raise ConfigError("--arena and --boxes are for generated worlds, not with --world")
+        if args.arena is not None or args.boxes is not None or \
+                getattr(args, "fleet", None) is not None:
+            raise ConfigError("--arena, --boxes and --fleet are for generated worlds, not with "
+                              "--world (a world file names its robots under robots:)")
         return load_world(args.world)
     options = generated_options(args)
     try:

@@ -135,11 +135,15 @@ def _task(item: Any, index: int) -> Task:
         params = {}
     if not isinstance(params, dict):
         raise ParseError(f"{where} ({robot}.{name}): params must be an object, got {params!r:.60}")
-    extra = set(item) - {"robot", "task", *_PARAM_KEYS}
+    extra = set(item) - {"robot", "task", "after", *_PARAM_KEYS}
     if extra:
         names = ", ".join(map(str, extra))
         raise ParseError(f"{where} ({robot}.{name}): unexpected field(s) {names}")
-    return Task(robot.strip(), name.strip(), {str(k): v for k, v in params.items()})
+    after = item.get("after")
+    if after is not None and not isinstance(after, list):
+        raise ParseError(f"{where} ({robot}.{name}): after must be a list of task indices")
+    return Task(robot.strip(), name.strip(), {str(k): v for k, v in params.items()},
+                None if after is None else tuple(after))
 
 
 def split_tasks(value: Any) -> list[Task]:

@@ -27,6 +27,7 @@ from typing import Any
 
 from multibot.domain.competency import CompetencyLibrary, ParamSpec, RobotSpec
 from multibot.domain.errors import ValidationError
+from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import ParamValue, Task
 
 ALTITUDE_PARAMS = frozenset({"altitude", "z"})  # parameters that are an altitude [m]
@@ -46,14 +47,36 @@ def _hint(word: str, choices: Iterable[str]) -> str:
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
-def resolve_robot(name: str, library: CompetencyLibrary) -> str:
-    """The library's name for ``name`` (itself or an alias, any case); raises ValidationError."""
-    key = name.strip().lower()
+_NUMBERED = re.compile(r"(.*?)[\s_-]*([1-9][0-9]?)")
+
+
+def _robot_type(key: str, library: CompetencyLibrary) -> str | None:
     for rname, robot in library.robots.items():
         if key == rname.lower() or key in (a.lower() for a in robot.aliases):
             return rname
-    raise ValidationError(f"unknown robot {name!r}{_hint(key, library.robots)}; "
-                          f"the robots are {', '.join(library.robots)}")
+    return None
+
+
+def resolve_robot(name: str, library: CompetencyLibrary) -> str:
+    """The library's name for ``name`` (itself or an alias, any case), or, at a site with a
+    fleet, the robot it names (``uav2``, ``drone 2``) or the type for the core to allocate
+    (``uav``, ``drone``: any UAV); raises ValidationError."""
+    key = name.strip().lower()
+    kind = _robot_type(key, library)
+    if kind is not None:
+        return kind
+    m = _NUMBERED.fullmatch(key)
+    if m is not None:
+        kind = _robot_type(m.group(1), library)
+        robot = f"{kind}{int(m.group(2))}"
+        if kind is not None and robot in library.fleet:
+            return robot
+        if kind is not None:
+            have = ", ".join(library.instances(kind))
+            raise ValidationError(f"unknown robot {name!r}: the {kind.upper()}s here are {have}")
+    names = list(library.fleet or library.robots)
+    raise ValidationError(f"unknown robot {name!r}{_hint(key, names)}; "
+                          f"the robots are {', '.join(names)}")
 
 
 def _aerial_tasks(library: CompetencyLibrary) -> set[str]:
@@ -133,8 +156,9 @@ def validate_task(task: Task, library: CompetencyLibrary, index: int = 1) -> Tas
     if not isinstance(task.robot, str) or not isinstance(task.task, str):
         raise ValidationError(f"task {index}: robot and task must be names")
     robot = resolve_robot(task.robot, library)
-    name = resolve_task(robot, task.task, library)
-    rspec = library.robots[robot]
+    kind = robot_type(robot)
+    name = resolve_task(kind, task.task, library)
+    rspec = library.robots[kind]
     spec = rspec.tasks[name]
     where = f"task {index} ({robot}.{name})"
     if not isinstance(task.params, dict):
@@ -153,7 +177,25 @@ def validate_task(task: Task, library: CompetencyLibrary, index: int = 1) -> Tas
         raise ValidationError(f"{where}: missing parameter(s) {', '.join(missing)}")
     params = {k: check_param(k, given[k], p, rspec, library, where)
               for k, p in spec.params.items() if k in given}
-    return Task(robot, name, params)
+    return Task(robot, name, params, check_after(task.after, index, where))
+
+
+def check_after(after: Any, index: int, where: str) -> tuple[int, ...] | None:
+    """``after`` of task ``index`` (1-based) as a tuple of 0-based indices of earlier tasks,
+    each once; None stays None (it waits for the task before)."""
+    if after is None:
+        return None
+    if not isinstance(after, list | tuple) or len(after) > 64:
+        raise ValidationError(f"{where}: after must be a list of task indices")
+    out: list[int] = []
+    for j in after:
+        if isinstance(j, bool) or not isinstance(j, int) or not 0 <= j < index - 1:
+            raise ValidationError(f"{where}: after [{j!r}]: a task can only wait for tasks "
+                                  f"before it (0-based indices 0-{index - 2})" if index > 1 else
+                                  f"{where}: the first task waits for nothing (after [])")
+        if j not in out:
+            out.append(j)
+    return tuple(out)
 
 
 def validate_tasks(tasks: Iterable[Task], library: CompetencyLibrary) -> tuple[Task, ...]:

@@ -7,6 +7,7 @@ a "did you mean" hint and every error names the field path, e.g.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -14,6 +15,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from multibot.domain.fleet import robot_type as type_of
 from multibot.domain.yamlfile import load_yaml, validate
 
 if TYPE_CHECKING:
@@ -102,6 +104,9 @@ class CompetencyLibrary(_Strict):
     system: SystemText
     arena: ArenaSpec
     robots: dict[str, RobotSpec]
+    # the named robots of the site (``uav1``, ``uav2``, ...); empty: one of each type, named
+    # as the type. Set by the site (``for_fleet``), not the library file.
+    fleet: tuple[str, ...] = ()
 
     @model_validator(mode="after")
     def _examples_use_known_tasks(self) -> CompetencyLibrary:
@@ -122,6 +127,21 @@ class CompetencyLibrary(_Strict):
         arena = ArenaSpec(size=site.size, margin=site.margin)
         return self if arena == self.arena else self.model_copy(update={"arena": arena})
 
+    def for_fleet(self, names: Iterable[str]) -> CompetencyLibrary:
+        """This library for a site whose robots are ``names`` (``uav1``, ``uav2``, ``ugv``):
+        task codes may then name them; one robot per type named as the type is the default."""
+        fleet = tuple(names)
+        if all(n in self.robots for n in fleet) and len(fleet) == len(set(fleet)) and \
+                set(fleet) == set(self.robots):
+            fleet = ()
+        return self if fleet == self.fleet else self.model_copy(update={"fleet": fleet})
+
+    def instances(self, robot_type: str) -> list[str]:
+        """The robots of type ``robot_type`` at the site (``[robot_type]`` by default)."""
+        if not self.fleet:
+            return [robot_type] if robot_type in self.robots else []
+        return [n for n in self.fleet if type_of(n) == robot_type]
+
     def task_spec(self, robot: str, task: str) -> TaskSpec | None:
         spec = self.robots.get(robot)
         return spec.tasks.get(task) if spec else None
@@ -131,7 +151,8 @@ class CompetencyLibrary(_Strict):
         return [ex for r in self.robots.values() for t in r.tasks.values() for ex in t.examples]
 
     def to_dict(self) -> dict[str, Any]:
-        return self.model_dump(mode="json", exclude_none=True)
+        return self.model_dump(mode="json", exclude_none=True,
+                               exclude={"fleet"} if not self.fleet else None)
 
 
 def parse_library(data: Any, source: str = "<data>") -> CompetencyLibrary:

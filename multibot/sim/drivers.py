@@ -161,6 +161,7 @@ class SimUav(UavDriver):
             q = self._quad
             return RobotStatus(self._sim.time, armed=q.armed, mode=q.mode,
                                battery=self._sim.uav_battery(self._robot),
+                               collisions=self._sim.uav_contacts[self._robot],
                                extra={"altitude": q.pos[2], "thrust": q.thrust})
 
     def camera(self) -> CameraImage | None:

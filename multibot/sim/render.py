@@ -12,6 +12,7 @@ from collections.abc import Iterable, Mapping
 import cv2
 import numpy as np
 
+from multibot.domain.fleet import robot_type
 from multibot.robots.interface import Pose
 from multibot.sim.floor import OUTSIDE, draw_floor
 from multibot.sim.world import WorldSpec
@@ -84,7 +85,7 @@ def render_map(world: WorldSpec, *, px_per_m: float = 40.0,
     for name, trail in (trails or {}).items():
         xy = np.array(list(trail), float)
         if len(xy) > 1:
-            colour = UAV_COLOUR if name == "uav" else UGV_COLOUR
+            colour = UAV_COLOUR if robot_type(name) == "uav" else UGV_COLOUR
             cv2.polylines(img, [view.pts(xy)], False, colour, max(1, int(s)), cv2.LINE_AA)
     if poses is None:
         poses = {r.name: Pose(r.x, r.y, 0.0, yaw=r.yaw) for r in world.robots}
@@ -104,7 +105,7 @@ def _draw_robot(img: np.ndarray, view: TopView, name: str, pose: Pose, s: float)
     c, sn = np.cos(pose.yaw), np.sin(pose.yaw)
     centre = view.px(pose.x, pose.y)
     tip = view.px(pose.x + 0.6 * c, pose.y + 0.6 * sn)
-    if name == "ugv":
+    if robot_type(name) == "ugv":
         local = np.array([[-0.35, -0.25], [0.35, -0.25], [0.35, 0.25], [-0.35, 0.25]])
         rot = np.array([[c, -sn], [sn, c]])
         pts = view.pts(local @ rot.T + (pose.x, pose.y))

@@ -122,6 +122,7 @@ class Simulator:
         self._battery_warned = {name: False for name in self.quads}
         self._close_uavs: set[tuple[str, str]] = set()
         self.uav_collisions = 0
+        self.uav_contacts = {name: 0 for name in self.quads}  # separation losses, per UAV
         self._branches = 0  # threads stepping the world together (enter_branch)
         self._waiting: dict[int, float] = {}  # their wake-up times [s], by thread
         self._sample(0)
@@ -242,10 +243,12 @@ class Simulator:
         self._waiting[me] = target
         try:
             while self.time < target - 1e-9:
-                if len(self._waiting) >= self._branches:
-                    self.advance_to(min(self._waiting.values()))
+                due = min(self._waiting.values())
+                if len(self._waiting) >= self._branches and due > self.time + 1e-9:
+                    # every branch sleeps and none is due yet: on to the earliest wake-up
+                    self.advance_to(due)
                     self._cond.notify_all()
-                else:
+                else:  # a branch still runs (or is due and has yet to wake): its turn
                     self._cond.wait(0.5)
         finally:
             del self._waiting[me]
@@ -312,6 +315,8 @@ class Simulator:
                 if close and (a, b) not in self._close_uavs:
                     self._close_uavs.add((a, b))
                     self.uav_collisions += 1
+                    self.uav_contacts[a] += 1
+                    self.uav_contacts[b] += 1
                     self.events.append(SimEvent(self.time, a, "collision", qa.pos[0], qa.pos[1]))
                 elif not close:
                     self._close_uavs.discard((a, b))

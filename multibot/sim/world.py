@@ -24,10 +24,12 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from multibot.domain.errors import ConfigError
+from multibot.domain.fleet import MAX_PER_TYPE, check_robot_name, robot_type
 from multibot.domain.landmarks import DIGITS, STICKER_SIZE
 from multibot.domain.site import SIZE_MAX, SIZE_MIN, Site
 from multibot.domain.yamlfile import read_yaml, validate
 
+MIN_START_GAP = 0.8  # [m] between two robots' starts (a UGV is a 0.35 m disc)
 WALL_HEIGHT = 0.6  # [m] height of the arena's walls (drawn by the cameras, seen by the LiDAR)
 DEFAULT_ARENA = 20.0  # [m]
 DEFAULT_BOX_HEIGHT = 1.0  # [m]
@@ -202,10 +204,22 @@ class WorldFile(_Strict):
         return self
 
     def spec(self) -> WorldSpec:
+        """The world; a type of robot the file does not name gets its default start."""
         size = self.arena.size
-        robots = {r.name: r for r in _default_robots(size)}
-        for name, start in (self.robots or {}).items():
+        named = self.robots or {}
+        for name in named:
+            check_robot_name(name, f"robots.{name}")
+        kinds = {robot_type(n) for n in named}
+        robots = {r.name: r for r in _default_robots(size) if robot_type(r.name) not in kinds}
+        for name, start in named.items():
             robots[name] = RobotStart(name, start.x, start.y, start.yaw)
+        for kind in kinds:
+            mine = [n for n in named if robot_type(n) == kind]
+            if len(mine) > 1 and kind in mine:
+                raise ConfigError(f"robots: {kind!r} with {', '.join(sorted(mine))}: name a "
+                                  f"fleet's robots {kind}1, {kind}2, ... (one alone: {kind})")
+            if len(mine) > MAX_PER_TYPE:
+                raise ConfigError(f"robots: {len(mine)} of type {kind}, at most {MAX_PER_TYPE}")
         return WorldSpec(
             size,
             tuple(Box(b.x, b.y, b.w, b.h, b.yaw, b.height) for b in self.obstacles or ()),
@@ -229,9 +243,13 @@ def check_world(world: WorldSpec) -> None:
         for box in world.obstacles:
             if box.distance(mark.x, mark.y) < STICKER_SIZE / 2:
                 raise ConfigError(f"sticker {mark.number} lies under an obstacle")
-    for robot in world.robots:
+    for i, robot in enumerate(world.robots):
         if max(abs(robot.x), abs(robot.y)) >= half:
             raise ConfigError(f"robot {robot.name} starts outside the arena")
+        for other in world.robots[i + 1:]:
+            if math.hypot(robot.x - other.x, robot.y - other.y) < MIN_START_GAP:
+                raise ConfigError(f"robots {robot.name} and {other.name} start closer than "
+                                  f"{MIN_START_GAP:g} m")
         for box in world.obstacles:
             if box.distance(robot.x, robot.y) < 0.4:
                 raise ConfigError(f"robot {robot.name} starts inside an obstacle")

@@ -23,6 +23,7 @@ import numpy as np
 from scipy import ndimage
 
 from multibot.domain.errors import ConfigError
+from multibot.domain.fleet import DEFAULT_FLEET, fleet_names, robot_type
 from multibot.domain.landmarks import DIGITS, STICKER_SIZE
 from multibot.domain.site import check_size
 from multibot.sim.world import DEFAULT_ARENA, Box, Landmark, RobotStart, WorldSpec
@@ -60,15 +61,26 @@ def _r(value: float, digits: int = 3) -> float:
     return float(round(float(value), digits))
 
 
-def _starts(rng: np.random.Generator, half: float) -> tuple[RobotStart, ...]:
-    """UGV and UAV pad in a random corner, facing the centre."""
+FLEET_SPACING = 1.2  # [m] between the starts of neighbouring robots of a fleet
+
+
+def _starts(rng: np.random.Generator, half: float,
+            fleet: dict[str, int] | None = None) -> tuple[RobotStart, ...]:
+    """UGV and UAV pad in a random corner, facing the centre; a fleet's further UGVs (and UAV
+    pads beside them) in a row from there along the wall, ``FLEET_SPACING`` apart."""
     sx, sy = rng.choice([-1.0, 1.0], size=2)
     off = min(2.0, half * 0.3)
     ux, uy = sx * (half - off), sy * (half - off)
     yaw = _r(math.atan2(-sy, -sx), 4)
-    ugv = RobotStart("ugv", _r(ux), _r(uy), yaw)
-    uav = RobotStart("uav", _r(ux), _r(uy - sy * 1.2), yaw)
-    return (uav, ugv)
+    counts = fleet or DEFAULT_FLEET
+    names = fleet_names(counts)
+    uavs = [n for n in names if robot_type(n) == "uav"]
+    ugvs = [n for n in names if robot_type(n) == "ugv"]
+    out = [RobotStart(n, _r(ux - sx * FLEET_SPACING * k), _r(uy - sy * 1.2), yaw)
+           for k, n in enumerate(uavs)]
+    out += [RobotStart(n, _r(ux - sx * FLEET_SPACING * k), _r(uy), yaw)
+            for k, n in enumerate(ugvs)]
+    return tuple(out)
 
 
 def free_grid(world: WorldSpec, radius: float = UGV_RADIUS, cell: float = GRID) -> np.ndarray:
@@ -101,7 +113,7 @@ def reachable(world: WorldSpec, points: list[tuple[float, float]],
         j = min(n - 1, max(0, int((x + world.half) / GRID)))
         return i, j
 
-    start = world.start("ugv")
+    start = next(r for r in world.robots if robot_type(r.name) == "ugv")
     home = labels[cell(start.x, start.y)]
     if home == 0:
         return [False] * len(points)
@@ -152,9 +164,10 @@ def _place_stickers(rng: np.random.Generator, world: WorldSpec,
 
 def generate_world(seed: int, *, size: float = DEFAULT_ARENA,
                    obstacles: tuple[int, int] | None = None,
-                   wall_margin: float = 0.5) -> WorldSpec:
+                   wall_margin: float = 0.5, fleet: dict[str, int] | None = None) -> WorldSpec:
     """A solvable random world from ``seed``: ``obstacles`` = (min, max) box count (default:
-    ``default_boxes(size)``). A size or count outside the bounds is a ConfigError."""
+    ``default_boxes(size)``); ``fleet``: robots per type (default one UAV and one UGV, the
+    same world as ever). A size or count outside the bounds is a ConfigError."""
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     size = check_size(size)
@@ -162,7 +175,7 @@ def generate_world(seed: int, *, size: float = DEFAULT_ARENA,
     rng = np.random.default_rng(int(seed))
     half = size / 2
     for _ in range(50):
-        starts = _starts(rng, half)
+        starts = _starts(rng, half, fleet)
         count = int(rng.integers(obstacles[0], obstacles[1] + 1))
         boxes = _place_boxes(rng, half, starts, count)
         base = WorldSpec(size, tuple(boxes), (), starts, int(seed))
