@@ -23,8 +23,13 @@ class Takeoff(TaskHandler):
 
     def run(self) -> dict[str, Any]:
         layer, uav = self.layer, self.layer.pilot(self.name)
-        alt = float(self.params.get("altitude", layer.altitude_for(
-            self.name, layer.config.uav.default_altitude)))
+        if "altitude" in self.params:
+            alt = float(self.params["altitude"])
+        elif uav.flying():  # "take off" in the air: stay at this altitude (within limits)
+            z = uav.odometry().pose.z
+            alt = min(max(z, layer.limits.altitude_min), layer.limits.altitude_max)
+        else:
+            alt = layer.altitude_for(self.name, layer.config.uav.default_altitude)
         layer.limits.check_altitude(alt)
         with layer.control(self.name):
             uav.begin_takeoff(alt)
