@@ -82,3 +82,31 @@ def test_numeric_coercion(value, number):
 def test_not_numbers(value):
     with pytest.raises(ValidationError):
         to_number(value, "v")
+
+
+def test_a_fleet_names_its_robots_and_a_type_is_left_for_the_core_to_allocate():
+    from multibot.domain.competency import default_library
+
+    lib = default_library().for_fleet(["uav1", "uav2", "ugv1", "ugv2"])
+    assert validate_task(Task("uav2", "takeoff", {}), lib).robot == "uav2"
+    assert validate_task(Task("drone 2", "takeoff", {}), lib).robot == "uav2"
+    assert validate_task(Task("drone", "takeoff", {}), lib).robot == "uav"
+    with pytest.raises(ValidationError, match="uav1, uav2"):
+        validate_task(Task("uav3", "takeoff", {}), lib)
+    with pytest.raises(ValidationError, match="the UAVs here are uav"):
+        validate_task(Task("uav2", "takeoff", {}), default_library())
+
+
+def test_after_names_earlier_tasks_only():
+    tasks = [Task("uav", "takeoff", {}), Task("ugv", "goToUavLoc", {}, after=(0, 0))]
+    assert validate_tasks(tasks, _lib())[1].after == (0,)
+    assert validate_tasks([Task("uav", "takeoff", {}, after=())], _lib())[0].after == ()
+    for bad in ((1,), (5,), (-1,), ("0",), (True,)):
+        with pytest.raises(ValidationError, match="after"):
+            validate_tasks([tasks[0], Task("ugv", "goToUavLoc", {}, after=bad)], _lib())
+
+
+def _lib():
+    from multibot.domain.competency import default_library
+
+    return default_library()

@@ -109,3 +109,27 @@ def test_a_goto_brakes_on_the_profile_it_is_given():
     pilot.step_goto()
     hard = drone.sp[1][0]
     assert math.isclose(gentle, math.sqrt(2 * 2.5 * 3.0)) and math.isclose(hard, 4.0)
+
+
+def test_two_uavs_searching_together_each_cover_half_the_area():
+    from multibot.robots.camera import default_camera_info
+    from multibot.robots.missions.search import coverage, footprint
+
+    cfg = SearchConfig()
+    extent = footprint(default_camera_info(), 9.0)
+    half = 19.7  # a 40 m site: several lanes each
+    whole = coverage((-18.0, -18.0), half, extent, cfg)
+    west = coverage((-18.0, -18.0), half, extent, cfg, part=(0, 2))
+    east = coverage((18.0, -18.0), half, extent, cfg, part=(1, 2))
+
+    def length(pts):
+        return sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False))
+
+    assert max(x for x, _ in west) < 0.0 < min(x for x, _ in east)
+    # each strip's pattern is about half the whole one (whole lanes: it cannot be less)
+    for part in (west, east):
+        assert 0.4 < length(part) / length(whole) < 0.6
+    # and together they still see every point of the arena: lanes reach the strip edges
+    half_w = extent[0] / 2
+    assert max(x for x, _ in west) + half_w > 0.0 and min(x for x, _ in east) - half_w < 0.0
+    assert coverage((-18.0, -18.0), half, extent, cfg, part=(0, 1)) == whole

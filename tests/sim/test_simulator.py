@@ -203,3 +203,37 @@ def test_byte_identical_across_processes():
     runs = {subprocess.run([sys.executable, "-c", _HASH_SCRIPT], capture_output=True, text=True,
                            check=True, env=env, timeout=120).stdout for _ in range(2)}
     assert len(runs) == 1 and len(runs.pop().strip()) == 64
+
+
+def test_a_fleet_has_a_driver_per_robot_and_each_ugv_sees_the_other_in_its_lidar():
+    from multibot.sim.world import from_dict
+
+    world = from_dict({"arena": {"size": 12},
+                       "robots": {"uav1": {"x": -4, "y": -4}, "uav2": {"x": -2, "y": -4},
+                                  "ugv1": {"x": 0.0, "y": 0.0}, "ugv2": {"x": 2.0, "y": 0.0}}})
+    sim = Simulator(world, seed=1)
+    team = sim_team(sim)
+    assert list(team.robots) == ["uav1", "uav2", "ugv1", "ugv2"]
+    assert set(sim.truth()) == set(team.robots) == set(sim.snapshot()["robots"])
+    team.clock.sleep(0.2)
+    scan = team.robots["ugv1"].scan()
+    ahead = scan.ranges[len(scan.ranges) // 2]  # beam 180 of 360: straight ahead (+x)
+    assert ahead == pytest.approx(2.0 - 0.35, abs=0.05)  # the other UGV's rear face
+    lone = Simulator(from_dict({"arena": {"size": 12},
+                                "robots": {"ugv": {"x": 0.0, "y": 0.0}}}), seed=1)
+    lone.sleep(0.2)
+    assert lone.produce("lidar")[1][len(scan.ranges) // 2] > 5.0  # only the wall
+
+
+def test_a_ugv_driven_into_another_stops_and_counts_a_collision():
+    from multibot.sim.world import from_dict
+
+    world = from_dict({"arena": {"size": 12},
+                       "robots": {"ugv1": {"x": 0.0, "y": 0.0}, "ugv2": {"x": 1.5, "y": 0.0}}})
+    sim = Simulator(world, seed=1)
+    team = sim_team(sim)
+    team.robots["ugv1"].cmd_vel(1.0, 0.0)
+    team.clock.sleep(3.0)
+    a, b = sim.ugvs["ugv1"], sim.ugvs["ugv2"]
+    assert math.hypot(a.x - b.x, a.y - b.y) >= 0.7 - 1e-6
+    assert team.robots["ugv1"].status().collisions == 1 and sim.collisions == 1

@@ -1,0 +1,122 @@
+"""A fleet end to end on the built-in simulator: parallel branches, failures that stop only what
+depends on them, a search split between two UAVs, two UGVs crossing, allocation, ``stop uav2``."""
+
+import dataclasses
+import json
+import math
+import threading
+
+import pytest
+
+from multibot.app.mission import run_plan
+from multibot.cli import main
+from multibot.domain.tasks import Plan, Task, TaskStatus
+from multibot.robots.perception.detector import MODEL_PATH
+from multibot.sim.world import from_dict
+from multibot.sim.worldgen import generate_world
+
+pytestmark = pytest.mark.skipif(not MODEL_PATH.is_file(),
+                                reason=f"the digit model {MODEL_PATH.name} is not built yet")
+FLEET = {"uav": 2, "ugv": 2}
+
+
+def _without(world, number):
+    return dataclasses.replace(world, landmarks=tuple(m for m in world.landmarks
+                                                      if m.number != number))
+
+
+def test_after_orders_the_branches_and_a_failure_stops_only_what_depends_on_it():
+    world = _without(generate_world(5, size=8.0, fleet=FLEET), 9)  # a small site: quick searches
+    s2 = world.start("ugv2")
+    plan = Plan((Task("uav1", "searchNum", {"number": 9}),  # not in this world: fails
+                 Task("ugv1", "goPosition", {"x": 0.0, "y": 0.0}, after=(0,)),
+                 Task("uav2", "takeoff", {"altitude": 2.0}, after=()),
+                 Task("ugv2", "goPosition", {"x": round(s2.x * 0.5, 2), "y": round(s2.y, 2)},
+                      after=(2,))))
+    out = run_plan(plan, world, seed=5)
+    statuses = [r["status"] for r in out.results]
+    assert statuses == ["failed", "skipped", "succeeded", "succeeded"], out.results
+    assert "number 9 was not found" in out.reason and not out.success
+    assert "task 1 (uav1.searchNum)" in out.results[1]["reason"]
+    assert out.final["ugv1"] == pytest.approx({**out.final["ugv1"],
+                                               "x": world.start("ugv1").x,
+                                               "y": world.start("ugv1").y}, abs=0.05)
+    searched, took_off, drove = (out.results[i]["seconds"] for i in (0, 2, 3))
+    # the take-off and the drive ran while the search did: the whole is the longest branch
+    assert took_off + drove < searched + 1.0 and out.sim_seconds < searched + took_off + drove
+    assert out.collisions == 0
+
+
+def test_two_uavs_looking_for_one_digit_split_the_area_and_the_first_to_find_it_ends_both():
+    world = generate_world(7, fleet={"uav": 2, "ugv": 1})
+    plan = Plan((Task("uav1", "searchNum", {"number": 4}),
+                 Task("uav2", "searchNum", {"number": 4}, after=())))
+    out = run_plan(plan, world, seed=7)
+    assert out.success, out.reason
+    finders = [r for r in out.results if "found_by" not in r]
+    helpers = [r for r in out.results if "found_by" in r]
+    assert len(finders) == 1 and len(helpers) == 1
+    assert helpers[0]["found_by"] == finders[0]["robot"]
+    mark = world.landmark(4)
+    assert math.dist((finders[0]["x"], finders[0]["y"]), (mark.x, mark.y)) < 0.3
+    assert out.collisions == 0
+
+
+def test_two_ugvs_crossing_paths_never_touch():
+    world = from_dict({"arena": {"size": 16},
+                       "robots": {"uav": {"x": -7.0, "y": -7.0},
+                                  "ugv1": {"x": -5.0, "y": 0.0},
+                                  "ugv2": {"x": 5.0, "y": 0.3, "yaw": math.pi}}})
+    plan = Plan((Task("ugv1", "goPosition", {"x": 5.0, "y": 0.0}),
+                 Task("ugv2", "goPosition", {"x": -5.0, "y": 0.3}, after=())))
+    closest = []
+
+    def watch(backend, dispatcher):
+        sim = backend.sim
+        original = sim.step
+
+        def step(n=1):
+            original(n)
+            a, b = sim.ugvs["ugv1"], sim.ugvs["ugv2"]
+            closest.append(math.hypot(a.x - b.x, a.y - b.y))
+
+        sim.step = step
+
+    out = run_plan(plan, world, seed=1, setup=watch)
+    assert out.collisions == 0, out.results
+    assert min(closest) > 0.7  # two 0.35 m discs never met
+    assert out.success, out.reason
+
+
+def test_a_task_for_any_drone_goes_to_the_nearer_one_and_the_plan_shows_it(capsys):
+    world = generate_world(2, fleet=FLEET)
+    far = max(("uav1", "uav2"), key=lambda n: world.start(n).x)
+    goal = {"x": round(world.start(far).x, 1), "y": 0.0}
+    code = main(["run", "--seed", "2", "--fleet", "uav=2,ugv=2", "--json", "--plan-json",
+                 json.dumps({"tasks": [{"robot": "uav", "task": "goToPoint", "params": goal}]})])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0, out["reason"]
+    assert out["plan"]["tasks"][0]["robot"] == far and far in out["plan"]["assigned"][0]
+    assert set(out["final"]) == {"uav1", "uav2", "ugv1", "ugv2"}
+
+
+def test_stop_one_robot_ends_its_task_and_the_others_go_on():
+    from multibot.robots.events import TaskStarted
+
+    world = generate_world(3, fleet={"uav": 2, "ugv": 1})
+    plan = Plan((Task("uav1", "goToPoint", {"x": 0.0, "y": 0.0, "z": 3.0}),
+                 Task("uav2", "goToPoint", {"x": 0.0, "y": 5.0, "z": 4.5}, after=())))
+    holder = {}
+
+    def setup(backend, dispatcher):
+        holder["d"] = dispatcher
+
+    def on_event(event):
+        if isinstance(event, TaskStarted) and event.robot == "uav2":
+            threading.Thread(target=holder["d"].stop, args=("uav2",)).start()
+
+    out = run_plan(plan, world, seed=3, setup=setup, on_event=on_event)
+    by_robot = {r["robot"]: r for r in out.results}
+    assert by_robot["uav1"]["status"] == TaskStatus.SUCCEEDED.value
+    assert by_robot["uav2"]["status"] == TaskStatus.PREEMPTED.value
+    assert "uav2 stopped" in by_robot["uav2"]["reason"]
