@@ -178,6 +178,86 @@ def _mission(steps: int, then: str = "goToUavLoc"
     return build
 
 
+# --------------------------------------------------------------------------- fleets
+def _fly(world: Any, robot: str, to: Any) -> float:
+    s = world.start(robot)
+    return DEFAULT_TAKEOFF_ALTITUDE / CLIMB + math.hypot(to.x - s.x, to.y - s.y) / 4.0
+
+
+def _two_marks(world: Any, rng: np.random.Generator) -> tuple[Any, Any]:
+    i, j = rng.choice(len(world.landmarks), size=2, replace=False)
+    return world.landmarks[int(i)], world.landmarks[int(j)]
+
+
+def _fleet_two_digits(parallel: bool) -> Callable[[Any, np.random.Generator],
+                                                   tuple[Plan, float, None]]:
+    """Two digits: uav1 and uav2 at the same time, or uav1 one after the other (the same
+    digits for the same seed: the time ratio of the two scenarios is the gain)."""
+    def build(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+        a, b = _two_marks(world, rng)
+        if parallel:
+            plan = Plan((Task("uav1", "searchNum", {"number": a.number}),
+                         Task("uav2", "searchNum", {"number": b.number}, after=())))
+            return plan, max(_fly(world, "uav1", a), _fly(world, "uav2", b)), None
+        plan = Plan((Task("uav1", "searchNum", {"number": a.number}),
+                     Task("uav1", "searchNum", {"number": b.number})))
+        return plan, _fly(world, "uav1", a) + math.hypot(a.x - b.x, a.y - b.y) / 4.0, None
+
+    return build
+
+
+def _fleet_one_digit(shared: bool) -> Callable[[Any, np.random.Generator],
+                                                tuple[Plan, float, None]]:
+    """One digit: both UAVs searching it together (the area split), or uav1 alone."""
+    def build(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+        a, _ = _two_marks(world, rng)
+        tasks = [Task("uav1", "searchNum", {"number": a.number})]
+        oracle = _fly(world, "uav1", a)
+        if shared:
+            tasks.append(Task("uav2", "searchNum", {"number": a.number}, after=()))
+            oracle = min(oracle, _fly(world, "uav2", a))
+        return Plan(tuple(tasks)), oracle, None
+
+    return build
+
+
+def _fleet_two_ugvs(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+    """Two UAVs find two digits at once, each UGV drives to one as soon as it is found."""
+    a, b = _two_marks(world, rng)
+    plan = Plan((Task("uav1", "searchNum", {"number": a.number}),
+                 Task("uav2", "searchNum", {"number": b.number}, after=()),
+                 Task("ugv1", "goToNum", {"number": a.number}, after=(0,)),
+                 Task("ugv2", "goToNum", {"number": b.number}, after=(1,))))
+    s1, s2 = world.start("ugv1"), world.start("ugv2")
+    oracle = max(_fly(world, "uav1", a) + shortest_ugv_path(world, (s1.x, s1.y), (a.x, a.y)) / 1.5,
+                 _fly(world, "uav2", b) + shortest_ugv_path(world, (s2.x, s2.y), (b.x, b.y)) / 1.5)
+    return plan, oracle, None
+
+
+def _fleet_any_uav(world: Any, rng: np.random.Generator) -> tuple[Plan, float, None]:
+    """A point for "a drone": the core picks the UAV (the nearer one)."""
+    x, y = _free_point(world, rng)
+    goal = Pose(x, y)
+    oracle = min(_fly(world, n.name, goal) for n in world.robots if n.name.startswith("uav"))
+    return Plan((Task("uav", "goToPoint", {"x": x, "y": y}),)), oracle, None
+
+
+# the fleet's scenarios (``--fleet``; at least two UAVs and two UGVs), all drawing their digits
+# from one stream per seed, so that paired scenarios use the same digits
+FLEET_SCENARIOS = (
+    Scenario("fleet_two_digits_in_parallel", _fleet_two_digits(True)),
+    Scenario("fleet_two_digits_in_sequence", _fleet_two_digits(False)),
+    Scenario("fleet_one_digit_two_uavs_split", _fleet_one_digit(True)),
+    Scenario("fleet_one_digit_one_uav", _fleet_one_digit(False)),
+    Scenario("fleet_two_ugvs_to_two_digits", _fleet_two_ugvs),
+    Scenario("fleet_any_uav_allocated", _fleet_any_uav),
+)
+RATIOS = (("two digits: in parallel / in sequence", "fleet_two_digits_in_parallel",
+           "fleet_two_digits_in_sequence"),
+          ("one digit: two UAVs splitting the area / one UAV", "fleet_one_digit_two_uavs_split",
+           "fleet_one_digit_one_uav"))
+FLEET_STREAM = 1000  # the random stream key of every fleet scenario (with the seed)
+
 SCENARIOS = (
     Scenario("takeoff", _takeoff),
     Scenario("goToPoint", _goto_point),
@@ -197,21 +277,23 @@ def _timed_planning(setup: Callable | None, times: list[float]) -> Callable[[Any
     """``setup``, and the UGV navigator's planning calls timed into ``times`` [s] (CPU time of
     the costmap and Lazy Theta* on the map the UGV has built by then)."""
     def wrapped(robots: RobotBackend, dispatcher: Any) -> None:
-        nav = dispatcher.layer.ugv
-        inner = nav._plan
-
-        def timed_plan() -> Any:
-            t0 = time.process_time()
-            try:
-                return inner()
-            finally:
-                times.append(time.process_time() - t0)
-
-        nav._plan = timed_plan
+        for nav in dispatcher.layer.navigators.values():
+            nav._plan = _timed(nav._plan, times)
         if setup is not None:
             setup(robots, dispatcher)
 
     return wrapped
+
+
+def _timed(inner: Callable[[], Any], times: list[float]) -> Callable[[], Any]:
+    def timed_plan() -> Any:
+        t0 = time.process_time()
+        try:
+            return inner()
+        finally:
+            times.append(time.process_time() - t0)
+
+    return timed_plan
 
 
 def _score(plan: Plan, world: Any,
@@ -237,8 +319,10 @@ def _score(plan: Plan, world: Any,
 def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
                   progress: TextIO | None = None, model: str | None = None,
                   arena: float | None = None, boxes: tuple[int, int] | None = None,
-                  robots: str = DEFAULT_ROBOTS) -> dict[str, Any]:
-    """Every scenario on every seed; per-scenario aggregates (see module docstring).
+                  robots: str = DEFAULT_ROBOTS,
+                  fleet: dict[str, int] | None = None) -> dict[str, Any]:
+    """Every scenario on every seed; per-scenario aggregates (see module docstring). With
+    ``fleet`` (robots per type, at least two of each), the fleet's scenarios instead.
     ``model``: a digit model file other than the packaged one; ``arena`` [m] and ``boxes``
     (min, max): the generated worlds' size and box count (default 20 m, the default density);
     ``robots``: the backend."""
@@ -255,13 +339,17 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
     names = None if not only else {n.strip() for n in only.split(",")}
     seeds = list(seeds)
     report: dict[str, Any] = {"seeds": len(seeds), "arena": size, "scenarios": {}}
-    for k, sc in enumerate(SCENARIOS):
+    if fleet is not None:
+        report["fleet"] = dict(fleet)
+    scenarios = FLEET_SCENARIOS if fleet is not None else SCENARIOS
+    for k, sc in enumerate(scenarios):
         if names is not None and sc.name not in names:
             continue
         rows = []
         for seed in seeds:
-            world = generate_world(seed, size=size, obstacles=boxes)
-            plan, oracle, setup = sc.build(world, np.random.default_rng([seed, k]))
+            world = generate_world(seed, size=size, obstacles=boxes, fleet=fleet)
+            stream = FLEET_STREAM if fleet is not None else k
+            plan, oracle, setup = sc.build(world, np.random.default_rng([seed, stream]))
             plan_times: list[float] = []
             out = run_plan(plan, world, seed=seed, robots=robots,
                            setup=_timed_planning(setup, plan_times),
@@ -279,6 +367,13 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
                                f"{out.reason}\n")
                 progress.flush()
         report["scenarios"][sc.name] = _aggregate(rows)
+    ratios = {}
+    for label, fast, slow in RATIOS:
+        a, b = report["scenarios"].get(fast), report["scenarios"].get(slow)
+        if a and b and a["sim_seconds_mean"] and b["sim_seconds_mean"]:
+            ratios[label] = round(a["sim_seconds_mean"] / b["sim_seconds_mean"], 3)
+    if ratios:
+        report["time_ratios"] = ratios
     return report
 
 
@@ -319,8 +414,10 @@ def _aggregate(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def format_report(report: dict[str, Any]) -> str:
+    fleet = report.get("fleet")
+    crew = f", fleet {','.join(f'{k}={v}' for k, v in fleet.items())}" if fleet else ""
     lines = [f"bench missions: {report['seeds']} seeds per scenario, "
-             f"{report.get('arena', 20.0):g} m arena",
+             f"{report.get('arena', 20.0):g} m arena{crew}",
              f"{'scenario':40s} {'success':>8s} {'time':>7s} {'oracle':>7s} {'ratio':>6s} "
              f"{'lm err':>7s} {'lm max':>7s} {'coll':>5s} {'wall':>6s} {'wallmax':>7s} {'cpu':>6s} "
              f"{'cpumax':>6s} {'plan ms':>7s} {'p95':>6s}"]
@@ -338,4 +435,6 @@ def format_report(report: dict[str, Any]) -> str:
                      f"{f(a.get('plan_ms_p95'), '.1f'):>6s}")
         for fail in a["failures"]:
             lines.append(f"    seed {fail['seed']}: {fail['reason']}")
+    for label, ratio in report.get("time_ratios", {}).items():
+        lines.append(f"time ratio, {label}: {ratio:.2f} (mean times)")
     return "\n".join(lines)

@@ -148,10 +148,15 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     except ConfigError as exc:
         print(f"multibot bench missions: error: {exc}", file=sys.stderr)
         return 2
+    fleet = options["fleet"]
+    if fleet is not None and min(fleet.values()) < 2:
+        print("multibot bench missions: error: --fleet: the fleet scenarios need at least two "
+              "robots of each type (uav=2,ugv=2)", file=sys.stderr)
+        return 2
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
                            model=args.model, arena=options["size"], boxes=options["obstacles"],
-                           robots=args.robots)
+                           robots=args.robots, fleet=fleet)
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0

@@ -16,6 +16,7 @@ UAVs of a fleet fly at their own altitude layer (``altitude_for``), so that two 
 
 from __future__ import annotations
 
+import math
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -30,7 +31,7 @@ from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.uav import UavConfig, UavPilot
 from multibot.robots.control.ugv import UgvConfig, UgvNavigator
 from multibot.robots.events import MissionEvent, Note
-from multibot.robots.interface import FlightMode, RobotTeam, UavDriver
+from multibot.robots.interface import FlightMode, Pose, RobotTeam, UavDriver
 from multibot.robots.perception.worker import DetectionWorker
 
 
@@ -43,6 +44,8 @@ class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
 
 
 UAV_LAYER = 1.5  # [m] altitude between the layers of two UAVs of a fleet
+SEPARATION = (2.5, 1.0)  # [m] horizontal, vertical: closer than both, two UAVs are in conflict
+STEP_ASIDE = 1.0  # [m/s] the speed at which the second UAV of a conflict gives way
 
 
 class Detector(Protocol):
@@ -86,6 +89,9 @@ class RobotLayer:
         # UAV k of a fleet of several: its layer, k * UAV_LAYER away from the others
         self.layers = {n: (k * UAV_LAYER if len(self.pilots) > 1 else 0.0)
                        for k, n in enumerate(self.pilots)}
+        if len(self.pilots) > 1:
+            for name, pilot in self.pilots.items():
+                pilot.separation = self._separation(name)
         self.busy: set[str] = set()  # robots a running task drives (guarded by ``lock``)
         self.found: dict[int, str] = {}  # digits found in the running plan, by which UAV
         self.searching: dict[int, set[str]] = {}  # UAVs searching for each digit now
@@ -129,6 +135,30 @@ class RobotLayer:
         z = altitude - shift if high else altitude + shift
         return max(self.limits.altitude_min, min(self.limits.altitude_max - 0.5, z)) \
             if shift else altitude
+
+    def _separation(self, name: str) -> Callable[[Pose, float, float], tuple[float, float]]:
+        """UAV ``name``'s separation rule: within ``SEPARATION`` of another UAV in the air (off
+        their layers: climbing, or told the same altitude), the first of the two in the fleet
+        may only move away from the other, the second steps aside, away from the first."""
+        order = {n: k for k, n in enumerate(self.pilots)}
+
+        def keep_clear(p: Pose, vx: float, vy: float) -> tuple[float, float]:
+            for other, pilot in self.pilots.items():
+                if other == name or pilot.landed():
+                    continue
+                q = pilot.odometry().pose
+                dx, dy = p.x - q.x, p.y - q.y
+                d = math.hypot(dx, dy)
+                if d >= SEPARATION[0] or abs(p.z - q.z) >= SEPARATION[1]:
+                    continue
+                if order[name] > order[other]:  # give way: aside, away from the other
+                    ux, uy = (dx / d, dy / d) if d > 1e-3 else (0.0, 1.0)
+                    return ux * STEP_ASIDE, uy * STEP_ASIDE
+                if vx * dx + vy * dy < 0.0:  # first, but heading towards it: wait
+                    return 0.0, 0.0
+            return vx, vy
+
+        return keep_clear
 
     # ------------------------------------------------------------------ events
     def emit(self, event: MissionEvent) -> None:

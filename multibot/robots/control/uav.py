@@ -11,12 +11,13 @@ geofence of ``SafetyLimits`` (multibot/robots/control/limits.py) on its way to t
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from multibot.domain.angles import wrap_angle
 from multibot.robots.control.limits import SafetyLimits
 from multibot.robots.control.state import NavState
-from multibot.robots.interface import FlightMode, Odometry, UavDriver
+from multibot.robots.interface import FlightMode, Odometry, Pose, UavDriver
 
 DEFAULT_TAKEOFF_ALTITUDE = 3.0  # [m] take-off without an altitude (CONTRACT: takeoff default)
 
@@ -48,6 +49,8 @@ class UavPilot:
         self.yaw: float | None = None
         self._settling = False
         self.brake = self.config.brake
+        # in a fleet: (pose, vx, vy) -> the horizontal velocity that keeps clear of the others
+        self.separation: Callable[[Pose, float, float], tuple[float, float]] | None = None
 
     def odometry(self) -> Odometry:
         return self.driver.odometry()
@@ -118,6 +121,8 @@ class UavPilot:
         vh = min(self.speed, math.sqrt(2 * self.brake * dxy), cfg.gain * dxy)
         vz = max(-cfg.climb_max, min(cfg.climb_max, cfg.gain * dz))
         vx, vy = (vh * dx / dxy, vh * dy / dxy) if dxy > 1e-6 else (0.0, 0.0)
+        if self.separation is not None:
+            vx, vy = self.separation(p, vx, vy)
         if self.limits is not None:
             vx, vy, vz = self.limits.fence_uav(p.x, p.y, p.z, vx, vy, vz,
                                                measured=(v.vx, v.vy, v.vz))
