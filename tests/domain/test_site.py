@@ -27,7 +27,7 @@ def test_the_bounds_themselves_are_accepted():
 
 
 def test_the_robot_layer_takes_geofence_and_map_from_the_site():
-    layer = RobotLayer(FakeTeam(FakeWorld()), default_library(), LandmarkLibrary(),
+    layer = RobotLayer(FakeTeam(FakeWorld()).team(), default_library(), LandmarkLibrary(),
                        site=Site(40.0))
     assert layer.limits.half_extent == pytest.approx(19.7)
     layer.limits.check_point("ugv", 18.0, -19.0)
@@ -40,7 +40,7 @@ def test_the_robot_layer_takes_geofence_and_map_from_the_site():
 
 
 def test_without_a_site_the_layer_keeps_the_paper_arena():
-    layer = RobotLayer(FakeTeam(FakeWorld()), default_library(), LandmarkLibrary())
+    layer = RobotLayer(FakeTeam(FakeWorld()).team(), default_library(), LandmarkLibrary())
     assert layer.limits.half_extent == pytest.approx(9.7)
     assert layer.ugv.slam.grid.geometry.x0 == pytest.approx(-10.5)
 
@@ -60,7 +60,7 @@ def test_task_deadlines_grow_with_a_site_beyond_40_m():
 
     cls = handler_for("ugv", "goPosition")
     for size, factor in ((20.0, 1.0), (40.0, 1.0), (200.0, 5.0)):
-        layer = RobotLayer(FakeTeam(FakeWorld()), default_library(), LandmarkLibrary(),
+        layer = RobotLayer(FakeTeam(FakeWorld()).team(), default_library(), LandmarkLibrary(),
                            site=Site(size))
         handler = cls(layer, Task("ugv", "goPosition", {"x": 1.0, "y": 1.0}))
         assert handler.deadline() - layer.now() == pytest.approx(cls.timeout * factor)
