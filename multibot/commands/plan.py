@@ -33,8 +33,18 @@ def _make_planner(args: argparse.Namespace, **kwargs: Any) -> Any:
 
     config = load_config(args.config)
     library = load_library(args.library) if args.library else None
+    if getattr(args, "fleet", None):
+        library = _with_fleet(library, args.fleet)
     planner: Planner = make_planner(args.backend, library, config=config, **kwargs)
     return planner
+
+
+def _with_fleet(library: Any, fleet: str) -> Any:
+    """``library`` (default: the packaged one) for a site with the fleet ``uav=K,ugv=M``."""
+    from multibot.domain.competency import default_library
+    from multibot.domain.fleet import fleet_names, parse_fleet
+
+    return (library or default_library()).for_fleet(fleet_names(parse_fleet(fleet)))
 
 
 def format_plan(command: str, plan: Plan) -> str:
@@ -112,6 +122,12 @@ def cmd_prompt(args: argparse.Namespace) -> int:
     from multibot.domain.competency import default_library, load_library
 
     library = load_library(args.library) if args.library else default_library()
+    if args.fleet:
+        try:
+            library = _with_fleet(library, args.fleet)
+        except MultibotError as exc:
+            print(f"multibot prompt: error: {exc}", file=sys.stderr)
+            return 2
     if args.json:
         messages = [{"role": "system", "content": rule_text(library)}]
         print(json.dumps(messages, indent=1))
@@ -138,6 +154,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     mode.add_argument("--json", action="store_true", help="print the plan as one JSON object")
     mode.add_argument("--jsonl", action="store_true",
                       help="read one command per line on stdin, write one JSON object per line")
+    p.add_argument("--fleet", default=None, metavar="uav=K,ugv=M",
+                   help="plan for a site with this fleet (robots uav1..uavK, ugv1..ugvM)")
     p.add_argument("--backend", metavar="NAME", help="language backend (local, openai, "
                    "similarity, ...); default from the configuration")
     p.add_argument("--config", metavar="PATH", help="configuration file (core/config.py)")
@@ -150,4 +168,6 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     group.add_argument("--few-shot", action="store_true",
                        help="with the examples as chat turns (the local backend's few_shot)")
     _common(q)
+    q.add_argument("--fleet", default=None, metavar="uav=K,ugv=M",
+                   help="the rule text for a site with this fleet (robots uav1..uavK, ...)")
     q.set_defaults(func=cmd_prompt)

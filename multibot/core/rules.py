@@ -82,6 +82,25 @@ def missions_section(library: CompetencyLibrary) -> str:
     return "\n".join(lines)
 
 
+def fleet_section(library: CompetencyLibrary) -> str:
+    """The robots of a site with several robots of a type, and how to name and order them
+    (empty for one robot per type: the rule text is then as it has always been)."""
+    if not library.fleet:
+        return ""
+    kinds = [f"{', '.join(library.instances(r))} (robot {r!r})" for r in library.robots
+             if library.instances(r)]
+    return "\n".join([
+        f"Fleet (the robots at this site): {'; '.join(kinds)}.",
+        'Write a robot\'s own name ("robot": "uav2") when the operator names one ("drone 2", '
+        '"the second UAV"); write the type ("robot": "uav") when any robot of that type will '
+        "do: the core gives the task to the one that can do it soonest. For \"both drones\" or "
+        '"all robots", one task per robot.',
+        'Tasks run one after another. A task may carry "after": [i, ...], the 0-based indices of '
+        'the earlier tasks it waits for; "after": [] starts it at once, at the same time as the '
+        'tasks before it ("while", "at the same time", "meanwhile", "both ... and ...").',
+    ])
+
+
 def parameters_section(library: CompetencyLibrary) -> str:
     lines = ["Parameters (numbers only; coordinates in metres):"]
     for rname, robot in library.robots.items():
@@ -118,13 +137,14 @@ class RuleText:
 
     system_description: str
     missions: str
+    fleet: str
     parameters: str
     examples: str
     concluding: str
 
     def render(self) -> str:
         parts = (self.system_description, "Robotics Competency Library.", self.missions,
-                 self.parameters, self.examples, self.concluding)
+                 self.fleet, self.parameters, self.examples, self.concluding)
         return "\n\n".join(p for p in parts if p)
 
 
@@ -134,6 +154,7 @@ def build_rules(library: CompetencyLibrary, *, examples: bool = True) -> RuleTex
     return RuleText(
         system_description=library.system.description.strip(),
         missions=missions_section(library),
+        fleet=fleet_section(library),
         parameters=parameters_section(library),
         examples=examples_section(library) if examples else "",
         concluding=f"{library.system.concluding.strip()}\n{REPLY_FORMAT}",
