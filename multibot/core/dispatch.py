@@ -318,15 +318,16 @@ class Dispatcher:
                 self.layer.halt(robot=name)
 
     # ------------------------------------------------------------------ pre-emption
-    def stop(self, robot: str | None = None) -> None:
+    def stop(self, robot: str | None = None, action: str = "stop") -> None:
         """Stop now: UGVs halt, UAVs hold; a running plan ends as pre-empted. ``robot``: only
-        that one (and the tasks it drives)."""
+        that one (and the tasks it drives) with ``action`` (stop, hold, land); the rest go on."""
         if robot is not None:
             if robot not in self.layer.team.robots:
                 raise LookupError(f"no robot {robot!r}; the robots are "
                                   f"{', '.join(self.layer.team.robots)}")
-            self.layer.preempt(f"{robot} stopped by the operator", "stop", robot)
-            self._emit(Stopped(message=f"{robot} stopped by the operator.", action="stop",
+            what = {"land": "landing ordered", "hold": "held"}.get(action, "stopped")
+            self.layer.preempt(f"{robot} {what} by the operator", action, robot)
+            self._emit(Stopped(message=f"{robot} {what} by the operator.", action=action,
                                robot=robot))
             return
         self._preempt("stopped by the operator", "stop")

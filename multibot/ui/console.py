@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from multibot.domain.errors import RefusalError
+from multibot.domain.fleet import robot_type
 from multibot.textsafe import escape_controls
 from multibot.ui.events import Event
 
@@ -35,6 +36,7 @@ Type a command in plain language, e.g.
 Console commands:
   stop | Ctrl-C      halt every robot now (no language model involved)
   hold | land        hover in place / the UAV lands (also at once)
+  stop uav2          one robot only (also hold ROBOT, land ROBOT); the others carry on
   status             robots, running task, queue
   landmarks          landmarks found so far
   log [N]            the last N log lines (default 20)
@@ -57,11 +59,8 @@ def format_event(event: Event, colour: bool = False) -> str:
 def status_line(state: dict[str, Any], tick: int = 0) -> str:
     """One line: each robot's state and pose, the running task, the queue."""
     parts = []
-    for name in ("uav", "ugv"):
-        r = state["robots"].get(name)
-        if r is None:
-            continue
-        z = f", {r['z']:.1f}" if name == "uav" else ""
+    for name, r in state["robots"].items():
+        z = f", {r['z']:.1f}" if robot_type(name) == "uav" else ""
         parts.append(f"{name.upper()} {r.get('state') or '-'} ({r['x']:.1f}, {r['y']:.1f}{z})")
     current = state.get("current")
     if current:

@@ -16,6 +16,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Plan, Task
 from multibot.robots.events import (
     GoalProgress,
@@ -93,16 +94,20 @@ class Job:
     def track(self, robots: dict[str, dict[str, Any]]) -> None:
         """Update ``progress`` from the robots' poses."""
         if self.route and self.searching:
-            uav = robots["uav"]
+            uav = robots.get(self.code.robot if self.code else "uav") or _first(robots, "uav")
             while self.route_next < len(self.route) and math.hypot(
                     self.route[self.route_next][0] - uav["x"],
                     self.route[self.route_next][1] - uav["y"]) < ROUTE_REACHED:
                 self.route_next += 1
             self.progress = self.route_next / len(self.route)
         elif self.goal is not None and not math.isnan(self.goal[0]):
-            ugv = robots["ugv"]
+            ugv = robots.get(self.code.robot if self.code else "ugv") or _first(robots, "ugv")
             left = math.hypot(self.goal[0] - ugv["x"], self.goal[1] - ugv["y"])
             self.progress = max(self.progress or 0.0, min(1.0, 1.0 - left / self.goal[2]))
+
+
+def _first(robots: dict[str, dict[str, Any]], kind: str) -> dict[str, Any]:
+    return next(v for k, v in robots.items() if robot_type(k) == kind)
 
 
 def summary(plan: Plan, results: list[dict[str, Any]], took: float) -> tuple[bool, str]:

@@ -64,7 +64,8 @@ class Runtime:
                  on_event: EventSink, world: WorldSpec | None = None,
                  robots: str = DEFAULT_ROBOTS) -> None:
         self.world = world or generate_world(seed)
-        self.library = library.for_site(self.world.site)
+        self.library = library.for_site(self.world.site).for_fleet(
+            r.name for r in self.world.robots)
         self.realtime_factor = realtime_factor
         self.backend = open_robots(robots, self.world, seed=seed, realtime_factor=realtime_factor)
         self.team = self.backend.team
@@ -107,13 +108,19 @@ class Runtime:
         self._halting.clear()
         return [r.to_dict() for r in self.dispatcher.execute(plan)]
 
-    def stop(self, action: str = "stop") -> None:
-        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``.
-        The robots brake; :meth:`motion` follows each on its odometry until it is at rest."""
-        {"stop": self.dispatcher.stop, "hold": self.dispatcher.hold,
-         "land": self.dispatcher.land}[action]()
+    def stop(self, action: str = "stop", robot: str | None = None) -> None:
+        """Pre-empt the dispatcher now: ``stop``/``hold`` (UGV stops, UAV holds) or ``land``;
+        every robot, or only ``robot``. The robots brake; :meth:`motion` follows each on its
+        odometry until it is at rest."""
+        if robot is None:
+            {"stop": self.dispatcher.stop, "hold": self.dispatcher.hold,
+             "land": self.dispatcher.land}[action]()
+        else:
+            self.dispatcher.stop(robot, action)
         now = self.now()
         for name, driver in self.team.robots.items():
+            if robot is not None and name != robot:
+                continue
             if isinstance(driver, UavDriver):
                 if action == "land" or driver.status().mode in (None, FlightMode.LANDED):
                     continue  # landing, or on the ground: nothing to brake
@@ -227,10 +234,14 @@ class Runtime:
             self._grid = (now, shown, digest, meta, png.tobytes())
             return self._grid
 
+    def _camera_uav(self) -> UavDriver:
+        """The UAV whose camera the dashboard shows: the first of the fleet."""
+        return next(iter(self.team.uavs().values()))
+
     def has_camera(self) -> bool:
         """Whether the UAV's camera has produced a frame (asked once: frames cost a render)."""
         if not self._camera_seen:
-            self._camera_seen = self.team.uav.camera() is not None
+            self._camera_seen = self._camera_uav().camera() is not None
         return self._camera_seen
 
     def detections(self) -> list[dict[str, Any]]:
@@ -240,7 +251,7 @@ class Runtime:
     def camera_jpeg(self, detect: bool = True) -> bytes | None:
         """The UAV's latest downward frame, with the digit detector's findings drawn on it
         (``detect``; off, the raw frame, as a participant flying by hand sees it)."""
-        frame = self.team.uav.camera()
+        frame = self._camera_uav().camera()
         if frame is None:
             return None
         with self._view_lock:

@@ -30,7 +30,8 @@ from multibot.app.robots import DEFAULT_ROBOTS
 from multibot.audit import AuditLog
 from multibot.domain.competency import CompetencyLibrary, default_library
 from multibot.domain.errors import MultibotError, RefusalError
-from multibot.domain.overrides import override_action
+from multibot.domain.fleet import robot_type
+from multibot.domain.overrides import override_action, robot_override
 from multibot.robots.events import (
     LandmarkFound,
     MissionEvent,
@@ -82,7 +83,9 @@ class Session:
                                           world=world, robots=robots)
         self._current: Job | None = None
         self.world = self.runtime.world
-        self.library = self.library.for_site(self.world.site)  # the world decides the arena
+        # the world decides the arena and names the robots
+        self.library = self.library.for_site(self.world.site).for_fleet(
+            r.name for r in self.world.robots)
         self.manual = ManualControl(self.runtime.dispatcher.layer,
                                     audit=lambda **f: self.audit.record("manual", **f))
         self.trials = TrialRecorder(results_path, seed=seed)
@@ -164,6 +167,18 @@ class Session:
         action = override_action(text)
         if action is not None:  # stop / hold / land: at once, the model never sees it
             self.stop(source=source, action=action)
+            return Submission("stopped", text)
+        one = robot_override(text)
+        if one is not None:  # "stop uav2": that robot only, at once
+            if one[1] not in self.runtime.team.robots:
+                why = (f"no robot {one[1]!r}; the robots are "
+                       f"{', '.join(self.runtime.team.robots)}")
+                self.events.append("refused", f"Refused: {why}.", level="warning", command=text)
+                return Submission("refused", text, why)
+            self.runtime.stop(one[0], robot=one[1])
+            self.events.append("stop", f"{one[0].upper()} {one[1]} ({source}): the other "
+                               "robots carry on.", level="warning", sim_time=self.runtime.now(),
+                               action=one[0], robot=one[1])
             return Submission("stopped", text)
         if text:  # logged first, so that it comes before anything the plan says
             self.events.append("command", text, source=source)
@@ -305,7 +320,10 @@ class Session:
         if isinstance(event, PlanDone | Stopped):  # the session says these itself, with context
             return
         if job is not None:
-            job.on_event(event, self.runtime.robots()["ugv"])
+            robots = self.runtime.robots()
+            name = event.robot if event.robot in robots and robot_type(event.robot) == "ugv" \
+                else next(k for k in robots if robot_type(k) == "ugv")
+            job.on_event(event, robots[name])
         if not event.message:
             return
         level: Level = "info"

@@ -200,3 +200,20 @@ def test_the_audit_log_answers_why_did_the_drone_move(make_session, tmp_path):
     assert len(manual) == 1 and manual[0]["sent"]["vx"] == 1.0
     assert records[-1]["kind"] == "stop" and "web" in records[-1]["text"]
     assert "\u202e" not in audit.path.read_text("ascii")
+
+
+def test_a_fleet_session_shows_every_robot_and_stops_one_by_name(make_session):
+    from multibot.sim.worldgen import generate_world
+    from multibot.ui.console import status_line
+
+    s = make_session(world=generate_world(3, fleet={"uav": 2, "ugv": 2}))
+    state = s.state()
+    assert set(state["robots"]) == {"uav1", "uav2", "ugv1", "ugv2"}
+    line = status_line(state)
+    assert all(name in line for name in ("UAV1", "UAV2", "UGV1", "UGV2"))
+    assert s.submit("stop uav2").status == "stopped"
+    assert "STOP uav2" in s.events.find("stop")[-1].text
+    assert s.runtime.dispatcher.layer.robot_preempted("uav2") is not None
+    assert s.runtime.dispatcher.layer.robot_preempted("uav1") is None
+    refused = s.submit("stop uav7")
+    assert refused.status == "refused" and "no robot 'uav7'" in refused.reason

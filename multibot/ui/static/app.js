@@ -62,6 +62,19 @@ function setConn() { const c = $("conn"); c.textContent = ui.connected ? "live" 
 
 // ------------------------------------------------------------------ state -> page
 const MODE_TEXT = { multibotgpt: "off in MultiBotGPT Control", mix: "you drive the UGV; MultiBotGPT flies the UAV", participant: "you drive both robots" };
+// a fleet: a row per robot (uav and ugv have theirs in the page; uav1, uav2, ... get one each)
+function robotRow(name) {
+  let row = $("row-" + name);
+  if (!row) {
+    row = $("robots").querySelector("tbody").insertRow();
+    row.id = "row-" + name;
+    row.innerHTML = '<td></td><td class="st">–</td><td class="x">–</td><td class="y">–</td><td class="z">–</td><td class="yaw">–</td>';
+    row.cells[0].textContent = name;
+    for (const plain of ["uav", "ugv"]) { const p = $("row-" + plain); if (p && !(plain in ui.state.robots)) p.hidden = true; }
+  }
+  return row;
+}
+
 function onState(s) {
   ui.state = s; ui.dirty = true;
   $("clock").textContent = `t = ${s.t.toFixed(1)} s` + (s.realtime_factor && s.realtime_factor !== 1 ? ` (×${s.realtime_factor})` : "");
@@ -70,16 +83,16 @@ function onState(s) {
     + (s.queue.length ? ` · ${s.queue.length} queued` : "");
   busy.className = "pill " + (s.busy ? "busy" : "idle");
   if (document.activeElement !== $("mode")) $("mode").value = s.mode;
-  for (const name of ["uav", "ugv"]) {
-    const r = s.robots[name]; if (!r) continue;
-    const row = $("row-" + name);
+  for (const name of Object.keys(s.robots)) {
+    const r = s.robots[name];
+    const row = robotRow(name);
     row.querySelector(".st").textContent = r.state || "–";
     row.querySelector(".x").textContent = r.x.toFixed(2);
     row.querySelector(".y").textContent = r.y.toFixed(2);
     row.querySelector(".z").textContent = r.z.toFixed(2);
     row.querySelector(".yaw").textContent = (r.yaw * 180 / Math.PI).toFixed(0);
     row.dataset.x = r.x; row.dataset.y = r.y;
-    const trail = ui.trails[name], last = trail[trail.length - 1];
+    const trail = (ui.trails[name] ||= []), last = trail[trail.length - 1];
     if (!last || Math.hypot(last[0] - r.x, last[1] - r.y) > 0.05) { trail.push([r.x, r.y]); if (trail.length > 800) trail.shift(); }
   }
   const cur = s.current, prog = $("progress");
@@ -186,8 +199,9 @@ function draw() {
       ctx.setLineDash([]);
     }
     // trails
-    for (const [name, color] of [["ugv", "#ffb74d66"], ["uav", "#4fc3f766"]]) {
-      const t = ui.trails[name]; if (t.length < 2) continue;
+    for (const [name, t] of Object.entries(ui.trails)) {
+      if (t.length < 2) continue;
+      const color = name.startsWith("uav") ? "#4fc3f766" : "#ffb74d66";
       ctx.strokeStyle = color; ctx.lineWidth = 1.5; ctx.beginPath();
       t.forEach((p, i) => (i ? ctx.lineTo(X(p[0]), Y(p[1])) : ctx.moveTo(X(p[0]), Y(p[1])))); ctx.stroke();
     }
@@ -209,13 +223,15 @@ function draw() {
       ctx.setLineDash([]);
     }
     // the robots where the robot layer believes they are (its estimates)
-    drawUgv(s.robots.ugv, X, Y, scale);
-    drawUav(s.robots.uav, X, Y, scale);
+    const names = Object.keys(s.robots), many = names.length > 2;
+    for (const n of names) if (!n.startsWith("uav")) drawUgv(s.robots[n], X, Y, scale, many ? n : "");
+    for (const n of names) if (n.startsWith("uav")) drawUav(s.robots[n], X, Y, scale, many ? n : "");
   }
 }
 
-function drawUgv(r, X, Y, scale) {
+function drawUgv(r, X, Y, scale, label) {
   if (!r) return;
+  if (label) { ctx.fillStyle = "#ffb74d"; ctx.font = "11px sans-serif"; ctx.fillText(label, X(r.x), Y(r.y) + Math.max(14, 0.6 * scale)); }
   const L = Math.max(14, 0.6 * scale), Wd = Math.max(10, 0.45 * scale);
   ctx.save(); ctx.translate(X(r.x), Y(r.y)); ctx.rotate(-r.yaw);
   ctx.fillStyle = "#ffb74d"; ctx.strokeStyle = "#000"; ctx.lineWidth = 1.5;
@@ -224,9 +240,10 @@ function drawUgv(r, X, Y, scale) {
   ctx.restore();
 }
 
-function drawUav(r, X, Y, scale) {
+function drawUav(r, X, Y, scale, label) {
   if (!r) return;
   const R = Math.max(12, 0.5 * scale), x = X(r.x), y = Y(r.y);
+  if (label) { ctx.fillStyle = "#4fc3f7"; ctx.font = "11px sans-serif"; ctx.fillText(label, x, y + R + 12); }
   ctx.save(); ctx.translate(x, y); ctx.rotate(-r.yaw);
   ctx.strokeStyle = "#4fc3f7"; ctx.lineWidth = 2.5;
   ctx.beginPath(); ctx.moveTo(-R * .7, -R * .7); ctx.lineTo(R * .7, R * .7); ctx.moveTo(-R * .7, R * .7); ctx.lineTo(R * .7, -R * .7); ctx.stroke();
