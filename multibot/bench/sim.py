@@ -33,6 +33,8 @@ from multibot.sim.simulator import SimConfig, Simulator
 from multibot.sim.worldgen import generate_world
 
 LOOP_DT = 0.05  # [s] robot-layer loop period
+FLEET = {"uav": 2, "ugv": 2}  # the fleet measured: four robots
+SEARCH_FRAME_PERIOD = 0.4  # [s] how often a search reads the camera (SearchConfig)
 
 
 def _lawnmower(half: float, altitude: float) -> list[tuple[float, float, float]]:
@@ -44,46 +46,62 @@ def _lawnmower(half: float, altitude: float) -> list[tuple[float, float, float]]
 
 
 def run_mission(sim: Simulator, seconds: float, *, cameras: bool = True,
-                on_loop: Callable[[], None] | None = None) -> dict[str, int]:
-    """Drive the scripted mission for ``seconds`` of simulated time; returns message counts.
-    ``on_loop`` is called once per loop (e.g. to record trails)."""
+                on_loop: Callable[[], None] | None = None, camera_period: float = 0.0,
+                front: bool = True) -> dict[str, int]:
+    """Drive the scripted mission for ``seconds`` of simulated time on every robot of the
+    world; returns message counts. ``on_loop`` is called once per loop (e.g. to record
+    trails). ``camera_period`` [s]: read the downward cameras at most this often (as a search
+    does, 0.4 s), else every loop; ``front``: read the UGVs' front cameras."""
     team = sim_team(sim)
-    uav, ugv, clock = team.uav, team.ugv, team.clock
-    uav.arm()
-    uav.takeoff(5.0)
-    route = _lawnmower(sim.world.half, 5.0)
-    leg = 0
+    clock = team.clock
+    uavs, ugvs = list(team.uavs().values()), list(team.ugvs().values())
+    routes = []
+    for k, uav in enumerate(uavs):  # each UAV on its own layer, lanes shifted
+        uav.arm()
+        uav.takeoff(5.0 + 1.5 * k)
+        route = _lawnmower(sim.world.half, 5.0 + 1.5 * k)
+        routes.append(route[k % len(route):] + route[:k % len(route)])
+    legs = [0] * len(uavs)
     counts = {"loops": 0, "frames": 0, "scans": 0}
-    last_frame = last_scan = -1.0
+    last_frame = [-1.0] * len(uavs)
+    last_scan = [-1.0] * len(ugvs)
+    next_frame = 0.0
     while clock.now() < seconds:
-        odo = uav.odometry()
-        uav.imu()
-        status = uav.status()
-        ugv.odometry()
-        ugv.status()
-        scan = ugv.scan()
-        if cameras:
-            frame = uav.camera()
-            ugv.camera()
-            if frame is not None and frame.stamp != last_frame:
-                counts["frames"] += 1
-                last_frame = frame.stamp
-        if status.mode is not None and status.mode.value == "flying":
-            x, y, z = route[leg % len(route)]
-            if math.dist((odo.pose.x, odo.pose.y), (x, y)) < 0.5:
-                leg += 1
-                x, y, z = route[leg % len(route)]
-            uav.set_position(x, y, z)
-        if scan is not None:
-            if scan.stamp != last_scan:
-                counts["scans"] += 1
-                last_scan = scan.stamp
-            angles = scan.angle_min + scan.angle_increment * np.arange(len(scan.ranges))
-            ahead = scan.ranges[np.abs(np.angle(np.exp(1j * angles))) < 0.5]
-            if float(np.min(ahead)) < 1.2:
-                ugv.cmd_vel(0.0, 1.2)
-            else:
-                ugv.cmd_vel(1.0, 0.15 * math.sin(clock.now() / 3.0))
+        look = cameras and clock.now() >= next_frame
+        if look:
+            next_frame = clock.now() + camera_period
+        for k, uav in enumerate(uavs):
+            odo = uav.odometry()
+            uav.imu()
+            status = uav.status()
+            if look:
+                frame = uav.camera()
+                if frame is not None and frame.stamp != last_frame[k]:
+                    counts["frames"] += 1
+                    last_frame[k] = frame.stamp
+            if status.mode is not None and status.mode.value == "flying":
+                route = routes[k]
+                x, y, z = route[legs[k] % len(route)]
+                if math.dist((odo.pose.x, odo.pose.y), (x, y)) < 0.5:
+                    legs[k] += 1
+                    x, y, z = route[legs[k] % len(route)]
+                uav.set_position(x, y, z)
+        for k, ugv in enumerate(ugvs):
+            ugv.odometry()
+            ugv.status()
+            scan = ugv.scan()
+            if cameras and front:
+                ugv.camera()
+            if scan is not None:
+                if scan.stamp != last_scan[k]:
+                    counts["scans"] += 1
+                    last_scan[k] = scan.stamp
+                angles = scan.angle_min + scan.angle_increment * np.arange(len(scan.ranges))
+                ahead = scan.ranges[np.abs(np.angle(np.exp(1j * angles))) < 0.5]
+                if float(np.min(ahead)) < 1.2:
+                    ugv.cmd_vel(0.0, 1.2)
+                else:
+                    ugv.cmd_vel(1.0, 0.15 * math.sin(clock.now() / 3.0 + k))
         counts["loops"] += 1
         if on_loop is not None:
             on_loop()
@@ -91,10 +109,14 @@ def run_mission(sim: Simulator, seconds: float, *, cameras: bool = True,
     return counts
 
 
-def _measure(seed: int, seconds: float, *, eager: bool, cameras: bool) -> dict[str, Any]:
-    sim = Simulator(generate_world(seed), seed=seed, config=SimConfig(eager_sensors=eager))
+def _measure(seed: int, seconds: float, *, eager: bool, cameras: bool,
+             fleet: dict[str, int] | None = None, camera_period: float = 0.0,
+             front: bool = True) -> dict[str, Any]:
+    sim = Simulator(generate_world(seed, fleet=fleet), seed=seed,
+                    config=SimConfig(eager_sensors=eager))
     wall0, cpu0 = time.perf_counter(), time.process_time()
-    counts = run_mission(sim, seconds, cameras=cameras)
+    counts = run_mission(sim, seconds, cameras=cameras, camera_period=camera_period,
+                         front=front)
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     per_sim_s = {k: round(1e3 * v[0] / sim.time, 3) for k, v in sim.timing.items()}
     per_call = {k: round(1e3 * v[0] / v[1], 4) for k, v in sim.timing.items() if v[1]}
@@ -104,7 +126,7 @@ def _measure(seed: int, seconds: float, *, eager: bool, cameras: bool) -> dict[s
             "sim_seconds": round(sim.time, 3), "wall_seconds": round(wall, 3),
             "cpu_seconds": round(cpu, 3), "ms_per_sim_second": per_sim_s,
             "ms_per_call": per_call, "produced": produced,
-            "collisions": sim.ugv.collisions, **counts}
+            "robots": len(sim.quads) + len(sim.ugvs), "collisions": sim.collisions, **counts}
 
 
 def _cpu_ms(fn: Callable[[], object], repeat: int) -> float:
@@ -156,6 +178,10 @@ def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
         all_sensors = _measure(seed, seconds, eager=True, cameras=True)
         on_demand = _measure(seed, seconds, eager=False, cameras=True)
         no_cameras = _measure(seed, seconds, eager=False, cameras=False)
+        # four robots with what missions read: UAV cameras every 0.4 s (a search's frames),
+        # every LiDAR scan, no front camera
+        fleet = _measure(seed, seconds, eager=False, cameras=True, fleet=FLEET,
+                         camera_period=SEARCH_FRAME_PERIOD, front=False)
         parts = components(seed)
     finally:
         cv2.setNumThreads(threads)
@@ -172,6 +198,8 @@ def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
         "all_sensors": all_sensors,
         "on_demand": on_demand,
         "no_cameras": no_cameras,
+        "fleet_mission_sensors": fleet,
+        "fleet_target": 20.0,
         "components_cpu_ms": parts,
         "load_average": _load(),
     }
@@ -189,7 +217,7 @@ def format_table(result: dict[str, Any]) -> str:
     """The human-readable table of ``run_benchmark``'s result."""
     rows = [("mode", "RTF wall", "RTF cpu", "physics", "lidar", "camera", "front",
              "ms / sim s")]
-    for mode in ("all_sensors", "on_demand", "no_cameras"):
+    for mode in ("all_sensors", "on_demand", "no_cameras", "fleet_mission_sensors"):
         r = result[mode]
         ms = r["ms_per_sim_second"]
         rows.append((mode, f"{r['real_time_factor']:.1f}x", f"{r['cpu_real_time_factor']:.1f}x",
@@ -205,5 +233,7 @@ def format_table(result: dict[str, Any]) -> str:
               f"load average during the run: {result['load_average']}",
               f"simulated {a['sim_seconds']:.0f} s per mode, seed {result['seed']}; "
               f"real_time_factor (all sensors at default rates) = {result['real_time_factor']}x "
-              f"(target {result['target']:.0f}x)"]
+              f"(target {result['target']:.0f}x); four robots with the sensors missions read "
+              f"(fleet_mission_sensors) = {result['fleet_mission_sensors']['real_time_factor']}x "
+              f"(target {result['fleet_target']:.0f}x)"]
     return "\n".join(lines)
