@@ -292,7 +292,7 @@ class Session:
             self.events.append("refused", f"Cannot do that: {plan.error or 'no tasks'}",
                                level="warning", command=job.command)
             return
-        if self.mode == "mix" and any(t.robot != "uav" for t in plan.tasks):
+        if self.mode == "mix" and any(robot_type(t.robot) != "uav" for t in plan.tasks):
             self.events.append("refused", "Refused in Mix Control: you drive the UGV yourself; "
                                "ask only for the UAV.", level="warning", plan=plan.to_dict())
             return
@@ -428,8 +428,9 @@ class Session:
         trial = self.trials.current
         if trial is None or trial.success is not None or trial.target is None:
             return False
-        ugv, mark = robots.get("ugv"), self.world.landmark(trial.target)
-        if ugv is None or np.hypot(ugv["x"] - mark.x, ugv["y"] - mark.y) > TRIAL_REACH_RADIUS:
+        mark = self.world.landmark(trial.target)
+        if not any(robot_type(n) == "ugv" and np.hypot(r["x"] - mark.x, r["y"] - mark.y)
+                   <= TRIAL_REACH_RADIUS for n, r in robots.items()):  # any UGV of a fleet
             return False
         try:
             self.trial_finish(True, f"UGV reached number {trial.target}")

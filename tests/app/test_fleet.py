@@ -120,3 +120,18 @@ def test_stop_one_robot_ends_its_task_and_the_others_go_on():
     assert by_robot["uav1"]["status"] == TaskStatus.SUCCEEDED.value
     assert by_robot["uav2"]["status"] == TaskStatus.PREEMPTED.value
     assert "uav2 stopped" in by_robot["uav2"]["reason"]
+
+
+def test_one_uav_and_one_ugv_plans_and_rule_text_are_as_before():
+    from multibot.core.rules import rule_text
+    from multibot.domain.competency import default_library
+
+    lib = default_library()
+    assert lib.for_fleet(["uav", "ugv"]) is lib
+    assert rule_text(lib.for_fleet(["uav1", "uav2", "ugv"])) != rule_text(lib)
+    assert "Fleet" not in rule_text(lib) and "after" not in rule_text(lib)
+    plan = Plan((Task("uav", "searchNum", {"number": 3}), Task("ugv", "goToNum", {"number": 3})))
+    out = run_plan(plan, generate_world(4), seed=4)
+    assert out.success and out.plan.to_dict() == plan.to_dict()
+    assert set(out.final) == {"uav", "ugv"}
+    assert out.to_dict()["plan"] == {"tasks": [t.to_dict() for t in plan.tasks]}
