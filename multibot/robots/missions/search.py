@@ -261,7 +261,8 @@ def _confirm(layer: RobotLayer, searcher: Searcher, number: int, z: float, deadl
              cfg: SearchConfig, within: float | None = None) -> bool:
     """Fly over the stored fix of ``number`` and look again; whether the digit is there."""
     mark = layer.landmarks.get(number)
-    assert mark is not None
+    if mark is None:  # a partner's look found it not there and dropped it meanwhile
+        return False
     uav = searcher.uav
     _fly(layer, uav, searcher, None, mark.x, mark.y, z, deadline,
          within=cfg.confirm_radius if within is None else within)
@@ -383,12 +384,14 @@ def _search(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig,
                 z = z_look
                 break
             false_sightings += 1  # not there on a second look: forget it, fly on
-            layer.landmarks.remove(number)
+            if not partners:  # (a partner may be confirming that fix now: it decides)
+                layer.landmarks.remove(number)
             if false_sightings > cfg.max_false_sightings:
                 raise TaskFailed(f"number {number} was seen {false_sightings} times but never "
                                  "confirmed on a second look")
     mark = layer.landmarks.get(number)
-    assert mark is not None
+    if mark is None:  # dropped by a partner's failed second look just now
+        raise TaskFailed(f"number {number} was confirmed, then dropped by {', '.join(partners)}")
     with layer.lock:
         layer.found[number] = name
     _fly(layer, uav, None, None, mark.x, mark.y, z, deadline, brake=cfg.brake)
