@@ -46,6 +46,7 @@ class Preempted(Exception):  # noqa: N818  (a control-flow signal, not an error)
 UAV_LAYER = 1.5  # [m] altitude between the layers of two UAVs of a fleet
 SEPARATION = (2.5, 1.0)  # [m] horizontal, vertical: closer than both, two UAVs are in conflict
 STEP_ASIDE = 1.0  # [m/s] the speed at which the second UAV of a conflict gives way
+LOOKAHEAD = 1.5  # [s] of closing speed added to the horizontal separation (braking room)
 
 
 class Detector(Protocol):
@@ -143,13 +144,19 @@ class RobotLayer:
         order = {n: k for k, n in enumerate(self.pilots)}
 
         def keep_clear(p: Pose, vx: float, vy: float) -> tuple[float, float]:
+            mine = self.pilots[name].odometry().twist
             for other, pilot in self.pilots.items():
                 if other == name or pilot.landed():
                     continue
-                q = pilot.odometry().pose
+                odom = pilot.odometry()
+                q, theirs = odom.pose, odom.twist
                 dx, dy = p.x - q.x, p.y - q.y
                 d = math.hypot(dx, dy)
-                if d >= SEPARATION[0] or abs(p.z - q.z) >= SEPARATION[1]:
+                # predictive: the zone grows with the speed at which the two close in
+                closing = max(0.0, -((mine.vx - theirs.vx) * dx + (mine.vy - theirs.vy) * dy)
+                              / max(d, 1e-3))
+                if d >= SEPARATION[0] + LOOKAHEAD * closing or \
+                        abs(p.z - q.z) >= SEPARATION[1]:
                     continue
                 if order[name] > order[other]:  # give way: aside, away from the other
                     ux, uy = (dx / d, dy / d) if d > 1e-3 else (0.0, 1.0)

@@ -135,3 +135,27 @@ def test_one_uav_and_one_ugv_plans_and_rule_text_are_as_before():
     assert out.success and out.plan.to_dict() == plan.to_dict()
     assert set(out.final) == {"uav", "ugv"}
     assert out.to_dict()["plan"] == {"tasks": [t.to_dict() for t in plan.tasks]}
+
+
+def test_two_uavs_flying_head_on_at_one_altitude_keep_apart_and_both_arrive():
+    world = from_dict({"arena": {"size": 20},
+                       "robots": {"uav1": {"x": -6.0, "y": 0.0}, "uav2": {"x": 6.0, "y": 0.2},
+                                  "ugv": {"x": -8.0, "y": -8.0}}})
+    plan = Plan((Task("uav1", "goToPoint", {"x": 6.0, "y": 0.0, "z": 4.0}),
+                 Task("uav2", "goToPoint", {"x": -6.0, "y": 0.2, "z": 4.0}, after=())))
+    closest = []
+
+    def watch(backend, dispatcher):
+        sim, original = backend.sim, backend.sim.step
+
+        def step(n=1):
+            original(n)
+            a, b = sim.quads["uav1"].pos, sim.quads["uav2"].pos
+            if a[2] > 0.5 and b[2] > 0.5:
+                closest.append(math.dist(a, b))
+
+        sim.step = step
+
+    out = run_plan(plan, world, seed=1, setup=watch)
+    assert out.success, out.reason
+    assert out.collisions == 0 and min(closest) > 1.0
