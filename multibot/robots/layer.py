@@ -140,7 +140,8 @@ class RobotLayer:
     def _separation(self, name: str) -> Callable[[Pose, float, float], tuple[float, float]]:
         """UAV ``name``'s separation rule: within ``SEPARATION`` of another UAV in the air (off
         their layers: climbing, or told the same altitude), the first of the two in the fleet
-        may only move away from the other, the second steps aside, away from the first."""
+        may only move away from the other, the second steps aside, away from the first (from a
+        UAV hovering idle, nobody steps aside: the one flying keeps off it)."""
         order = {n: k for k, n in enumerate(self.pilots)}
 
         def keep_clear(p: Pose, vx: float, vy: float) -> tuple[float, float]:
@@ -158,7 +159,8 @@ class RobotLayer:
                 if d >= SEPARATION[0] + LOOKAHEAD * closing or \
                         abs(p.z - q.z) >= SEPARATION[1]:
                     continue
-                if order[name] > order[other]:  # give way: aside, away from the other
+                busy = pilot.target is not None  # flying somewhere (not hovering idle)
+                if order[name] > order[other] and busy:  # give way: aside, away from it
                     ux, uy = (dx / d, dy / d) if d > 1e-3 else (0.0, 1.0)
                     return ux * STEP_ASIDE, uy * STEP_ASIDE
                 if vx * dx + vy * dy < 0.0:  # first, but heading towards it: wait

@@ -61,13 +61,14 @@ def _r(value: float, digits: int = 3) -> float:
     return float(round(float(value), digits))
 
 
-FLEET_SPACING = 1.2  # [m] between the starts of neighbouring robots of a fleet
+FLEET_SPACING = 1.2  # [m] between the starts of neighbouring UGVs of a fleet
+PAD_SPACING = 3.0  # [m] between neighbouring UAV pads of a fleet (the UAVs' separation zone)
 
 
 def _starts(rng: np.random.Generator, half: float,
             fleet: dict[str, int] | None = None) -> tuple[RobotStart, ...]:
-    """UGV and UAV pad in a random corner, facing the centre; a fleet's further UGVs (and UAV
-    pads beside them) in a row from there along the wall, ``FLEET_SPACING`` apart."""
+    """UGV and UAV pad in a random corner, facing the centre; a fleet's further UGVs and UAV
+    pads in two rows from there along the wall."""
     sx, sy = rng.choice([-1.0, 1.0], size=2)
     off = min(2.0, half * 0.3)
     ux, uy = sx * (half - off), sy * (half - off)
@@ -76,7 +77,10 @@ def _starts(rng: np.random.Generator, half: float,
     names = fleet_names(counts)
     uavs = [n for n in names if robot_type(n) == "uav"]
     ugvs = [n for n in names if robot_type(n) == "ugv"]
-    out = [RobotStart(n, _r(ux - sx * FLEET_SPACING * k), _r(uy - sy * 1.2), yaw)
+    # UAV pads farther apart (``PAD_SPACING``, less on a small site): out of each other's
+    # separation zone from the start
+    pad = min(PAD_SPACING, 2 * (half - off) / max(1, len(uavs) - 1))
+    out = [RobotStart(n, _r(ux - sx * pad * k), _r(uy - sy * 1.2), yaw)
            for k, n in enumerate(uavs)]
     out += [RobotStart(n, _r(ux - sx * FLEET_SPACING * k), _r(uy), yaw)
             for k, n in enumerate(ugvs)]

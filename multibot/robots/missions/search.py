@@ -41,9 +41,10 @@ if TYPE_CHECKING:
 class FoundElsewhere(Exception):  # noqa: N818  (a control-flow signal, not an error)
     """Another UAV of the same search confirmed the digit."""
 
-    def __init__(self, by: str) -> None:
+    def __init__(self, by: str, altitude: float | None = None) -> None:
         super().__init__(by)
         self.by = by
+        self.altitude = altitude  # [m] the searcher's layer: where to wait, out of the way
 
 
 
@@ -143,6 +144,7 @@ class Searcher:
         self.uav = uav
         self.name = uav.driver.name
         self.partners = partners  # the other UAVs searching for the same digit
+        self.altitude: float | None = None  # [m] its search altitude, once known
         self.cfg = cfg
         self._last_stamp = -math.inf
         self._next_frame = -math.inf
@@ -160,7 +162,7 @@ class Searcher:
         layer, now = self.layer, self.layer.now()
         by = layer.found.get(wanted) if wanted is not None else None
         if by is not None and by in self.partners:
-            raise FoundElsewhere(by)
+            raise FoundElsewhere(by, self.altitude)
         # real-time mode: no new frame while two wait, so none is dropped unseen
         busy = not layer.config.sync_detection and len(self._pending) >= 2
         if now >= self._next_frame and not busy:
@@ -292,8 +294,11 @@ def search_for(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig 
     try:
         return _search(layer, uav, number, cfg or SearchConfig(), part, partners)
     except FoundElsewhere as exc:
-        with layer.lock:
-            uav.hold()  # where it is, on its layer
+        with layer.lock:  # out of the finder's way: up (or down) to its own layer, and hover
+            p = uav.odometry().pose
+            uav.hold()
+            if exc.altitude is not None:
+                uav.driver.set_position(p.x, p.y, exc.altitude)
         mark = layer.landmarks.get(number)
         layer.say(f"{exc.by} found number {number}; {name} stops searching.", robot=name,
                   task="searchNum")
@@ -309,6 +314,8 @@ def search_for(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig 
 def _wait_for_partners(layer: RobotLayer, searcher: Searcher, number: int,
                        deadline: float) -> None:
     """Hover until a partner confirms ``number`` (``FoundElsewhere``) or all have given up."""
+    with layer.lock:  # this one has given up: a partner that ends its strip does not wait for it
+        layer.searching.get(number, set()).discard(searcher.name)
     while True:
         with layer.control(searcher.name):
             searcher.uav.step_goto()
@@ -334,6 +341,7 @@ def _search(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig,
         layer.sleep()
     alt = layer.altitude_for(name, search_altitude(frame.info, cfg, lim.altitude_min,
                                                    lim.altitude_max), high=True)
+    searcher.altitude = alt
     z_confirm = layer.altitude_for(
         name, max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max)))
     # take off straight to the altitude the task flies at; head off once clear of the boxes
