@@ -169,3 +169,29 @@ def test_with_a_token_the_page_works_and_without_it_nothing_does(tmp_path, brows
     finally:
         web.stop()
         session.close()
+
+
+def test_a_fleet_dashboard_lists_and_draws_every_robot(tmp_path, browser_page):
+    from multibot.sim.worldgen import generate_world
+
+    session = Session(seed=2, realtime_factor=6.0, backend="similarity",
+                      results_path=tmp_path / "trials.jsonl",
+                      world=generate_world(2, fleet={"uav": 2, "ugv": 2})).start()
+    web = WebServer(session, "127.0.0.1", _free_port()).start()
+    try:
+        page = browser_page
+        page.goto(web.url)
+        page.wait_for_function("document.getElementById('conn').textContent === 'live'")
+        page.wait_for_function("document.getElementById('row-ugv2')?.dataset.x !== undefined")
+        for name in ("uav1", "uav2", "ugv1", "ugv2"):
+            start = session.world.start(name)
+            assert math.dist(_pose(page, name), (start.x, start.y)) < 0.3
+        assert page.locator("#row-uav").is_hidden() and page.locator("#row-ugv").is_hidden()
+        session.submit("stop uav2")
+        _log_has(page, "STOP uav2", timeout=10_000)
+        ARTIFACTS.mkdir(exist_ok=True)
+        page.screenshot(path=str(ARTIFACTS / "dashboard-fleet.png"), full_page=True)
+        assert page.errors == []
+    finally:
+        web.stop()
+        session.close()
