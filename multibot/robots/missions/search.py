@@ -145,11 +145,25 @@ class Searcher:
         self.name = uav.driver.name
         self.partners = partners  # the other UAVs searching for the same digit
         self.altitude: float | None = None  # [m] its search altitude, once known
+        self._tips: set[int] = set()  # digits another UAV's sighting was followed up for
         self.cfg = cfg
         self._last_stamp = -math.inf
         self._next_frame = -math.inf
         self._pending: list[tuple[CameraImage, Any]] = []
         self.frames = 0  # frames sent to detection
+
+    def _tip(self, wanted: int | None) -> tuple[float, float] | None:
+        """In a fleet: the wanted digit as another UAV saw it in passing (once per search),
+        for this one to look at."""
+        if wanted is None or wanted in self._tips:
+            return None
+        mark = self.layer.landmarks.get(wanted)
+        if mark is None or mark.source == self.name or mark.source not in self.layer.pilots:
+            return None
+        self._tips.add(wanted)
+        self.layer.say(f"{mark.source} saw number {wanted} on its way; {self.name} looks.",
+                       robot=self.name, task="searchNum")
+        return mark.x, mark.y
 
     @property
     def pending(self) -> bool:
@@ -163,6 +177,9 @@ class Searcher:
         by = layer.found.get(wanted) if wanted is not None else None
         if by is not None and by in self.partners:
             raise FoundElsewhere(by, self.altitude)
+        tip = self._tip(wanted)
+        if tip is not None:
+            return tip
         # real-time mode: no new frame while two wait, so none is dropped unseen
         busy = not layer.config.sync_detection and len(self._pending) >= 2
         if now >= self._next_frame and not busy:
