@@ -441,19 +441,21 @@ def _ancestors(waits: list[tuple[int, ...]]) -> list[set[int]]:
 
 def _split_searches(plan: Plan, handlers: list[TaskHandler], waits: list[tuple[int, ...]],
                     poses: dict[str, Pose]) -> None:
-    """UAVs told to look for the same digit at the same time (neither task waits for the
-    other) split the area: strips side by side along x, the westmost UAV the westmost strip."""
+    """UAVs told to search at the same time (neither task waits for the other) split the area:
+    strips side by side along x, the westmost UAV the westmost strip. Those looking for the
+    same digit are partners (the first to confirm it ends the others' search); one looking for
+    another digit flies its strip first, then the rest, with the others' sightings as tips."""
     anc = _ancestors(waits)
-    groups: dict[int, list[int]] = {}
-    for i, code in enumerate(plan.tasks):
-        if code.task == "searchNum" and robot_type(code.robot) == "uav":
-            groups.setdefault(int(code.params["number"]), []).append(i)
-    for members in groups.values():
-        for i in members:
-            together = [j for j in members if j == i or (j not in anc[i] and i not in anc[j])]
-            robots = sorted({plan.tasks[j].robot for j in together},
-                            key=lambda r: (poses[r].x, r) if r in poses else (0.0, r))
-            if len(robots) > 1:
-                me = plan.tasks[i].robot
-                handlers[i].part = (robots.index(me), len(robots))
-                handlers[i].partners = tuple(r for r in robots if r != me)
+    searches = [i for i, code in enumerate(plan.tasks)
+                if code.task == "searchNum" and robot_type(code.robot) == "uav"]
+    for i in searches:
+        together = [j for j in searches if j == i or (j not in anc[i] and i not in anc[j])]
+        robots = sorted({plan.tasks[j].robot for j in together},
+                        key=lambda r: (poses[r].x, r) if r in poses else (0.0, r))
+        if len(robots) < 2:
+            continue
+        me, number = plan.tasks[i].robot, plan.tasks[i].params["number"]
+        handlers[i].part = (robots.index(me), len(robots))
+        handlers[i].partners = tuple(sorted(
+            {plan.tasks[j].robot for j in together if plan.tasks[j].params["number"] == number}
+            - {me}))

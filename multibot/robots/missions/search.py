@@ -384,7 +384,20 @@ def _search(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig,
                                number=number, altitude=round(alt, 2),
                                waypoints=tuple((float(x), float(y)) for x, y in route)))
         i, false_sightings, passes = 0, 0, 1
+        # a strip shared out among UAVs looking for other digits: once it is flown, the rest
+        # of the arena (their sightings come as tips meanwhile)
+        widen = part[1] > 1 and not partners
         while True:
+            if i >= len(route) and widen:
+                widen = False
+                q = uav.odometry().pose
+                route, i = coverage((q.x, q.y), lim.half_extent, footprint(frame.info, alt),
+                                    cfg), 0
+                layer.say(f"Number {number} is not in {name}'s share; searching the rest.",
+                          robot=name, task="searchNum")
+                layer.emit(SearchRoute(message="", robot=name, task="searchNum", number=number,
+                                       altitude=round(alt, 2),
+                                       waypoints=tuple((float(x), float(y)) for x, y in route)))
             if i >= len(route) and passes < cfg.passes:  # back along the pattern, at altitude
                 route, i, passes = route[::-1], 1, passes + 1
                 layer.say(f"Number {number} not seen yet; searching again on the way back.",
