@@ -5,18 +5,21 @@ efficient and robust ray-box intersection algorithm", JGT 2005): each beam is ex
 box's frame and clipped against the box's two slabs; the nearest positive entry is the range.
 The walls are the inside of the arena square. Beams that hit nothing within ``range_max``
 return ``inf``; returns are corrupted by Gaussian noise and quantised to millimetres.
-The scan plane is at ``height`` above the floor: boxes lower than it are not seen. Moving
-boxes (the other robots) are passed per scan and intersected the same way.
+The scan plane is at ``height`` above the floor: boxes lower than it are not seen. The other
+robots are passed per scan as discs (their collision footprint) and intersected exactly.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from multibot.sim.world import Box, WorldSpec
+from multibot.sim.world import WorldSpec
+
+Disc = tuple[float, float, float]  # x, y, radius [m]
 
 
 @dataclass(frozen=True)
@@ -48,9 +51,9 @@ class Lidar:
         self.angles = self.angle_min + np.arange(self.p.beams) * self.angle_increment
 
     def true_ranges(self, x: float, y: float, yaw: float,
-                    others: Sequence[Box] = ()) -> np.ndarray:
+                    others: Sequence[Disc] = ()) -> np.ndarray:
         """Noise-free ranges [m] (inf beyond ``range_max``) from a sensor at (x, y, yaw), with
-        ``others`` (moving boxes: the other robots) in the scene too."""
+        ``others`` (discs (x, y, radius) [m]: the other robots) in the scene too."""
         a = self.angles + yaw
         dx, dy = np.cos(a), np.sin(a)
         dx[dx == 0.0] = 1e-300  # no exact zeros: the slab divisions below stay finite
@@ -64,17 +67,19 @@ class Lidar:
             best = np.minimum(best, _slab(x, y, dx, dy, self.bx[near], self.by[near],
                                           self.bc[near], self.bs[near], self.hw[near],
                                           self.hh[near]))
-        moving = [b for b in others if b.height > self.p.height and
-                  np.hypot(x - b.x, y - b.y) < b.radius + self.p.range_max]
-        if moving:
-            best = np.minimum(best, _slab(
-                x, y, dx, dy, np.array([b.x for b in moving]), np.array([b.y for b in moving]),
-                np.cos([b.yaw for b in moving]), np.sin([b.yaw for b in moving]),
-                np.array([b.w / 2 for b in moving]), np.array([b.h / 2 for b in moving])))
+        for cx, cy, r in others:  # ray-circle: entry at t = b - sqrt(b^2 - |o - c|^2 + r^2)
+            ox, oy = cx - x, cy - y
+            if math.hypot(ox, oy) > r + self.p.range_max:
+                continue
+            b = dx * ox + dy * oy
+            disc = b * b - (ox * ox + oy * oy - r * r)
+            with np.errstate(invalid="ignore"):
+                t = b - np.sqrt(disc)
+            best = np.minimum(best, np.where((disc >= 0) & (b > 0), np.maximum(t, 0.0), np.inf))
         return np.where(best <= self.p.range_max, best, np.inf)
 
     def scan(self, x: float, y: float, yaw: float, rng: np.random.Generator,
-             others: Sequence[Box] = ()) -> np.ndarray:
+             others: Sequence[Disc] = ()) -> np.ndarray:
         """Noisy ranges [m] as float32: Gaussian noise, clipped to ``range_min``, mm steps."""
         r = self.true_ranges(x, y, yaw, others)
         noisy = r + rng.normal(0.0, self.p.noise, r.shape)

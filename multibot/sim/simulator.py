@@ -124,7 +124,7 @@ class Simulator:
         self.uav_collisions = 0
         self.uav_contacts = {name: 0 for name in self.quads}  # separation losses, per UAV
         self._branches = 0  # threads stepping the world together (enter_branch)
-        self._waiting: dict[int, float] = {}  # their wake-up times [s], by thread
+        self._waiting: dict[tuple[str, int], float] = {}  # their wake-ups [s], by thread
         self._sample(0)
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
@@ -239,19 +239,30 @@ class Simulator:
         self.advance_to(target)
 
     def _sleep_in_step(self, target: float) -> None:
-        me = threading.get_ident()
-        self._waiting[me] = target
+        """Lock-step: one branch runs at a time; when all sleep and none is due, the world
+        advances to the earliest wake-up; the due ones then run one by one, in the order of
+        their thread names (the dispatcher names them by task), so that every run of a plan
+        is the same run."""
+        me = threading.current_thread()
+        key = (me.name, me.ident or 0)
+        self._waiting[key] = target
+        self._cond.notify_all()  # a due branch may be waiting for this one to sleep
         try:
-            while self.time < target - 1e-9:
-                due = min(self._waiting.values())
-                if len(self._waiting) >= self._branches and due > self.time + 1e-9:
+            while True:
+                running = self._branches - len(self._waiting)
+                due = [k for k, t in self._waiting.items() if t <= self.time + 1e-9]
+                if running <= 0 and due:
+                    if min(due) == key:
+                        return  # my turn
+                elif running <= 0 and self._waiting:
                     # every branch sleeps and none is due yet: on to the earliest wake-up
-                    self.advance_to(due)
+                    self.advance_to(min(self._waiting.values()))
                     self._cond.notify_all()
-                else:  # a branch still runs (or is due and has yet to wake): its turn
-                    self._cond.wait(0.5)
+                    continue
+                self._cond.wait(0.5)
         finally:
-            del self._waiting[me]
+            del self._waiting[key]
+            self._cond.notify_all()
 
     def start(self, realtime_factor: float | None = None) -> None:
         """Run the world in a background thread at ``realtime_factor`` x real time."""
@@ -393,7 +404,8 @@ class Simulator:
         t0 = time.perf_counter()
         rng = self._rng(sensor, robot).at(tick)
         if sensor == "lidar":
-            others = [self._ugv_box(p)[0] for n, p in ugvs.items() if n != robot]
+            r = self.config.ugv.radius
+            others = [(p.x, p.y, r) for n, p in ugvs.items() if n != robot]
             ranges = self.lidar.scan(own.x, own.y, own.yaw, rng, others)
             ranges.setflags(write=False)
             out: Any = (stamp, ranges)

@@ -66,9 +66,10 @@ def test_two_ugvs_crossing_paths_never_touch():
     world = from_dict({"arena": {"size": 16},
                        "robots": {"uav": {"x": -7.0, "y": -7.0},
                                   "ugv1": {"x": -5.0, "y": 0.0},
-                                  "ugv2": {"x": 5.0, "y": 0.3, "yaw": math.pi}}})
+                                  "ugv2": {"x": 5.0, "y": 0.9, "yaw": math.pi}}})
+    # head on, 0.9 m apart sideways: two 0.35 m discs would touch without giving way
     plan = Plan((Task("ugv1", "goPosition", {"x": 5.0, "y": 0.0}),
-                 Task("ugv2", "goPosition", {"x": -5.0, "y": 0.3}, after=())))
+                 Task("ugv2", "goPosition", {"x": -5.0, "y": 0.9}, after=())))
     closest = []
 
     def watch(backend, dispatcher):
@@ -159,3 +160,15 @@ def test_two_uavs_flying_head_on_at_one_altitude_keep_apart_and_both_arrive():
     out = run_plan(plan, world, seed=1, setup=watch)
     assert out.success, out.reason
     assert out.collisions == 0 and min(closest) > 1.0
+
+
+def test_a_parallel_plan_runs_the_same_every_time():
+    world = generate_world(1, fleet=FLEET)
+    plan = Plan((Task("uav1", "searchNum", {"number": 8}),
+                 Task("uav2", "searchNum", {"number": 2}, after=()),
+                 Task("ugv1", "goToNum", {"number": 8}, after=(0,)),
+                 Task("ugv2", "goToNum", {"number": 2}, after=(1,))))
+    runs = [run_plan(plan, world, seed=1) for _ in range(3)]
+    assert all(r.success and r.collisions == 0 for r in runs), [r.reason for r in runs]
+    assert runs[0].final == runs[1].final == runs[2].final
+    assert runs[0].results == runs[1].results == runs[2].results
