@@ -159,7 +159,7 @@ class RobotLayer:
                 if d >= SEPARATION[0] + LOOKAHEAD * closing or \
                         abs(p.z - q.z) >= SEPARATION[1]:
                     continue
-                busy = pilot.target is not None  # flying somewhere (not hovering idle)
+                busy = other in self.busy  # a task flies it (not hovering idle)
                 if order[name] > order[other] and busy:  # give way: aside, away from it
                     ux, uy = (dx / d, dy / d) if d > 1e-3 else (0.0, 1.0)
                     return ux * STEP_ASIDE, uy * STEP_ASIDE

@@ -146,6 +146,7 @@ class Searcher:
         self.partners = partners  # the other UAVs searching for the same digit
         self.altitude: float | None = None  # [m] its search altitude, once known
         self._tips: set[int] = set()  # digits another UAV's sighting was followed up for
+        self.number: int | None = None  # the digit this search is for
         self.cfg = cfg
         self._last_stamp = -math.inf
         self._next_frame = -math.inf
@@ -158,7 +159,8 @@ class Searcher:
         if wanted is None or wanted in self._tips:
             return None
         mark = self.layer.landmarks.get(wanted)
-        if mark is None or mark.source == self.name or mark.source not in self.layer.pilots:
+        if mark is None or mark.source == self.name or mark.source not in self.layer.pilots \
+                or mark.source in self.partners:  # a partner confirms its own sightings
             return None
         self._tips.add(wanted)
         self.layer.say(f"{mark.source} saw number {wanted} on its way; {self.name} looks.",
@@ -174,7 +176,7 @@ class Searcher:
         """Send a frame if one is due, collect finished detections; the wanted digit's floor
         position if it was seen in this step."""
         layer, now = self.layer, self.layer.now()
-        by = layer.found.get(wanted) if wanted is not None else None
+        by = layer.found.get(self.number) if self.number is not None else None
         if by is not None and by in self.partners:
             raise FoundElsewhere(by, self.altitude)
         tip = self._tip(wanted)
@@ -358,7 +360,7 @@ def _search(layer: RobotLayer, uav: UavPilot, number: int, cfg: SearchConfig,
         layer.sleep()
     alt = layer.altitude_for(name, search_altitude(frame.info, cfg, lim.altitude_min,
                                                    lim.altitude_max), high=True)
-    searcher.altitude = alt
+    searcher.altitude, searcher.number = alt, number
     z_confirm = layer.altitude_for(
         name, max(lim.altitude_min, min(cfg.confirm_altitude, lim.altitude_max)))
     # take off straight to the altitude the task flies at; head off once clear of the boxes
