@@ -22,6 +22,7 @@ if TYPE_CHECKING:
 DEFAULT_ROBOTS = "sim"
 ROBOT_BACKENDS: dict[str, str] = {
     "sim": "multibot.sim.backend:SimRobots",
+    "ros2": "multibot.ros.backend:open_ros2",  # UGV + cameras over ROS 2, UAV over MAVLink
 }
 
 

@@ -16,7 +16,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--backend", action="append", metavar="NAME",
                    help="backend to measure, NAME[:KEY=VALUE,...] (repeatable; "
                         "default: tuned, similarity)")
-    b.add_argument("--set", choices=("dev", "heldout", "both"), default="both")
+    b.add_argument("--set", choices=("dev", "heldout", "heldout2", "zh", "probe", "all"),
+                   action="append", help="command set(s) to measure (repeatable; default: all "
+                   "of dev, heldout, heldout2, zh)")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
     b.add_argument("--limit", type=integer(1, 1_000_000, "commands"), metavar="N",
                    help="N commands of each set, spread evenly over it")
@@ -25,6 +27,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--plot", metavar="FILE.png", help="also draw accuracy per category")
     b.add_argument("--failures", action="store_true", help="print every failed command")
     b.add_argument("--quiet", action="store_true", help="no progress lines")
+    b.add_argument("--garbage", type=int, metavar="N",
+                   help="also plan N lines of random bytes / ASCII and count the plans with tasks")
     b.set_defaults(func=bench_nlu)
 
     t = train.add_parser("nlu", help="reproduce the clause classifier and the dev set (seeded)")
@@ -41,7 +45,8 @@ def bench_nlu(args: argparse.Namespace) -> int:
     from multibot.bench import nlu
 
     backends = args.backend or ["tuned", "similarity"]
-    sets = [args.file] if args.file else (list(nlu.SETS) if args.set == "both" else [args.set])
+    chosen = args.set or ["all"]
+    sets = [args.file] if args.file else (list(nlu.SETS) if "all" in chosen else chosen)
 
     def progress(line: str) -> None:
         if not args.quiet:
@@ -49,6 +54,12 @@ def bench_nlu(args: argparse.Namespace) -> int:
 
     result = nlu.run(backends, sets, limit=args.limit, progress=progress)
     print(nlu.table(result))
+    if args.garbage:
+        result["garbage"] = {}
+        for name in backends:
+            g = nlu.garbage(name, args.garbage)
+            result["garbage"][name] = g
+            print(f"random lines: {name}: {g['moved']} of {g['n']} gave a plan with tasks")
     if args.failures:
         for name, res in result["backends"].items():
             for set_name, s in res.get("sets", {}).items():

@@ -203,6 +203,7 @@ class Dispatcher:
         clock, layer = self.layer.clock, self.layer
 
         def worker(i: int, release: threading.Event) -> None:
+            clock.wait_turn()  # branches take turns from their first step on
             try:
                 result = self._run_one(handlers[i])
             except BaseException as exc:  # noqa: BLE001 - never lose a branch's result
@@ -224,6 +225,7 @@ class Dispatcher:
                 finished.clear()
                 self._skip_blocked(plan, handlers, waits, results, started)
                 claimed: set[str] = set()
+                starting: list[threading.Thread] = []
                 for i in range(n):
                     if i in started:
                         continue
@@ -235,11 +237,14 @@ class Dispatcher:
                         if ready and free and layer.preempted is None:
                             layer.busy.update(robots)
                             started.add(i)
-                            clock.enter_branch()
-                            release = threading.Event()
-                            threading.Thread(target=worker, args=(i, release), daemon=True,
-                                             name=f"multibot-task-{i}").start()
+                            clock.enter_branch()  # every new branch counted before any runs
+                            starting.append(threading.Thread(
+                                target=worker, args=(i, threading.Event()), daemon=True,
+                                name=f"multibot-task-{i:03d}"))
                     claimed |= robots
+                for thread in starting:
+                    thread.start()
+                starting.clear()
                 for release in done_now:
                     release.set()
                 if all(r is not None for r in results):

@@ -130,6 +130,10 @@ class Clock(ABC):
     def leave_branch(self) -> None:  # noqa: B027
         """The branch of the calling thread is done (see :meth:`enter_branch`)."""
 
+    def wait_turn(self) -> None:  # noqa: B027
+        """A new branch's first call: a simulated clock lets it run once no other branch does,
+        in a fixed order, so that parallel runs repeat exactly. Real time: nothing to do."""
+
 
 class UavDriver(ABC):
     """Basic control of a quadrotor, as PX4 offers it (offboard setpoints)."""

@@ -97,6 +97,10 @@ class RobotLayer:
         self.found: dict[int, str] = {}  # digits found in the running plan, by which UAV
         self.searching: dict[int, set[str]] = {}  # UAVs searching for each digit now
         self._preempt_robots: dict[str, str] = {}
+        # where each robot started (its own estimate): the home of ``returnToStart``
+        self.start: dict[str, tuple[float, float]] = {
+            n: (p.odometry().pose.x, p.odometry().pose.y) for n, p in self.pilots.items()}
+        self.start.update({n: (nav.pose.x, nav.pose.y) for n, nav in self.navigators.items()})
         self._detector = detector
         self._pixel_to_floor = pixel_to_floor
         self._emit = emit

@@ -54,6 +54,9 @@ class SimClock(Clock):
     def leave_branch(self) -> None:
         self._sim.leave_branch()
 
+    def wait_turn(self) -> None:
+        self._sim.wait_turn()
+
 
 class SimUav(UavDriver):
     """PX4-style offboard control of one simulated quadrotor (``robot``: its world name)."""

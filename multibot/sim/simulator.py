@@ -221,6 +221,14 @@ class Simulator:
             self._branches -= 1
             self._cond.notify_all()
 
+    def wait_turn(self) -> None:
+        """A new branch waits until no other branch runs and it is first (headless)."""
+        if self._thread is not None:
+            return
+        with self._cond:
+            if self._branches > 1:
+                self._sleep_in_step(self.time)
+
     def sleep(self, duration: float) -> None:
         """What ``Clock.sleep`` does: let ``duration`` [s] pass from now. With several
         branches (headless), the world advances only when every branch sleeps."""

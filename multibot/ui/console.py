@@ -21,7 +21,7 @@ from typing import Any, TextIO
 
 from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
-from multibot.textsafe import escape_controls
+from multibot.domain.textsafe import escape_controls
 from multibot.ui.events import Event
 
 SPINNER = "⠋⠙⠹⠸⠼⠴⠦⠧⠇⠏"

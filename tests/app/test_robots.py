@@ -54,7 +54,8 @@ def test_unknown_robots_option_is_a_one_line_error(argv, capsys):
     assert exc.value.code == 2  # a bad argument: one line, exit code 2
     out = capsys.readouterr()
     assert out.out == ""
-    assert out.err.strip() == "multibot: error: unknown robot backend 'gazebo'; registered: sim"
+    assert out.err.strip() == ("multibot: error: unknown robot backend 'gazebo'; "
+                               "registered: ros2, sim")
 
 
 def test_run_on_the_named_backend(capsys):
