@@ -15,8 +15,10 @@ from dataclasses import dataclass, field
 
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError
+from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task
 from multibot.nlu.datagen import template_words
+from multibot.nlu.fleet import fleet_tasks, fleet_tokens
 from multibot.nlu.followup import follow_up
 from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
 from multibot.nlu.intent import ClauseClassifier
@@ -266,12 +268,13 @@ class SemanticParser:
         kind = self.library.robots[robot].kind if robot in self.library.robots else ""
         base = robot.rstrip("0123456789")
         candidates = [r for r, spec in self.library.robots.items() if spec.kind == kind]
-        if f"{base}{index}" in self.library.robots:
+        named = self.library.fleet or tuple(self.library.robots)  # a site's fleet: uav1, uav2
+        if f"{base}{index}" in named:
             return f"{base}{index}"
-        if index == 1 and len(candidates) == 1:
+        if index == 1 and len(candidates) == 1 and not self.library.fleet:
             return candidates[0]
         raise RefusalError(f"there is no {' '.join(name)} {index}; the robots are "
-                           f"{', '.join(self.library.robots)}")
+                           f"{', '.join(named)}")
 
     # -- stage 2: learned clause classes -------------------------------------------------------
     def classify(self, pieces: list[Piece]) -> None:
@@ -318,6 +321,9 @@ class SemanticParser:
         tokens = self.normalizer.tokens(command)
         if not tokens:
             raise RefusalError("the command is empty")
+        said = tokens
+        if self.library.fleet:  # "the second car" -> "car 2"; "while" -> two steps
+            tokens = fleet_tokens(tokens, lambda t, i: self._alias_at(t, i) is not None)
         self._guard(command, tokens)
         masked, slots = extract(tokens)
         pieces = [self._piece(toks, slots) for seg in segment(masked)
@@ -334,7 +340,8 @@ class SemanticParser:
         if again is not None:
             return again
         self.classify(pieces)
-        return self.resolve(pieces, history)
+        tasks = self.resolve(pieces, history)
+        return fleet_tasks(tasks, said, self.library) if self.library.fleet else tasks
 
     def _guard(self, command: str, tokens: list[str]) -> None:
         """Refuse what cannot be read, robots that are not ours and relative moves."""
@@ -503,7 +510,7 @@ class SemanticParser:
         return tasks
 
     def _kind(self, robot: str) -> str:
-        spec = self.library.robots.get(robot)
+        spec = self.library.robots.get(robot) or self.library.robots.get(robot_type(robot))
         return spec.kind if spec else "ground"
 
     def _action_tasks(self, a: Piece, done: list[Task], later: list[Piece]) -> list[Task]:

@@ -1,0 +1,116 @@
+"""Fleet phrases (a site with several robots of a type, ``CompetencyLibrary.fleet``).
+
+Rules over the parser's tokens and tasks, applied only at such a site:
+
+- "the second car", "the first drone": the ordinal names the robot (as "car 2" does);
+- "both drones", "all drones", "all robots", "every robot": the task once per robot meant
+  (of that type, or every robot that can do it), at the same time;
+- "while", "at the same time", "meanwhile", "simultaneously", "in parallel", "both ... and":
+  each robot's tasks run in order, the robots at the same time (``after``), unless the command
+  also orders steps ("then", "after", "once", ...): then it stays one sequence.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.fleet import robot_type
+from multibot.domain.tasks import Task
+from multibot.nlu.normalize import index_token
+
+ORDINALS = {"first": "1", "second": "2", "third": "3", "fourth": "4"}
+ALL_WORDS = frozenset({"both", "all", "every", "each"})
+EVERYONE = frozenset({"robot", "robots", "everyone", "everybody", "team"})
+PARALLEL_WORDS = frozenset({"while", "meanwhile", "simultaneously", "concurrently"})
+PARALLEL_PHRASES = (("at", "the", "same", "time"), ("in", "parallel"), ("at", "once"))
+SEQUENCE_WORDS = frozenset({"then", "after", "afterwards", "before", "once", "when", "finally",
+                            "next", "later", "until"})
+
+
+def fleet_tokens(tokens: list[str], is_robot: Callable[[list[str], int], bool]) -> list[str]:
+    """"the second car goes" -> "the car <index 2> goes" (``is_robot(tokens, i)``: whether a
+    robot name starts at ``i``); a parallel cue ("while", "at the same time") -> "and", so
+    that the parser sees two steps (``fleet_tasks`` then runs them at once)."""
+    out: list[str] = []
+    pending: str | None = None
+    i = 0
+    while i < len(tokens):
+        tok = tokens[i]
+        phrase = next((p for p in PARALLEL_PHRASES if tuple(tokens[i:i + len(p)]) == p), None)
+        if phrase is not None or tok in PARALLEL_WORDS:
+            out.append("and")
+            i += len(phrase) if phrase is not None else 1
+            continue
+        if tok in ORDINALS and is_robot(tokens, i + 1):
+            pending = ORDINALS[tok]
+            i += 1
+            continue
+        out.append(tok)
+        if pending is not None:
+            out.append(index_token(pending))  # after the (one-word) robot name
+            pending = None
+        i += 1
+    return out
+
+
+def _has_phrase(tokens: list[str], phrase: tuple[str, ...]) -> bool:
+    n = len(phrase)
+    return any(tuple(tokens[i:i + n]) == phrase for i in range(len(tokens) - n + 1))
+
+
+def _everyone(tokens: list[str], library: CompetencyLibrary) -> set[str] | None:
+    """The robot types "both/all X" speaks of ({"uav"}, or every type for "all robots")."""
+    types: set[str] = set()
+    aliases = {a.lower(): r for r, spec in library.robots.items() for a in [r, *spec.aliases]}
+    for a, b in zip(tokens, tokens[1:], strict=False):
+        if a not in ALL_WORDS:
+            continue
+        if b in EVERYONE:
+            return set(library.robots)
+        kind = aliases.get(b) or aliases.get(b[:-1] if b.endswith("s") else b)
+        if kind is not None:
+            types.add(kind)
+    return types or None
+
+
+def fleet_tasks(tasks: list[Task], tokens: list[str], library: CompetencyLibrary) -> list[Task]:
+    """``tasks`` as the fleet phrases of ``tokens`` say (see the module docstring)."""
+    groups: list[list[Task]] = [[t] for t in tasks]
+    everyone = _everyone(tokens, library)
+    if everyone:
+        groups = []
+        for t in tasks:
+            kind = robot_type(t.robot)
+            if t.robot == kind and everyone == set(library.robots):  # "all robots": who can
+                groups.append([Task(n, t.task, dict(t.params)) for r, spec in
+                               library.robots.items() if t.task in spec.tasks
+                               for n in library.instances(r)])
+            elif t.robot == kind and kind in everyone:  # a type, not one robot: each of them
+                groups.append([Task(n, t.task, dict(t.params)) for n in library.instances(kind)])
+            else:
+                groups.append([t])
+    parallel = (PARALLEL_WORDS & set(tokens) or
+                any(_has_phrase(tokens, p) for p in PARALLEL_PHRASES) or
+                ("both" in tokens and "and" in tokens and not everyone)) and \
+        not SEQUENCE_WORDS & set(tokens)
+    out: list[Task] = []
+    last: dict[str, int] = {}  # robot -> index of its latest task
+    previous: list[int] = []  # indices of the group before
+    for group in groups:
+        indices = []
+        for t in group:
+            after: tuple[int, ...] | None
+            if parallel:  # each robot's own order; the robots at once
+                after = (last[t.robot],) if t.robot in last else ()
+            elif len(groups) == len(tasks) and len(group) == 1 and not everyone:
+                after = None  # a plain sequence: as ever
+            else:
+                after = tuple(previous)
+            last[t.robot] = len(out)
+            indices.append(len(out))
+            out.append(Task(t.robot, t.task, t.params, after))
+        previous = indices
+    if all(t.after is None or t.after == ((i - 1,) if i else ()) for i, t in enumerate(out)):
+        out = [Task(t.robot, t.task, t.params) for t in out]  # nothing runs in parallel
+    return out
