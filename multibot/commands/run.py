@@ -49,7 +49,7 @@ def _plan_from_json(text: str) -> Plan:
     return Plan(tasks)
 
 
-def _plan(args: argparse.Namespace, site: Any, audit: Any) -> Plan:
+def _plan(args: argparse.Namespace, world: Any, audit: Any) -> Plan:
     if args.plan_json is not None:
         return _plan_from_json(args.plan_json)
     if not args.text:
@@ -58,8 +58,9 @@ def _plan(args: argparse.Namespace, site: Any, audit: Any) -> Plan:
     from multibot.domain.competency import default_library
     from multibot.domain.errors import MultibotError
 
-    try:  # coordinates are checked against the world's arena
-        planner = make_planner(args.backend, default_library().for_site(site))
+    try:  # coordinates are checked against the world's arena, robot names its fleet
+        library = default_library().for_site(world.site).for_fleet(r.name for r in world.robots)
+        planner = make_planner(args.backend, library)
     except MultibotError as exc:
         return Plan(error=f"language backend failed: {exc}")
     try:
@@ -140,7 +141,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     audit.record("session", command="run", seed=args.seed, backend=args.backend,
                  world=args.world, arena=world.size)
     audit.record("command", text=args.text, plan_json=args.plan_json, source="command line")
-    plan = _plan(args, world.site, audit)
+    plan = _plan(args, world, audit)
     audit.record("plan", plan=plan.to_dict())
     if not args.json:
         print(f"Mission: {escape_controls(args.text or args.plan_json)}")
@@ -217,10 +218,15 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     except ConfigError as exc:
         print(f"multibot bench missions: error: {exc}", file=sys.stderr)
         return 2
+    fleet = options["fleet"]
+    if fleet is not None and min(fleet.values()) < 2:
+        print("multibot bench missions: error: --fleet: the fleet scenarios need at least two "
+              "robots of each type (uav=2,ugv=2)", file=sys.stderr)
+        return 2
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
                            model=args.model, arena=options["size"], boxes=options["obstacles"],
-                           robots=args.robots)
+                           robots=args.robots, fleet=fleet)
     print(json.dumps(report, indent=None if args.json else 2) if args.json
           else format_report(report))
     return 0
