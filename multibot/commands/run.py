@@ -153,7 +153,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             _log_event(event)
 
     if args.robots == "ros2":  # its own runner: --config, --record, detection beside the loop
-        outcome = _run_ros2(args, plan, on_event)
+        outcome = _run_ros2(args, world, plan, on_event)
         if outcome is None:
             audit.close()
             return 2
@@ -176,7 +176,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if outcome.success else 1
 
 
-def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
+def _run_ros2(args: argparse.Namespace, world: Any, plan: Plan, on_event: Any) -> Any:
     try:
         from multibot.ros.config import Ros2Settings
         from multibot.ros.mission import run_over_ros
@@ -189,7 +189,8 @@ def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
     except ConfigError as exc:
         print(f"multibot run: error: {exc}", file=sys.stderr)
         return None
-    outcome = run_over_ros(plan, settings=settings, on_event=on_event, record=args.record)
+    outcome = run_over_ros(plan, settings=settings, on_event=on_event, record=args.record,
+                           robots=[r.name for r in world.robots])
     if not args.json and not outcome.results and outcome.reason:
         print(f"MultiBotGPT: {outcome.reason}")  # the robots were not there: nothing ran
     return outcome

@@ -99,12 +99,13 @@ def _sim(args: argparse.Namespace) -> int:
 
 def _serve(args: argparse.Namespace, world: Any) -> int:
     try:
+        from multibot.domain.fleet import robot_type
         from multibot.ros.serve import parse_protocols, serve
 
         protocols = parse_protocols(args.serve)
-        names = sorted(r.name for r in world.robots)
-        if names != ["uav", "ugv"]:
-            raise ValueError(f"--serve serves one UAV and one UGV (uav, ugv), not {names}")
+        uavs = [r.name for r in world.robots if robot_type(r.name) == "uav"]
+        if len(uavs) > 10:  # PX4 SITL's offboard ports 14540-14549
+            raise ValueError(f"--serve serves at most 10 UAVs, not {len(uavs)}")
         if not args.rtf > 0 or (args.camera_rate is not None and not args.camera_rate > 0):
             raise ValueError("--rtf and --camera-rate must be positive")
     except ImportError as exc:

@@ -9,32 +9,65 @@ waits until they are all there) and ``.close()``.
 from __future__ import annotations
 
 import time
+from collections.abc import Iterable
 from pathlib import Path
 
 from multibot.domain.errors import RobotLostError
+from multibot.domain.fleet import DEFAULT_FLEET, fleet_names
 from multibot.robots.interface import Pose, RobotBackend, RobotTeam
-from multibot.ros.config import Ros2Settings
+from multibot.ros.config import Ros2Settings, UavSettings
 from multibot.ros.node import RosClock, RosRuntime
 from multibot.ros.uav import MavlinkUav
 from multibot.ros.ugv import RosUgv
 
 
 class Ros2Backend(RobotBackend):
-    """One UGV over ROS 2 and one UAV over MAVLink, and the clock they share."""
+    """UGVs over ROS 2 and UAVs over MAVLink, and the clock they share. ``names`` are the
+    fleet's robots (default ``uav`` and ``ugv``); each one's settings derive from its name
+    (config.py)."""
 
     name = "ros2"
 
-    def __init__(self, settings: Ros2Settings | None = None) -> None:
+    def __init__(self, settings: Ros2Settings | None = None,
+                 names: Iterable[str] | None = None) -> None:
         self.settings = s = settings or Ros2Settings()
+        fleet = s.fleet(names if names is not None else fleet_names(DEFAULT_FLEET))
         self.runtime = RosRuntime(s.node_name)
+        self.ugvs: dict[str, RosUgv] = {}
+        self.uavs: dict[str, MavlinkUav] = {}
         try:
             self.clock = RosClock(self.runtime, s, self._newly_lost)
-            self.ugv = RosUgv(self.runtime, s.ugv, self.clock, s.watchdog)
-            self.uav = MavlinkUav(s.uav, self.clock, s.watchdog, self.runtime)
+            for robot, settings_ in fleet.items():
+                if isinstance(settings_, UavSettings):
+                    self.uavs[robot] = MavlinkUav(settings_, self.clock, s.watchdog, self.runtime,
+                                                  name=robot)
+                else:
+                    self.ugvs[robot] = RosUgv(self.runtime, settings_, self.clock, s.watchdog,
+                                              name=robot)
         except Exception:
+            self._close_robots()
             self.runtime.close()
             raise
-        self.team = RobotTeam(self.clock, {"uav": self.uav, "ugv": self.ugv})
+        self.team = RobotTeam(self.clock, {**self.uavs, **self.ugvs})
+
+    @property
+    def ugv(self) -> RosUgv:
+        """The only UGV (``LookupError`` in a fleet of several)."""
+        return self.team.ugv  # type: ignore[return-value]
+
+    @property
+    def uav(self) -> MavlinkUav:
+        """The only UAV (``LookupError`` in a fleet of several)."""
+        return self.team.uav  # type: ignore[return-value]
+
+    @property
+    def links(self) -> list:
+        return [r.link for r in (*self.ugvs.values(), *self.uavs.values())]
+
+    @property
+    def collisions(self) -> int:
+        """Bumper contacts of every UGV."""
+        return sum(u.collisions for u in self.ugvs.values())
 
     @classmethod
     def from_file(cls, path: str | Path | None) -> Ros2Backend:
@@ -42,7 +75,7 @@ class Ros2Backend(RobotBackend):
 
     def _newly_lost(self) -> str | None:
         """The first robot (of those once present) that has just gone silent, if any."""
-        for link in (self.ugv.link, self.uav.link):
+        for link in self.links:
             reason = link.newly_lost()
             if reason is not None:
                 return reason
@@ -53,11 +86,12 @@ class Ros2Backend(RobotBackend):
         out = []
         if not self.clock.ticking:
             out.append(self.clock.link.why_absent())
-        for link in (self.ugv.link, self.uav.link):
+        for link in self.links:
             if not link.present():
                 out.append(link.why_absent())
-        if self.uav.link.present() and self.uav.missing():
-            out.append(f"the UAV has not sent {', '.join(self.uav.missing())} yet")
+        for name, uav in self.uavs.items():
+            if uav.link.present() and uav.missing():
+                out.append(f"the {name.upper()} has not sent {', '.join(uav.missing())} yet")
         return out
 
     def connect(self) -> None:
@@ -79,10 +113,16 @@ class Ros2Backend(RobotBackend):
     def truth(self) -> dict[str, Pose] | None:
         return None
 
+    def _close_robots(self) -> None:
+        for ugv in self.ugvs.values():
+            ugv.stop()
+        for uav in self.uavs.values():
+            uav.close()
+        for ugv in self.ugvs.values():
+            ugv.close()
+
     def close(self) -> None:
-        self.ugv.stop()
-        self.uav.close()
-        self.ugv.close()
+        self._close_robots()
         self.runtime.close()
 
     def __enter__(self) -> Ros2Backend:
@@ -95,9 +135,12 @@ class Ros2Backend(RobotBackend):
 def open_ros2(world: object = None, *, seed: int = 0,
               realtime_factor: float | None = None) -> Ros2Backend:
     """The backend registry's factory: settings from the configuration file (``robots.ros2``),
-    connected (``RobotLostError`` if the robots do not answer). ``world``, ``seed`` and
-    ``realtime_factor`` belong to simulators: the robots are wherever they are."""
-    backend = Ros2Backend(Ros2Settings.load())
+    the robots the site names (``world.robots``; default ``uav`` and ``ugv``), connected
+    (``RobotLostError`` if the robots do not answer). ``seed`` and ``realtime_factor`` belong
+    to simulators: the robots are wherever they are."""
+    robots = getattr(world, "robots", None)
+    backend = Ros2Backend(Ros2Settings.load(),
+                          None if robots is None else [r.name for r in robots])
     try:
         backend.connect()
     except Exception:

@@ -4,6 +4,12 @@ the built-in simulator"), i.e. what ``multibot sim --serve ros2,mavlink`` offers
 them at their own robots with the ``robots: {ros2: ...}`` section of the configuration file
 (README, "Your own robots").
 
+A fleet (``--fleet uav=2,ugv=2``, or a world file's robots) derives each robot's settings from
+its name: ``ugv`` and ``uav`` are ``ugv:`` and ``uav:`` as given; ``ugvN`` is ``ugv:`` in the
+namespace ``/ugvN``; ``uavN`` is ``uav:`` as PX4 SITL's instance N - 1 (MAVLink port + N - 1,
+system id + N - 1) with its camera under ``/uavN/...``. ``robots: {ugv2: {...}, uav1: {...}}``
+overrides any field of one robot.
+
 QoS by kind (STYLE.md §15): commands and state (``cmd_vel``, ``odom``, ``/clock``) are reliable;
 ``scan`` is ``sensor_data`` (best effort, keep last 5); images are reliable, keep last 1
 (measured here: best effort lost 13-38 % of 640x480 frames on loopback). A reliable subscriber
@@ -12,14 +18,17 @@ never connects to a best-effort publisher, so set ``qos`` to match what the robo
 
 from __future__ import annotations
 
+import re
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import pydantic
 from pydantic import BaseModel, ConfigDict, Field, StringConstraints
 
 from multibot.core.config import load_config
 from multibot.domain.errors import ConfigError
+from multibot.domain.fleet import check_robot_name, robot_number, robot_type
 from multibot.robots.camera import DOWNWARD_ROTATION, FRONT_ROTATION
 
 QosName = Literal["reliable", "sensor_data"]
@@ -95,6 +104,40 @@ class Ros2Settings(_Strict):
     connect_timeout: float = Field(default=15.0, gt=0)  # [s wall] to find the robots at start
     node_name: Annotated[str, StringConstraints(pattern=r"^[A-Za-z][A-Za-z0-9_]*$")] = \
         "multibot_robots"
+    # per-robot overrides by name, over what the name derives (module docstring)
+    robots: dict[str, dict[str, Any]] = {}
+
+    @pydantic.field_validator("robots")
+    @classmethod
+    def _known_robots(cls, robots: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+        for name in robots:
+            try:
+                check_robot_name(name)
+            except ConfigError as exc:
+                raise ValueError(str(exc)) from None
+        return robots
+
+    def robot(self, name: str) -> UgvSettings | UavSettings:
+        """The settings of robot ``name`` (``ugv``, ``ugv2``, ``uav1``, ...)."""
+        kind, number = robot_type(name), robot_number(name)
+        if kind == "ugv":
+            base: UgvSettings | UavSettings = self.ugv if number is None else \
+                self.ugv.model_copy(update={"namespace": f"/{name}"})
+        elif kind == "uav":
+            base = self.uav if number is None else _uav_instance(self.uav, name, number - 1)
+        else:
+            raise ConfigError(f"robots.ros2: {name!r} is not a UAV or UGV name")
+        override = self.robots.get(name)
+        if not override:
+            return base
+        try:
+            return type(base).model_validate({**base.model_dump(), **override})
+        except pydantic.ValidationError as exc:
+            raise ConfigError(_why(exc, f"robots.ros2.robots.{name}")) from None
+
+    def fleet(self, names: Iterable[str]) -> dict[str, UgvSettings | UavSettings]:
+        """The settings of each robot of a fleet, by name."""
+        return {name: self.robot(name) for name in names}
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> Ros2Settings:
@@ -102,8 +145,32 @@ class Ros2Settings(_Strict):
         multibot/core/config.py finds), or the defaults."""
         section = load_config(path).robots.get("ros2", {})
         try:
-            return cls.model_validate(section)
+            settings = cls.model_validate(section)
         except pydantic.ValidationError as exc:
-            why = "; ".join(f"robots.ros2.{'.'.join(map(str, e['loc']))}: {e['msg']}"
-                            for e in exc.errors())
-            raise ConfigError(why) from None
+            raise ConfigError(_why(exc, "robots.ros2")) from None
+        settings.fleet(settings.robots)  # every override checked now, not mid-mission
+        return settings
+
+
+def _why(exc: pydantic.ValidationError, where: str) -> str:
+    return "; ".join(f"{where}.{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
+
+
+_PORT = re.compile(r"^(.*:)(\d{1,5})$")
+
+
+def _uav_instance(uav: UavSettings, name: str, instance: int) -> UavSettings:
+    """``uav`` as PX4 SITL's vehicle ``instance`` (0-based): its offboard port and system id
+    counted on from the first one's, its camera topics under ``/<name>/`` instead of ``/uav/``.
+    A serial URL stays as it is (one per robot: set it under ``robots``)."""
+    update: dict[str, Any] = {"system_id": min(255, uav.system_id + instance)}
+    m = _PORT.match(uav.mavlink_url)
+    if m and not uav.mavlink_url.startswith("/dev/"):
+        update["mavlink_url"] = f"{m.group(1)}{int(m.group(2)) + instance}"
+    if uav.camera is not None:
+        def move(topic: str) -> str:
+            return f"/{name}/{topic[5:]}" if topic.startswith("/uav/") else topic
+
+        update["camera"] = uav.camera.model_copy(
+            update={"image": move(uav.camera.image), "info": move(uav.camera.info)})
+    return uav.model_copy(update=update)

@@ -6,7 +6,7 @@ contacts)."""
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -22,14 +22,16 @@ from multibot.ros.config import Ros2Settings
 
 def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
                  on_event: Callable[[Any], None] | None = None,
-                 record: str | Path | None = None) -> Outcome:
-    """Execute ``plan`` on the robots found over ROS 2 / MAVLink. A team that is not there
-    (or falls silent) gives a failed outcome with the reason, never a hang."""
+                 record: str | Path | None = None,
+                 robots: Iterable[str] | None = None) -> Outcome:
+    """Execute ``plan`` on the robots found over ROS 2 / MAVLink (``robots``: the fleet's names,
+    default ``uav`` and ``ugv``). A team that is not there (or falls silent) gives a failed
+    outcome with the reason, never a hang."""
     from multibot.core.dispatch import Dispatcher
 
     wall = time.perf_counter()
     try:
-        backend = Ros2Backend(settings)
+        backend = Ros2Backend(settings, robots)
     except OSError as exc:  # e.g. the MAVLink port is taken by another client
         return Outcome(plan, False, f"robots not reachable: {exc}", [], 0.0,
                        time.perf_counter() - wall, {}, 0, {}, {})
@@ -48,7 +50,8 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
             if record is not None:
                 from multibot.ros.record import Recorder
 
-                recorder = Recorder(backend.runtime, record, uav_odometry=backend.uav.odometry,
+                first_uav = next(iter(backend.uavs.values()))  # /uav/pose: the first UAV's
+                recorder = Recorder(backend.runtime, record, uav_odometry=first_uav.odometry,
                                     now=backend.clock.now)
 
                 def events(event: Any) -> None:
@@ -56,7 +59,8 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
                     if on_event is not None:
                         on_event(event)
 
-            dispatcher = Dispatcher(backend.team, default_library(), landmarks, on_event=events,
+            library = default_library().for_fleet(backend.team.robots)
+            dispatcher = Dispatcher(backend.team, library, landmarks, on_event=events,
                                     config=LayerConfig(sync_detection=False))
             try:
                 t0 = backend.clock.now()
@@ -67,7 +71,7 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
                 dispatcher.close()
         else:
             final = {}
-        collisions = backend.ugv.collisions
+        collisions = backend.collisions
     finally:
         if recorder is not None:
             recorder.close()

@@ -1,11 +1,15 @@
 """``multibot sim --serve ros2,mavlink``: the world as its own process, serving its robots over
 the real protocols until interrupted (SIGINT / SIGTERM), at ``rtf`` x real time.
 
-Faults on purpose (tests, demonstrations): SIGUSR1 takes the MAVLink vehicle's link down or back
-up (a killed and restarted PX4 bridge); SIGUSR2 does the same for the UGV's ROS 2 topics. On exit
+Every robot of the world is served under its own name: ``/ugv/*`` for a single UGV, ``/ugv1/*``,
+``/ugv2/*`` in a fleet; a UAV per PX4 SITL instance (system id i + 1, offboard port 14540 + i,
+GCS 14550; sim_px4.py), its camera under ``/uavN/camera/*``.
+
+Faults on purpose (tests, demonstrations): SIGUSR1 takes the MAVLink vehicles' links down or back
+up (a killed and restarted PX4 bridge); SIGUSR2 does the same for the UGVs' ROS 2 topics. On exit
 it prints one JSON line to stdout when asked (``--json``): simulated seconds, the final ground
-truth, the UGV's collisions, the world's events and the vehicle's mode log (for benchmarks and
-tests; the robot layer never sees it).
+truth, the UGVs' collisions, the world's events and the vehicles' mode logs (``vehicle_log``: the
+first UAV's, ``vehicle_logs``: each by name; for benchmarks and tests, never the robot layer).
 """
 
 from __future__ import annotations
@@ -41,7 +45,7 @@ def serve(world: WorldSpec, *, seed: int, protocols: tuple[str, ...], rtf: float
     sim = Simulator(world, seed=seed)
     stop = threading.Event()
     ros: Any = None
-    vehicle: Any = None
+    vehicles: list[Any] = []
     context: Any = None
     node: Any = None
     executor: Any = None
@@ -61,15 +65,16 @@ def serve(world: WorldSpec, *, seed: int, protocols: tuple[str, ...], rtf: float
         executor.add_node(node)
         spin = threading.Thread(target=executor.spin, name="sim-ros-spin", daemon=True)
     if "mavlink" in protocols:
-        from multibot.ros.sim_px4 import Px4Vehicle
+        from multibot.ros.sim_px4 import Px4Vehicle, instance_ports
 
-        vehicle = Px4Vehicle(sim)
+        vehicles = [Px4Vehicle(sim, robot=name, system_id=i + 1, ports=instance_ports(i))
+                    for i, name in enumerate(sim.quads)]
 
     def on_stop(signum: int, frame: Any) -> None:
         stop.set()
 
     def toggle_vehicle(signum: int, frame: Any) -> None:
-        if vehicle is not None:
+        for vehicle in vehicles:
             threading.Thread(target=vehicle.close if vehicle.running else vehicle.start).start()
 
     def toggle_ugv(signum: int, frame: Any) -> None:
@@ -84,20 +89,22 @@ def serve(world: WorldSpec, *, seed: int, protocols: tuple[str, ...], rtf: float
     if ros is not None:
         spin.start()
         ros.start()
-    if vehicle is not None:
+    for vehicle in vehicles:
         vehicle.start()
     served = []
     if ros is not None:
-        served.append("ros2 (/clock, /ugv/*, /uav/camera/*)")
-    if vehicle is not None:
-        served.append("mavlink (udp 127.0.0.1:14540, :14550)")
+        served.append("ros2 (/clock, " + ", ".join(
+            [f"/{n}/*" for n in sim.ugvs] + [f"/{n}/camera/*" for n in sim.quads]) + ")")
+    for vehicle in vehicles:
+        served.append(f"mavlink {vehicle.robot} (system {vehicle.system_id}, udp 127.0.0.1:"
+                      f"{', :'.join(str(p) for p in vehicle.ports)})")
     print(f"multibot sim: serving {', '.join(served)} at {rtf:g}x real time; Ctrl-C stops",
           file=sys.stderr, flush=True)
     try:
         while not stop.wait(0.2):
             pass
     finally:
-        if vehicle is not None:
+        for vehicle in vehicles:
             vehicle.close()
         if ros is not None:
             ros.close()
@@ -107,12 +114,14 @@ def serve(world: WorldSpec, *, seed: int, protocols: tuple[str, ...], rtf: float
         sim.close()
     if summary:
         truth = sim.truth()
+        logs = {v.robot: [[round(t, 3), text] for t, text in v.log] for v in vehicles}
         print(json.dumps({
             "sim_seconds": round(sim.time, 3),
             "final": {k: {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3),
                           "yaw": round(p.yaw, 4)} for k, p in truth.items()},
-            "collisions": sim.ugv.collisions,
+            "collisions": sum(u.collisions for u in sim.ugvs.values()),
             "events": sim.events_since(0),
-            "vehicle_log": [] if vehicle is None else [[round(t, 3), s] for t, s in vehicle.log],
+            "vehicle_log": logs[next(iter(logs))] if logs else [],
+            "vehicle_logs": logs,
             "cmd_vel_received": 0 if ros is None else ros.commands}), flush=True)
     return 0

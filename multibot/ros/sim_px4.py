@@ -1,11 +1,16 @@
 """The simulator's UAV as a PX4-SITL-like MAVLink vehicle on UDP (what PX4 SITL is to Gazebo).
 
 It sends from 127.0.0.1 to the ports PX4 SITL sends to (14540: offboard API, 14550: ground
-station) and answers on the socket each message came in on. What it does is what MAVSDK needs
-of a PX4 autopilot (found by removing one message at a time; issue 10): HEARTBEAT (PX4,
-quadrotor, PX4 mode in ``custom_mode``), COMMAND_ACK for every command, SYS_STATUS with sensor
-health, HOME_POSITION, EXTENDED_SYS_STATE, GLOBAL_POSITION_INT, LOCAL_POSITION_NED, ATTITUDE,
-HIGHRES_IMU, AUTOPILOT_VERSION, the parameter protocol, an empty mission list, TIMESYNC.
+station) and answers on the socket each message came in on. Several UAVs are numbered as PX4's
+multi-vehicle SITL numbers its instances (``px4-rc.mavlink``): instance i (0, 1, ...) has
+MAVLink system id i + 1 and sends its offboard stream to 14540 + i; every instance sends its
+ground-station stream to 14550 (a GCS tells them apart by system id).
+
+What it does is what MAVSDK needs of a PX4 autopilot (found by removing one message at a time;
+issue 10): HEARTBEAT (PX4, quadrotor, PX4 mode in ``custom_mode``), COMMAND_ACK for every
+command, SYS_STATUS with sensor health, HOME_POSITION, EXTENDED_SYS_STATE, GLOBAL_POSITION_INT,
+LOCAL_POSITION_NED, ATTITUDE, HIGHRES_IMU, AUTOPILOT_VERSION, the parameter protocol, an empty
+mission list, TIMESYNC. Commands for another system id are ignored.
 Position and attitude go out with every state estimate (60 Hz of sim time, as PX4 streams
 ATTITUDE at 100+ Hz): a camera frame's pose must be known at its own tick, since the attitude
 can turn at several rad/s and 30 Hz samples put a floor fix metres off at 9 m altitude.
@@ -33,6 +38,12 @@ from multibot.sim.drivers import sim_team
 from multibot.sim.simulator import Simulator
 
 PORTS = (14540, 14550)  # PX4 SITL: offboard API, ground station
+OFFBOARD_PORT, GCS_PORT = PORTS
+
+
+def instance_ports(instance: int) -> tuple[int, int]:
+    """PX4 SITL's remote UDP ports for vehicle ``instance`` (0-based): offboard API, GCS."""
+    return OFFBOARD_PORT + instance, GCS_PORT
 SENSORS = (0x1 | 0x2 | 0x4 | 0x8 | 0x20 | 0x400 | 0x800 | 0x1000 | 0x2000 | 0x4000 | 0x8000
            | 0x200000 | 0x2000000 | 0x10000000)  # gyro ... motors, AHRS, battery, pre-arm
 CAPABILITIES = (mavlink.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT
@@ -53,11 +64,14 @@ REJECTED, UNSUPPORTED = mavlink.MAV_RESULT_TEMPORARILY_REJECTED, mavlink.MAV_RES
 class Px4Vehicle:
     """One simulated quadrotor behind MAVLink; ``start()`` runs it in a thread."""
 
-    def __init__(self, sim: Simulator, *, host: str = "127.0.0.1", ports: tuple[int, ...] = PORTS,
+    def __init__(self, sim: Simulator, *, robot: str | None = None, system_id: int = 1,
+                 host: str = "127.0.0.1", ports: tuple[int, ...] = PORTS,
                  geo: conv.GeoOrigin = conv.PX4_HOME, local_origin: tuple[float, float] = (0, 0),
                  offboard_timeout: float = 0.5, failsafe_land_after: float = 5.0) -> None:
         self.sim = sim
-        self.uav = sim_team(sim).uav
+        self.robot = robot if robot is not None else next(iter(sim.quads))
+        self.uav = sim_team(sim).robots[self.robot]
+        self.system_id = system_id
         self.host, self.ports, self.geo = host, ports, geo
         self.origin = local_origin
         self.offboard_timeout = offboard_timeout  # [s sim]
@@ -83,11 +97,13 @@ class Px4Vehicle:
     def start(self) -> None:
         from pymavlink import mavutil
 
-        self._links = [mavutil.mavlink_connection(f"udpout:{self.host}:{port}", source_system=1,
+        self._links = [mavutil.mavlink_connection(f"udpout:{self.host}:{port}",
+                                                  source_system=self.system_id,
                                                   source_component=1) for port in self.ports]
         self._stop.clear()
         self._sent.clear()
-        self._thread = threading.Thread(target=self._run, name="sim-px4", daemon=True)
+        self._thread = threading.Thread(target=self._run, name=f"sim-px4-{self.robot}",
+                                        daemon=True)
         self._thread.start()
 
     def close(self) -> None:
@@ -157,6 +173,8 @@ class Px4Vehicle:
 
     # ------------------------------------------------------------------ in
     def _handle(self, link: Any, msg: Any) -> None:
+        if getattr(msg, "target_system", 0) not in (0, self.system_id):
+            return  # for another vehicle (a GCS on 14550 hears them all)
         kind = msg.get_type()
         if kind in ("COMMAND_LONG", "COMMAND_INT"):
             self._command(link, msg)
@@ -378,7 +396,7 @@ class Px4Vehicle:
             lat, lon, alt = self.geo.to_global(*self._arena_xyz())
             self._each("gps_raw_int_send", int(self.sim.time * 1e6), 3, int(lat * 1e7),
                        int(lon * 1e7), int(alt * 1000), 80, 120, 0, 0, 12)
-        stamp = self.sim.uav_estimate()[0]
+        stamp = self.sim.uav_estimate(self.robot)[0]
         if stamp != self._estimate_sent:  # every state estimate (60 Hz), so that a camera
             self._estimate_sent = stamp  # frame's tick has the exact attitude it was taken at
             self._position()
@@ -391,7 +409,7 @@ class Px4Vehicle:
         n, e, d = self._to_ned(p.x, p.y, p.z)
         vn, ve, vd = conv.enu_to_ned(t.vx, t.vy, t.vz)
         roll, pitch, yaw = conv.euler_enu_to_ned(p.roll, p.pitch, p.yaw)
-        rates = conv.flu_to_frd(*self.sim.quad.rates)
+        rates = conv.flu_to_frd(*self.sim.quads[self.robot].rates)
         lat, lon, alt = self.geo.to_global(p.x, p.y, p.z)
         self._each("local_position_ned_send", ms, n, e, d, vn, ve, vd)
         self._each("attitude_send", ms, roll, pitch, yaw, *rates)

@@ -53,12 +53,13 @@ class MavlinkUav(UavDriver):
     name = "uav"
 
     def __init__(self, settings: UavSettings, clock: RosClock, watchdog: float,
-                 runtime: RosRuntime | None = None) -> None:
+                 runtime: RosRuntime | None = None, name: str = "uav") -> None:
         from pymavlink import mavutil
 
         self.settings = s = settings
+        self.name = name
         self._clock = clock
-        self.link = Link("uav", f"MAVLink on {s.mavlink_url}", watchdog)
+        self.link = Link(name, f"MAVLink on {s.mavlink_url}", watchdog)
         self._conn = mavutil.mavlink_connection(s.mavlink_url, source_system=s.source_system,
                                                 source_component=mavlink.MAV_COMP_ID_MISSIONPLANNER)
         self._target = s.system_id
@@ -150,8 +151,8 @@ class MavlinkUav(UavDriver):
             while command not in self._acks:
                 left = deadline - time.monotonic()
                 if left <= 0:
-                    raise RobotLostError(f"the UAV did not answer command {command} "
-                                         f"within {self.settings.ack_timeout:g} s")
+                    raise RobotLostError(f"the {self.name.upper()} did not answer command "
+                                         f"{command} within {self.settings.ack_timeout:g} s")
                 self._ack_event.wait(left)
             return self._acks.pop(command)
 

@@ -36,15 +36,16 @@ class RosUgv(UgvDriver):
     name = "ugv"
 
     def __init__(self, runtime: RosRuntime, settings: UgvSettings, clock: RosClock,
-                 watchdog: float) -> None:
+                 watchdog: float, name: str = "ugv") -> None:
         from geometry_msgs.msg import Twist
         from nav_msgs.msg import Odometry as OdometryMsg
         from sensor_msgs.msg import LaserScan as ScanMsg
         from std_msgs.msg import Bool
 
         self.settings = s = settings
+        self.name = name
         self._clock = clock
-        self.link = Link("ugv", s.topic(s.odom), watchdog)
+        self.link = Link(name, s.topic(s.odom), watchdog)
         ox, oy, oyaw = s.odom_origin
         self._origin = Pose(ox, oy, 0.0, 0.0, 0.0, oyaw)
         self._lock = threading.Lock()
