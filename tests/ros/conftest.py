@@ -44,10 +44,10 @@ class SimServer:
     """``multibot sim --serve ...`` as a child process; ``stop()`` returns its JSON summary."""
 
     def __init__(self, seed: int = 3, serve: str = "ros2,mavlink", rtf: float = 4.0,
-                 camera_rate: float = 10.0) -> None:
+                 camera_rate: float = 10.0, fleet: str | None = None) -> None:
         self.args = [sys.executable, "-m", "multibot.cli", "sim", "--seed", str(seed),
                      "--serve", serve, "--rtf", str(rtf), "--camera-rate", str(camera_rate),
-                     "--json"]
+                     "--json", *(["--fleet", fleet] if fleet else [])]
         self.rtf = rtf
         self.proc = subprocess.Popen(self.args, cwd=ROOT, env=ros_env(), stdout=subprocess.PIPE,
                                      stderr=subprocess.PIPE, text=True)

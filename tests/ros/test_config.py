@@ -50,3 +50,29 @@ def test_the_robot_side_modules_do_not_import_the_simulator():
         imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)} | {
             a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
         assert not any(m and m.startswith("multibot.sim") for m in imported), name
+
+
+def test_a_fleet_derives_each_robots_topics_and_px4_instance_from_its_name(tmp_path):
+    s = Ros2Settings()
+    assert s.robot("ugv") == s.ugv and s.robot("uav") == s.uav  # one of each: as before
+    ugv2 = s.robot("ugv2")
+    assert ugv2.topic(ugv2.cmd_vel) == "/ugv2/cmd_vel"
+    assert ugv2.topic(ugv2.camera.image) == "/ugv2/camera/image_raw"
+    uav1, uav2 = s.robot("uav1"), s.robot("uav2")
+    assert (uav1.mavlink_url, uav1.system_id) == ("udpin:127.0.0.1:14540", 1)
+    assert (uav2.mavlink_url, uav2.system_id) == ("udpin:127.0.0.1:14541", 2)
+    assert uav2.camera.image == "/uav2/camera/image_raw"
+    assert list(s.fleet(["uav1", "uav2", "ugv1"])) == ["uav1", "uav2", "ugv1"]
+    cfg = tmp_path / "fleet.yaml"
+    cfg.write_text("robots:\n  ros2:\n    robots:\n"
+                   "      ugv2: {namespace: /tb4_2}\n"
+                   "      uav2: {mavlink_url: 'udpin:127.0.0.1:14600', system_id: 7}\n")
+    s = Ros2Settings.load(cfg)
+    assert s.robot("ugv2").topic("odom") == "/tb4_2/odom" and s.robot("ugv1").namespace == "/ugv1"
+    assert (s.robot("uav2").mavlink_url, s.robot("uav2").system_id) == (
+        "udpin:127.0.0.1:14600", 7)
+    for text, field in (("ugv2: {namespase: /x}", "ugv2"), ("car3: {}", "car3"),
+                        ("uav1: {system_id: 0}", "system_id")):
+        cfg.write_text(f"robots:\n  ros2:\n    robots:\n      {text}\n")
+        with pytest.raises(ConfigError, match=field):
+            Ros2Settings.load(cfg)
