@@ -203,17 +203,6 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     if args.first_seed + args.seeds - 1 > SEED_MAX:
         print(f"multibot bench missions: error: the seeds pass {SEED_MAX}", file=sys.stderr)
         return 2
-    if args.robots == "ros2":  # a served simulator per run: multibot/ros/bench.py
-        try:
-            from multibot.ros.bench import run_benchmark as run_ros2
-        except ImportError as exc:
-            print(f"multibot bench missions: --robots ros2 needs the [ros] extra ({exc.name} is "
-                  "missing)", file=sys.stderr)
-            return 2
-        report = run_ros2(range(args.first_seed, args.first_seed + args.seeds), only=args.only,
-                          rtf=args.rtf, progress=None if args.json else sys.stderr)
-        print(json.dumps(report) if args.json else format_report(report))
-        return 0
     try:
         options = generated_options(args)
     except ConfigError as exc:
@@ -224,6 +213,22 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
         print("multibot bench missions: error: --fleet: the fleet scenarios need at least two "
               "robots of each type (uav=2,ugv=2)", file=sys.stderr)
         return 2
+    if args.robots == "ros2":  # a served simulator per run: multibot/ros/bench.py
+        if args.arena is not None or args.boxes is not None:
+            print("multibot bench missions: error: --robots ros2 serves the default arena "
+                  "(--fleet only; no --arena / --boxes yet)", file=sys.stderr)
+            return 2
+        try:
+            from multibot.ros.bench import run_benchmark as run_ros2
+        except ImportError as exc:
+            print(f"multibot bench missions: --robots ros2 needs the [ros] extra ({exc.name} is "
+                  "missing)", file=sys.stderr)
+            return 2
+        report = run_ros2(range(args.first_seed, args.first_seed + args.seeds), only=args.only,
+                          rtf=args.rtf, progress=None if args.json else sys.stderr,
+                          fleet=fleet)
+        print(json.dumps(report) if args.json else format_report(report))
+        return 0
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
                            model=args.model, arena=options["size"], boxes=options["obstacles"],

@@ -2,7 +2,8 @@
 each robot in another process, over ROS 2 and MAVLink.
 
 For each scenario and seed a fresh ``multibot sim --seed S --serve ros2,mavlink --rtf R --json``
-is started; the robot layer drives it through the ``ros2`` backend; the simulator's summary on
+(with ``--fleet uav=K,ugv=M``: the fleet's scenarios, on a simulator serving that fleet) is
+started; the robot layer drives it through the ``ros2`` backend; the simulator's summary on
 exit (ground truth, collisions) scores the run, as the in-process bench does from its simulator.
 Times are simulated seconds (the robots' clock); wall seconds include nothing of the start-up.
 CPU per process is measured from /proc: the simulator process (world + both bridges) and this
@@ -23,7 +24,14 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from multibot.bench.missions import SCENARIOS, _aggregate, map_quality
+from multibot.bench.missions import (
+    FLEET_SCENARIOS,
+    FLEET_STREAM,
+    RATIOS,
+    SCENARIOS,
+    _aggregate,
+    map_quality,
+)
 from multibot.domain.competency import default_library
 from multibot.domain.landmarks import LandmarkLibrary
 from multibot.robots.interface import Pose
@@ -39,9 +47,11 @@ class _Server:
     """One simulator process; ``stop()`` returns its summary."""
 
     def __init__(self, seed: int, rtf: float, camera_rate: float | None,
-                 serve: str = "ros2,mavlink") -> None:
+                 serve: str = "ros2,mavlink", fleet: dict[str, int] | None = None) -> None:
         args = [sys.executable, "-m", "multibot.cli", "sim", "--seed", str(seed), "--serve",
                 serve, "--rtf", str(rtf), "--json"]
+        if fleet is not None:
+            args += ["--fleet", ",".join(f"{k}={v}" for k, v in fleet.items())]
         if camera_rate is not None:
             args += ["--camera-rate", str(camera_rate)]
         self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -67,20 +77,21 @@ class _Server:
 
 
 def run_one(plan: Any, seed: int, setup: Any, *, rtf: float,
-            camera_rate: float | None) -> dict[str, Any]:
+            camera_rate: float | None, fleet: dict[str, int] | None = None) -> dict[str, Any]:
     from multibot.core.dispatch import Dispatcher
     from multibot.robots.layer import LayerConfig
     from multibot.ros.backend import Ros2Backend
     from multibot.sim.worldgen import generate_world
 
-    world = generate_world(seed)
-    server = _Server(seed, rtf, camera_rate)
+    world = generate_world(seed, fleet=fleet)
+    server = _Server(seed, rtf, camera_rate, fleet=fleet)
     backend = None
     try:
-        backend = Ros2Backend()
+        backend = Ros2Backend(names=[r.name for r in world.robots])
         backend.connect()
         landmarks = LandmarkLibrary()
-        dispatcher = Dispatcher(backend.team, default_library(), landmarks,
+        dispatcher = Dispatcher(backend.team, default_library().for_fleet(backend.team.robots),
+                                landmarks,
                                 config=LayerConfig(sync_detection=False))
         if setup is not None:
             setup(None, dispatcher)
@@ -119,21 +130,27 @@ def run_one(plan: Any, seed: int, setup: Any, *, rtf: float,
 
 
 def run_benchmark(seeds: Iterable[int], *, only: str | None = None, rtf: float = 4.0,
-                  camera_rate: float | None = 10.0,
-                  progress: TextIO | None = None) -> dict[str, Any]:
+                  camera_rate: float | None = 10.0, progress: TextIO | None = None,
+                  fleet: dict[str, int] | None = None) -> dict[str, Any]:
+    """Every scenario (with ``fleet``: the fleet's scenarios) on every seed, as the in-process
+    benchmark, each run against its own served simulator."""
     from multibot.sim.worldgen import generate_world
 
     names = None if not only else {n.strip() for n in only.split(",")}
     seeds = list(seeds)
     report: dict[str, Any] = {"seeds": len(seeds), "robots": "ros2", "rtf": rtf,
                               "scenarios": {}}
-    for k, sc in enumerate(SCENARIOS):
+    if fleet is not None:
+        report["fleet"] = dict(fleet)
+    for k, sc in enumerate(FLEET_SCENARIOS if fleet is not None else SCENARIOS):
         if names is not None and sc.name not in names:
             continue
         rows = []
         for seed in seeds:
-            plan, oracle, setup = sc.build(generate_world(seed), np.random.default_rng([seed, k]))
-            row = run_one(plan, seed, setup, rtf=rtf, camera_rate=camera_rate)
+            stream = FLEET_STREAM if fleet is not None else k
+            plan, oracle, setup = sc.build(generate_world(seed, fleet=fleet),
+                                           np.random.default_rng([seed, stream]))
+            row = run_one(plan, seed, setup, rtf=rtf, camera_rate=camera_rate, fleet=fleet)
             row.update(seed=seed, oracle_seconds=oracle)
             rows.append(row)
             if progress is not None:
@@ -148,4 +165,11 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None, rtf: float =
         agg["cpu_layer_per_s_mean"] = round(float(np.mean([r["cpu_layer_per_s"] for r in rows])),
                                             3)
         report["scenarios"][sc.name] = agg
+    ratios = {}
+    for label, fast, slow in RATIOS:
+        a, b = report["scenarios"].get(fast), report["scenarios"].get(slow)
+        if a and b and a["sim_seconds_mean"] and b["sim_seconds_mean"]:
+            ratios[label] = round(a["sim_seconds_mean"] / b["sim_seconds_mean"], 3)
+    if ratios:
+        report["time_ratios"] = ratios
     return report

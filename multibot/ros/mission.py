@@ -50,9 +50,8 @@ def run_over_ros(plan: Plan, *, settings: Ros2Settings | None = None,
             if record is not None:
                 from multibot.ros.record import Recorder
 
-                first_uav = next(iter(backend.uavs.values()))  # /uav/pose: the first UAV's
-                recorder = Recorder(backend.runtime, record, uav_odometry=first_uav.odometry,
-                                    now=backend.clock.now)
+                recorder = Recorder(backend.runtime, record, now=backend.clock.now,
+                                    uav_odometry={n: u.odometry for n, u in backend.uavs.items()})
 
                 def events(event: Any) -> None:
                     recorder.event(event, backend.clock.now())

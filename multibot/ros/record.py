@@ -6,8 +6,9 @@ FILE -s mcap`` makes it; ``ros2 bag info FILE`` and rosbags' ``AnyReader`` open 
 found as they appear and recorded raw (serialized CDR, as they came); timestamps are the robots'
 clock. Added: ``/multibot/events`` (std_msgs/String, one JSON object per mission event) and
 ``/uav/pose`` (geometry_msgs/PoseStamped, the UAV's MAVLink state estimate in the arena frame at
-10 Hz). Left out: camera images (sensor_msgs/Image, ~0.9 MB a frame; subscribing would also make
-the robots stream them all the time); their ``camera_info`` is recorded.
+10 Hz; in a fleet ``/uav1/pose``, ``/uav2/pose``, ...). Left out: camera images
+(sensor_msgs/Image, ~0.9 MB a frame; subscribing would also make the robots stream them all the
+time); their ``camera_info`` is recorded.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from multibot.ros import conversions as conv
 from multibot.ros.node import RosRuntime
 
 EXCLUDED_TYPES = {"sensor_msgs/msg/Image"}
-EVENTS_TOPIC, UAV_POSE_TOPIC = "/multibot/events", "/uav/pose"
+EVENTS_TOPIC = "/multibot/events"
 
 
 def bag_directory(path: str | Path) -> Path:
@@ -39,7 +40,8 @@ class Recorder:
     """Subscribes to every topic it sees (raw) and writes them to the bag until ``close``."""
 
     def __init__(self, runtime: RosRuntime, path: str | Path, *,
-                 uav_odometry: Any = None, now: Any = None) -> None:
+                 uav_odometry: dict[str, Any] | None = None, now: Any = None) -> None:
+        """``uav_odometry``: each UAV's odometry function by robot name (its ``/<name>/pose``)."""
         from rosbags.rosbag2 import StoragePlugin, Writer
         from rosbags.typesys import Stores, get_typestore
 
@@ -51,7 +53,9 @@ class Recorder:
         self._lock = threading.Lock()
         self._connections: dict[str, Any] = {}
         self._subscriptions: list[Any] = []
-        self._uav_odometry, self._now = uav_odometry, now
+        self._uav_odometry = {f"/{name}/pose": odometry
+                              for name, odometry in (uav_odometry or {}).items()}
+        self._now = now
         self._last_stamp = 0
         self.counts: dict[str, int] = {}
         self._stop = threading.Event()
@@ -100,14 +104,16 @@ class Recorder:
             if ticks % 5 == 0:
                 self._discover()
             ticks += 1
-            self._record_uav_pose()
+            for topic, odometry in self._uav_odometry.items():
+                self._record_uav_pose(topic, odometry)
 
     def _discover(self) -> None:
         from rclpy.qos import qos_profile_sensor_data
 
         node = self._runtime.node
         for topic, types in node.get_topic_names_and_types():
-            if topic in self._connections or topic in (EVENTS_TOPIC, UAV_POSE_TOPIC) or \
+            if topic in self._connections or topic == EVENTS_TOPIC or \
+                    topic in self._uav_odometry or \
                     not types or types[0] in EXCLUDED_TYPES or \
                     any(s.topic_name == topic for s in self._subscriptions):
                 continue
@@ -123,14 +129,12 @@ class Recorder:
             self._subscriptions.append(node.create_subscription(
                 cls, topic, callback, qos_profile_sensor_data, raw=True))
 
-    def _record_uav_pose(self) -> None:
-        if self._uav_odometry is None:
-            return
+    def _record_uav_pose(self, topic: str, odometry: Any) -> None:
         from geometry_msgs.msg import PoseStamped
         from rclpy.serialization import serialize_message
 
         try:
-            odo = self._uav_odometry()
+            odo = odometry()
         except Exception:  # noqa: BLE001 - no UAV (yet, or any more): nothing to record
             return
         msg = PoseStamped()
@@ -140,7 +144,7 @@ class Recorder:
         msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = p.x, p.y, p.z
         o = msg.pose.orientation
         o.x, o.y, o.z, o.w = conv.quaternion_from_euler(p.roll, p.pitch, p.yaw)
-        self._write(UAV_POSE_TOPIC, "geometry_msgs/msg/PoseStamped", serialize_message(msg))
+        self._write(topic, "geometry_msgs/msg/PoseStamped", serialize_message(msg))
 
     def close(self) -> None:
         self._stop.set()
