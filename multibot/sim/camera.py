@@ -319,34 +319,34 @@ def render_downward(world: WorldSpec, pose: Pose, info: CameraInfo | None = None
                   noise=noise, blur=blur, rng=rng)
 
 
-NOISE_FIELDS = 4  # noise fields per (shape, sigma) ...
-NOISE_SHIFT = 32  # ... each read at one of 32 x 32 offsets: 4096 distinct patterns
+NOISE_OFFSETS = 1 << 16  # a frame's noise starts at one of this many texels of a longer field
 
 
 @lru_cache(maxsize=8)
-def _noise_bank(shape: tuple[int, ...], sigma: float) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+def _noise_bank(size: int, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+    """One flat field of ``size + NOISE_OFFSETS`` Gaussian samples (std ``sigma``, rounded),
+    split into its positive and negative parts as uint8."""
     gen = np.random.default_rng(12345)
-    big = (shape[0] + NOISE_SHIFT, shape[1] + NOISE_SHIFT, *shape[2:])
-    bank = []
-    for _ in range(NOISE_FIELDS):
-        field = np.round(gen.normal(0.0, sigma, big))
-        bank.append((np.clip(field, 0, 255).astype(np.uint8),
-                     np.clip(-field, 0, 255).astype(np.uint8)))
-    return tuple(bank)
+    field = np.round(gen.normal(0.0, sigma, size + NOISE_OFFSETS))
+    pos, neg = np.clip(field, 0, 255).astype(np.uint8), np.clip(-field, 0, 255).astype(np.uint8)
+    pos.setflags(write=False)
+    neg.setflags(write=False)
+    return pos, neg
 
 
 def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
     """Additive Gaussian noise of std ``sigma`` (rounded to 0.5 grey levels), saturating.
 
-    A frame's noise is a window of one of a few pre-drawn fields at a random offset chosen by
-    ``rng``: two saturating adds per frame instead of a fresh Gaussian per pixel (~10x cheaper).
+    A frame's noise is a contiguous window of one pre-drawn flat field, starting at an offset
+    chosen by ``rng`` (65536 distinct patterns, each sample independent of its neighbours, as
+    the field's are): two saturating adds over contiguous memory per frame instead of a fresh
+    Gaussian per pixel (~10x cheaper).
     """
     sigma = round(2.0 * float(sigma)) / 2.0
     if sigma <= 0:
         return img.copy()
-    bank = _noise_bank(img.shape, sigma)
-    k, dy, dx = (int(v) for v in rng.integers(0, (NOISE_FIELDS, NOISE_SHIFT, NOISE_SHIFT)))
-    h, w = img.shape[:2]
-    pos, neg = bank[k]
-    out = cv2.add(img, pos[dy:dy + h, dx:dx + w])
-    return cv2.subtract(out, neg[dy:dy + h, dx:dx + w], dst=out)
+    pos, neg = _noise_bank(img.size, sigma)
+    start = int(rng.integers(0, NOISE_OFFSETS))
+    window = slice(start, start + img.size)
+    out = cv2.add(img, pos[window].reshape(img.shape))
+    return cv2.subtract(out, neg[window].reshape(img.shape), dst=out)

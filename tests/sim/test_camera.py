@@ -129,3 +129,19 @@ def test_tilt_moves_the_nadir_as_a_pinhole_predicts(roll, pitch):
     u = INFO.cx + INFO.fx * math.sin(roll) * math.cos(pitch) / (math.cos(roll) * math.cos(pitch))
     v = INFO.cy + INFO.fy * -math.sin(pitch) / (math.cos(roll) * math.cos(pitch))
     assert abs(xs.mean() - u) < 2.0 and abs(ys.mean() - v) < 2.0
+
+
+def test_noise_has_the_asked_statistics_saturates_and_varies_per_draw():
+    from multibot.sim.camera import add_noise
+
+    grey = np.full((480, 640, 3), 128, np.uint8)
+    rng = np.random.default_rng(3)
+    a, b = add_noise(grey, 2.0, rng), add_noise(grey, 2.0, rng)
+    d = a.astype(float) - 128
+    assert abs(d.mean()) < 0.05 and abs(d.std() - 2.0) < 0.05
+    # neighbouring pixels and channels are independent, and each draw is a new pattern
+    assert abs(np.corrcoef(d[:, :-1].ravel(), d[:, 1:].ravel())[0, 1]) < 0.02
+    assert abs(np.corrcoef(d[..., 0].ravel(), d[..., 1].ravel())[0, 1]) < 0.02
+    assert not np.array_equal(a, b)
+    white = add_noise(np.full((4, 4, 3), 255, np.uint8), 2.0, rng)
+    assert white.min() >= 240 and white.max() == 255  # saturates, never wraps
