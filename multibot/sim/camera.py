@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import cv2
@@ -32,7 +32,7 @@ import numpy as np
 
 from multibot.robots.camera import camera_pose, default_camera_info, intrinsics
 from multibot.robots.interface import CameraInfo, Pose
-from multibot.sim.floor import OUTSIDE, draw_floor
+from multibot.sim.floor import OUTSIDE, draw_floor, per_world
 from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 
 SKY = (235, 206, 170)  # BGR
@@ -90,112 +90,124 @@ def wall_boxes(world: WorldSpec, thickness: float = 0.2) -> tuple[Box, ...]:
 
 @dataclass(frozen=True)
 class BoxSet:
-    """Boxes as face arrays, ready for vectorised projection."""
+    """Boxes as vertex and face arrays, ready for vectorised projection."""
 
-    faces: np.ndarray  # (n, 5, 4, 3) [m] top and four sides, outward winding
-    normals: np.ndarray  # (n, 5, 3) outward face normals
+    verts: np.ndarray  # (n, 8, 3) [m] base corners, then top corners
+    normals: np.ndarray  # (n, 5, 3) outward face normals (top, then the four sides)
+    offsets: np.ndarray  # (n, 5) normal . (a vertex of the face): a point p sees the face
+    #                      when normal . p > offset
     centres: np.ndarray  # (n, 3) [m]
-    colours: np.ndarray  # (n, 5, 3) BGR per face, shaded
-    colour_tuples: tuple[tuple[tuple[int, int, int], ...], ...] = ()  # the same, as ints
-    radii: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [m] sphere about each
+    radii: np.ndarray  # (n,) [m] sphere about each
+    colours: tuple[tuple[tuple[int, int, int], ...], ...]  # BGR per box and face, shaded
 
 
 def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
-    faces, colours, centres, radii = [], [], [], []
+    verts, colours, centres, radii = [], [], [], []
     for box, colour in items:
         base = box.corners()
-        verts = np.vstack([np.column_stack([base, np.zeros(4)]),
-                           np.column_stack([base, np.full(4, box.height)])])
-        faces.append(verts[_FACES])
-        colours.append(np.outer(_SHADE, colour))
+        verts.append(np.vstack([np.column_stack([base, np.zeros(4)]),
+                                np.column_stack([base, np.full(4, box.height)])]))
+        colours.append(tuple(tuple(int(c) for c in face) for face in np.outer(_SHADE, colour)))
         centres.append((box.x, box.y, box.height / 2))
         radii.append(math.hypot(box.radius, box.height / 2))
-    if not faces:
-        empty = np.zeros((0, 5, 3))
-        return BoxSet(np.zeros((0, 5, 4, 3)), empty, np.zeros((0, 3)), empty)
-    f = np.array(faces)
+    if not verts:
+        return BoxSet(np.zeros((0, 8, 3)), np.zeros((0, 5, 3)), np.zeros((0, 5)),
+                      np.zeros((0, 3)), np.zeros(0), ())
+    v = np.array(verts)
+    f = v[:, _FACES]
     normals = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])
-    shaded = np.array(colours)
-    ints = tuple(tuple((int(face[0]), int(face[1]), int(face[2])) for face in box)
-                 for box in shaded)
-    return BoxSet(f, normals, np.array(centres, float), shaded, ints, np.array(radii))
+    offsets = np.einsum("nfk,nfk->nf", normals, f[:, :, 0])
+    return BoxSet(v, normals, offsets, np.array(centres, float), np.array(radii),
+                  tuple(colours))
 
 
-@lru_cache(maxsize=8)
+def _joined(sets: list[BoxSet]) -> BoxSet:
+    return BoxSet(*(np.concatenate([getattr(b, k) for b in sets])
+                    for k in ("verts", "normals", "offsets", "centres", "radii")),
+                  tuple(c for b in sets for c in b.colours))
+
+
+@per_world
 def world_boxes(world: WorldSpec) -> BoxSet:
     """The obstacles and the walls of ``world`` (cached per world)."""
     return box_set([(b, BOX_TOP) for b in world.obstacles] +
                    [(b, WALL_TOP) for b in wall_boxes(world)])
 
 
-def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.ndarray,
-                info: CameraInfo) -> None:
-    """Painter's algorithm over box faces: cull back faces and boxes outside the view, project
-    all vertices in one product, clip at the near plane only the faces that cross it."""
-    sets = [b for b in sets if len(b.faces)]
-    if not sets:
-        return
-    faces = np.concatenate([b.faces for b in sets]) if len(sets) > 1 else sets[0].faces
-    normals = np.concatenate([b.normals for b in sets]) if len(sets) > 1 else sets[0].normals
-    centres = np.concatenate([b.centres for b in sets]) if len(sets) > 1 else sets[0].centres
-    radii = np.concatenate([b.radii for b in sets]) if len(sets) > 1 else sets[0].radii
-    colours = [c for b in sets for c in b.colour_tuples]
-    # boxes whose bounding sphere lies wholly outside the view's four side planes are culled
-    # before any face is projected (most of a large arena's boxes)
+@lru_cache(maxsize=16)
+def _side_planes(info: CameraInfo) -> np.ndarray:
+    """Unit inward normals (4, 3) of the view's four side planes, in camera coordinates."""
     w, h = info.width, info.height
     planes = np.array([[info.fx, 0.0, info.cx], [-info.fx, 0.0, w - info.cx],
                        [0.0, info.fy, info.cy], [0.0, -info.fy, h - info.cy]])
     planes /= np.linalg.norm(planes, axis=1)[:, None]
-    near = (((centres - t_wc) @ r_wc) @ planes.T > -radii[:, None]).all(axis=1)
-    if not near.all():
-        idx = np.flatnonzero(near)
-        if not len(idx):
-            return
-        faces, normals, centres = faces[idx], normals[idx], centres[idx]
-        colours = [colours[i] for i in idx.tolist()]
-    k = intrinsics(info)
-    cam = (faces - t_wc) @ r_wc  # (n, 5, 4, 3) camera coordinates
-    visible = np.einsum("nfk,nfk->nf", normals, faces[:, :, 0] - t_wc) < 0
+    planes.setflags(write=False)
+    return planes
+
+
+def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.ndarray,
+                info: CameraInfo) -> None:
+    """Painter's algorithm over box faces: cull boxes outside the view and back faces, project
+    the boxes' eight vertices in one product, clip at the near plane only the faces that cross
+    it."""
+    sets = [b for b in sets if len(b.verts)]
+    if not sets:
+        return
+    b = sets[0] if len(sets) == 1 else _joined(sets)
+    # boxes whose bounding sphere lies wholly outside the view's four side planes are culled
+    # before any vertex is projected (most of a large arena's boxes)
+    rel = b.centres - t_wc
+    idx = np.flatnonzero(((rel @ (r_wc @ _side_planes(info).T)) > -b.radii[:, None]).all(axis=1))
+    if not len(idx):
+        return
+    visible = b.normals[idx] @ t_wc > b.offsets[idx]  # (m, 5) faces turned to the camera
+    cam = (b.verts[idx] - t_wc) @ r_wc  # (m, 8, 3) camera coordinates
     z = cam[..., 2]
     front = z > NEAR
-    with np.errstate(divide="ignore", invalid="ignore"):
-        zs = np.where(front, z, NEAR)
-        u = info.fx * cam[..., 0] / zs + info.cx
-        v = info.fy * cam[..., 1] / zs + info.cy
-    all_front = front.all(axis=(1, 2))
-    out = all_front & ((u.max(axis=(1, 2)) < -1) | (u.min(axis=(1, 2)) > info.width) |
-                       (v.max(axis=(1, 2)) < -1) | (v.min(axis=(1, 2)) > info.height))
-    keep = visible & ~out[:, None] & front.any(axis=2)
-    dist = np.linalg.norm(centres - t_wc, axis=1)
+    zs = np.where(front, z, NEAR)
+    uv = cam[..., :2] / zs[..., None] * (info.fx, info.fy) + (info.cx, info.cy)  # (m, 8, 2)
+    lo, hi = uv.min(axis=1), uv.max(axis=1)  # (m, 2) per box
+    box_front = front.all(axis=1)
+    out = box_front & ((hi[:, 0] < -1) | (lo[:, 0] > info.width) |
+                       (hi[:, 1] < -1) | (lo[:, 1] > info.height))
+    face_uv = uv[:, _FACES]  # (m, 5, 4, 2)
+    face_front = front[:, _FACES]  # (m, 5, 4)
+    all_in = face_front.all(axis=2)
+    f_lo, f_hi = face_uv.min(axis=2), face_uv.max(axis=2)  # (m, 5, 2)
     # faces with every vertex in front and within +-FAST_LIMIT of the image are drawn from the
     # one projection (exact: OpenCV fills them as they are); the others are clipped exactly
     # (near plane in 3D, then the image grown by SCREEN_MARGIN) instead of clamping vertices
     lo_u, hi_u = -SCREEN_MARGIN, info.width + SCREEN_MARGIN
     lo_v, hi_v = -SCREEN_MARGIN, info.height + SCREEN_MARGIN
     lim = FAST_LIMIT * max(info.width, info.height)
-    all_in = front.all(axis=2)
-    inside = all_in & ((np.abs(u) <= lim) & (np.abs(v) <= lim)).all(axis=2)
-    keep &= ~(all_in & ((u.max(axis=2) < lo_u) | (u.min(axis=2) > hi_u) |
-                        (v.max(axis=2) < lo_v) | (v.min(axis=2) > hi_v)))
-    uv16 = np.round(np.stack([np.where(inside[..., None], u, 0.0),
-                              np.where(inside[..., None], v, 0.0)], -1) * 16).astype(np.int32)
-    z_axis = np.array([0.0, 0.0, 1.0])
-    order = np.argsort(-dist, kind="stable")
+    inside = all_in & (f_lo >= -lim).all(axis=2) & (f_hi <= lim).all(axis=2)
+    off_screen = all_in & ((f_hi[..., 0] < lo_u) | (f_lo[..., 0] > hi_u) |
+                           (f_hi[..., 1] < lo_v) | (f_lo[..., 1] > hi_v))
+    keep = visible & face_front.any(axis=2) & ~out[:, None] & ~off_screen
+    near_rel = rel[idx]
+    order = np.argsort(-(near_rel * near_rel).sum(axis=1), kind="stable")
     rows, cols = np.nonzero(keep[order])  # far to near, faces in their order within a box
+    if not len(rows):
+        return
     boxes = order[rows]
-    for i, f, fast in zip(boxes.tolist(), cols.tolist(), inside[boxes, cols].tolist(),
-                          strict=True):
+    uv16 = np.round(np.clip(face_uv[boxes, cols], -lim, lim) * 16).astype(np.int32)
+    k = intrinsics(info)
+    z_axis = np.array([0.0, 0.0, 1.0])
+    for n, (i, f, fast) in enumerate(zip(boxes.tolist(), cols.tolist(),
+                                         inside[boxes, cols].tolist(), strict=True)):
         if fast:
-            pts = uv16[i, f]
+            pts = uv16[n]
         else:
-            poly = cam[i, f] if front[i, f].all() else _clip_poly(cam[i, f], z_axis, NEAR)
+            poly = cam[i, _FACES[f]]
+            if not front[i, _FACES[f]].all():
+                poly = _clip_poly(poly, z_axis, NEAR)
             if len(poly) < 3:
                 continue
             pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
             if len(pix) < 3:
                 continue
             pts = np.round(pix * 16).astype(np.int32)
-        cv2.fillConvexPoly(img, pts, colours[i][f], cv2.LINE_AA, 4)
+        cv2.fillConvexPoly(img, pts, b.colours[idx[i]][f], cv2.LINE_AA, 4)
 
 
 def _floor_centre(r_wc: np.ndarray, t_wc: np.ndarray, kinv: np.ndarray,
@@ -255,11 +267,12 @@ def _fill_outside(img: np.ndarray, world: WorldSpec, r_wc: np.ndarray, t_wc: np.
             cv2.fillConvexPoly(img, np.round(pix * 16).astype(np.int32), OUTSIDE, cv2.LINE_AA, 4)
 
 
-def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
+def _fill_sky(img: np.ndarray, r_wc: np.ndarray, kinv: np.ndarray, info: CameraInfo) -> None:
     """Paint pixels whose ray points above the horizon (ray z >= 0) with the sky colour."""
-    kinv = np.linalg.inv(intrinsics(info))
-    a, b, c = r_wc[2] @ kinv  # ray_z(u, v) = a u + b v + c
+    a, b, c = (r_wc[2] @ kinv).tolist()  # ray_z(u, v) = a u + b v + c
     w, h = info.width, info.height
+    if max(a * u + b * v for u in (-0.5, w - 0.5) for v in (-0.5, h - 0.5)) < -c - 1e-9:
+        return  # every corner, so every pixel, looks below the horizon
     rect = np.array([[0, 0], [w, 0], [w, h], [0, h]], float) - 0.5
     # keep the part of the image where a u + b v >= -c - eps, i.e. ray_z >= -eps
     sky = _clip_poly(rect, np.array([a, b]), -c - 1e-9)
@@ -298,7 +311,7 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
                       gsd if math.isfinite(gsd) else 1.0, centre)
     img = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR)
     _fill_outside(img, world, r_wc, t_wc, kinv, info)
-    _fill_sky(img, r_wc, info)
+    _fill_sky(img, r_wc, kinv, info)
     extra = list(extra_boxes)
     _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
                 r_wc, t_wc, info)

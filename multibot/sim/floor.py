@@ -24,8 +24,10 @@ border would cost half again), and what lies beyond them -- only near a front ca
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import lru_cache, wraps
+from typing import TypeVar
 
 import cv2
 import numpy as np
@@ -42,6 +44,26 @@ GRID_GREY = 148
 OUTSIDE = (80, 90, 95)  # BGR, beyond the walls
 SUPERSAMPLE = 4
 RING = 3  # [texels] floor around a sticker in its patch
+
+
+T = TypeVar("T")
+
+
+def per_world(fn: Callable[[WorldSpec], T]) -> Callable[[WorldSpec], T]:
+    """``lru_cache(maxsize=8)`` of a function of one world, tried by identity first: hashing a
+    ``WorldSpec`` walks every box and sticker, and cameras ask every frame."""
+    cached = lru_cache(maxsize=8)(fn)
+    last: list[tuple[WorldSpec, T]] = []
+
+    @wraps(fn)
+    def lookup(world: WorldSpec) -> T:
+        if last and last[0][0] is world:
+            return last[0][1]
+        value = cached(world)
+        last[:] = [(world, value)]  # one item replaced at once: safe across threads
+        return value
+
+    return lookup
 
 
 @dataclass(frozen=True)
@@ -134,7 +156,7 @@ def _outline(patch: Patch) -> np.ndarray:
     return tex @ patch.world_from_tex.T
 
 
-@lru_cache(maxsize=8)
+@per_world
 def floor_pyramid(world: WorldSpec) -> tuple[FloorLevel, ...]:
     """The floor of ``world`` at 1, 2, 4, 8 cm per texel (read-only arrays; a few MB whatever
     the arena's size)."""
@@ -226,13 +248,14 @@ def _draw_patches(img: np.ndarray, level: FloorLevel, img_from_world: np.ndarray
     p = level.corners @ img_from_world.T  # (k, 4, 3) homogeneous pixels
     z = p[..., 2]
     front = z > NEAR_W
+    all_front = front.all(axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):
         u, v = p[..., 0] / z, p[..., 1] / z
-    boxes = np.stack([u.min(axis=1), u.max(axis=1), v.min(axis=1), v.max(axis=1)], axis=1)
-    all_front = front.all(axis=1)
-    straddle = (z > NEAR_W).any(axis=1) & ~all_front  # across the near plane: cut first
-    for i in np.flatnonzero(all_front | straddle).tolist():
-        box = boxes[i] if all_front[i] else _front_box(p[i])
+    u0, u1, v0, v1 = u.min(axis=1), u.max(axis=1), v.min(axis=1), v.max(axis=1)
+    # wholly in front and off the image: nothing to warp (most stickers of a downward view)
+    off = all_front & ((u1 <= -1) | (u0 >= w) | (v1 <= -1) | (v0 >= h))
+    for i in np.flatnonzero(front.any(axis=1) & ~off).tolist():
+        box = (u0[i], u1[i], v0[i], v1[i]) if all_front[i] else _front_box(p[i])
         if box is None:
             continue
         x0, x1 = max(0, int(math.floor(box[0]))), min(w, int(math.ceil(box[1])) + 1)
