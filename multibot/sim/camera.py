@@ -45,36 +45,42 @@ FAST_LIMIT = 8.0  # faces within this many image sizes of the origin are filled 
 
 
 # --------------------------------------------------------------------------- geometry helpers
-def _clip_poly(poly: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
-    """Sutherland-Hodgman: keep the part of a convex polygon where ``poly @ normal >= offset``."""
-    d = poly @ normal - offset
-    if (d >= 0).all():
-        return poly
-    if (d < 0).all():
-        return poly[:0]
+def _clip_list(pts: list[list[float]], dist: list[float]) -> list[list[float]]:
+    """Sutherland-Hodgman on a small polygon (plain floats: a few vertices, where NumPy's
+    per-call cost dominates): keep the part where the signed distance ``dist`` is >= 0."""
     out = []
-    n = len(poly)
+    n = len(pts)
     for i in range(n):
         j = (i + 1) % n
-        if d[i] >= 0:
-            out.append(poly[i])
-        if (d[i] >= 0) != (d[j] >= 0):
-            t = d[i] / (d[i] - d[j])
-            out.append(poly[i] + t * (poly[j] - poly[i]))
-    return np.array(out)
+        if dist[i] >= 0:
+            out.append(pts[i])
+        if (dist[i] >= 0) != (dist[j] >= 0):
+            t = dist[i] / (dist[i] - dist[j])
+            out.append([a + t * (b - a) for a, b in zip(pts[i], pts[j], strict=True)])
+    return out
 
 
-_UNIT_X, _UNIT_Y = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+def _clip_poly(poly: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
+    """Sutherland-Hodgman: keep the part of a convex polygon where ``poly @ normal >= offset``."""
+    d = (poly @ normal - offset).tolist()
+    if min(d) >= 0:
+        return poly
+    if max(d) < 0:
+        return poly[:0]
+    return np.array(_clip_list(poly.tolist(), d))
 
 
 def _clip_screen(pix: np.ndarray, lo_u: float, hi_u: float, lo_v: float, hi_v: float
                  ) -> np.ndarray:
     """Clip a convex image polygon (n, 2) [px] to the rectangle [lo_u, hi_u] x [lo_v, hi_v]."""
-    for normal, offset in ((_UNIT_X, lo_u), (-_UNIT_X, -hi_u), (_UNIT_Y, lo_v), (-_UNIT_Y, -hi_v)):
-        pix = _clip_poly(pix, normal, offset)
-        if len(pix) < 3:
-            return pix[:0]
-    return pix
+    pts = pix.tolist()
+    for axis, sign, bound in ((0, 1.0, lo_u), (0, -1.0, hi_u), (1, 1.0, lo_v), (1, -1.0, hi_v)):
+        d = [sign * (p[axis] - bound) for p in pts]
+        if min(d) < 0:
+            pts = _clip_list(pts, d)
+            if len(pts) < 3:
+                return pix[:0]
+    return np.array(pts)
 
 
 _FACES = np.array([(4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)])
