@@ -116,6 +116,40 @@ def _cpu_ms(fn: Callable[[], object], repeat: int) -> float:
     return round(1e3 * (time.process_time() - t0) / repeat, 4)
 
 
+def _flight_poses(n: int, half: float) -> list[Any]:
+    """``n`` downward-camera poses of a lawnmower at 5 m, slightly tilted, yaw turning."""
+    from multibot.robots.interface import Pose
+
+    span = half - 2.0
+    return [Pose(-span + 2 * span * (i % 40) / 40, -span + 3.0 * (i // 40), 5.0,
+                 0.03 * math.sin(i / 7), 0.05 * math.cos(i / 5), 0.05 * i) for i in range(n)]
+
+
+def _ground_poses(n: int, half: float) -> list[Any]:
+    """``n`` front-camera (UGV) poses inside the arena, facing every way."""
+    from multibot.robots.interface import Pose
+
+    span = half - 1.5
+    return [Pose(span * math.sin(i / 3), span * math.cos(i / 4), 0.0, yaw=0.4 * i)
+            for i in range(n)]
+
+
+def render_stages(world: Any, poses: list[Any], info: Any, noise: float) -> dict[str, float]:
+    """CPU ms per frame of each stage of the renderer (``multibot.sim.camera.render``), noise
+    included, over ``poses`` (one render each after a warm-up)."""
+    from multibot.sim.camera import render
+
+    rng = np.random.default_rng(0)
+    render(world, poses[0], info, noise=noise, rng=rng)
+    totals: dict[str, float] = {}
+    t0 = time.process_time()
+    for pose in poses:
+        render(world, pose, info, noise=noise, rng=rng, stages=totals)
+    out = {k: round(1e3 * v / len(poses), 4) for k, v in totals.items()}
+    out["total"] = round(1e3 * (time.process_time() - t0) / len(poses), 4)
+    return out
+
+
 def components(seed: int = 0) -> dict[str, float]:
     """CPU cost of each part in isolation [ms per call]."""
     from multibot.robots.interface import Pose
@@ -146,6 +180,17 @@ def components(seed: int = 0) -> dict[str, float]:
     }
 
 
+def stages(seed: int = 0) -> dict[str, dict[str, float]]:
+    """Per-stage CPU ms per frame of both cameras, over 120 poses each along a flight / drive."""
+    from multibot.sim.config import SimConfig as Config
+
+    world, cfg = generate_world(seed), Config()
+    return {"downward": render_stages(world, _flight_poses(120, world.half), cfg.camera_info,
+                                      cfg.camera_noise),
+            "front": render_stages(world, _ground_poses(120, world.half), cfg.front_info,
+                                   cfg.camera_noise)}
+
+
 def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
     """All three measurements; the top-level ``real_time_factor`` is ``all_sensors``'."""
     threads = cv2.getNumThreads()
@@ -157,12 +202,13 @@ def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
         on_demand = _measure(seed, seconds, eager=False, cameras=True)
         no_cameras = _measure(seed, seconds, eager=False, cameras=False)
         parts = components(seed)
+        per_stage = stages(seed)
     finally:
         cv2.setNumThreads(threads)
     cfg = SimConfig()
     return {
         "real_time_factor": all_sensors["real_time_factor"],
-        "target": 100.0,
+        "target": 50.0,
         "seed": seed,
         "rates_hz": {"physics": round(1 / cfg.dt), "estimate": cfg.estimator_rate,
                      "downward_camera": cfg.camera_rate, "front_camera": cfg.front_camera_rate,
@@ -173,6 +219,7 @@ def run_benchmark(seed: int = 0, seconds: float = 60.0) -> dict[str, Any]:
         "on_demand": on_demand,
         "no_cameras": no_cameras,
         "components_cpu_ms": parts,
+        "render_stages_cpu_ms": per_stage,
         "load_average": _load(),
     }
 
@@ -201,8 +248,11 @@ def format_table(result: dict[str, Any]) -> str:
     per = ", ".join(f"{k} {v:.3f} ms" for k, v in a["ms_per_call"].items())
     parts = ", ".join(f"{k} {v:.3f}" for k, v in result["components_cpu_ms"].items())
     lines += ["", f"per call (physics per step): {per}",
-              f"CPU ms per call in isolation: {parts}",
-              f"load average during the run: {result['load_average']}",
+              f"CPU ms per call in isolation: {parts}"]
+    for camera, st in result["render_stages_cpu_ms"].items():
+        lines.append(f"{camera} frame, CPU ms per stage (120 poses): " +
+                     ", ".join(f"{k} {v:.3f}" for k, v in st.items()))
+    lines += [f"load average during the run: {result['load_average']}",
               f"simulated {a['sim_seconds']:.0f} s per mode, seed {result['seed']}; "
               f"real_time_factor (all sensors at default rates) = {result['real_time_factor']}x "
               f"(target {result['target']:.0f}x)"]

@@ -32,7 +32,7 @@ import numpy as np
 
 from multibot.robots.camera import camera_pose, default_camera_info, intrinsics
 from multibot.robots.interface import CameraInfo, Pose
-from multibot.sim.floor import OUTSIDE, draw_floor, per_world
+from multibot.sim.floor import OUTSIDE, StageClock, draw_floor, per_world
 from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 
 SKY = (235, 206, 170)  # BGR
@@ -289,13 +289,16 @@ def _fill_sky(img: np.ndarray, r_wc: np.ndarray, kinv: np.ndarray, info: CameraI
 def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
            extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
            noise: float = 0.0, blur: float = 0.0,
-           rng: np.random.Generator | None = None) -> np.ndarray:
+           rng: np.random.Generator | None = None,
+           stages: dict[str, float] | None = None) -> np.ndarray:
     """The image (h, w, 3) BGR uint8 that a camera at robot ``pose`` sees (true pose).
 
     ``extra_boxes``: moving objects (e.g. the UGV) as (box, colour). ``noise``: std of additive
     Gaussian pixel noise [grey levels] drawn from ``rng``; ``blur``: Gaussian blur sigma [px].
     A lens never sits lower than ``MIN_LENS_HEIGHT`` (a landed UAV's camera is above its feet).
+    ``stages``: if given, the CPU seconds of each stage are added to it (``multibot bench sim``).
     """
+    clock = StageClock(stages) if stages is not None else None
     r_wc, t_wc = camera_pose(info, pose)
     t_wc[2] = max(t_wc[2], MIN_LENS_HEIGHT)
     k = intrinsics(info)
@@ -313,19 +316,29 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
             depth = t_wc[2] / -ray[2]
             gsd = min(gsd, depth / info.fx / max(-ray[2], 0.2))
     centre = _floor_centre(r_wc, t_wc, kinv, info)
+    if clock:
+        clock.mark("set_up")
     grey = draw_floor(world, k @ ext, (info.width, info.height),
-                      gsd if math.isfinite(gsd) else 1.0, centre)
+                      gsd if math.isfinite(gsd) else 1.0, centre, clock)
     img = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR)
+    if clock:
+        clock.mark("grey_to_bgr")
     _fill_outside(img, world, r_wc, t_wc, kinv, info)
     _fill_sky(img, r_wc, kinv, info)
+    if clock:
+        clock.mark("outside_sky")
     extra = list(extra_boxes)
     _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
                 r_wc, t_wc, info)
+    if clock:
+        clock.mark("boxes")
     if blur > 0:
         img = cv2.GaussianBlur(img, (0, 0), blur)
     if noise > 0:
         gen = rng if rng is not None else np.random.default_rng(0)
         img = add_noise(img, noise, gen)
+    if clock:
+        clock.mark("blur_noise")
     return img
 
 

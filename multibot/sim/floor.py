@@ -24,6 +24,7 @@ border would cost half again), and what lies beyond them -- only near a front ca
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache, wraps
@@ -64,6 +65,20 @@ def per_world(fn: Callable[[WorldSpec], T]) -> Callable[[WorldSpec], T]:
         return value
 
     return lookup
+
+
+class StageClock:
+    """Adds the CPU time since the previous mark to named stages of a render (``totals``, s),
+    for ``multibot bench sim``; a render given none does no timing."""
+
+    def __init__(self, totals: dict[str, float]) -> None:
+        self.totals = totals
+        self.last = time.process_time()
+
+    def mark(self, stage: str) -> None:
+        now = time.process_time()
+        self.totals[stage] = self.totals.get(stage, 0.0) + now - self.last
+        self.last = now
 
 
 @dataclass(frozen=True)
@@ -187,7 +202,8 @@ def floor_level(pyramid: tuple[FloorLevel, ...], gsd: float) -> FloorLevel:
 
 
 def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, int],
-               gsd: float, centre: tuple[float, float]) -> np.ndarray:
+               gsd: float, centre: tuple[float, float], clock: StageClock | None = None
+               ) -> np.ndarray:
     """The floor (grey uint8, ``size`` = (width, height)) under the homography
     ``img_from_world`` (arena plane -> pixels), ground sample distance ``gsd`` [m/px]; ``centre``
     [m] is a floor point in view (the tile is shifted by whole periods to lie there). Every pixel
@@ -195,16 +211,22 @@ def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, in
 
     The concrete and the grid hold nothing finer than the grid's 2 cm lines, so they are warped
     at half the resolution and doubled with ``cv2.pyrUp`` (a quarter of the pixels to sample);
-    the stickers are then warped at full resolution over them."""
+    the stickers are then warped at full resolution over them. ``clock``: stage timings."""
     w, h = size
     pyramid = floor_pyramid(world)
     half = np.diag([0.5, 0.5, 1.0])  # pyrUp puts source pixel i at output pixel 2 i
     small = _tile_view(floor_level(pyramid, 2 * gsd), half @ img_from_world,
                        ((w + 1) // 2, (h + 1) // 2), centre)
+    if clock:
+        clock.mark("tile_warp")
     img = cv2.pyrUp(small, dstsize=(w, h))
+    if clock:
+        clock.mark("tile_pyrup")
     level = floor_level(pyramid, gsd)
     if level.patches:
         _draw_patches(img, level, img_from_world)
+    if clock:
+        clock.mark("stickers")
     return img
 
 

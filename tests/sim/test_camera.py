@@ -145,3 +145,15 @@ def test_noise_has_the_asked_statistics_saturates_and_varies_per_draw():
     assert not np.array_equal(a, b)
     white = add_noise(np.full((4, 4, 3), 255, np.uint8), 2.0, rng)
     assert white.min() >= 240 and white.max() == 255  # saturates, never wraps
+
+
+def test_timing_the_stages_leaves_the_frame_as_it_is():
+    world = WorldSpec(20.0, (Box(1, 1, 1, 1, 0.3, 1.0),), (Landmark(2, -1, -1, 0.2),))
+    pose = Pose(0, 0, 4, 0.05, 0.02, 0.3)
+    totals: dict[str, float] = {}
+    timed = render(world, pose, INFO, noise=2.0, rng=np.random.default_rng(1), stages=totals)
+    plain = render(world, pose, INFO, noise=2.0, rng=np.random.default_rng(1))
+    assert timed.tobytes() == plain.tobytes()
+    assert {"set_up", "tile_warp", "tile_pyrup", "stickers", "grey_to_bgr", "outside_sky",
+            "boxes", "blur_noise"} == totals.keys()
+    assert all(v >= 0 for v in totals.values())

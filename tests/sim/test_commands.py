@@ -47,6 +47,10 @@ def test_bench_sim_json_reports_the_real_time_factor(capsys):
     assert result["real_time_factor"] > 0
     assert result["all_sensors"]["produced"]["camera"] >= 59  # 30 Hz for 2 s
     assert result["no_cameras"]["produced"]["camera"] == 0
+    down = result["render_stages_cpu_ms"]["downward"]
+    assert {"tile_warp", "tile_pyrup", "stickers", "boxes", "blur_noise"} <= down.keys()
+    parts = sum(v for k, v in down.items() if k != "total")
+    assert 0 < parts <= down["total"] * 1.05  # the stages add up to (about) the whole frame
 
 
 def test_sim_camera_view_from_a_pose(tmp_path, capsys):
