@@ -45,6 +45,7 @@ GRID_GREY = 148
 OUTSIDE = (80, 90, 95)  # BGR, beyond the walls
 SUPERSAMPLE = 4
 RING = 3  # [texels] floor around a sticker in its patch
+TILE_SLACK = math.sqrt(2)  # the tile's level: the nearest in log scale (OpenGL's nearest mipmap)
 
 
 T = TypeVar("T")
@@ -191,12 +192,13 @@ def floor_pyramid(world: WorldSpec) -> tuple[FloorLevel, ...]:
     return tuple(levels)
 
 
-def floor_level(pyramid: tuple[FloorLevel, ...], gsd: float) -> FloorLevel:
+def floor_level(pyramid: tuple[FloorLevel, ...], gsd: float, slack: float = 1.25
+                ) -> FloorLevel:
     """The coarsest level whose resolution is still at or below the ground sample distance
-    ``gsd`` [m/px] (with 25 % slack)."""
+    ``gsd`` [m/px] times ``slack``."""
     chosen = pyramid[0]
     for level in pyramid:
-        if level.res <= gsd * 1.25:
+        if level.res <= gsd * slack:
             chosen = level
     return chosen
 
@@ -215,7 +217,7 @@ def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, in
     w, h = size
     pyramid = floor_pyramid(world)
     half = np.diag([0.5, 0.5, 1.0])  # pyrUp puts source pixel i at output pixel 2 i
-    small = _tile_view(floor_level(pyramid, 2 * gsd), half @ img_from_world,
+    small = _tile_view(floor_level(pyramid, 2 * gsd, TILE_SLACK), half @ img_from_world,
                        ((w + 1) // 2, (h + 1) // 2), centre)
     if clock:
         clock.mark("tile_warp")
