@@ -351,15 +351,17 @@ def render_downward(world: WorldSpec, pose: Pose, info: CameraInfo | None = None
                   noise=noise, blur=blur, rng=rng)
 
 
-NOISE_OFFSETS = 1 << 16  # a frame's noise starts at one of this many texels of a longer field
+NOISE_DRAW = (4, 32, 32)  # a frame's noise window: one of 4096 offsets, drawn as three integers
+NOISE_STEP = 101  # [samples] between neighbouring offsets (so two windows never nearly coincide)
+NOISE_OFFSETS = math.prod(NOISE_DRAW)
 
 
 @lru_cache(maxsize=8)
 def _noise_bank(size: int, sigma: float) -> tuple[np.ndarray, np.ndarray]:
-    """One flat field of ``size + NOISE_OFFSETS`` Gaussian samples (std ``sigma``, rounded),
-    split into its positive and negative parts as uint8."""
+    """One flat field of Gaussian samples (std ``sigma``, rounded) long enough for ``size``
+    samples at every offset, split into its positive and negative parts as uint8."""
     gen = np.random.default_rng(12345)
-    field = np.round(gen.normal(0.0, sigma, size + NOISE_OFFSETS))
+    field = np.round(gen.normal(0.0, sigma, size + NOISE_STEP * NOISE_OFFSETS))
     pos, neg = np.clip(field, 0, 255).astype(np.uint8), np.clip(-field, 0, 255).astype(np.uint8)
     pos.setflags(write=False)
     neg.setflags(write=False)
@@ -369,16 +371,18 @@ def _noise_bank(size: int, sigma: float) -> tuple[np.ndarray, np.ndarray]:
 def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
     """Additive Gaussian noise of std ``sigma`` (rounded to 0.5 grey levels), saturating.
 
-    A frame's noise is a contiguous window of one pre-drawn flat field, starting at an offset
-    chosen by ``rng`` (65536 distinct patterns, each sample independent of its neighbours, as
-    the field's are): two saturating adds over contiguous memory per frame instead of a fresh
-    Gaussian per pixel (~10x cheaper).
+    A frame's noise is a contiguous window of one pre-drawn flat field, at one of 4096 offsets
+    chosen by ``rng`` (each sample independent of its neighbours, as the field's are): two
+    saturating adds over contiguous memory per frame instead of a fresh Gaussian per pixel
+    (~10x cheaper). ``rng`` gives three integers per frame, as before the field was flat, so
+    streams that also draw poses (training and evaluation frames) are unchanged.
     """
     sigma = round(2.0 * float(sigma)) / 2.0
     if sigma <= 0:
         return img.copy()
     pos, neg = _noise_bank(img.size, sigma)
-    start = int(rng.integers(0, NOISE_OFFSETS))
+    k, dy, dx = (int(v) for v in rng.integers(0, NOISE_DRAW))
+    start = NOISE_STEP * ((k * NOISE_DRAW[1] + dy) * NOISE_DRAW[2] + dx)
     window = slice(start, start + img.size)
     out = cv2.add(img, pos[window].reshape(img.shape))
     return cv2.subtract(out, neg[window].reshape(img.shape), dst=out)
