@@ -286,6 +286,19 @@ def _fill_sky(img: np.ndarray, r_wc: np.ndarray, kinv: np.ndarray, info: CameraI
         cv2.fillConvexPoly(img, np.round(sky * 16).astype(np.int32), SKY, cv2.LINE_AA, 4)
 
 
+@lru_cache(maxsize=16)
+def _camera_constants(info: CameraInfo) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """K, K^-1 and the two pixels (3, 2 homogeneous columns: the image centre and the centre
+    of its lower half) whose rays set the ground sample distance (read-only)."""
+    k = intrinsics(info)
+    kinv = np.array([[1 / info.fx, 0.0, -info.cx / info.fx], [0.0, 1 / info.fy, -info.cy / info.fy],
+                     [0.0, 0.0, 1.0]])
+    pixels = np.array([[info.cx, info.cx], [info.cy, info.cy + info.height / 4], [1.0, 1.0]])
+    for a in (k, kinv, pixels):
+        a.setflags(write=False)
+    return k, kinv, pixels
+
+
 def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
            extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
            noise: float = 0.0, blur: float = 0.0,
@@ -301,20 +314,18 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     clock = StageClock(stages) if stages is not None else None
     r_wc, t_wc = camera_pose(info, pose)
     t_wc[2] = max(t_wc[2], MIN_LENS_HEIGHT)
-    k = intrinsics(info)
+    k, kinv, gsd_pixels = _camera_constants(info)
     r_cw = r_wc.T
-    ext = np.column_stack([r_cw[:, 0], r_cw[:, 1], -r_cw @ t_wc])
+    ext = r_cw.copy()
+    ext[:, 2] = -r_cw @ t_wc  # [r1 r2 t]: the arena plane z = 0 to camera coordinates
     # the finer ground sample distance of two rays (image centre, centre of the lower half)
     # picks the texture level
-    kinv = np.array([[1 / info.fx, 0.0, -info.cx / info.fx], [0.0, 1 / info.fy, -info.cy / info.fy],
-                     [0.0, 0.0, 1.0]])
     gsd = math.inf
-    for ray in (np.array([[info.cx, info.cy, 1.0], [info.cx, info.cy + info.height / 4, 1.0]])
-                @ (r_wc @ kinv).T):
-        ray /= math.sqrt(ray @ ray)
-        if ray[2] < -0.05:  # reaches the floor
-            depth = t_wc[2] / -ray[2]
-            gsd = min(gsd, depth / info.fx / max(-ray[2], 0.2))
+    for ray in ((r_wc @ kinv) @ gsd_pixels).T.tolist():
+        norm = math.sqrt(ray[0] ** 2 + ray[1] ** 2 + ray[2] ** 2)
+        down = -ray[2] / norm
+        if down > 0.05:  # reaches the floor
+            gsd = min(gsd, t_wc[2] / down / info.fx / max(down, 0.2))
     centre = _floor_centre(r_wc, t_wc, kinv, info)
     if clock:
         clock.mark("set_up")

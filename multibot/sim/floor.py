@@ -205,6 +205,9 @@ def floor_level(pyramid: tuple[FloorLevel, ...], gsd: float, slack: float = 1.25
     return chosen
 
 
+_HALF = np.diag([0.5, 0.5, 1.0])  # pyrUp puts source pixel i at output pixel 2 i
+
+
 def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, int],
                gsd: float, centre: tuple[float, float], clock: StageClock | None = None
                ) -> np.ndarray:
@@ -218,8 +221,7 @@ def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, in
     the stickers are then warped at full resolution over them. ``clock``: stage timings."""
     w, h = size
     pyramid = floor_pyramid(world)
-    half = np.diag([0.5, 0.5, 1.0])  # pyrUp puts source pixel i at output pixel 2 i
-    small = _tile_view(floor_level(pyramid, 2 * gsd, TILE_SLACK), half @ img_from_world,
+    small = _tile_view(floor_level(pyramid, 2 * gsd, TILE_SLACK), _HALF @ img_from_world,
                        ((w + 1) // 2, (h + 1) // 2), centre)
     if clock:
         clock.mark("tile_warp")
