@@ -170,26 +170,24 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
     cam = (b.verts[idx] - t_wc) @ r_wc  # (m, 8, 3) camera coordinates
     z = cam[..., 2]
     front = z > NEAR
-    zs = np.where(front, z, NEAR)
-    uv = cam[..., :2] / zs[..., None] * (info.fx, info.fy) + (info.cx, info.cy)  # (m, 8, 2)
-    lo, hi = uv.min(axis=1), uv.max(axis=1)  # (m, 2) per box
-    box_front = front.all(axis=1)
-    out = box_front & ((hi[:, 0] < -1) | (lo[:, 0] > info.width) |
-                       (hi[:, 1] < -1) | (lo[:, 1] > info.height))
+    depth = np.where(front, z, NEAR)[..., None]
+    uv = cam[..., :2] / depth * (info.fx, info.fy) + (info.cx, info.cy)  # (m, 8, 2)
+    # bounds as (max u, max v, -min u, -min v): "outside a rectangle" is one comparison
+    reach = np.concatenate([uv.max(axis=1), -uv.min(axis=1)], axis=1)  # (m, 4) per box
+    out = front.all(axis=1) & (reach < (-1, -1, -info.width, -info.height)).any(axis=1)
     face_uv = uv[:, _FACES]  # (m, 5, 4, 2)
     face_front = front[:, _FACES]  # (m, 5, 4)
     all_in = face_front.all(axis=2)
-    f_lo, f_hi = face_uv.min(axis=2), face_uv.max(axis=2)  # (m, 5, 2)
+    face_reach = np.concatenate([face_uv.max(axis=2), -face_uv.min(axis=2)], axis=2)
     # faces with every vertex in front and within +-FAST_LIMIT of the image are drawn from the
     # one projection (exact: OpenCV fills them as they are); the others are clipped exactly
     # (near plane in 3D, then the image grown by SCREEN_MARGIN) instead of clamping vertices
     lo_u, hi_u = -SCREEN_MARGIN, info.width + SCREEN_MARGIN
     lo_v, hi_v = -SCREEN_MARGIN, info.height + SCREEN_MARGIN
     lim = FAST_LIMIT * max(info.width, info.height)
-    inside = all_in & (f_lo >= -lim).all(axis=2) & (f_hi <= lim).all(axis=2)
-    off_screen = all_in & ((f_hi[..., 0] < lo_u) | (f_lo[..., 0] > hi_u) |
-                           (f_hi[..., 1] < lo_v) | (f_lo[..., 1] > hi_v))
-    keep = visible & face_front.any(axis=2) & ~out[:, None] & ~off_screen
+    inside = all_in & (face_reach <= lim).all(axis=2)
+    off_screen = all_in & (face_reach < (lo_u, lo_v, -hi_u, -hi_v)).any(axis=2)
+    keep = visible & face_front.any(axis=2) & ~(out[:, None] | off_screen)
     near_rel = rel[idx]
     order = np.argsort(-(near_rel * near_rel).sum(axis=1), kind="stable")
     rows, cols = np.nonzero(keep[order])  # far to near, faces in their order within a box
