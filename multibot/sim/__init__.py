@@ -34,9 +34,9 @@ Conventions and defaults (all in ``SimConfig`` and the parameter dataclasses)
     determinism: one seed -> byte-identical worlds, trajectories and sensor data
 
 Cost (``multibot bench sim``, CPU time, this 2-core machine shared by other jobs): a physics
-step 10-20 us, a LiDAR scan 0.1-0.15 ms, a downward frame 0.7-1.0 ms (2.2 ms before the floor
-became a half-resolution tile warp plus sticker patches, measured side by side at the same
-load), its noise 0.2 ms, a front frame 0.6-0.8 ms. Frames are rendered only when asked for (or
-at their tick with ``eager_sensors``), and reused while nothing in view moves; the robot layer
-reads the downward camera only while searching.
+step 10-20 us, a LiDAR scan 0.1-0.15 ms, a downward frame 0.6 ms (one pose) to 0.8 ms (a
+flight) plus 0.2 ms of noise, a front frame 0.5-0.6 ms (``bench sim`` prints each render
+stage). Frames are rendered only when asked for (or at their tick with ``eager_sensors``), and
+reused while nothing in view moves; the robot layer reads the downward camera only while
+searching.
 """
