@@ -75,3 +75,15 @@ def test_a_sticker_across_the_front_cameras_plane_is_cut_not_lost(monkeypatch):
     assert diff.max() <= 2 and (diff > 0).mean() < 0.01  # sub-pixel rounding of the two warps
     grey = cv2.cvtColor(cut, cv2.COLOR_BGR2GRAY)
     assert (grey[info.height // 2:] > 230).sum() > 500  # the sticker's paper is seen
+
+
+def test_the_pyramid_cache_answers_each_world_with_its_own_stickers():
+    a = WorldSpec(20.0, (), (Landmark(3, 1.0, 1.0, 0.3),))
+    b = WorldSpec(20.0, (), (Landmark(5, -2.0, 4.0, 0.0),))
+    first = floor_pyramid(a)
+    assert floor_pyramid(a) is first
+    assert floor_pyramid(WorldSpec(20.0, (), (Landmark(3, 1.0, 1.0, 0.3),))) is first  # equal
+    other = floor_pyramid(b)
+    assert other is not first
+    assert np.allclose(other[0].corners[0, :, :2].mean(axis=0), (-2.0, 4.0))
+    assert floor_pyramid(a) is first  # after another world, still its own
