@@ -108,12 +108,15 @@ class BoxSet:
 
 
 def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
-    verts, colours, centres, radii = [], [], [], []
+    verts: list[np.ndarray] = []
+    colours: list[tuple[tuple[int, int, int], ...]] = []
+    centres: list[tuple[float, float, float]] = []
+    radii: list[float] = []
     for box, colour in items:
         base = box.corners()
         verts.append(np.vstack([np.column_stack([base, np.zeros(4)]),
                                 np.column_stack([base, np.full(4, box.height)])]))
-        colours.append(tuple(tuple(int(c) for c in face) for face in np.outer(_SHADE, colour)))
+        colours.append(tuple((int(b), int(g), int(r)) for b, g, r in np.outer(_SHADE, colour)))
         centres.append((box.x, box.y, box.height / 2))
         radii.append(math.hypot(box.radius, box.height / 2))
     if not verts:
@@ -128,8 +131,10 @@ def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
 
 
 def _joined(sets: list[BoxSet]) -> BoxSet:
-    return BoxSet(*(np.concatenate([getattr(b, k) for b in sets])
-                    for k in ("verts", "normals", "offsets", "centres", "radii")),
+    def cat(name: str) -> np.ndarray:
+        return np.concatenate([getattr(b, name) for b in sets])
+
+    return BoxSet(cat("verts"), cat("normals"), cat("offsets"), cat("centres"), cat("radii"),
                   tuple(c for b in sets for c in b.colours))
 
 
