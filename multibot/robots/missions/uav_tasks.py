@@ -24,19 +24,19 @@ class Takeoff(TaskHandler):
     timeout = 60.0
 
     def run(self) -> dict[str, Any]:
-        layer = self.layer
+        layer, uav = self.layer, self.layer.pilot(self.name)
         if "altitude" in self.params:
             alt = float(self.params["altitude"])
-        elif layer.uav.flying():  # "take off" in the air: stay at this altitude (within limits)
-            z = layer.uav.odometry().pose.z
+        elif uav.flying():  # "take off" in the air: stay at this altitude (within limits)
+            z = uav.odometry().pose.z
             alt = min(max(z, layer.limits.altitude_min), layer.limits.altitude_max)
         else:
-            alt = layer.config.uav.default_altitude
+            alt = layer.altitude_for(self.name, layer.config.uav.default_altitude)
         layer.limits.check_altitude(alt)
-        with layer.control():
-            layer.uav.begin_takeoff(alt)
-        run_until(layer, layer.uav.step_takeoff, self.deadline(), "take-off")
-        odom, status = layer.uav.odometry(), layer.team.uav.status()
+        with layer.control(self.name):
+            uav.begin_takeoff(alt)
+        run_until(layer, uav.step_takeoff, self.deadline(), "take-off", self.name)
+        odom, status = uav.odometry(), uav.driver.status()
         if status.mode != FlightMode.FLYING or abs(odom.pose.z - alt) > POSITION_TOLERANCE:
             raise TaskFailed(f"the UAV is {status.mode} at {odom.pose.z:.2f} m, not flying at "
                              f"{alt:g} m")
@@ -49,23 +49,23 @@ class GoToPoint(TaskHandler):
     timeout = 120.0
 
     def run(self) -> dict[str, Any]:
-        layer = self.layer
+        layer, uav = self.layer, self.layer.pilot(self.name)
         x, y = float(self.params["x"]), float(self.params["y"])
         deadline = self.deadline()
         z_param = self.params.get("z")
         if z_param is not None:
             z = float(z_param)
-        elif layer.uav.flying():
-            z = max(layer.limits.altitude_min, layer.uav.odometry().pose.z)
+        elif uav.flying():
+            z = max(layer.limits.altitude_min, uav.odometry().pose.z)
         else:
-            z = layer.config.uav.default_altitude
-        layer.limits.check_point("uav", x, y)
+            z = layer.altitude_for(self.name, layer.config.uav.default_altitude)
+        layer.limits.check_point(self.name, x, y)
         layer.limits.check_altitude(z)
-        ensure_flying(layer, deadline, z)
-        with layer.control():
-            layer.uav.begin_goto(x, y, z)
-        run_until(layer, layer.uav.step_goto, deadline, f"flying to ({x:g}, {y:g}, {z:g})")
-        p = layer.uav.odometry().pose
+        ensure_flying(layer, uav, deadline, z)
+        with layer.control(self.name):
+            uav.begin_goto(x, y, z)
+        run_until(layer, uav.step_goto, deadline, f"flying to ({x:g}, {y:g}, {z:g})", self.name)
+        p = uav.odometry().pose
         err = math.dist((p.x, p.y, p.z), (x, y, z))
         if err > POSITION_TOLERANCE:
             raise TaskFailed(f"the UAV stopped {err:.2f} m from ({x:g}, {y:g}, {z:g})")
@@ -78,13 +78,14 @@ class SearchNum(TaskHandler):
     timeout = 200.0
 
     def run(self) -> dict[str, Any]:
-        return search_for(self.layer, int(self.params["number"]))
+        return search_for(self.layer, self.layer.pilot(self.name), int(self.params["number"]),
+                          part=self.part, partners=self.partners)
 
 
-def _wait_landed(layer: Any, deadline: float) -> None:
+def _wait_landed(layer: Any, uav: Any, deadline: float) -> None:
     """Until the UAV's own state says landed (or ``deadline`` [s]: TaskFailed)."""
-    run_until(layer, lambda: NavState.ARRIVED if layer.uav.landed() else NavState.RUNNING,
-              deadline, "landing")
+    run_until(layer, lambda: NavState.ARRIVED if uav.landed() else NavState.RUNNING,
+              deadline, "landing", uav.driver.name)
 
 
 class Land(TaskHandler):
@@ -95,12 +96,12 @@ class Land(TaskHandler):
     timeout = 60.0
 
     def run(self) -> dict[str, Any]:
-        layer = self.layer
-        if not layer.uav.landed():
-            with layer.control():
-                layer.uav.land()
-            _wait_landed(layer, self.deadline())
-        p = layer.uav.odometry().pose
+        layer, uav = self.layer, self.layer.pilot(self.name)
+        if not uav.landed():
+            with layer.control(self.name):
+                uav.land()
+            _wait_landed(layer, uav, self.deadline())
+        p = uav.odometry().pose
         return {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3)}
 
 
@@ -115,38 +116,39 @@ class ReturnToStart(TaskHandler):
     timeout = 180.0
 
     def run(self) -> dict[str, Any]:
-        layer = self.layer
-        hx, hy = layer.start["uav"]
+        layer, uav, me = self.layer, self.layer.pilot(self.name), self.name
+        hx, hy = layer.start[me]
         deadline = self.deadline()
-        p = layer.uav.odometry().pose
-        if layer.uav.landed() and math.hypot(p.x - hx, p.y - hy) <= POSITION_TOLERANCE:
+        p = uav.odometry().pose
+        if uav.landed() and math.hypot(p.x - hx, p.y - hy) <= POSITION_TOLERANCE:
             return {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3)}
-        alt = min(layer.limits.altitude_max, max(RTL_ALTITUDE, p.z))
+        alt = min(layer.limits.altitude_max, max(layer.altitude_for(me, RTL_ALTITUDE), p.z))
         layer.limits.check_altitude(alt)
-        ensure_flying(layer, deadline, alt)
-        p = layer.uav.odometry().pose
+        ensure_flying(layer, uav, deadline, alt)
+        p = uav.odometry().pose
         for goal, what in (((p.x, p.y, alt), f"climbing to {alt:g} m"),
                            ((hx, hy, alt), f"flying home to ({hx:g}, {hy:g})")):
-            with layer.control():
-                layer.uav.begin_goto(*goal)
-            run_until(layer, layer.uav.step_goto, deadline, what)
-        with layer.control():
-            layer.uav.land()
-        _wait_landed(layer, deadline)
-        p = layer.uav.odometry().pose
+            with layer.control(me):
+                uav.begin_goto(*goal)
+            run_until(layer, uav.step_goto, deadline, what, me)
+        with layer.control(me):
+            uav.land()
+        _wait_landed(layer, uav, deadline)
+        p = uav.odometry().pose
         err = math.hypot(p.x - hx, p.y - hy)
         if err > POSITION_TOLERANCE:
             raise TaskFailed(f"the UAV landed {err:.2f} m from its start ({hx:g}, {hy:g})")
         return {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3)}
 
 
-def hold_for(layer: Any, seconds: float, halt: Any) -> None:
-    """``halt()`` once, then let ``seconds`` pass on the robots' clock (pre-emptible)."""
+def hold_for(layer: Any, seconds: float, halt: Any, robot: str) -> None:
+    """``halt()`` once, then let ``seconds`` pass on the robots' clock (pre-emptible, also by
+    stopping ``robot``)."""
     end = layer.now() + seconds
-    with layer.control():
+    with layer.control(robot):
         halt()
     while layer.now() < end:
-        with layer.control():
+        with layer.control(robot):
             pass
         layer.sleep(min(layer.config.dt, max(end - layer.now(), 1e-3)))
 
@@ -159,8 +161,8 @@ class Hold(TaskHandler):
     timeout = 700.0
 
     def run(self) -> dict[str, Any]:
-        layer = self.layer
+        layer, uav = self.layer, self.layer.pilot(self.name)
         hold_for(layer, float(self.params["seconds"]),
-                 lambda: None if layer.uav.landed() else layer.uav.hold())
-        p = layer.uav.odometry().pose
+                 lambda: None if uav.landed() else uav.hold(), self.name)
+        p = uav.odometry().pose
         return {"x": round(p.x, 3), "y": round(p.y, 3), "z": round(p.z, 3)}
