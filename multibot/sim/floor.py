@@ -13,8 +13,9 @@ Neither memory nor rendering cost grows with the arena:
 ``draw_floor`` renders the floor for any homography (arena plane -> image) in grey: one warp of
 the tile level nearest (in log scale, as OpenGL's nearest-mipmap rule) to the ground sample
 distance of a half-resolution image, doubled by ``cv2.pyrUp`` (measured cheaper than one warp
-at full resolution: 0.18 against 0.43 ms on a flight at 5 m), then the patches that fall in the image, at full
-resolution from the finer level (the stickers are what the detector reads). The
+at full resolution: 0.18 against 0.43 ms on a flight at 5 m), then the patches that fall in
+the image, at full resolution from the finer level (the stickers are what the detector reads).
+The
 parts of the plane beyond the walls are the callers' (a constant ``OUTSIDE`` colour). OpenCV
 samples through 16-bit fixed-point maps, so the tile is shifted by whole periods to lie under
 the view before each warp (texel coordinates stay small whatever the arena); two by two periods
