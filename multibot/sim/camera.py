@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import cv2
@@ -32,7 +32,7 @@ import numpy as np
 
 from multibot.robots.camera import camera_pose, default_camera_info, intrinsics
 from multibot.robots.interface import CameraInfo, Pose
-from multibot.sim.floor import OUTSIDE, draw_floor
+from multibot.sim.floor import OUTSIDE, StageClock, draw_floor, per_world
 from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 
 SKY = (235, 206, 170)  # BGR
@@ -45,36 +45,42 @@ FAST_LIMIT = 8.0  # faces within this many image sizes of the origin are filled 
 
 
 # --------------------------------------------------------------------------- geometry helpers
-def _clip_poly(poly: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
-    """Sutherland-Hodgman: keep the part of a convex polygon where ``poly @ normal >= offset``."""
-    d = poly @ normal - offset
-    if (d >= 0).all():
-        return poly
-    if (d < 0).all():
-        return poly[:0]
+def _clip_list(pts: list[list[float]], dist: list[float]) -> list[list[float]]:
+    """Sutherland-Hodgman on a small polygon (plain floats: a few vertices, where NumPy's
+    per-call cost dominates): keep the part where the signed distance ``dist`` is >= 0."""
     out = []
-    n = len(poly)
+    n = len(pts)
     for i in range(n):
         j = (i + 1) % n
-        if d[i] >= 0:
-            out.append(poly[i])
-        if (d[i] >= 0) != (d[j] >= 0):
-            t = d[i] / (d[i] - d[j])
-            out.append(poly[i] + t * (poly[j] - poly[i]))
-    return np.array(out)
+        if dist[i] >= 0:
+            out.append(pts[i])
+        if (dist[i] >= 0) != (dist[j] >= 0):
+            t = dist[i] / (dist[i] - dist[j])
+            out.append([a + t * (b - a) for a, b in zip(pts[i], pts[j], strict=True)])
+    return out
 
 
-_UNIT_X, _UNIT_Y = np.array([1.0, 0.0]), np.array([0.0, 1.0])
+def _clip_poly(poly: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
+    """Sutherland-Hodgman: keep the part of a convex polygon where ``poly @ normal >= offset``."""
+    d = (poly @ normal - offset).tolist()
+    if min(d) >= 0:
+        return poly
+    if max(d) < 0:
+        return poly[:0]
+    return np.array(_clip_list(poly.tolist(), d))
 
 
 def _clip_screen(pix: np.ndarray, lo_u: float, hi_u: float, lo_v: float, hi_v: float
                  ) -> np.ndarray:
     """Clip a convex image polygon (n, 2) [px] to the rectangle [lo_u, hi_u] x [lo_v, hi_v]."""
-    for normal, offset in ((_UNIT_X, lo_u), (-_UNIT_X, -hi_u), (_UNIT_Y, lo_v), (-_UNIT_Y, -hi_v)):
-        pix = _clip_poly(pix, normal, offset)
-        if len(pix) < 3:
-            return pix[:0]
-    return pix
+    pts = pix.tolist()
+    for axis, sign, bound in ((0, 1.0, lo_u), (0, -1.0, hi_u), (1, 1.0, lo_v), (1, -1.0, hi_v)):
+        d = [sign * (p[axis] - bound) for p in pts]
+        if min(d) < 0:
+            pts = _clip_list(pts, d)
+            if len(pts) < 3:
+                return pix[:0]
+    return np.array(pts)
 
 
 _FACES = np.array([(4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)])
@@ -90,112 +96,127 @@ def wall_boxes(world: WorldSpec, thickness: float = 0.2) -> tuple[Box, ...]:
 
 @dataclass(frozen=True)
 class BoxSet:
-    """Boxes as face arrays, ready for vectorised projection."""
+    """Boxes as vertex and face arrays, ready for vectorised projection."""
 
-    faces: np.ndarray  # (n, 5, 4, 3) [m] top and four sides, outward winding
-    normals: np.ndarray  # (n, 5, 3) outward face normals
+    verts: np.ndarray  # (n, 8, 3) [m] base corners, then top corners
+    normals: np.ndarray  # (n, 5, 3) outward face normals (top, then the four sides)
+    offsets: np.ndarray  # (n, 5) normal . (a vertex of the face): a point p sees the face
+    #                      when normal . p > offset
     centres: np.ndarray  # (n, 3) [m]
-    colours: np.ndarray  # (n, 5, 3) BGR per face, shaded
-    colour_tuples: tuple[tuple[tuple[int, int, int], ...], ...] = ()  # the same, as ints
-    radii: np.ndarray = field(default_factory=lambda: np.zeros(0))  # [m] sphere about each
+    radii: np.ndarray  # (n,) [m] sphere about each
+    colours: tuple[tuple[tuple[int, int, int], ...], ...]  # BGR per box and face, shaded
 
 
 def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
-    faces, colours, centres, radii = [], [], [], []
+    verts: list[np.ndarray] = []
+    colours: list[tuple[tuple[int, int, int], ...]] = []
+    centres: list[tuple[float, float, float]] = []
+    radii: list[float] = []
     for box, colour in items:
         base = box.corners()
-        verts = np.vstack([np.column_stack([base, np.zeros(4)]),
-                           np.column_stack([base, np.full(4, box.height)])])
-        faces.append(verts[_FACES])
-        colours.append(np.outer(_SHADE, colour))
+        verts.append(np.vstack([np.column_stack([base, np.zeros(4)]),
+                                np.column_stack([base, np.full(4, box.height)])]))
+        colours.append(tuple((int(b), int(g), int(r)) for b, g, r in np.outer(_SHADE, colour)))
         centres.append((box.x, box.y, box.height / 2))
         radii.append(math.hypot(box.radius, box.height / 2))
-    if not faces:
-        empty = np.zeros((0, 5, 3))
-        return BoxSet(np.zeros((0, 5, 4, 3)), empty, np.zeros((0, 3)), empty)
-    f = np.array(faces)
+    if not verts:
+        return BoxSet(np.zeros((0, 8, 3)), np.zeros((0, 5, 3)), np.zeros((0, 5)),
+                      np.zeros((0, 3)), np.zeros(0), ())
+    v = np.array(verts)
+    f = v[:, _FACES]
     normals = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])
-    shaded = np.array(colours)
-    ints = tuple(tuple((int(face[0]), int(face[1]), int(face[2])) for face in box)
-                 for box in shaded)
-    return BoxSet(f, normals, np.array(centres, float), shaded, ints, np.array(radii))
+    offsets = np.einsum("nfk,nfk->nf", normals, f[:, :, 0])
+    return BoxSet(v, normals, offsets, np.array(centres, float), np.array(radii),
+                  tuple(colours))
 
 
-@lru_cache(maxsize=8)
+def _joined(sets: list[BoxSet]) -> BoxSet:
+    def cat(name: str) -> np.ndarray:
+        return np.concatenate([getattr(b, name) for b in sets])
+
+    return BoxSet(cat("verts"), cat("normals"), cat("offsets"), cat("centres"), cat("radii"),
+                  tuple(c for b in sets for c in b.colours))
+
+
+@per_world
 def world_boxes(world: WorldSpec) -> BoxSet:
     """The obstacles and the walls of ``world`` (cached per world)."""
     return box_set([(b, BOX_TOP) for b in world.obstacles] +
                    [(b, WALL_TOP) for b in wall_boxes(world)])
 
 
-def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.ndarray,
-                info: CameraInfo) -> None:
-    """Painter's algorithm over box faces: cull back faces and boxes outside the view, project
-    all vertices in one product, clip at the near plane only the faces that cross it."""
-    sets = [b for b in sets if len(b.faces)]
-    if not sets:
-        return
-    faces = np.concatenate([b.faces for b in sets]) if len(sets) > 1 else sets[0].faces
-    normals = np.concatenate([b.normals for b in sets]) if len(sets) > 1 else sets[0].normals
-    centres = np.concatenate([b.centres for b in sets]) if len(sets) > 1 else sets[0].centres
-    radii = np.concatenate([b.radii for b in sets]) if len(sets) > 1 else sets[0].radii
-    colours = [c for b in sets for c in b.colour_tuples]
-    # boxes whose bounding sphere lies wholly outside the view's four side planes are culled
-    # before any face is projected (most of a large arena's boxes)
+@lru_cache(maxsize=16)
+def _side_planes(info: CameraInfo) -> np.ndarray:
+    """Unit inward normals (4, 3) of the view's four side planes, in camera coordinates."""
     w, h = info.width, info.height
     planes = np.array([[info.fx, 0.0, info.cx], [-info.fx, 0.0, w - info.cx],
                        [0.0, info.fy, info.cy], [0.0, -info.fy, h - info.cy]])
     planes /= np.linalg.norm(planes, axis=1)[:, None]
-    near = (((centres - t_wc) @ r_wc) @ planes.T > -radii[:, None]).all(axis=1)
-    if not near.all():
-        idx = np.flatnonzero(near)
-        if not len(idx):
-            return
-        faces, normals, centres = faces[idx], normals[idx], centres[idx]
-        colours = [colours[i] for i in idx.tolist()]
-    k = intrinsics(info)
-    cam = (faces - t_wc) @ r_wc  # (n, 5, 4, 3) camera coordinates
-    visible = np.einsum("nfk,nfk->nf", normals, faces[:, :, 0] - t_wc) < 0
+    planes.setflags(write=False)
+    return planes
+
+
+def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.ndarray,
+                info: CameraInfo) -> None:
+    """Painter's algorithm over box faces: cull boxes outside the view and back faces, project
+    the boxes' eight vertices in one product, clip at the near plane only the faces that cross
+    it."""
+    sets = [b for b in sets if len(b.verts)]
+    if not sets:
+        return
+    b = sets[0] if len(sets) == 1 else _joined(sets)
+    # boxes whose bounding sphere lies wholly outside the view's four side planes are culled
+    # before any vertex is projected (most of a large arena's boxes)
+    rel = b.centres - t_wc
+    idx = np.flatnonzero(((rel @ (r_wc @ _side_planes(info).T)) > -b.radii[:, None]).all(axis=1))
+    if not len(idx):
+        return
+    visible = b.normals[idx] @ t_wc > b.offsets[idx]  # (m, 5) faces turned to the camera
+    cam = (b.verts[idx] - t_wc) @ r_wc  # (m, 8, 3) camera coordinates
     z = cam[..., 2]
     front = z > NEAR
-    with np.errstate(divide="ignore", invalid="ignore"):
-        zs = np.where(front, z, NEAR)
-        u = info.fx * cam[..., 0] / zs + info.cx
-        v = info.fy * cam[..., 1] / zs + info.cy
-    all_front = front.all(axis=(1, 2))
-    out = all_front & ((u.max(axis=(1, 2)) < -1) | (u.min(axis=(1, 2)) > info.width) |
-                       (v.max(axis=(1, 2)) < -1) | (v.min(axis=(1, 2)) > info.height))
-    keep = visible & ~out[:, None] & front.any(axis=2)
-    dist = np.linalg.norm(centres - t_wc, axis=1)
+    depth = np.where(front, z, NEAR)[..., None]
+    uv = cam[..., :2] / depth * (info.fx, info.fy) + (info.cx, info.cy)  # (m, 8, 2)
+    # bounds as (max u, max v, -min u, -min v): "outside a rectangle" is one comparison
+    reach = np.concatenate([uv.max(axis=1), -uv.min(axis=1)], axis=1)  # (m, 4) per box
+    out = front.all(axis=1) & (reach < (-1, -1, -info.width, -info.height)).any(axis=1)
+    face_uv = uv[:, _FACES]  # (m, 5, 4, 2)
+    face_front = front[:, _FACES]  # (m, 5, 4)
+    all_in = face_front.all(axis=2)
+    face_reach = np.concatenate([face_uv.max(axis=2), -face_uv.min(axis=2)], axis=2)
     # faces with every vertex in front and within +-FAST_LIMIT of the image are drawn from the
     # one projection (exact: OpenCV fills them as they are); the others are clipped exactly
     # (near plane in 3D, then the image grown by SCREEN_MARGIN) instead of clamping vertices
     lo_u, hi_u = -SCREEN_MARGIN, info.width + SCREEN_MARGIN
     lo_v, hi_v = -SCREEN_MARGIN, info.height + SCREEN_MARGIN
     lim = FAST_LIMIT * max(info.width, info.height)
-    all_in = front.all(axis=2)
-    inside = all_in & ((np.abs(u) <= lim) & (np.abs(v) <= lim)).all(axis=2)
-    keep &= ~(all_in & ((u.max(axis=2) < lo_u) | (u.min(axis=2) > hi_u) |
-                        (v.max(axis=2) < lo_v) | (v.min(axis=2) > hi_v)))
-    uv16 = np.round(np.stack([np.where(inside[..., None], u, 0.0),
-                              np.where(inside[..., None], v, 0.0)], -1) * 16).astype(np.int32)
-    z_axis = np.array([0.0, 0.0, 1.0])
-    order = np.argsort(-dist, kind="stable")
+    inside = all_in & (face_reach <= lim).all(axis=2)
+    off_screen = all_in & (face_reach < (lo_u, lo_v, -hi_u, -hi_v)).any(axis=2)
+    keep = visible & face_front.any(axis=2) & ~(out[:, None] | off_screen)
+    near_rel = rel[idx]
+    order = np.argsort(-(near_rel * near_rel).sum(axis=1), kind="stable")
     rows, cols = np.nonzero(keep[order])  # far to near, faces in their order within a box
+    if not len(rows):
+        return
     boxes = order[rows]
-    for i, f, fast in zip(boxes.tolist(), cols.tolist(), inside[boxes, cols].tolist(),
-                          strict=True):
+    uv16 = np.round(np.clip(face_uv[boxes, cols], -lim, lim) * 16).astype(np.int32)
+    k = intrinsics(info)
+    z_axis = np.array([0.0, 0.0, 1.0])
+    for n, (i, f, fast) in enumerate(zip(boxes.tolist(), cols.tolist(),
+                                         inside[boxes, cols].tolist(), strict=True)):
         if fast:
-            pts = uv16[i, f]
+            pts = uv16[n]
         else:
-            poly = cam[i, f] if front[i, f].all() else _clip_poly(cam[i, f], z_axis, NEAR)
+            poly = cam[i, _FACES[f]]
+            if not front[i, _FACES[f]].all():
+                poly = _clip_poly(poly, z_axis, NEAR)
             if len(poly) < 3:
                 continue
             pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
             if len(pix) < 3:
                 continue
             pts = np.round(pix * 16).astype(np.int32)
-        cv2.fillConvexPoly(img, pts, colours[i][f], cv2.LINE_AA, 4)
+        cv2.fillConvexPoly(img, pts, b.colours[idx[i]][f], cv2.LINE_AA, 4)
 
 
 def _floor_centre(r_wc: np.ndarray, t_wc: np.ndarray, kinv: np.ndarray,
@@ -255,11 +276,12 @@ def _fill_outside(img: np.ndarray, world: WorldSpec, r_wc: np.ndarray, t_wc: np.
             cv2.fillConvexPoly(img, np.round(pix * 16).astype(np.int32), OUTSIDE, cv2.LINE_AA, 4)
 
 
-def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
+def _fill_sky(img: np.ndarray, r_wc: np.ndarray, kinv: np.ndarray, info: CameraInfo) -> None:
     """Paint pixels whose ray points above the horizon (ray z >= 0) with the sky colour."""
-    kinv = np.linalg.inv(intrinsics(info))
-    a, b, c = r_wc[2] @ kinv  # ray_z(u, v) = a u + b v + c
+    a, b, c = (r_wc[2] @ kinv).tolist()  # ray_z(u, v) = a u + b v + c
     w, h = info.width, info.height
+    if max(a * u + b * v for u in (-0.5, w - 0.5) for v in (-0.5, h - 0.5)) < -c - 1e-9:
+        return  # every corner, so every pixel, looks below the horizon
     rect = np.array([[0, 0], [w, 0], [w, h], [0, h]], float) - 0.5
     # keep the part of the image where a u + b v >= -c - eps, i.e. ray_z >= -eps
     sky = _clip_poly(rect, np.array([a, b]), -c - 1e-9)
@@ -267,46 +289,70 @@ def _fill_sky(img: np.ndarray, r_wc: np.ndarray, info: CameraInfo) -> None:
         cv2.fillConvexPoly(img, np.round(sky * 16).astype(np.int32), SKY, cv2.LINE_AA, 4)
 
 
+@lru_cache(maxsize=16)
+def _camera_constants(info: CameraInfo) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """K, K^-1 and the two pixels (3, 2 homogeneous columns: the image centre and the centre
+    of its lower half) whose rays set the ground sample distance (read-only)."""
+    k = intrinsics(info)
+    kinv = np.array([[1 / info.fx, 0.0, -info.cx / info.fx], [0.0, 1 / info.fy, -info.cy / info.fy],
+                     [0.0, 0.0, 1.0]])
+    pixels = np.array([[info.cx, info.cx], [info.cy, info.cy + info.height / 4], [1.0, 1.0]])
+    for a in (k, kinv, pixels):
+        a.setflags(write=False)
+    return k, kinv, pixels
+
+
 def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
            extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
            noise: float = 0.0, blur: float = 0.0,
-           rng: np.random.Generator | None = None) -> np.ndarray:
+           rng: np.random.Generator | None = None,
+           stages: dict[str, float] | None = None) -> np.ndarray:
     """The image (h, w, 3) BGR uint8 that a camera at robot ``pose`` sees (true pose).
 
     ``extra_boxes``: moving objects (e.g. the UGV) as (box, colour). ``noise``: std of additive
     Gaussian pixel noise [grey levels] drawn from ``rng``; ``blur``: Gaussian blur sigma [px].
     A lens never sits lower than ``MIN_LENS_HEIGHT`` (a landed UAV's camera is above its feet).
+    ``stages``: if given, the CPU seconds of each stage are added to it (``multibot bench sim``).
     """
+    clock = StageClock(stages) if stages is not None else None
     r_wc, t_wc = camera_pose(info, pose)
     t_wc[2] = max(t_wc[2], MIN_LENS_HEIGHT)
-    k = intrinsics(info)
+    k, kinv, gsd_pixels = _camera_constants(info)
     r_cw = r_wc.T
-    ext = np.column_stack([r_cw[:, 0], r_cw[:, 1], -r_cw @ t_wc])
+    ext = r_cw.copy()
+    ext[:, 2] = -r_cw @ t_wc  # [r1 r2 t]: the arena plane z = 0 to camera coordinates
     # the finer ground sample distance of two rays (image centre, centre of the lower half)
     # picks the texture level
-    kinv = np.array([[1 / info.fx, 0.0, -info.cx / info.fx], [0.0, 1 / info.fy, -info.cy / info.fy],
-                     [0.0, 0.0, 1.0]])
     gsd = math.inf
-    for ray in (np.array([[info.cx, info.cy, 1.0], [info.cx, info.cy + info.height / 4, 1.0]])
-                @ (r_wc @ kinv).T):
-        ray /= math.sqrt(ray @ ray)
-        if ray[2] < -0.05:  # reaches the floor
-            depth = t_wc[2] / -ray[2]
-            gsd = min(gsd, depth / info.fx / max(-ray[2], 0.2))
+    for ray in ((r_wc @ kinv) @ gsd_pixels).T.tolist():
+        norm = math.sqrt(ray[0] ** 2 + ray[1] ** 2 + ray[2] ** 2)
+        down = -ray[2] / norm
+        if down > 0.05:  # reaches the floor
+            gsd = min(gsd, t_wc[2] / down / info.fx / max(down, 0.2))
     centre = _floor_centre(r_wc, t_wc, kinv, info)
+    if clock:
+        clock.mark("set_up")
     grey = draw_floor(world, k @ ext, (info.width, info.height),
-                      gsd if math.isfinite(gsd) else 1.0, centre)
+                      gsd if math.isfinite(gsd) else 1.0, centre, clock)
     img = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR)
+    if clock:
+        clock.mark("grey_to_bgr")
     _fill_outside(img, world, r_wc, t_wc, kinv, info)
-    _fill_sky(img, r_wc, info)
+    _fill_sky(img, r_wc, kinv, info)
+    if clock:
+        clock.mark("outside_sky")
     extra = list(extra_boxes)
     _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
                 r_wc, t_wc, info)
+    if clock:
+        clock.mark("boxes")
     if blur > 0:
         img = cv2.GaussianBlur(img, (0, 0), blur)
     if noise > 0:
         gen = rng if rng is not None else np.random.default_rng(0)
         img = add_noise(img, noise, gen)
+    if clock:
+        clock.mark("blur_noise")
     return img
 
 
@@ -319,34 +365,38 @@ def render_downward(world: WorldSpec, pose: Pose, info: CameraInfo | None = None
                   noise=noise, blur=blur, rng=rng)
 
 
-NOISE_FIELDS = 4  # noise fields per (shape, sigma) ...
-NOISE_SHIFT = 32  # ... each read at one of 32 x 32 offsets: 4096 distinct patterns
+NOISE_DRAW = (4, 32, 32)  # a frame's noise window: one of 4096 offsets, drawn as three integers
+NOISE_STEP = 101  # [samples] between neighbouring offsets (so two windows never nearly coincide)
+NOISE_OFFSETS = math.prod(NOISE_DRAW)
 
 
 @lru_cache(maxsize=8)
-def _noise_bank(shape: tuple[int, ...], sigma: float) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+def _noise_bank(size: int, sigma: float) -> tuple[np.ndarray, np.ndarray]:
+    """One flat field of Gaussian samples (std ``sigma``, rounded) long enough for ``size``
+    samples at every offset, split into its positive and negative parts as uint8."""
     gen = np.random.default_rng(12345)
-    big = (shape[0] + NOISE_SHIFT, shape[1] + NOISE_SHIFT, *shape[2:])
-    bank = []
-    for _ in range(NOISE_FIELDS):
-        field = np.round(gen.normal(0.0, sigma, big))
-        bank.append((np.clip(field, 0, 255).astype(np.uint8),
-                     np.clip(-field, 0, 255).astype(np.uint8)))
-    return tuple(bank)
+    field = np.round(gen.normal(0.0, sigma, size + NOISE_STEP * NOISE_OFFSETS))
+    pos, neg = np.clip(field, 0, 255).astype(np.uint8), np.clip(-field, 0, 255).astype(np.uint8)
+    pos.setflags(write=False)
+    neg.setflags(write=False)
+    return pos, neg
 
 
 def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
     """Additive Gaussian noise of std ``sigma`` (rounded to 0.5 grey levels), saturating.
 
-    A frame's noise is a window of one of a few pre-drawn fields at a random offset chosen by
-    ``rng``: two saturating adds per frame instead of a fresh Gaussian per pixel (~10x cheaper).
+    A frame's noise is a contiguous window of one pre-drawn flat field, at one of 4096 offsets
+    chosen by ``rng`` (each sample independent of its neighbours, as the field's are): two
+    saturating adds over contiguous memory per frame instead of a fresh Gaussian per pixel
+    (~10x cheaper). ``rng`` gives three integers per frame, as before the field was flat, so
+    streams that also draw poses (training and evaluation frames) are unchanged.
     """
     sigma = round(2.0 * float(sigma)) / 2.0
     if sigma <= 0:
         return img.copy()
-    bank = _noise_bank(img.shape, sigma)
-    k, dy, dx = (int(v) for v in rng.integers(0, (NOISE_FIELDS, NOISE_SHIFT, NOISE_SHIFT)))
-    h, w = img.shape[:2]
-    pos, neg = bank[k]
-    out = cv2.add(img, pos[dy:dy + h, dx:dx + w])
-    return cv2.subtract(out, neg[dy:dy + h, dx:dx + w], dst=out)
+    pos, neg = _noise_bank(img.size, sigma)
+    k, dy, dx = (int(v) for v in rng.integers(0, NOISE_DRAW))
+    start = NOISE_STEP * ((k * NOISE_DRAW[1] + dy) * NOISE_DRAW[2] + dx)
+    window = slice(start, start + img.size)
+    out = cv2.add(img, pos[window].reshape(img.shape))
+    return cv2.subtract(out, neg[window].reshape(img.shape), dst=out)

@@ -11,8 +11,11 @@ Neither memory nor rendering cost grows with the arena:
   and the ring blends the sticker's edge into the floor as a single texture would.
 
 ``draw_floor`` renders the floor for any homography (arena plane -> image) in grey: one warp of
-the tile level the ground sample distance asks for (at half resolution, doubled by
-``cv2.pyrUp``), then the patches that fall in the image (at full resolution). The
+the tile level nearest (in log scale, as OpenGL's nearest-mipmap rule) to the ground sample
+distance of a half-resolution image, doubled by ``cv2.pyrUp`` (measured cheaper than one warp
+at full resolution: 0.18 against 0.43 ms on a flight at 5 m), then the patches that fall in
+the image, at full resolution from the finer level (the stickers are what the detector reads).
+The
 parts of the plane beyond the walls are the callers' (a constant ``OUTSIDE`` colour). OpenCV
 samples through 16-bit fixed-point maps, so the tile is shifted by whole periods to lie under
 the view before each warp (texel coordinates stay small whatever the arena); two by two periods
@@ -24,8 +27,11 @@ border would cost half again), and what lies beyond them -- only near a front ca
 from __future__ import annotations
 
 import math
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import lru_cache, wraps
+from typing import TypeVar
 
 import cv2
 import numpy as np
@@ -42,6 +48,41 @@ GRID_GREY = 148
 OUTSIDE = (80, 90, 95)  # BGR, beyond the walls
 SUPERSAMPLE = 4
 RING = 3  # [texels] floor around a sticker in its patch
+TILE_SLACK = math.sqrt(2)  # the tile's level: the nearest in log scale (OpenGL's nearest mipmap)
+
+
+T = TypeVar("T")
+
+
+def per_world(fn: Callable[[WorldSpec], T]) -> Callable[[WorldSpec], T]:
+    """``lru_cache(maxsize=8)`` of a function of one world, tried by identity first: hashing a
+    ``WorldSpec`` walks every box and sticker, and cameras ask every frame."""
+    cached = lru_cache(maxsize=8)(fn)
+    last: list[tuple[WorldSpec, T]] = []
+
+    @wraps(fn)
+    def lookup(world: WorldSpec) -> T:
+        if last and last[0][0] is world:
+            return last[0][1]
+        value = cached(world)
+        last[:] = [(world, value)]  # one item replaced at once: safe across threads
+        return value
+
+    return lookup
+
+
+class StageClock:
+    """Adds the CPU time since the previous mark to named stages of a render (``totals``, s),
+    for ``multibot bench sim``; a render given none does no timing."""
+
+    def __init__(self, totals: dict[str, float]) -> None:
+        self.totals = totals
+        self.last = time.process_time()
+
+    def mark(self, stage: str) -> None:
+        now = time.process_time()
+        self.totals[stage] = self.totals.get(stage, 0.0) + now - self.last
+        self.last = now
 
 
 @dataclass(frozen=True)
@@ -134,7 +175,7 @@ def _outline(patch: Patch) -> np.ndarray:
     return tex @ patch.world_from_tex.T
 
 
-@lru_cache(maxsize=8)
+@per_world
 def floor_pyramid(world: WorldSpec) -> tuple[FloorLevel, ...]:
     """The floor of ``world`` at 1, 2, 4, 8 cm per texel (read-only arrays; a few MB whatever
     the arena's size)."""
@@ -154,18 +195,23 @@ def floor_pyramid(world: WorldSpec) -> tuple[FloorLevel, ...]:
     return tuple(levels)
 
 
-def floor_level(pyramid: tuple[FloorLevel, ...], gsd: float) -> FloorLevel:
+def floor_level(pyramid: tuple[FloorLevel, ...], gsd: float, slack: float = 1.25
+                ) -> FloorLevel:
     """The coarsest level whose resolution is still at or below the ground sample distance
-    ``gsd`` [m/px] (with 25 % slack)."""
+    ``gsd`` [m/px] times ``slack``."""
     chosen = pyramid[0]
     for level in pyramid:
-        if level.res <= gsd * 1.25:
+        if level.res <= gsd * slack:
             chosen = level
     return chosen
 
 
+_HALF = np.diag([0.5, 0.5, 1.0])  # pyrUp puts source pixel i at output pixel 2 i
+
+
 def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, int],
-               gsd: float, centre: tuple[float, float]) -> np.ndarray:
+               gsd: float, centre: tuple[float, float], clock: StageClock | None = None
+               ) -> np.ndarray:
     """The floor (grey uint8, ``size`` = (width, height)) under the homography
     ``img_from_world`` (arena plane -> pixels), ground sample distance ``gsd`` [m/px]; ``centre``
     [m] is a floor point in view (the tile is shifted by whole periods to lie there). Every pixel
@@ -173,16 +219,21 @@ def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, in
 
     The concrete and the grid hold nothing finer than the grid's 2 cm lines, so they are warped
     at half the resolution and doubled with ``cv2.pyrUp`` (a quarter of the pixels to sample);
-    the stickers are then warped at full resolution over them."""
+    the stickers are then warped at full resolution over them. ``clock``: stage timings."""
     w, h = size
     pyramid = floor_pyramid(world)
-    half = np.diag([0.5, 0.5, 1.0])  # pyrUp puts source pixel i at output pixel 2 i
-    small = _tile_view(floor_level(pyramid, 2 * gsd), half @ img_from_world,
+    small = _tile_view(floor_level(pyramid, 2 * gsd, TILE_SLACK), _HALF @ img_from_world,
                        ((w + 1) // 2, (h + 1) // 2), centre)
+    if clock:
+        clock.mark("tile_warp")
     img = cv2.pyrUp(small, dstsize=(w, h))
+    if clock:
+        clock.mark("tile_pyrup")
     level = floor_level(pyramid, gsd)
     if level.patches:
         _draw_patches(img, level, img_from_world)
+    if clock:
+        clock.mark("stickers")
     return img
 
 
@@ -226,13 +277,14 @@ def _draw_patches(img: np.ndarray, level: FloorLevel, img_from_world: np.ndarray
     p = level.corners @ img_from_world.T  # (k, 4, 3) homogeneous pixels
     z = p[..., 2]
     front = z > NEAR_W
+    all_front = front.all(axis=1)
     with np.errstate(divide="ignore", invalid="ignore"):
         u, v = p[..., 0] / z, p[..., 1] / z
-    boxes = np.stack([u.min(axis=1), u.max(axis=1), v.min(axis=1), v.max(axis=1)], axis=1)
-    all_front = front.all(axis=1)
-    straddle = (z > NEAR_W).any(axis=1) & ~all_front  # across the near plane: cut first
-    for i in np.flatnonzero(all_front | straddle).tolist():
-        box = boxes[i] if all_front[i] else _front_box(p[i])
+    u0, u1, v0, v1 = u.min(axis=1), u.max(axis=1), v.min(axis=1), v.max(axis=1)
+    # wholly in front and off the image: nothing to warp (most stickers of a downward view)
+    off = all_front & ((u1 <= -1) | (u0 >= w) | (v1 <= -1) | (v0 >= h))
+    for i in np.flatnonzero(front.any(axis=1) & ~off).tolist():
+        box = (u0[i], u1[i], v0[i], v1[i]) if all_front[i] else _front_box(p[i])
         if box is None:
             continue
         x0, x1 = max(0, int(math.floor(box[0]))), min(w, int(math.ceil(box[1])) + 1)
