@@ -15,6 +15,8 @@ from tests.ros.conftest import ROOT, ros_env
     (["sim", "--serve", "ros2", "--rtf", "0"], "--rtf and --camera-rate must be positive"),
     (["sim", "--serve", "mavlink", "--camera-rate", "-1"], "must be positive"),
     (["run", "--plan-json", '{"tasks": []}', "--record", "x.mcap"], "--record needs --robots ros2"),
+    (["bench", "missions", "--robots", "ros2", "--arena", "30"], "serves the default arena"),
+    (["bench", "missions", "--robots", "ros2", "--fleet", "uav=1,ugv=2"], "at least two"),
 ])
 def test_bad_arguments_are_one_line_errors(args, message):
     proc = subprocess.run([sys.executable, "-m", "multibot.cli", *args], cwd=ROOT, env=ros_env(),
