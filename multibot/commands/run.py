@@ -153,7 +153,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             _log_event(event)
 
     if args.robots == "ros2":  # its own runner: --config, --record, detection beside the loop
-        outcome = _run_ros2(args, plan, on_event)
+        outcome = _run_ros2(args, world, plan, on_event)
         if outcome is None:
             audit.close()
             return 2
@@ -176,7 +176,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if outcome.success else 1
 
 
-def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
+def _run_ros2(args: argparse.Namespace, world: Any, plan: Plan, on_event: Any) -> Any:
     try:
         from multibot.ros.config import Ros2Settings
         from multibot.ros.mission import run_over_ros
@@ -189,7 +189,8 @@ def _run_ros2(args: argparse.Namespace, plan: Plan, on_event: Any) -> Any:
     except ConfigError as exc:
         print(f"multibot run: error: {exc}", file=sys.stderr)
         return None
-    outcome = run_over_ros(plan, settings=settings, on_event=on_event, record=args.record)
+    outcome = run_over_ros(plan, settings=settings, on_event=on_event, record=args.record,
+                           robots=[r.name for r in world.robots])
     if not args.json and not outcome.results and outcome.reason:
         print(f"MultiBotGPT: {outcome.reason}")  # the robots were not there: nothing ran
     return outcome
@@ -202,17 +203,6 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
     if args.first_seed + args.seeds - 1 > SEED_MAX:
         print(f"multibot bench missions: error: the seeds pass {SEED_MAX}", file=sys.stderr)
         return 2
-    if args.robots == "ros2":  # a served simulator per run: multibot/ros/bench.py
-        try:
-            from multibot.ros.bench import run_benchmark as run_ros2
-        except ImportError as exc:
-            print(f"multibot bench missions: --robots ros2 needs the [ros] extra ({exc.name} is "
-                  "missing)", file=sys.stderr)
-            return 2
-        report = run_ros2(range(args.first_seed, args.first_seed + args.seeds), only=args.only,
-                          rtf=args.rtf, progress=None if args.json else sys.stderr)
-        print(json.dumps(report) if args.json else format_report(report))
-        return 0
     try:
         options = generated_options(args)
     except ConfigError as exc:
@@ -223,6 +213,22 @@ def cmd_bench_missions(args: argparse.Namespace) -> int:
         print("multibot bench missions: error: --fleet: the fleet scenarios need at least two "
               "robots of each type (uav=2,ugv=2)", file=sys.stderr)
         return 2
+    if args.robots == "ros2":  # a served simulator per run: multibot/ros/bench.py
+        if args.arena is not None or args.boxes is not None:
+            print("multibot bench missions: error: --robots ros2 serves the default arena "
+                  "(--fleet only; no --arena / --boxes yet)", file=sys.stderr)
+            return 2
+        try:
+            from multibot.ros.bench import run_benchmark as run_ros2
+        except ImportError as exc:
+            print(f"multibot bench missions: --robots ros2 needs the [ros] extra ({exc.name} is "
+                  "missing)", file=sys.stderr)
+            return 2
+        report = run_ros2(range(args.first_seed, args.first_seed + args.seeds), only=args.only,
+                          rtf=args.rtf, progress=None if args.json else sys.stderr,
+                          fleet=fleet)
+        print(json.dumps(report) if args.json else format_report(report))
+        return 0
     report = run_benchmark(range(args.first_seed, args.first_seed + args.seeds),
                            only=args.only, progress=None if args.json else sys.stderr,
                            model=args.model, arena=options["size"], boxes=options["obstacles"],
