@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 from multibot.domain.errors import RobotLostError
 from multibot.domain.fleet import DEFAULT_FLEET, fleet_names
@@ -61,8 +62,8 @@ class Ros2Backend(RobotBackend):
         return self.team.uav  # type: ignore[return-value]
 
     @property
-    def links(self) -> list:
-        return [r.link for r in (*self.ugvs.values(), *self.uavs.values())]
+    def links(self) -> list[Any]:
+        return [*(u.link for u in self.ugvs.values()), *(u.link for u in self.uavs.values())]
 
     @property
     def collisions(self) -> int:

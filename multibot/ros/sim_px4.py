@@ -70,7 +70,7 @@ class Px4Vehicle:
                  offboard_timeout: float = 0.5, failsafe_land_after: float = 5.0) -> None:
         self.sim = sim
         self.robot = robot if robot is not None else next(iter(sim.quads))
-        self.uav = sim_team(sim).robots[self.robot]
+        self.uav = sim_team(sim).uavs()[self.robot]
         self.system_id = system_id
         self.host, self.ports, self.geo = host, ports, geo
         self.origin = local_origin

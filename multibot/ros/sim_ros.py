@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import threading
+from collections.abc import Mapping
 from typing import Any
 
 from multibot.ros import conversions as conv
@@ -106,7 +107,7 @@ class SimRosBridge:
         for thread in self._threads:
             thread.join(timeout=2.0)
 
-    def _wait(self, due: dict[str, float]) -> None:
+    def _wait(self, due: Mapping[Any, float]) -> None:
         wait = min(due.values()) - self.sim.time
         if wait > 0:
             self.sim.sleep(wait)
