@@ -198,7 +198,10 @@ def test_the_audit_log_answers_why_did_the_drone_move(make_session, tmp_path):
     assert {r["kind"] for r in uav} >= {"task", "result", "manual"}
     manual = [r for r in records if r["kind"] == "manual"]
     assert len(manual) == 1 and manual[0]["sent"]["vx"] == 1.0
-    assert records[-1]["kind"] == "stop" and "web" in records[-1]["text"]
+    # the stop is recorded after the manual command, with its source; a "halted" line from
+    # the robots' odometry may follow it at any moment
+    last_stop = max(i for i, k in enumerate(kinds) if k == "stop")
+    assert last_stop > kinds.index("manual") and "web" in records[last_stop]["text"]
     assert "\u202e" not in audit.path.read_text("ascii")
 
 
