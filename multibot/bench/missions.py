@@ -367,14 +367,20 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None,
                                f"{out.reason}\n")
                 progress.flush()
         report["scenarios"][sc.name] = _aggregate(rows)
-    ratios = {}
-    for label, fast, slow in RATIOS:
-        a, b = report["scenarios"].get(fast), report["scenarios"].get(slow)
-        if a and b and a["sim_seconds_mean"] and b["sim_seconds_mean"]:
-            ratios[label] = round(a["sim_seconds_mean"] / b["sim_seconds_mean"], 3)
+    ratios = time_ratios(report["scenarios"])
     if ratios:
         report["time_ratios"] = ratios
     return report
+
+
+def time_ratios(scenarios: dict[str, Any]) -> dict[str, float]:
+    """Mean time of each ``RATIOS`` pair's faster scenario over its slower one, where both ran."""
+    ratios = {}
+    for label, fast, slow in RATIOS:
+        a, b = scenarios.get(fast), scenarios.get(slow)
+        if a and b and a["sim_seconds_mean"] and b["sim_seconds_mean"]:
+            ratios[label] = round(a["sim_seconds_mean"] / b["sim_seconds_mean"], 3)
+    return ratios
 
 
 def _mean(xs: list[float]) -> float | None:

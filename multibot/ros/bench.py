@@ -27,10 +27,10 @@ import numpy as np
 from multibot.bench.missions import (
     FLEET_SCENARIOS,
     FLEET_STREAM,
-    RATIOS,
     SCENARIOS,
     _aggregate,
     map_quality,
+    time_ratios,
 )
 from multibot.domain.competency import default_library
 from multibot.domain.landmarks import LandmarkLibrary
@@ -165,11 +165,7 @@ def run_benchmark(seeds: Iterable[int], *, only: str | None = None, rtf: float =
         agg["cpu_layer_per_s_mean"] = round(float(np.mean([r["cpu_layer_per_s"] for r in rows])),
                                             3)
         report["scenarios"][sc.name] = agg
-    ratios = {}
-    for label, fast, slow in RATIOS:
-        a, b = report["scenarios"].get(fast), report["scenarios"].get(slow)
-        if a and b and a["sim_seconds_mean"] and b["sim_seconds_mean"]:
-            ratios[label] = round(a["sim_seconds_mean"] / b["sim_seconds_mean"], 3)
+    ratios = time_ratios(report["scenarios"])
     if ratios:
         report["time_ratios"] = ratios
     return report
