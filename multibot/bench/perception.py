@@ -1,4 +1,5 @@
-"""Benchmark of the digit detector on simulator frames from worlds not used in training.
+"""Benchmark of the digit detector on simulator frames from worlds not used in training (grey,
+as the simulator gives them to the robot layer).
 
 Scoring: a detection lies on a sticker when its centre is within 0.3 sticker sizes of the
 sticker's projected centre. A detection is a true positive when the digit is right, a false
@@ -44,7 +45,7 @@ def run_bench(frames: int = 400, seed: int = 0, model_path: str | Path | None = 
     times: list[float] = []
     cpu: list[float] = []  # process CPU time: less sensitive to a loaded machine than wall time
     done = 0
-    for frame in render_frames(range(n_worlds), FRAMES_PER_WORLD, rng, info):
+    for frame in render_frames(range(n_worlds), FRAMES_PER_WORLD, rng, info, colour=False):
         if done >= frames:
             break
         done += 1

@@ -157,25 +157,33 @@ def _ground_poses(n: int, half: float) -> list[Any]:
 
 
 def render_stages(world: Any, poses: list[Any], info: Any, noise: float) -> dict[str, float]:
-    """CPU ms per frame of each stage of the renderer (``multibot.sim.camera.render``), noise
-    included, over ``poses`` (one render each after a warm-up)."""
-    from multibot.sim.camera import render
+    """CPU ms per frame of each stage of the renderer (``multibot.sim.camera.render_grey``, the
+    frames the simulator gives), noise included, over ``poses`` (one render each after a
+    warm-up); ``colour``: turning such a frame into BGR, which is done only for a reader of
+    ``CameraImage.image`` (not counted in ``total``)."""
+    from multibot.sim.camera import render_grey
 
     rng = np.random.default_rng(0)
-    render(world, poses[0], info, noise=noise, rng=rng)
+    render_grey(world, poses[0], info, noise=noise, rng=rng)
     totals: dict[str, float] = {}
+    frames = []
     t0 = time.process_time()
     for pose in poses:
-        render(world, pose, info, noise=noise, rng=rng, stages=totals)
+        frames.append(render_grey(world, pose, info, noise=noise, rng=rng, stages=totals))
+    total = time.process_time() - t0
     out = {k: round(1e3 * v / len(poses), 4) for k, v in totals.items()}
-    out["total"] = round(1e3 * (time.process_time() - t0) / len(poses), 4)
+    out["total"] = round(1e3 * total / len(poses), 4)
+    t0 = time.process_time()
+    for frame in frames:
+        frame.colour()
+    out["colour"] = round(1e3 * (time.process_time() - t0) / len(poses), 4)
     return out
 
 
 def components(seed: int = 0) -> dict[str, float]:
     """CPU cost of each part in isolation [ms per call]."""
     from multibot.robots.interface import Pose
-    from multibot.sim.camera import add_noise, render
+    from multibot.sim.camera import add_grey_noise, render_grey
     from multibot.sim.config import SimConfig as Config
 
     world = generate_world(seed)
@@ -191,14 +199,14 @@ def components(seed: int = 0) -> dict[str, float]:
     pose = Pose(1.0, 1.0, 5.0, 0.03, -0.02, 0.7)
     ugv = world.start("ugv")
     front = Pose(ugv.x, ugv.y, 0.0, yaw=ugv.yaw)
-    frame = render(world, pose, cfg.camera_info)
+    frame = render_grey(world, pose, cfg.camera_info).grey
     return {
         "world_generation": _cpu_ms(lambda: generate_world(seed + 1), 5),
         "physics_step": _cpu_ms(lambda: sim.step(1), 2000),
         "lidar_scan": _cpu_ms(lambda: sim.lidar.scan(ugv.x, ugv.y, ugv.yaw, rng), 200),
-        "downward_render": _cpu_ms(lambda: render(world, pose, cfg.camera_info), 60),
-        "downward_noise": _cpu_ms(lambda: add_noise(frame, cfg.camera_noise, rng), 60),
-        "front_render": _cpu_ms(lambda: render(world, front, cfg.front_info), 60),
+        "downward_render": _cpu_ms(lambda: render_grey(world, pose, cfg.camera_info), 60),
+        "downward_noise": _cpu_ms(lambda: add_grey_noise(frame, cfg.camera_noise, rng), 60),
+        "front_render": _cpu_ms(lambda: render_grey(world, front, cfg.front_info), 60),
     }
 
 

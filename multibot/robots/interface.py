@@ -11,6 +11,7 @@ counter-clockwise from +x. Body frame: x forward, y left, z up. Times are second
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
@@ -84,12 +85,78 @@ class CameraInfo:
     offset_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
-@dataclass(frozen=True, slots=True)
 class CameraImage:
-    stamp: float  # [s]
-    image: np.ndarray  # uint8 (h, w, 3), BGR as OpenCV
+    """A camera frame: ``stamp`` [s], ``image`` uint8 (h, w, 3) BGR as OpenCV, ``info``, and
+    ``pose``, the robot's estimated pose when the frame was taken. ``grey`` is its luma (h, w)
+    (``cv2.COLOR_BGR2GRAY``), what the digit detector reads.
+
+    A frame made from BGR (``CameraImage(stamp, image, info, pose)``, a real camera) computes
+    ``grey`` when first read; one made from grey (``CameraImage.from_grey``, the simulator)
+    computes ``image`` only when first read, with the producer's ``colour`` function (grey ->
+    BGR), so that readers of grey alone never pay for colour. Each is kept once computed, and is
+    read-only when the frame's source is. Immutable."""
+
+    __slots__ = ("stamp", "info", "pose", "_image", "_grey", "_colour")
+    stamp: float
     info: CameraInfo
-    pose: Pose  # the robot's estimated pose when the frame was taken
+    pose: Pose
+    _image: np.ndarray | None
+    _grey: np.ndarray | None
+    _colour: Callable[[np.ndarray], np.ndarray] | None
+
+    def __init__(self, stamp: float, image: np.ndarray, info: CameraInfo, pose: Pose) -> None:
+        self._set(stamp, info, pose, image, None, None)
+
+    @classmethod
+    def from_grey(cls, stamp: float, grey: np.ndarray, info: CameraInfo, pose: Pose,
+                  colour: Callable[[np.ndarray], np.ndarray] | None = None) -> CameraImage:
+        """A frame from its grey image (h, w); ``colour`` makes the BGR one from it (default:
+        the grey in all three channels)."""
+        frame = cls.__new__(cls)
+        frame._set(stamp, info, pose, None, grey, colour)
+        return frame
+
+    def _set(self, stamp: float, info: CameraInfo, pose: Pose, image: np.ndarray | None,
+             grey: np.ndarray | None, colour: Callable[[np.ndarray], np.ndarray] | None
+             ) -> None:
+        for name, value in (("stamp", stamp), ("info", info), ("pose", pose), ("_image", image),
+                            ("_grey", grey), ("_colour", colour)):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"CameraImage is immutable (cannot set {name!r})")
+
+    @property
+    def image(self) -> np.ndarray:
+        image = self._image
+        if image is None:
+            import cv2
+
+            grey = self._grey
+            assert grey is not None
+            image = (self._colour(grey) if self._colour is not None
+                     else cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR))
+            image.setflags(write=grey.flags.writeable)
+            object.__setattr__(self, "_image", image)
+        return image
+
+    @property
+    def grey(self) -> np.ndarray:
+        grey = self._grey
+        if grey is None:
+            import cv2
+
+            image = self._image
+            assert image is not None
+            grey = cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+            grey.setflags(write=image.flags.writeable)
+            object.__setattr__(self, "_grey", grey)
+        return grey
+
+    def __repr__(self) -> str:
+        pixels = self._image if self._image is not None else self._grey
+        shape = None if pixels is None else pixels.shape
+        return f"CameraImage(stamp={self.stamp!r}, {shape}, info={self.info!r}, pose={self.pose!r})"
 
 
 class FlightMode(StrEnum):

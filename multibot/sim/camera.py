@@ -35,13 +35,23 @@ from multibot.robots.interface import CameraInfo, Pose
 from multibot.sim.floor import OUTSIDE, StageClock, draw_floor, per_world
 from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 
+Paint = tuple[np.ndarray, tuple[int, int, int]]  # a polygon (int32 [1/16 px]) and its BGR colour
+
+
+def luma(colour: tuple[int, int, int]) -> int:
+    """The grey ``cv2.cvtColor(..., COLOR_BGR2GRAY)`` makes of a BGR colour."""
+    return int(cv2.cvtColor(np.array([[colour]], np.uint8), cv2.COLOR_BGR2GRAY)[0, 0])
+
+
 SKY = (235, 206, 170)  # BGR
 BOX_TOP = (70, 120, 185)
 WALL_TOP = (150, 150, 150)
+OUTSIDE_GREY, SKY_GREY = luma(OUTSIDE), luma(SKY)
 NEAR = 0.05  # [m] near clipping plane
 MIN_LENS_HEIGHT = 0.1  # [m]
 SCREEN_MARGIN = 64.0  # [px] faces are clipped to the image grown by this margin on each side
 FAST_LIMIT = 8.0  # faces within this many image sizes of the origin are filled unclipped
+FACE_LINE = cv2.LINE_AA  # box faces in the grey frame
 
 
 # --------------------------------------------------------------------------- geometry helpers
@@ -105,6 +115,7 @@ class BoxSet:
     centres: np.ndarray  # (n, 3) [m]
     radii: np.ndarray  # (n,) [m] sphere about each
     colours: tuple[tuple[tuple[int, int, int], ...], ...]  # BGR per box and face, shaded
+    greys: tuple[tuple[int, ...], ...]  # the luma of each of those colours
 
 
 def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
@@ -121,13 +132,13 @@ def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
         radii.append(math.hypot(box.radius, box.height / 2))
     if not verts:
         return BoxSet(np.zeros((0, 8, 3)), np.zeros((0, 5, 3)), np.zeros((0, 5)),
-                      np.zeros((0, 3)), np.zeros(0), ())
+                      np.zeros((0, 3)), np.zeros(0), (), ())
     v = np.array(verts)
     f = v[:, _FACES]
     normals = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])
     offsets = np.einsum("nfk,nfk->nf", normals, f[:, :, 0])
     return BoxSet(v, normals, offsets, np.array(centres, float), np.array(radii),
-                  tuple(colours))
+                  tuple(colours), tuple(tuple(luma(c) for c in faces) for faces in colours))
 
 
 def _joined(sets: list[BoxSet]) -> BoxSet:
@@ -135,7 +146,8 @@ def _joined(sets: list[BoxSet]) -> BoxSet:
         return np.concatenate([getattr(b, name) for b in sets])
 
     return BoxSet(cat("verts"), cat("normals"), cat("offsets"), cat("centres"), cat("radii"),
-                  tuple(c for b in sets for c in b.colours))
+                  tuple(c for b in sets for c in b.colours),
+                  tuple(g for b in sets for g in b.greys))
 
 
 @per_world
@@ -157,10 +169,10 @@ def _side_planes(info: CameraInfo) -> np.ndarray:
 
 
 def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.ndarray,
-                info: CameraInfo) -> None:
-    """Painter's algorithm over box faces: cull boxes outside the view and back faces, project
-    the boxes' eight vertices in one product, clip at the near plane only the faces that cross
-    it."""
+                info: CameraInfo, paints: list[Paint]) -> None:
+    """Painter's algorithm over box faces, filled in grey (their colours kept in ``paints``):
+    cull boxes outside the view and back faces, project the boxes' eight vertices in one
+    product, clip at the near plane only the faces that cross it."""
     sets = [b for b in sets if len(b.verts)]
     if not sets:
         return
@@ -168,55 +180,76 @@ def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.
     # boxes whose bounding sphere lies wholly outside the view's four side planes are culled
     # before any vertex is projected (most of a large arena's boxes)
     rel = b.centres - t_wc
-    idx = np.flatnonzero(((rel @ (r_wc @ _side_planes(info).T)) > -b.radii[:, None]).all(axis=1))
+    idx = np.flatnonzero((rel @ (r_wc @ _side_planes(info).T)).min(axis=1) > -b.radii)
     if not len(idx):
         return
     visible = b.normals[idx] @ t_wc > b.offsets[idx]  # (m, 5) faces turned to the camera
     cam = (b.verts[idx] - t_wc) @ r_wc  # (m, 8, 3) camera coordinates
     z = cam[..., 2]
-    front = z > NEAR
-    depth = np.where(front, z, NEAR)[..., None]
-    uv = cam[..., :2] / depth * (info.fx, info.fy) + (info.cx, info.cy)  # (m, 8, 2)
-    # bounds as (max u, max v, -min u, -min v): "outside a rectangle" is one comparison
-    reach = np.concatenate([uv.max(axis=1), -uv.min(axis=1)], axis=1)  # (m, 4) per box
-    out = front.all(axis=1) & (reach < (-1, -1, -info.width, -info.height)).any(axis=1)
-    face_uv = uv[:, _FACES]  # (m, 5, 4, 2)
-    face_front = front[:, _FACES]  # (m, 5, 4)
-    all_in = face_front.all(axis=2)
-    face_reach = np.concatenate([face_uv.max(axis=2), -face_uv.min(axis=2)], axis=2)
-    # faces with every vertex in front and within +-FAST_LIMIT of the image are drawn from the
-    # one projection (exact: OpenCV fills them as they are); the others are clipped exactly
-    # (near plane in 3D, then the image grown by SCREEN_MARGIN) instead of clamping vertices
     lo_u, hi_u = -SCREEN_MARGIN, info.width + SCREEN_MARGIN
     lo_v, hi_v = -SCREEN_MARGIN, info.height + SCREEN_MARGIN
     lim = FAST_LIMIT * max(info.width, info.height)
-    inside = all_in & (face_reach <= lim).all(axis=2)
-    off_screen = all_in & (face_reach < (lo_u, lo_v, -hi_u, -hi_v)).any(axis=2)
-    keep = visible & face_front.any(axis=2) & ~(out[:, None] | off_screen)
+    scale, offset = _pixel_scale(info)
+    if z.min() > NEAR:  # every vertex in front (a downward view): one projection for all
+        uv = cam[..., :2] / z[..., None] * scale + offset  # (m, 8, 2)
+        face_uv = uv[:, _FACES]  # (m, 5, 4, 2)
+        # bounds as (max u, max v, -min u, -min v): "outside a rectangle" is one comparison
+        reach = np.concatenate([face_uv.max(axis=2), -face_uv.min(axis=2)], axis=2)
+        keep = visible & (reach >= (lo_u, lo_v, -hi_u, -hi_v)).all(axis=2)
+        front = None
+    else:
+        front = z > NEAR
+        uv = cam[..., :2] / np.where(front, z, NEAR)[..., None] * scale + offset
+        face_uv = uv[:, _FACES]
+        face_front = front[:, _FACES]  # (m, 5, 4)
+        all_in = face_front.all(axis=2)
+        reach = np.concatenate([face_uv.max(axis=2), -face_uv.min(axis=2)], axis=2)
+        off_screen = all_in & (reach < (lo_u, lo_v, -hi_u, -hi_v)).any(axis=2)
+        keep = visible & face_front.any(axis=2) & ~off_screen
     near_rel = rel[idx]
     order = np.argsort(-(near_rel * near_rel).sum(axis=1), kind="stable")
     rows, cols = np.nonzero(keep[order])  # far to near, faces in their order within a box
     if not len(rows):
         return
     boxes = order[rows]
+    # faces with every vertex in front and within +-FAST_LIMIT of the image are drawn from the
+    # one projection (exact: OpenCV fills them as they are); the others are clipped exactly
+    # (near plane in 3D, then the image grown by SCREEN_MARGIN) instead of clamping vertices
+    fast = np.asarray((reach[boxes, cols] <= lim).all(axis=1))
+    if front is not None:
+        fast &= all_in[boxes, cols]
     uv16 = np.round(np.clip(face_uv[boxes, cols], -lim, lim) * 16).astype(np.int32)
-    k = intrinsics(info)
-    z_axis = np.array([0.0, 0.0, 1.0])
-    for n, (i, f, fast) in enumerate(zip(boxes.tolist(), cols.tolist(),
-                                         inside[boxes, cols].tolist(), strict=True)):
-        if fast:
+    greys, colours = b.greys, b.colours
+    for n, (i, f, j, quick) in enumerate(zip(boxes.tolist(), cols.tolist(), idx[boxes].tolist(),
+                                             fast.tolist(), strict=True)):
+        if quick:
             pts = uv16[n]
         else:
             poly = cam[i, _FACES[f]]
-            if not front[i, _FACES[f]].all():
-                poly = _clip_poly(poly, z_axis, NEAR)
+            if front is not None and not front[i, _FACES[f]].all():
+                poly = _clip_poly(poly, _Z_AXIS, NEAR)
             if len(poly) < 3:
                 continue
-            pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], lo_u, hi_u, lo_v, hi_v)
+            pix = _clip_screen(poly[:, :2] / poly[:, 2:3] * scale + offset, lo_u, hi_u, lo_v,
+                               hi_v)
             if len(pix) < 3:
                 continue
             pts = np.round(pix * 16).astype(np.int32)
-        cv2.fillConvexPoly(img, pts, b.colours[idx[i]][f], cv2.LINE_AA, 4)
+        cv2.fillConvexPoly(img, pts, greys[j][f], FACE_LINE, 4)
+        paints.append((pts, colours[j][f]))
+
+
+_Z_AXIS = np.array([0.0, 0.0, 1.0])
+_Z_AXIS.setflags(write=False)
+
+
+@lru_cache(maxsize=16)
+def _pixel_scale(info: CameraInfo) -> tuple[np.ndarray, np.ndarray]:
+    """(fx, fy) and (cx, cy): camera (x / z, y / z) to pixels."""
+    scale, offset = np.array([info.fx, info.fy]), np.array([info.cx, info.cy])
+    scale.setflags(write=False)
+    offset.setflags(write=False)
+    return scale, offset
 
 
 def _floor_centre(r_wc: np.ndarray, t_wc: np.ndarray, kinv: np.ndarray,
@@ -233,50 +266,60 @@ OUTSIDE_REACH = 1e4  # [m] the plane beyond the walls, as far as any camera sees
 
 
 def _fill_outside(img: np.ndarray, world: WorldSpec, r_wc: np.ndarray, t_wc: np.ndarray,
-                  kinv: np.ndarray, info: CameraInfo) -> None:
-    """Paint the floor beyond the walls (four bands around the arena square) in ``OUTSIDE``,
-    each clipped to the image grown by SCREEN_MARGIN. Looking down (every image corner sees the
-    floor), the bands are cut to the view's footprint on the floor, all in front of the lens;
-    otherwise they reach ``OUTSIDE_REACH`` and are clipped in 3D at the near plane first."""
+                  kinv: np.ndarray, info: CameraInfo, paints: list[Paint]) -> None:
+    """Paint the floor beyond the walls in ``OUTSIDE``. Looking down (every image corner sees
+    the floor in front of the lens), a pixel sees beyond the wall x = h exactly where its ray
+    d satisfies t_z d_x + (h - t_x) d_z > 0 (d_z < 0), a half-plane of the image since
+    d = R K^-1 (u, v, 1): each wall's half-plane, cut to the image, is filled. Otherwise four
+    bands around the arena square, reaching ``OUTSIDE_REACH``, are clipped in 3D at the near
+    plane and then to the image grown by SCREEN_MARGIN."""
     h = world.half
-    if t_wc[2] < WALL_HEIGHT and abs(t_wc[0]) < h and abs(t_wc[1]) < h:
+    tx, ty, tz = t_wc.tolist()
+    if tz < WALL_HEIGHT and abs(tx) < h and abs(ty) < h:
         return  # a lens inside the arena below the walls' top never sees past them
     w_px, h_px = info.width, info.height
-    rays = np.array([[-0.5, -0.5, 1], [w_px - 0.5, -0.5, 1], [w_px - 0.5, h_px - 0.5, 1],
-                     [-0.5, h_px - 0.5, 1]]) @ (r_wc @ kinv).T
+    m = (r_wc @ kinv).tolist()  # pixel (u, v, 1) -> ray in the arena frame
+    corners = [[-0.5, -0.5], [w_px - 0.5, -0.5], [w_px - 0.5, h_px - 0.5], [-0.5, h_px - 0.5]]
+    mz = m[2]
+    if max(mz[0] * u + mz[1] * v + mz[2] for u, v in corners) >= -1e-6:
+        _fill_outside_bands(img, h, r_wc, t_wc, info, paints)
+        return
+    for axis, sign in ((0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)):
+        along, t_along = m[axis], (tx, ty)[axis]
+        a, b, c = (sign * tz * p + (h - sign * t_along) * q for p, q in zip(along, mz,
+                                                                             strict=True))
+        dist = [a * u + b * v + c for u, v in corners]
+        if max(dist) <= 0:
+            continue  # this wall's far side is out of view
+        poly = corners if min(dist) >= 0 else _clip_list(corners, dist)
+        if len(poly) >= 3:
+            pts = np.round(np.array(poly) * 16).astype(np.int32)
+            cv2.fillConvexPoly(img, pts, OUTSIDE_GREY, cv2.LINE_8, 4)
+            paints.append((pts, OUTSIDE))
+
+
+def _fill_outside_bands(img: np.ndarray, h: float, r_wc: np.ndarray, t_wc: np.ndarray,
+                        info: CameraInfo, paints: list[Paint]) -> None:
+    """``_fill_outside`` for a view that does not see the floor at every image corner."""
+    w_px, h_px = info.width, info.height
     r = OUTSIDE_REACH
-    lo = np.array([-r, -r])
-    hi = np.array([r, r])
-    if (rays[:, 2] < -1e-6).all():
-        hits = t_wc[:2] + (t_wc[2] / -rays[:, 2])[:, None] * rays[:, :2]
-        if (np.abs(hits) < h).all():  # the footprint is convex, and so is the arena
-            return
-        lo, hi = np.maximum(lo, hits.min(axis=0) - 1.0), np.minimum(hi, hits.max(axis=0) + 1.0)
-    bands = ((lo[0], h, hi[0], hi[1]), (lo[0], lo[1], hi[0], -h),
-             (h, -h, hi[0], h), (lo[0], -h, -h, h))
+    bands = ((-r, h, r, r), (-r, -r, r, -h), (h, -h, r, h), (-r, -h, -h, h))
     k = intrinsics(info)
-    z_axis = np.array([0.0, 0.0, 1.0])
     for x0, y0, x1, y1 in bands:
-        if x1 <= x0 or y1 <= y0:
-            continue  # the footprint does not reach this band
         quad = np.array([[x0, y0, 0.0], [x1, y0, 0.0], [x1, y1, 0.0], [x0, y1, 0.0]])
-        cam = (quad - t_wc) @ r_wc
-        if (cam[:, 2] > NEAR).all():  # in front: fill as projected while near the image
-            pix = (cam @ k.T)[:, :2] / cam[:, 2:3]
-            if (np.abs(pix) > FAST_LIMIT * max(w_px, h_px)).any():
-                pix = _clip_screen(pix, -SCREEN_MARGIN, w_px + SCREEN_MARGIN, -SCREEN_MARGIN,
-                                   h_px + SCREEN_MARGIN)
-        else:
-            poly = _clip_poly(cam, z_axis, NEAR)
-            if len(poly) < 3:
-                continue
-            pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], -SCREEN_MARGIN,
-                               w_px + SCREEN_MARGIN, -SCREEN_MARGIN, h_px + SCREEN_MARGIN)
+        poly = _clip_poly((quad - t_wc) @ r_wc, _Z_AXIS, NEAR)
+        if len(poly) < 3:
+            continue
+        pix = _clip_screen((poly @ k.T)[:, :2] / poly[:, 2:3], -SCREEN_MARGIN,
+                           w_px + SCREEN_MARGIN, -SCREEN_MARGIN, h_px + SCREEN_MARGIN)
         if len(pix) >= 3:
-            cv2.fillConvexPoly(img, np.round(pix * 16).astype(np.int32), OUTSIDE, cv2.LINE_AA, 4)
+            pts = np.round(pix * 16).astype(np.int32)
+            cv2.fillConvexPoly(img, pts, OUTSIDE_GREY, cv2.LINE_AA, 4)
+            paints.append((pts, OUTSIDE))
 
 
-def _fill_sky(img: np.ndarray, r_wc: np.ndarray, kinv: np.ndarray, info: CameraInfo) -> None:
+def _fill_sky(img: np.ndarray, r_wc: np.ndarray, kinv: np.ndarray, info: CameraInfo,
+              paints: list[Paint]) -> None:
     """Paint pixels whose ray points above the horizon (ray z >= 0) with the sky colour."""
     a, b, c = (r_wc[2] @ kinv).tolist()  # ray_z(u, v) = a u + b v + c
     w, h = info.width, info.height
@@ -286,7 +329,9 @@ def _fill_sky(img: np.ndarray, r_wc: np.ndarray, kinv: np.ndarray, info: CameraI
     # keep the part of the image where a u + b v >= -c - eps, i.e. ray_z >= -eps
     sky = _clip_poly(rect, np.array([a, b]), -c - 1e-9)
     if len(sky) >= 3:
-        cv2.fillConvexPoly(img, np.round(sky * 16).astype(np.int32), SKY, cv2.LINE_AA, 4)
+        pts = np.round(sky * 16).astype(np.int32)
+        cv2.fillConvexPoly(img, pts, SKY_GREY, cv2.LINE_AA, 4)
+        paints.append((pts, SKY))
 
 
 @lru_cache(maxsize=16)
@@ -302,16 +347,37 @@ def _camera_constants(info: CameraInfo) -> tuple[np.ndarray, np.ndarray, np.ndar
     return k, kinv, pixels
 
 
-def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
-           extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
-           noise: float = 0.0, blur: float = 0.0,
-           rng: np.random.Generator | None = None,
-           stages: dict[str, float] | None = None) -> np.ndarray:
-    """The image (h, w, 3) BGR uint8 that a camera at robot ``pose`` sees (true pose).
+@dataclass(frozen=True)
+class GreyFrame:
+    """A rendered frame: ``grey`` (h, w) uint8, what the digit detector reads, and the coloured
+    polygons (beyond the walls, sky, box faces) painted over it in grey, in drawing order, so
+    that ``colour`` makes the BGR frame from it (or from a noisy copy) only when asked."""
+
+    grey: np.ndarray
+    paints: tuple[Paint, ...]
+
+    def colour(self, grey: np.ndarray | None = None) -> np.ndarray:
+        """The BGR frame: ``grey`` (default: this frame's) as BGR, the paints in colour over it
+        (their own pixels noise-free)."""
+        img = cv2.cvtColor(self.grey if grey is None else grey, cv2.COLOR_GRAY2BGR)
+        for pts, colour in self.paints:
+            cv2.fillConvexPoly(img, pts, colour, cv2.LINE_AA, 4)
+        return img
+
+
+def render_grey(world: WorldSpec, pose: Pose, info: CameraInfo, *,
+                extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
+                noise: float = 0.0, blur: float = 0.0,
+                rng: np.random.Generator | None = None,
+                stages: dict[str, float] | None = None) -> GreyFrame:
+    """The frame a camera at robot ``pose`` (true pose) sees, rendered in grey (the luma that
+    ``cv2.cvtColor(..., COLOR_BGR2GRAY)`` gives of the colour frame) with the colours kept
+    aside for ``GreyFrame.colour``.
 
     ``extra_boxes``: moving objects (e.g. the UGV) as (box, colour). ``noise``: std of additive
-    Gaussian pixel noise [grey levels] drawn from ``rng``; ``blur``: Gaussian blur sigma [px].
-    A lens never sits lower than ``MIN_LENS_HEIGHT`` (a landed UAV's camera is above its feet).
+    Gaussian noise per colour channel [grey levels], added to the grey frame as the luma of
+    such noise (``add_grey_noise``) from ``rng``; ``blur``: Gaussian blur sigma [px]. A lens
+    never sits lower than ``MIN_LENS_HEIGHT`` (a landed UAV's camera is above its feet).
     ``stages``: if given, the CPU seconds of each stage are added to it (``multibot bench sim``).
     """
     clock = StageClock(stages) if stages is not None else None
@@ -332,37 +398,53 @@ def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     centre = _floor_centre(r_wc, t_wc, kinv, info)
     if clock:
         clock.mark("set_up")
-    grey = draw_floor(world, k @ ext, (info.width, info.height),
-                      gsd if math.isfinite(gsd) else 1.0, centre, clock)
-    img = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR)
-    if clock:
-        clock.mark("grey_to_bgr")
-    _fill_outside(img, world, r_wc, t_wc, kinv, info)
-    _fill_sky(img, r_wc, kinv, info)
+    img = draw_floor(world, k @ ext, (info.width, info.height),
+                     gsd if math.isfinite(gsd) else 1.0, centre, clock)
+    paints: list[Paint] = []
+    _fill_outside(img, world, r_wc, t_wc, kinv, info, paints)
+    _fill_sky(img, r_wc, kinv, info, paints)
     if clock:
         clock.mark("outside_sky")
     extra = list(extra_boxes)
     _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
-                r_wc, t_wc, info)
+                r_wc, t_wc, info, paints)
     if clock:
         clock.mark("boxes")
     if blur > 0:
         img = cv2.GaussianBlur(img, (0, 0), blur)
     if noise > 0:
-        gen = rng if rng is not None else np.random.default_rng(0)
-        img = add_noise(img, noise, gen)
+        img = add_grey_noise(img, noise, rng if rng is not None else np.random.default_rng(0))
     if clock:
         clock.mark("blur_noise")
+    return GreyFrame(img, tuple(paints))
+
+
+def render(world: WorldSpec, pose: Pose, info: CameraInfo, *,
+           extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
+           noise: float = 0.0, blur: float = 0.0,
+           rng: np.random.Generator | None = None) -> np.ndarray:
+    """The BGR uint8 image (h, w, 3) that a camera at robot ``pose`` sees (true pose): the grey
+    frame of ``render_grey`` in colour, then blurred (``blur`` [px]) and with Gaussian noise of
+    std ``noise`` per channel from ``rng``."""
+    img = render_grey(world, pose, info, extra_boxes=extra_boxes).colour()
+    if blur > 0:
+        img = cv2.GaussianBlur(img, (0, 0), blur)
+    if noise > 0:
+        img = add_noise(img, noise, rng if rng is not None else np.random.default_rng(0))
     return img
 
 
 def render_downward(world: WorldSpec, pose: Pose, info: CameraInfo | None = None, *,
                     extra_boxes: Iterable[tuple[Box, tuple[int, int, int]]] = (),
                     noise: float = 0.0, blur: float = 0.0,
-                    rng: np.random.Generator | None = None) -> np.ndarray:
-    """What the UAV's downward camera sees from the true ``pose`` (a pure function)."""
-    return render(world, pose, info or default_camera_info(), extra_boxes=extra_boxes,
-                  noise=noise, blur=blur, rng=rng)
+                    rng: np.random.Generator | None = None, colour: bool = True) -> np.ndarray:
+    """What the UAV's downward camera sees from the true ``pose`` (a pure function): BGR, or
+    with ``colour=False`` the grey frame the simulator gives the detector (``render_grey``)."""
+    info = info or default_camera_info()
+    if colour:
+        return render(world, pose, info, extra_boxes=extra_boxes, noise=noise, blur=blur, rng=rng)
+    return render_grey(world, pose, info, extra_boxes=extra_boxes, noise=noise, blur=blur,
+                       rng=rng).grey
 
 
 NOISE_DRAW = (4, 32, 32)  # a frame's noise window: one of 4096 offsets, drawn as three integers
@@ -383,7 +465,7 @@ def _noise_bank(size: int, sigma: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
-    """Additive Gaussian noise of std ``sigma`` (rounded to 0.5 grey levels), saturating.
+    """Additive Gaussian noise of std ``sigma`` (rounded to 0.05 grey levels), saturating.
 
     A frame's noise is a contiguous window of one pre-drawn flat field, at one of 4096 offsets
     chosen by ``rng`` (each sample independent of its neighbours, as the field's are): two
@@ -391,7 +473,7 @@ def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.nda
     (~10x cheaper). ``rng`` gives three integers per frame, as before the field was flat, so
     streams that also draw poses (training and evaluation frames) are unchanged.
     """
-    sigma = round(2.0 * float(sigma)) / 2.0
+    sigma = round(20.0 * float(sigma)) / 20.0
     if sigma <= 0:
         return img.copy()
     pos, neg = _noise_bank(img.size, sigma)
@@ -400,3 +482,14 @@ def add_noise(img: np.ndarray, sigma: float, rng: np.random.Generator) -> np.nda
     window = slice(start, start + img.size)
     out = cv2.add(img, pos[window].reshape(img.shape))
     return cv2.subtract(out, neg[window].reshape(img.shape), dst=out)
+
+
+# the std of the luma (cv2's BGR2GRAY weights) of independent noise of unit std per channel
+LUMA_NOISE = math.sqrt(0.114**2 + 0.587**2 + 0.299**2)
+
+
+def add_grey_noise(grey: np.ndarray, sigma: float, rng: np.random.Generator) -> np.ndarray:
+    """Noise on a grey frame as the detector sees a colour frame with noise of std ``sigma``
+    per channel after ``cv2.cvtColor(..., COLOR_BGR2GRAY)``: std ``sigma * LUMA_NOISE``
+    (three integers from ``rng``, as ``add_noise``)."""
+    return add_noise(grey, sigma * LUMA_NOISE, rng)

@@ -27,7 +27,7 @@ class SimConfig:
     front_camera_rate: float = 10.0  # [Hz] UGV front camera
     camera_info: CameraInfo = field(default_factory=default_camera_info)
     front_info: CameraInfo = field(default_factory=front_camera_info)
-    camera_noise: float = 2.0  # [grey levels] 1 sigma
+    camera_noise: float = 2.0  # [grey levels] 1 sigma per colour channel (grey frame: its luma)
     camera_blur: float = 0.0  # [px] Gaussian blur sigma (0: none)
     pose_noise: float = 0.02  # [m] UAV estimate error (Gauss-Markov, 1 sigma)
     yaw_noise: float = 0.01  # [rad]

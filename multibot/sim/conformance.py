@@ -66,6 +66,10 @@ def _check_frame(frame: object, who: str, now: float) -> None:
              f"{who}.camera() rotation_body is not a rotation")
     _require(frame.stamp <= now + 1e-9, f"{who}.camera() frame is stamped in the future")
     _require(not img.flags.writeable, f"{who}.camera() must hand out a read-only image")
+    grey = frame.grey
+    _require(isinstance(grey, np.ndarray) and grey.dtype == np.uint8
+             and grey.shape == (info.height, info.width) and not grey.flags.writeable,
+             f"{who}.camera() grey image must be read-only uint8 (height, width)")
 
 
 def _check_status(status: object, who: str, uav: bool) -> None:

@@ -239,13 +239,15 @@ def draw_floor(world: WorldSpec, img_from_world: np.ndarray, size: tuple[int, in
 
 def _tile_view(level: FloorLevel, img_from_world: np.ndarray, size: tuple[int, int],
                centre: tuple[float, float]) -> np.ndarray:
-    tex = tile_from_world(level.res, level.off)
-    n = level.period
-    # shift by whole periods so that ``centre`` lies in the middle period of the stored 2 x 2
-    col, row = tex[0, 0] * centre[0] + tex[0, 2], tex[1, 1] * centre[1] + tex[1, 2]
-    tex[0, 2] -= math.floor(col / n - 0.5) * n
-    tex[1, 2] -= math.floor(row / n - 0.5) * n
-    return cv2.warpPerspective(level.image, img_from_world @ np.linalg.inv(tex), size,
+    res, off, n = level.res, level.off, level.period
+    # texel (col, row) = ((x + TILE/2) / res - off, (TILE/2 - y) / res - off) before the shift
+    # by whole periods that puts ``centre`` in the middle period of the stored 2 x 2
+    col0 = TILE / 2 / res - off
+    col0 -= math.floor((centre[0] / res + col0) / n - 0.5) * n
+    row0 = TILE / 2 / res - off
+    row0 -= math.floor((row0 - centre[1] / res) / n - 0.5) * n
+    world_from_tex = np.array([[res, 0.0, -col0 * res], [0.0, -res, row0 * res], [0, 0, 1]])
+    return cv2.warpPerspective(level.image, img_from_world @ world_from_tex, size,
                                flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
                                borderValue=level.mean)
 
@@ -276,19 +278,23 @@ def _draw_patches(img: np.ndarray, level: FloorLevel, img_from_world: np.ndarray
     h, w = img.shape[:2]
     p = level.corners @ img_from_world.T  # (k, 4, 3) homogeneous pixels
     z = p[..., 2]
-    front = z > NEAR_W
-    all_front = front.all(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u, v = p[..., 0] / z, p[..., 1] / z
-    u0, u1, v0, v1 = u.min(axis=1), u.max(axis=1), v.min(axis=1), v.max(axis=1)
+    zmin = z.min(axis=1)
+    zsafe = np.where(z > NEAR_W, z, NEAR_W)[..., None]
+    uv = p[..., :2] / zsafe
+    lo, hi = uv.min(axis=1), uv.max(axis=1)  # (k, 2) each
     # wholly in front and off the image: nothing to warp (most stickers of a downward view)
-    off = all_front & ((u1 <= -1) | (u0 >= w) | (v1 <= -1) | (v0 >= h))
-    for i in np.flatnonzero(front.any(axis=1) & ~off).tolist():
-        box = (u0[i], u1[i], v0[i], v1[i]) if all_front[i] else _front_box(p[i])
-        if box is None:
-            continue
-        x0, x1 = max(0, int(math.floor(box[0]))), min(w, int(math.ceil(box[1])) + 1)
-        y0, y1 = max(0, int(math.floor(box[2]))), min(h, int(math.ceil(box[3])) + 1)
+    near = np.flatnonzero((z.max(axis=1) > NEAR_W) & (
+        (zmin <= NEAR_W) | ((hi > -1).all(axis=1) & (lo < (w, h)).all(axis=1))))
+    for i in near.tolist():
+        if zmin[i] > NEAR_W:
+            (u0, v0), (u1, v1) = lo[i].tolist(), hi[i].tolist()
+        else:
+            box = _front_box(p[i])
+            if box is None:
+                continue
+            u0, u1, v0, v1 = box
+        x0, x1 = max(0, math.floor(u0)), min(w, math.ceil(u1) + 1)
+        y0, y1 = max(0, math.floor(v0)), min(h, math.ceil(v1) + 1)
         if x1 <= x0 or y1 <= y0:
             continue
         patch = level.patches[i]

@@ -38,7 +38,7 @@ from multibot.domain.angles import wrap_angle
 from multibot.domain.fleet import robot_type
 from multibot.robots.camera import project, rotation_world_body
 from multibot.robots.interface import CameraImage, CameraInfo, FlightMode, Imu, Pose
-from multibot.sim.camera import add_noise, render
+from multibot.sim.camera import GreyFrame, add_grey_noise, render_grey
 from multibot.sim.config import STREAM, UGV_BODY, UGV_COLOUR, SimConfig, SimEvent, TickRng
 from multibot.sim.lidar import Lidar
 from multibot.sim.quadrotor import Quadrotor
@@ -117,7 +117,7 @@ class Simulator:
         self.timing: dict[str, tuple[float, int]] = {
             k: (0.0, 0) for k in ("physics", "lidar", "camera", "front")}
         self._cache: dict[tuple[str, str], tuple[int, Any]] = {}
-        self._clean: dict[tuple[str, str], tuple[Any, np.ndarray]] = {}
+        self._clean: dict[tuple[str, str], tuple[Any, GreyFrame]] = {}
         self._was_airborne = {name: False for name in self.quads}
         self._battery_warned = {name: False for name in self.quads}
         self._close_uavs: set[tuple[str, str]] = set()
@@ -421,19 +421,19 @@ class Simulator:
             cfg = self.config
             info = cfg.camera_info if sensor == "camera" else cfg.front_info
             seen = {n: p for n, p in ugvs.items() if n != robot}
-            img = self._clean_frame(key, own, info, seen)
+            frame = self._clean_frame(key, own, info, seen)
             if cfg.camera_noise > 0:
-                img = add_noise(img, cfg.camera_noise, rng)
+                grey = add_grey_noise(frame.grey, cfg.camera_noise, rng)
             else:
-                img = img.copy()
-            img.setflags(write=False)
-            out = CameraImage(stamp, img, info, est)
+                grey = frame.grey.copy()
+            grey.setflags(write=False)
+            out = CameraImage.from_grey(stamp, grey, info, est, frame.colour)
         self._cache[key] = (tick, out)
         self._account(sensor, time.perf_counter() - t0)
         return out
 
     def _clean_frame(self, key: tuple[str, str], pose: Pose, info: CameraInfo,
-                     ugvs: dict[str, Pose]) -> np.ndarray:
+                     ugvs: dict[str, Pose]) -> GreyFrame:
         """The noise-free frame of camera ``key``, rendered from the pose quantised to 1 mm
         and 0.1 mrad (0.03 px at 640 px), so the frame is a pure function of that key and is
         reused, not re-rendered, while nothing in view moves (a landed or hovering UAV, a
@@ -451,9 +451,9 @@ class Simulator:
         cached = self._clean.get(key)
         if cached is not None and cached[0] == frame_key:
             return cached[1]
-        img = render(self.world, q, info, extra_boxes=extra, blur=self.config.camera_blur)
-        self._clean[key] = (frame_key, img)
-        return img
+        frame = render_grey(self.world, q, info, extra_boxes=extra, blur=self.config.camera_blur)
+        self._clean[key] = (frame_key, frame)
+        return frame
 
     @staticmethod
     def _in_view(box: Box, pose: Pose, info: CameraInfo) -> bool:

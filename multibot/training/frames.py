@@ -129,10 +129,11 @@ def render_frames(seeds: range | list[int], frames_per_world: int, rng: np.rando
                   info: CameraInfo | None = None, *,
                   noise: tuple[float, ...] = (0.0, 2.0, 4.0, 6.0),
                   blur: tuple[float, float] = (0.0, 1.0), altitude: tuple[float, float] = ALTITUDE,
-                  tilt: float = TILT_STD) -> Iterator[Frame]:
+                  tilt: float = TILT_STD, colour: bool = True) -> Iterator[Frame]:
     """Frames from the simulator's downward camera over the worlds of ``seeds``, with pixel noise
     std [grey levels] drawn from ``noise``, blur sigma [px] uniform in ``blur`` (none below
-    0.3 px), poses as ``sample_pose``."""
+    0.3 px), poses as ``sample_pose``; BGR, or with ``colour=False`` the grey frames the
+    simulator gives the robot layer."""
     from multibot.sim.camera import render_downward
     from multibot.sim.worldgen import generate_world
 
@@ -144,5 +145,5 @@ def render_frames(seeds: range | list[int], frames_per_world: int, rng: np.rando
             sigma = float(noise[int(rng.integers(len(noise)))])
             b = float(rng.uniform(*blur))
             image = render_downward(world, pose, info, noise=sigma, blur=b if b > 0.3 else 0.0,
-                                    rng=rng)
+                                    rng=rng, colour=colour)
             yield Frame(world, pose, image, visible_stickers(world, info, pose))

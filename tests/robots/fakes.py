@@ -203,10 +203,10 @@ class FakeUav(UavDriver):
         return RobotStatus(self.t, mode=self.mode)
 
     def camera(self) -> CameraImage | None:
-        img = np.zeros((2, 2, 3), np.uint8)
+        grey = np.zeros((2, 2), np.uint8)
         pose = Pose(*self.pos, yaw=self.yaw)
-        self.frames[id(img)] = pose
-        return CameraImage(self.t, img, self.info, pose)
+        self.frames[id(grey)] = pose  # the detection worker hands the detector frame.grey
+        return CameraImage.from_grey(self.t, grey, self.info, pose)
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ import pytest
 from multibot.domain.landmarks import STICKER_SIZE
 from multibot.robots.camera import default_camera_info, front_camera_info, project
 from multibot.robots.interface import Pose
-from multibot.sim.camera import render, render_downward
+from multibot.sim.camera import render, render_downward, render_grey
 from multibot.sim.stickers import sticker_texture
 from multibot.sim.world import Box, Landmark, WorldSpec
 
@@ -151,9 +151,9 @@ def test_timing_the_stages_leaves_the_frame_as_it_is():
     world = WorldSpec(20.0, (Box(1, 1, 1, 1, 0.3, 1.0),), (Landmark(2, -1, -1, 0.2),))
     pose = Pose(0, 0, 4, 0.05, 0.02, 0.3)
     totals: dict[str, float] = {}
-    timed = render(world, pose, INFO, noise=2.0, rng=np.random.default_rng(1), stages=totals)
-    plain = render(world, pose, INFO, noise=2.0, rng=np.random.default_rng(1))
-    assert timed.tobytes() == plain.tobytes()
-    assert {"set_up", "tile_warp", "tile_pyrup", "stickers", "grey_to_bgr", "outside_sky",
-            "boxes", "blur_noise"} == totals.keys()
+    timed = render_grey(world, pose, INFO, noise=2.0, rng=np.random.default_rng(1), stages=totals)
+    plain = render_grey(world, pose, INFO, noise=2.0, rng=np.random.default_rng(1))
+    assert timed.grey.tobytes() == plain.grey.tobytes()
+    assert {"set_up", "tile_warp", "tile_pyrup", "stickers", "outside_sky", "boxes",
+            "blur_noise"} == totals.keys()
     assert all(v >= 0 for v in totals.values())

@@ -48,8 +48,8 @@ def test_bench_sim_json_reports_the_real_time_factor(capsys):
     assert result["all_sensors"]["produced"]["camera"] >= 59  # 30 Hz for 2 s
     assert result["no_cameras"]["produced"]["camera"] == 0
     down = result["render_stages_cpu_ms"]["downward"]
-    assert {"tile_warp", "tile_pyrup", "stickers", "boxes", "blur_noise"} <= down.keys()
-    parts = sum(v for k, v in down.items() if k != "total")
+    assert {"tile_warp", "tile_pyrup", "stickers", "boxes", "blur_noise", "colour"} <= down.keys()
+    parts = sum(v for k, v in down.items() if k not in ("total", "colour"))
     assert 0 < parts <= down["total"] * 1.05  # the stages add up to (about) the whole frame
 
 

@@ -1,10 +1,8 @@
 """The seam's conformance check: the simulator passes it; a broken backend is caught."""
 
-import dataclasses
-
 import pytest
 
-from multibot.robots.interface import RobotTeam
+from multibot.robots.interface import CameraImage, RobotTeam
 from multibot.sim.conformance import ConformanceError, check_team
 from multibot.sim.drivers import SimClock, sim_team
 from multibot.sim.simulator import Simulator
@@ -32,7 +30,7 @@ def test_a_writable_camera_frame_is_caught():
     sim = Simulator.from_seed(4)
     team = sim_team(sim)
     frame = team.uav.camera()
-    writable = dataclasses.replace(frame, image=frame.image.copy())
+    writable = CameraImage(frame.stamp, frame.image.copy(), frame.info, frame.pose)
     uav = type("LeakyUav", (type(team.uav),), {"camera": lambda self: writable})(sim)
     with pytest.raises(ConformanceError, match="read-only"):
         check_team(RobotTeam(team.clock, {"uav": uav, "ugv": team.ugv}))

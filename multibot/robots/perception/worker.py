@@ -37,7 +37,8 @@ def _takes_pose(detector: Any) -> bool:
 
 
 class DetectionWorker:
-    """Runs ``detector.detect(frame.image, frame.info, frame.pose)`` on a dedicated thread.
+    """Runs ``detector.detect(frame.grey, frame.info, frame.pose)`` on a dedicated thread (the
+    grey frame: the detector reads luma, and a simulated frame is rendered in grey).
 
     With the frame's camera model and pose the detector also checks that a detection's outline
     is a sticker-sized square on the floor (rejects fragments of stickers a box hides); a
@@ -76,9 +77,9 @@ class DetectionWorker:
                 continue
             try:
                 if self._with_pose:
-                    dets = self.detector.detect(frame.image, frame.info, frame.pose)
+                    dets = self.detector.detect(frame.grey, frame.info, frame.pose)
                 else:
-                    dets = self.detector.detect(frame.image)
+                    dets = self.detector.detect(frame.grey)
                 fut.set_result(list(dets))
             except Exception as exc:  # handed to the waiting mission
                 fut.set_exception(exc)
