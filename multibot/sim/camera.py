@@ -51,7 +51,7 @@ NEAR = 0.05  # [m] near clipping plane
 MIN_LENS_HEIGHT = 0.1  # [m]
 SCREEN_MARGIN = 64.0  # [px] faces are clipped to the image grown by this margin on each side
 FAST_LIMIT = 8.0  # faces within this many image sizes of the origin are filled unclipped
-FACE_LINE = cv2.LINE_8  # box faces in the grey frame: no anti-aliasing (the detector reads stickers)
+FACE_LINE = cv2.LINE_8  # grey box faces: no anti-aliasing (the detector reads the stickers)
 
 
 # --------------------------------------------------------------------------- geometry helpers
