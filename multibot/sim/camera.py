@@ -38,8 +38,9 @@ from multibot.sim.world import WALL_HEIGHT, Box, WorldSpec
 Paint = tuple[np.ndarray, tuple[int, int, int]]  # a polygon (int32 [1/16 px]) and its BGR colour
 
 
+@lru_cache(maxsize=1024)
 def luma(colour: tuple[int, int, int]) -> int:
-    """The grey ``cv2.cvtColor(..., COLOR_BGR2GRAY)`` makes of a BGR colour."""
+    """The grey ``cv2.cvtColor(..., COLOR_BGR2GRAY)`` makes of a BGR colour (cached)."""
     return int(cv2.cvtColor(np.array([[colour]], np.uint8), cv2.COLOR_BGR2GRAY)[0, 0])
 
 
@@ -139,6 +140,12 @@ def box_set(items: Iterable[tuple[Box, tuple[int, int, int]]]) -> BoxSet:
     offsets = np.einsum("nfk,nfk->nf", normals, f[:, :, 0])
     return BoxSet(v, normals, offsets, np.array(centres, float), np.array(radii),
                   tuple(colours), tuple(tuple(luma(c) for c in faces) for faces in colours))
+
+
+@lru_cache(maxsize=32)
+def _moving_boxes(items: tuple[tuple[Box, tuple[int, int, int]], ...]) -> BoxSet:
+    """``box_set`` of moving objects, cached (a parked UGV is drawn every frame)."""
+    return box_set(items)
 
 
 def _joined(sets: list[BoxSet]) -> BoxSet:
@@ -406,7 +413,8 @@ def render_grey(world: WorldSpec, pose: Pose, info: CameraInfo, *,
     if clock:
         clock.mark("outside_sky")
     extra = list(extra_boxes)
-    _draw_boxes(img, [world_boxes(world), box_set(extra)] if extra else [world_boxes(world)],
+    _draw_boxes(img, [world_boxes(world), _moving_boxes(tuple(extra))] if extra
+                else [world_boxes(world)],
                 r_wc, t_wc, info, paints)
     if clock:
         clock.mark("boxes")

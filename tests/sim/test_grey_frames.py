@@ -81,6 +81,13 @@ def render_noise_bgr(sigma):
     return add_noise(np.full((480, 640, 3), 128, np.uint8), sigma, np.random.default_rng(4))
 
 
+def test_luma_is_opencvs():
+    colours = np.random.default_rng(6).integers(0, 256, (500, 3)).astype(np.uint8)
+    ours = [luma(tuple(int(v) for v in c)) for c in colours]
+    theirs = cv2.cvtColor(colours[None], cv2.COLOR_BGR2GRAY)[0].tolist()
+    assert ours == theirs and luma((255, 255, 255)) == 255
+
+
 def test_render_is_the_grey_frame_in_colour_and_draws_as_many_integers():
     pose, info, _ = _cases()["down20"]
     a, b = np.random.default_rng(5), np.random.default_rng(5)
