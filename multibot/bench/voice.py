@@ -29,8 +29,15 @@ from typing import Any
 import numpy as np
 
 from multibot.voice.audio import SAMPLE_RATE, Audio, load_wav
+from multibot.voice.language import spoken_words
 
 VOICES = (("en-us", 160), ("en-us+f3", 180), ("en-gb", 145), ("en-gb-x-rp+m3", 200))
+NEW_VOICES = (("en-us-nyc", 170), ("en-gb-scotland", 150))  # only in the second set
+SETS = {  # --set: the typed commands and the voices that say them
+    "old": ("commands.txt", VOICES),  # the first frozen set (issue 14, sessions 1-2)
+    "new": ("commands2.txt", VOICES + NEW_VOICES),  # the second (session 3), other phrasings
+}
+DEV_SEED = 101  # generated dev commands (not the language model's corpus seed)
 PAD = 0.25  # [s] silence before and after the words
 DEFAULT_SNR = 10.0  # [dB]
 
@@ -47,8 +54,23 @@ class Utterance:
         return "clean" if self.snr is None else f"{self.snr:g} dB SNR"
 
 
-def commands_path() -> Path:
-    return Path(str(resources.files("multibot") / "data" / "voice" / "commands.txt"))
+def commands_path(name: str = "commands.txt") -> Path:
+    return Path(str(resources.files("multibot") / "data" / "voice" / name))
+
+
+def dev_commands(n: int, seed: int = DEV_SEED) -> list[str]:
+    """``n`` commands of the NLU generator for tuning (never a frozen test set): typo-free
+    (every spoken word in the dictionary) and plain ASCII, so espeak-ng says what was typed."""
+    from multibot.domain.competency import default_library
+    from multibot.voice.language import EXTRA_PRONUNCIATIONS, cmu_dictionary, generated_commands
+
+    known = cmu_dictionary().keys() | EXTRA_PRONUNCIATIONS.keys()
+    out: list[str] = []
+    for command in generated_commands(default_library(), 4 * n, seed):
+        words = spoken_words(command)
+        if command.isascii() and words and all(w in known for w in words):
+            out.append(command)
+    return out[:n]
 
 
 def load_commands(path: str | Path | None = None) -> list[str]:
@@ -157,7 +179,7 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
                   progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Figures per language model and noise condition (see the module docstring)."""
     from multibot.core.planner import make_planner
-    from multibot.voice.language import cache_dir, spoken_words
+    from multibot.voice.language import cache_dir
     from multibot.voice.recognizer import Recognizer
 
     folder = folder or cache_dir() / "voice" / "bench"
@@ -175,7 +197,9 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
                 todo = todo[::generic_every]
             for i, utt in enumerate(todo):
                 audio = recording(utt, folder)
+                c0 = time.process_time()
                 heard = rec.transcribe(audio)
+                cpu_s = time.process_time() - c0
                 t1 = time.perf_counter()
                 got = _outcome(heard.text, planner)
                 plan_s = time.perf_counter() - t1
@@ -186,6 +210,7 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
                     "confidence": heard.confidence, "errors": word_errors(ref, heard.text.split()),
                     "words": len(ref), "correct": _same(expected[utt.command], got),
                     "decode_s": heard.seconds, "total_s": heard.seconds + plan_s,
+                    "decode_cpu_s": cpu_s,
                     "audio_s": audio.seconds, "load_s": load_s})
                 if progress and (i + 1) % 40 == 0:
                     progress(f"  {model}: {i + 1}/{len(todo)}")
@@ -208,6 +233,8 @@ def summarise(rows: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:
                 "plan_accuracy": len(right) / max(1, len(sel)),
                 "decode_median_s": float(np.median([r["decode_s"] for r in sel])),
                 "decode_max_s": float(np.max([r["decode_s"] for r in sel])),
+                "cpu_median_s": float(np.median([r.get("decode_cpu_s", 0.0) for r in sel])),
+                "cpu_p95_s": float(np.percentile([r.get("decode_cpu_s", 0.0) for r in sel], 95)),
                 "total_p95_s": float(np.percentile([r["total_s"] for r in sel], 95)),
                 "confidence_right": float(np.median(right)) if right else None,
                 "confidence_wrong": float(np.median(wrong)) if wrong else None,
@@ -232,14 +259,16 @@ def format_report(report: dict[str, Any]) -> str:
     lines = [f"{report['commands']} typed commands x {len(report['voices'])} voices "
              f"({', '.join(report['voices'])})", "",
              "| language model | condition | utterances | WER | plan accuracy | decode median / "
-             "max s | recognise+plan p95 s | confidence right / wrong | load s |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "max s | decode CPU median / p95 s | recognise+plan p95 s | confidence right / "
+             "wrong | load s |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for s in report["summary"]:
         conf = " / ".join("-" if c is None else f"{c:.2f}"
                           for c in (s["confidence_right"], s["confidence_wrong"]))
         lines.append(f"| {s['model']} | {s['condition']} | {s['utterances']} | "
                      f"{s['wer'] * 100:.1f} % | {s['plan_accuracy'] * 100:.1f} % | "
                      f"{s['decode_median_s']:.2f} / {s['decode_max_s']:.2f} | "
+                     f"{s.get('cpu_median_s', 0.0):.2f} / {s.get('cpu_p95_s', 0.0):.2f} | "
                      f"{s['total_p95_s']:.2f} | {conf} | {s['load_s']:.2f} |")
     lines += ["", "| language model | voice | condition | utterances | WER | plan accuracy |",
               "|---|---|---|---|---|---|"]

@@ -1,6 +1,7 @@
 """``multibot bench voice``: spoken commands (espeak-ng + sox), recognised offline, planned.
 
-    multibot bench voice [--models library,generic] [--snr 10] [--limit N] [--json]
+    multibot bench voice [--set old|new] [--dev N [--dev-seed S]] [--models library,generic]
+                         [--snr 10] [--limit N] [--json]
 """
 
 from __future__ import annotations
@@ -22,10 +23,23 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="only the first N typed commands (a quick look)")
     b.add_argument("--commands", default=None, metavar="FILE",
                    help="typed commands, one a line (default: the packaged frozen set)")
+    b.add_argument("--set", default="old", choices=sorted(voice_sets()),
+                   help="the frozen spoken set: old (commands.txt, 4 voices, the default) or "
+                   "new (commands2.txt, 6 voices)")
+    b.add_argument("--dev", type=int, default=None, metavar="N",
+                   help="N generated commands of the NLU generator instead (for tuning)")
+    b.add_argument("--dev-seed", type=int, default=None, metavar="S",
+                   help="the generator's seed for --dev (default 101)")
     b.add_argument("--generic-every", type=int, default=4, metavar="K",
                    help="the generic model (ten times slower) hears every K-th recording")
     b.add_argument("--json", action="store_true", help="the figures as one JSON object")
     b.set_defaults(func=bench_voice)
+
+
+def voice_sets() -> tuple[str, ...]:
+    from multibot.bench.voice import SETS
+
+    return tuple(SETS)
 
 
 def bench_voice(args: argparse.Namespace) -> int:
@@ -36,10 +50,15 @@ def bench_voice(args: argparse.Namespace) -> int:
         print(f"multibot bench voice: needs {' and '.join(missing)} "
               "(scripts/install-voice-tools.sh)", file=sys.stderr)
         return 2
-    commands = voice.load_commands(args.commands)[:args.limit]
+    name, voices = voice.SETS[args.set]
+    if args.dev:
+        commands = voice.dev_commands(args.dev, args.dev_seed or voice.DEV_SEED)
+    else:
+        commands = voice.load_commands(args.commands or voice.commands_path(name))
+    commands = commands[:args.limit]
     models = tuple(m.strip() for m in args.models.split(",") if m.strip())
     report = voice.run_benchmark(commands, models=models, snrs=(None, args.snr),
-                                 generic_every=max(1, args.generic_every),
+                                 generic_every=max(1, args.generic_every), voices=voices,
                                  progress=lambda line: print(line, file=sys.stderr))
     if args.json:
         print(json.dumps({k: v for k, v in report.items() if k != "rows"} | {
