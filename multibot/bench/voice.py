@@ -59,24 +59,33 @@ def commands_path(name: str = "commands.txt") -> Path:
 
 
 def dev_commands(n: int, seed: int = DEV_SEED) -> list[str]:
-    """``n`` commands of the NLU generator for tuning (never a frozen test set): typo-free
-    (every spoken word in the dictionary) and plain ASCII, so espeak-ng says what was typed."""
+    """``n`` commands of the NLU generator for tuning (never a frozen test set), as an operator
+    would say them (wrapped: "please", "drone, ..."): the six tasks, land / return / hold,
+    sequences of 2-3 steps and refusals; typo-free (every spoken word in the dictionary) and
+    plain ASCII, so espeak-ng says what was typed."""
     from multibot.domain.competency import default_library
-    from multibot.voice.language import EXTRA_PRONUNCIATIONS, cmu_dictionary, generated_commands
+    from multibot.nlu.compose import EXTRA, SIX, Composer
+    from multibot.voice.language import EXTRA_PRONUNCIATIONS, cmu_dictionary
 
     known = cmu_dictionary().keys() | EXTRA_PRONUNCIATIONS.keys()
+    comp = Composer(default_library(), seed)
     out: list[str] = []
-    for command in generated_commands(default_library(), 4 * n, seed):
+    i = 0
+    while len(out) < n and i < 50 * n:
+        r = i % 12
+        if r < 6:
+            command = comp.single(SIX[i % 6])["command"]
+        elif r < 8:
+            command = comp.single(EXTRA[i % 3])["command"]
+        elif r < 11:
+            command = comp.sequence(2 if r < 10 else 3)["command"]
+        else:
+            command = comp.refusal()["command"]
+        i += 1
         words = spoken_words(command)
         if command.isascii() and words and all(w in known for w in words):
             out.append(command)
-    return out[:n]
-
-
-def load_commands(path: str | Path | None = None) -> list[str]:
-    """The typed commands of the benchmark: one a line, ``#`` comments skipped."""
-    lines = Path(path or commands_path()).read_text(encoding="utf-8").splitlines()
-    return [ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
+    return out
 
 
 def tools_missing() -> list[str]:
