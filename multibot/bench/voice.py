@@ -62,7 +62,8 @@ def dev_commands(n: int, seed: int = DEV_SEED) -> list[str]:
     """``n`` commands of the NLU generator for tuning (never a frozen test set), as an operator
     would say them (wrapped: "please", "drone, ..."): the six tasks, land / return / hold,
     sequences of 2-3 steps and refusals; typo-free (every spoken word in the dictionary) and
-    plain ASCII, so espeak-ng says what was typed."""
+    plain ASCII, and in their spoken form (``x = -3`` -> ``x minus three``: espeak-ng would
+    read "equals"), so that what is said is what was typed."""
     from multibot.domain.competency import default_library
     from multibot.nlu.compose import EXTRA, SIX, Composer
     from multibot.voice.language import EXTRA_PRONUNCIATIONS, cmu_dictionary
@@ -84,8 +85,14 @@ def dev_commands(n: int, seed: int = DEV_SEED) -> list[str]:
         i += 1
         words = spoken_words(command)
         if command.isascii() and words and all(w in known for w in words):
-            out.append(command)
+            out.append(" ".join(words))
     return out
+
+
+def load_commands(path: str | Path | None = None) -> list[str]:
+    """The typed commands of the benchmark: one a line, ``#`` comments skipped."""
+    lines = Path(path or commands_path()).read_text(encoding="utf-8").splitlines()
+    return [ln.strip() for ln in lines if ln.strip() and not ln.lstrip().startswith("#")]
 
 
 def tools_missing() -> list[str]:
@@ -212,14 +219,17 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
                 t1 = time.perf_counter()
                 got = _outcome(heard.text, planner)
                 plan_s = time.perf_counter() - t1
+                runs = bool(got.get("tasks"))
                 ref = spoken_words(utt.command)
                 rows.setdefault(model, []).append({
                     "command": utt.command, "voice": utt.voice, "speed": utt.speed,
                     "condition": utt.condition, "transcript": heard.text,
-                    "confidence": heard.confidence, "errors": word_errors(ref, heard.text.split()),
+                    "confidence": heard.confidence, "lowest_posterior": heard.lowest_posterior,
+                    "words_heard": [list(w) for w in heard.words],
+                    "errors": word_errors(ref, heard.text.split()),
                     "words": len(ref), "correct": _same(expected[utt.command], got),
                     "decode_s": heard.seconds, "total_s": heard.seconds + plan_s,
-                    "decode_cpu_s": cpu_s,
+                    "decode_cpu_s": cpu_s, "runs": runs,
                     "audio_s": audio.seconds, "load_s": load_s})
                 if progress and (i + 1) % 40 == 0:
                     progress(f"  {model}: {i + 1}/{len(todo)}")
@@ -227,6 +237,27 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
         planner.close()
     return {"commands": len(commands), "voices": [f"{v} {s} wpm" for v, s in voices],
             "summary": summarise(rows), "per_voice": per_voice(rows), "rows": rows}
+
+
+def confirmations(rows: list[dict[str, Any]], threshold: float,
+                  key: str = "confidence") -> dict[str, float]:
+    """How often the operator would be asked to confirm a right plan, and how often a wrong
+    plan (one that would move robots: not refused, not an override) would run unasked, when
+    the interfaces ask below ``threshold`` of ``key``."""
+    right = [r for r in rows if r["correct"]]
+    wrong = [r for r in rows if not r["correct"] and r.get("runs", True)]
+    return {"right_asked": sum(r[key] < threshold for r in right) / max(1, len(right)),
+            "wrong_unasked": sum(r[key] >= threshold for r in wrong) / max(1, len(wrong)),
+            "right": len(right), "wrong_that_would_run": len(wrong)}
+
+
+def fit_confidence(rows: list[dict[str, Any]]) -> tuple[float, ...]:
+    """The confidence model's weights fitted on bench rows (generated dev commands only)."""
+    from multibot.voice.confidence import features, fit
+
+    heard = [r for r in rows if r["words_heard"] and (r["correct"] or r["runs"])]
+    return fit([features([tuple(w) for w in r["words_heard"]]) for r in heard],
+               [r["correct"] for r in heard])
 
 
 def summarise(rows: dict[str, list[dict[str, Any]]]) -> list[dict[str, Any]]:

@@ -32,6 +32,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="the generator's seed for --dev (default 101)")
     b.add_argument("--generic-every", type=int, default=4, metavar="K",
                    help="the generic model (ten times slower) hears every K-th recording")
+    b.add_argument("--fit-confidence", action="store_true",
+                   help="also fit the confidence model on these rows (use with --dev only)")
     b.add_argument("--json", action="store_true", help="the figures as one JSON object")
     b.set_defaults(func=bench_voice)
 
@@ -60,10 +62,22 @@ def bench_voice(args: argparse.Namespace) -> int:
     report = voice.run_benchmark(commands, models=models, snrs=(None, args.snr),
                                  generic_every=max(1, args.generic_every), voices=voices,
                                  progress=lambda line: print(line, file=sys.stderr))
+    from multibot.voice.listen import CONFIRM_BELOW
+
+    for model, rows in report["rows"].items():
+        report.setdefault("confirmations", {})[model] = voice.confirmations(rows, CONFIRM_BELOW)
+        if args.fit_confidence:
+            report.setdefault("confidence_weights", {})[model] = voice.fit_confidence(rows)
     if args.json:
         print(json.dumps({k: v for k, v in report.items() if k != "rows"} | {
             "failures": {m: [r for r in rows if not r["correct"]]
                          for m, rows in report["rows"].items()}}))
     else:
         print(voice.format_report(report))
+        for model, c in report["confirmations"].items():
+            print(f"\n{model}: asked below {CONFIRM_BELOW:g}: {c['right_asked'] * 100:.1f} % of "
+                  f"{c['right']} right plans; {c['wrong_unasked'] * 100:.1f} % of "
+                  f"{c['wrong_that_would_run']} wrong plans that would move robots ran unasked")
+        for model, w in report.get("confidence_weights", {}).items():
+            print(f"{model}: fitted confidence weights {list(w)}")
     return 0

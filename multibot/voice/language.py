@@ -32,7 +32,7 @@ CORPUS_SEED = 7
 CORPUS_SIZE = 20000  # generated commands (dev WER clean/10 dB: 6000 18.4/32.0 %, 20000 16.6/32.6)
 NGRAM_ORDER = 3
 OVERRIDE_WEIGHT = 40  # stop / hold / land said alone: heard first ("hold" was heard "cold")
-VERSION = "4"  # bump when the corpus recipe changes
+VERSION = "5"  # bump when the corpus recipe changes
 EXTRA_PRONUNCIATIONS = {  # words the CMU dictionary lacks, as ARPAbet
     "uav": "Y UW EY V IY",
     "ugv": "Y UW JH IY V IY",
@@ -91,16 +91,21 @@ def spoken_words(text: str) -> list[str]:
 
 def generated_commands(library: CompetencyLibrary, n: int = CORPUS_SIZE,
                        seed: int = CORPUS_SEED) -> list[str]:
-    """``n`` commands from the NLU data generator: single tasks, sequences, refusals."""
-    from multibot.nlu.compose import SIX, Composer
+    """``n`` commands from the NLU data generator: bare clauses of the six tasks (4 in 10),
+    whole single commands as an operator says them (2 in 10: wrapped in "please", "drone,
+    ...", and land / return / hold among them), sequences (3 in 10) and refusals (1 in 10).
+    Dev: the wrapped singles raised plan accuracy 71.9 -> 75.6 % clean (``docs/voice.md``)."""
+    from multibot.nlu.compose import EXTRA, SIX, Composer
 
     comp = Composer(library, seed)
-    kinds = list(SIX)
+    every = [*SIX, *EXTRA]
     out: list[str] = []
     for i in range(n):
         r = i % 10
-        if r < 6:
-            out.append(comp.g.clause(kinds[i % len(kinds)]).text)
+        if r < 4:
+            out.append(comp.g.clause(SIX[i % len(SIX)]).text)
+        elif r < 6:
+            out.append(comp.single(every[(i // 10 * 2 + r - 4) % len(every)])["command"])
         elif r < 9:
             out.append(comp.sequence(2 if r < 8 else 3)["command"])
         else:

@@ -16,7 +16,7 @@ from multibot.voice.overrides import spoken_override
 from multibot.voice.recognizer import shared_recognizer
 from multibot.voice.sources import RECORD_SECONDS, AudioSource, default_source
 
-CONFIRM_BELOW = 0.3  # confidence under which the operator confirms (bench voice: see docs)
+CONFIRM_BELOW = 0.8  # calibrated P(right plan) under which the operator confirms (docs/voice.md)
 
 
 @dataclass(frozen=True)

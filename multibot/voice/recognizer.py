@@ -10,10 +10,10 @@ faint noise floor (see ``with_noise_floor``). Two language models over the same 
   ship with pocketsphinx.
 
 ``Recognizer.transcribe(audio)`` decodes a whole utterance and returns the words, a confidence
-and the decoding time. The confidence is the decoder's own: the posterior probability of each
-recognised word in the word lattice (forward-backward), and the utterance's confidence is the
-lowest of them, since one misheard word (a digit, a robot) makes a wrong plan. A decoder is not
-thread-safe: calls are serialised by a lock.
+and the decoding time. The confidence starts from the decoder's own: the posterior probability
+of each recognised word in the word lattice (forward-backward); ``confidence.py`` turns the
+posteriors into a calibrated probability that the transcript's plan is right. A decoder is
+not thread-safe: calls are serialised by a lock.
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ import numpy as np
 from multibot.domain.competency import CompetencyLibrary, default_library
 from multibot.domain.errors import MultibotError
 from multibot.voice.audio import SAMPLE_RATE, Audio
+from multibot.voice.confidence import calibrated
 
 LanguageModel = Literal["library", "generic"]
 MODELS: tuple[LanguageModel, ...] = ("library", "generic")
@@ -89,9 +90,10 @@ class Transcript:
     """What was heard: the words, the decoder's confidence in [0, 1], decoding time [s]."""
 
     text: str
-    confidence: float
+    confidence: float  # calibrated: the probability that the plan is the spoken one's
     seconds: float
     words: tuple[tuple[str, float], ...] = field(default=())  # (word, posterior)
+    lowest_posterior: float = 0.0  # of any word (the confidence before calibration)
 
     def to_dict(self) -> dict[str, Any]:
         return {"transcript": self.text, "confidence": round(self.confidence, 3),
@@ -157,25 +159,32 @@ class Recognizer:
         return self._high_decoder if pitch is not None and pitch >= HIGH_VOICE_HZ \
             else self._decoder
 
+    @staticmethod
+    def _decode(decoder: Any, pcm: bytes) -> tuple[tuple[str, float], ...]:
+        """(word, posterior) of one utterance; empty when nothing was heard."""
+        decoder.start_utt()
+        decoder.process_raw(pcm, no_search=False, full_utt=True)
+        decoder.end_utt()
+        if decoder.hyp() is None:
+            return ()
+        return tuple((seg.word.split("(")[0], float(seg.prob)) for seg in decoder.seg()
+                     if seg.word not in FILLERS and not seg.word.startswith("+"))
+
     def transcribe(self, audio: Audio) -> Transcript:
         """Decode one utterance; an empty transcript (confidence 0) when nothing was heard."""
         with self._lock:
             t0 = time.perf_counter()
-            d = self._decoder_for(audio)
-            d.start_utt()
+            decoder = self._decoder_for(audio)
             if self.denoise:
                 audio = suppress_noise(audio)
             pcm = audio.pcm() if self.noise_floor_db is None else \
                 with_noise_floor(audio, self.noise_floor_db).tobytes()
-            d.process_raw(pcm, no_search=False, full_utt=True)
-            d.end_utt()
-            hyp = d.hyp()
-            words = tuple((seg.word.split("(")[0], float(seg.prob)) for seg in d.seg()
-                          if seg.word not in FILLERS and not seg.word.startswith("+"))
+            words = self._decode(decoder, pcm)
             elapsed = time.perf_counter() - t0
-        text = " ".join(w for w, _ in words) if hyp is not None else ""
-        confidence = min((p for _, p in words), default=0.0) if text else 0.0
-        return Transcript(text, confidence, elapsed, words if text else ())
+        text = " ".join(w for w, _ in words)
+        if not text:
+            return Transcript("", 0.0, elapsed)
+        return Transcript(text, calibrated(words), elapsed, words, min(p for _, p in words))
 
 
 _shared: dict[tuple[str, int], Recognizer] = {}

@@ -59,3 +59,37 @@ def test_figures_per_voice_and_a_subset_of_voices():
               "summary": summarise(rows), "per_voice": per_voice(rows)}
     text = format_report(report)
     assert "| library | en-us 160 wpm | clean | 2 | 50.0 % | 50.0 % |" in text
+
+
+def test_the_second_frozen_set_and_its_voices():
+    from multibot.bench.voice import NEW_VOICES, SETS, VOICES, commands_path
+
+    name, voices = SETS["new"]
+    commands = load_commands(commands_path(name))
+    assert len(commands) == 46 and "drone 2 take off" in commands
+    assert not set(commands) & set(load_commands())  # phrased apart from the first set
+    assert voices == VOICES + NEW_VOICES and SETS["old"] == ("commands.txt", VOICES)
+
+
+def test_dev_commands_are_generated_and_said_as_words():
+    from multibot.bench.voice import dev_commands
+    from multibot.voice.language import spoken_words
+
+    dev = dev_commands(30, seed=5)
+    assert len(dev) == 30 and dev == dev_commands(30, seed=5) != dev_commands(30, seed=6)
+    assert all(c.isascii() and c == " ".join(spoken_words(c)) for c in dev)
+    assert not any(ch.isdigit() for c in dev for ch in c)  # numbers as words
+    assert not set(dev) & set(load_commands())
+
+
+def test_confirmations_count_right_plans_asked_and_wrong_ones_run_unasked():
+    from multibot.bench.voice import confirmations
+
+    rows = [{"correct": True, "confidence": 0.9}, {"correct": True, "confidence": 0.2},
+            {"correct": False, "confidence": 0.8, "runs": True},
+            {"correct": False, "confidence": 0.1, "runs": True},
+            {"correct": False, "confidence": 0.9, "runs": False}]  # refused: nothing moves
+    c = confirmations(rows, 0.5)
+    assert c["right_asked"] == 0.5 and c["wrong_unasked"] == 0.5
+    assert c["right"] == 2 and c["wrong_that_would_run"] == 2
+    assert confirmations(rows, 0.0)["right_asked"] == 0.0

@@ -75,3 +75,12 @@ def test_the_dictionary_holds_every_variant_once():
     assert "car K AA R\ncar(2) K AA\n" in text
     assert "zero Z IH R OW\nzero(2) Z IY R OW\n" in text and "zero(3)" not in text
     assert text.count("uav") == 1  # nothing British to change
+
+
+def test_the_corpus_holds_whole_commands_for_every_task(library):
+    sentences = corpus_sentences(library)
+    singles = [s for s in sentences if not any(j in s for j in (" then ", " and ", " after "))]
+    assert any(s.startswith(("please ", "could you ", "can you ")) for s in singles)
+    assert any("seconds" in s for s in singles)  # hold for N seconds, said alone
+    assert any(s.split()[-1] in ("land", "lands") or s.startswith("land ") for s in singles)
+    assert any("home" in s or "base" in s for s in singles)  # return
