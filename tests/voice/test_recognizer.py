@@ -17,6 +17,9 @@ COMMANDS = [
     ("the car drives to the point two, minus three", "en-us", 150),
     ("UGV go to the number four", "en-gb", 140),
     ("the drone searches for the number nine", "en-us+f3", 180),  # high voice: warped
+    ("the drone returns to base", "en-us", 160),  # tasks beyond the paper's six
+    ("the drone hovers for five seconds", "en-us", 160),
+    ("could the car go to the number three please", "en-us", 160),
 ]
 
 
@@ -25,6 +28,7 @@ def test_the_spoken_command_plans_like_the_typed_one(text, voice, speed, recogni
                                                      tuned_planner, wav_dir):
     heard = recognizer.transcribe(load_wav(spoken(wav_dir, text, voice, speed)))
     assert heard.text and 0.0 < heard.confidence <= 1.0
+    assert 0.0 < heard.lowest_posterior <= 1.0
     assert heard.seconds < 5.0
     typed = tuned_planner.plan(text)
     assert typed.ok and typed.tasks
