@@ -37,6 +37,7 @@ SETS = {  # --set: the typed commands and the voices that say them
     "old": ("commands.txt", VOICES),  # the first frozen set (issue 14, sessions 1-2)
     "new": ("commands2.txt", VOICES + NEW_VOICES),  # the second (session 3), other phrasings
 }
+OLD_CONFIRM_BELOW = 0.3  # the interfaces' rule before the calibrated confidence (for comparison)
 DEV_SEED = 101  # generated dev commands (not the language model's corpus seed)
 PAD = 0.25  # [s] silence before and after the words
 DEFAULT_SNR = 10.0  # [dB]

@@ -66,6 +66,8 @@ def bench_voice(args: argparse.Namespace) -> int:
 
     for model, rows in report["rows"].items():
         report.setdefault("confirmations", {})[model] = voice.confirmations(rows, CONFIRM_BELOW)
+        report.setdefault("confirmations_before", {})[model] = voice.confirmations(
+            rows, voice.OLD_CONFIRM_BELOW, key="lowest_posterior")
         if args.fit_confidence:
             report.setdefault("confidence_weights", {})[model] = voice.fit_confidence(rows)
     if args.json:
@@ -78,6 +80,10 @@ def bench_voice(args: argparse.Namespace) -> int:
             print(f"\n{model}: asked below {CONFIRM_BELOW:g}: {c['right_asked'] * 100:.1f} % of "
                   f"{c['right']} right plans; {c['wrong_unasked'] * 100:.1f} % of "
                   f"{c['wrong_that_would_run']} wrong plans that would move robots ran unasked")
+            old = report["confirmations_before"][model]
+            print(f"{model}: the old rule (lowest posterior < {voice.OLD_CONFIRM_BELOW:g}): "
+                  f"{old['right_asked'] * 100:.1f} % asked, {old['wrong_unasked'] * 100:.1f} % "
+                  "unasked")
         for model, w in report.get("confidence_weights", {}).items():
             print(f"{model}: fitted confidence weights {list(w)}")
     return 0
