@@ -56,3 +56,13 @@ def test_missing_model_dir_is_a_config_error(tmp_path) -> None:
 
     with pytest.raises(ConfigError):
         SentenceEncoder(tmp_path)
+
+
+def test_missing_nlu_extra_is_a_one_line_hint(monkeypatch) -> None:
+    import sys
+
+    from multibot.domain.errors import ConfigError
+
+    monkeypatch.setitem(sys.modules, "tokenizers", None)  # import tokenizers -> ImportError
+    with pytest.raises(ConfigError, match=r"\[nlu\] extra"):
+        SentenceEncoder()
