@@ -175,6 +175,7 @@ class Normalizer:
         text = re.sub(r"(?<=[a-z])-(?=[a-z])", "", text)  # take-off -> takeoff
         text = re.sub(r"\bgoto\b", "go to", text)
         text = re.sub(r"\b(?:no|nr|num)\.\s*(?=\d)", "number ", text)  # "No. 3"
+        text = re.sub(r"#\s*(?=\d)", " number ", text)  # "to #2" (a robot's "uav #2" is done above)
         text = re.sub(r"\b(do|does|did|should|must|can|could|would)n[o']?t\b", r"\1 not", text)
         raw = _TOKEN.findall(text)
         words: list[str] = []

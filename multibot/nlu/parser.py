@@ -65,6 +65,45 @@ RELATIVE_WORDS = frozenset({"north", "south", "east", "west", "northeast", "nort
                             "southeast", "southwest", "forward", "forwards", "backward",
                             "backwards", "leftward", "leftwards", "rightward", "rightwards",
                             "sideways", "higher", "lower"})
+SIDE_WORDS = frozenset({"left", "right"})
+LENGTH_UNITS = frozenset({"m", "meter", "meters", "metre", "metres", "feet", "foot", "ft", "yards",
+                          "cm", "km"})
+MOVE_VERBS = frozenset({"go", "goes", "move", "moves", "fly", "flies", "drive", "drives", "turn",
+                        "turns", "veer", "veers", "step", "steps", "shift", "shifts", "slide",
+                        "slides", "strafe", "strafes", "head", "heads", "steer", "steers"})
+
+
+DESTINATION_CUES = frozenset({"to", "towards", "toward", "into", "onto", "at", "until"})
+TRAILING_WORDS = frozenset({"please", "now", "pls", "asap", "immediately", ".", "!", "?", ","})
+
+
+def dangling(tokens: list[str]) -> bool:
+    """The piece ends on "to" (or "towards", "at"...): where to is missing ("car, drive to")."""
+    kept = [t for t in tokens if t not in TRAILING_WORDS]
+    return bool(kept) and kept[-1] in DESTINATION_CUES
+
+
+def ends_motion(token: str) -> bool:
+    """After "go right": the end of a clause or a distance, not "right under it" / "right to 3"."""
+    return token in ("", "by", "then", "and", ",", ".", ";") or token in LENGTH_UNITS or \
+        token.replace(".", "", 1).isdigit()
+
+
+def relative_turns(tokens: list[str]) -> set[str]:
+    """Directions relative to the robot: "3 m to the left", "go right", "left by 2", "2 m up"."""
+    found = set()
+    for i, t in enumerate(tokens):
+        before = tokens[i - 1] if i else ""
+        after = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if t in SIDE_WORDS and (before in ("the", "your", "its") and i > 1 and tokens[i - 2] == "to"
+                                or before in LENGTH_UNITS or after == "by"
+                                or before in MOVE_VERBS and ends_motion(after)):
+            found.add(t)
+        elif t in ("up", "down", "back", "ahead") and before in LENGTH_UNITS:
+            found.add(t)  # "2 m up": by how much, not to where
+    return found
+
+
 NONE_WORDS = FILLER_WORDS | frozenset("""
 number numbers digit digits landmark landmarks marker sign sticker altitude height elevation
 level point position coordinates coordinate location spot place meters metres meter metre m
@@ -354,7 +393,7 @@ class SemanticParser:
         alien = foreign_agent(tokens)
         if alien is not None:
             raise RefusalError(f"unknown robot {alien!r}: the robots are {self._roster()}")
-        rel = RELATIVE_WORDS & set(tokens)
+        rel = (RELATIVE_WORDS & set(tokens)) | relative_turns(tokens)
         if rel:
             raise RefusalError(f"relative moves ({sorted(rel)[0]!r}) are not supported: "
                                "give a point (x, y) in the arena frame")
@@ -387,6 +426,8 @@ class SemanticParser:
                 raise RefusalError(f"no robot has the skill asked for in {p.surface!r}")
             if p.label == "UNREAD":
                 raise RefusalError(f"not understood: {p.surface!r} (nothing is done)")
+            if p.label != "NONE" and dangling(p.tokens):
+                raise RefusalError(f"{p.surface!r} does not say where: nothing is done")
             if p.prob < self.min_confidence:
                 raise RefusalError(f"not understood: {p.surface!r}")
             if p.label not in ("NONE", "NEGATED") and not self._asks(p):

@@ -43,6 +43,10 @@ def codes(parser, library, text, context=None):
     ("drone3 flies to 2,2", "there is no drone 3"),
     ("cY<p~|Z7", "cannot read"),
     ("fly 3 metres north", "relative moves"),
+    ("fly the drone 3 meters to the left", "relative moves"),
+    ("go left 2 m", "relative moves"),
+    ("UAV, move 2 m up", "relative moves"),
+    ("car, turn left then go to number 3", "relative moves"),
     ("bring the digit 4 to the car", "cannot carry"),
     ("the UAV flies to 3,4 and then paints the wall", "no robot has the skill"),
     ("fly to (3, 4) and then whatever works", "not understood"),
@@ -81,3 +85,19 @@ def test_readings(parser, library, text, expected):
 def test_hold_without_a_duration_asks_for_one(parser, library):
     with pytest.raises(RefusalError, match="how long"):
         codes(parser, library, "drone, hover in place")
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("UGV drive right under the drone, please", ["ugv.goToUavLoc()"]),  # "right" = directly
+    ("car go right now to 3,3", ["ugv.goPosition(x=3.0, y=3.0)"]),
+    ("rover to #2", ["ugv.goToNum(number=2)"]),
+])
+def test_right_as_an_adverb_and_a_hash_number_are_read(parser, library, text, expected):
+    assert codes(parser, library, text) == expected
+
+
+@pytest.mark.parametrize("text", ["car drive to", "fly to, please", "驾驶到",
+                                  "drone fly to 3,3 and the car drive to"])
+def test_a_move_that_does_not_say_where_is_refused(parser, library, text):
+    with pytest.raises(RefusalError, match="does not say where"):
+        codes(parser, library, text)

@@ -28,14 +28,14 @@ ACTION_WORDS = re.compile(
     r"rise|get|send|bring|come|put|position|under|below|beneath|there|to|want|need|like|"
     r"place|park|sit|visit|flight|begin|start|way|make|survey|figure|where|spot|check|scan|"
     r"explor|identif|detect|discover|pinpoint|track|determin|trace|approach|catch|ride|roll|"
-    r"rush|hurr|zoom|cruise|run|hunt|seek|sought|"
+    r"rush|hurr|zoom|cruise|run|hunt|seek|sought|idl|loiter|"
     r"descen|起飞|升空|飞|去|前往|到|找|搜|寻|移动|开|降|落|着陆|返|回|悬停|等|停留",
     re.IGNORECASE)
 NAMING = re.compile(r"\d|uav|ugv|drone|car|rover|copter|quad|robot|vehicle|aircraft|truck|"
                     r"flyer|buggy|cart|uas|unit|number|start|home|base|launch|takeoff|"
                     r"无人机|小车|车|零|一|二|两|三|四|五|六|七|八|九|十|起点|出发|take|land|"
                     r"hover|wait|hold|off|rtl|here|there|it|airborne|launch|lift|fly|flies|climb|"
-                    r"ascend|descen|search|find|look|locate|air|"
+                    r"ascend|descen|search|find|look|locate|air|down|"
                     r"起飞|降|落|着陆|悬停|返航|升空|飞|天", re.IGNORECASE)
 
 
