@@ -16,9 +16,10 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
     b.add_argument("--backend", action="append", metavar="NAME",
                    help="backend to measure, NAME[:KEY=VALUE,...] (repeatable; "
                         "default: tuned, similarity)")
-    b.add_argument("--set", choices=("dev", "heldout", "heldout2", "zh", "probe", "all"),
-                   action="append", help="command set(s) to measure (repeatable; default: all "
-                   "of dev, heldout, heldout2, zh)")
+    b.add_argument("--set", action="append",
+                   choices=("dev", "heldout", "heldout2", "heldout3", "zh", "probe", "all"),
+                   help="command set(s) to measure (repeatable; default: all of dev, "
+                        "heldout, heldout2, heldout3, zh)")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
     b.add_argument("--limit", type=integer(1, 1_000_000, "commands"), metavar="N",
                    help="N commands of each set, spread evenly over it")
