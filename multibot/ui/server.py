@@ -7,7 +7,8 @@ the edge (STYLE.md §6): the session knows nothing of HTTP.
 REST (JSON): ``GET /api/world``, ``GET /api/state``, ``GET /api/log?since=N``,
 ``POST /api/command {text}``, ``POST /api/stop``, ``POST /api/mode {mode}``,
 ``POST /api/manual {robot, vx, vy, vz, wz | action}``, ``POST /api/trial/start|finish|answer``,
-``GET /api/trials``, ``GET /api/camera.jpg``, ``GET /api/grid.png``,
+``GET /api/trials``, ``GET /api/camera.jpg[?robot=NAME]`` (the first UAV's camera, or that
+robot's), ``GET /api/grid.png[?robot=NAME]`` (the first UGV's map, or that UGV's),
 ``POST /api/voice`` (a WAV recording, at most ``VOICE_BODY_MAX`` bytes: the transcript, or a
 spoken stop / hold / land carried out at once; multibot/ui/voice_route.py).
 WebSocket ``/ws``: a ``hello`` (world + recent log), then ``state`` messages at ``rate`` Hz, each
@@ -28,7 +29,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import uvicorn
-from fastapi import FastAPI, Request, WebSocket, WebSocketDisconnect
+from fastapi import FastAPI, Query, Request, WebSocket, WebSocketDisconnect
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
@@ -42,6 +43,7 @@ from multibot.ui.voice_route import VOICE_BODY_MAX, add_voice_route
 STATIC = Path(str(resources.files("multibot") / "ui" / "static"))
 STATE_RATE = 10.0  # [Hz] WebSocket state messages
 COMMAND_MAX = 500  # characters of one typed command
+ROBOT_NAME_MAX = 32  # characters of a robot's name in a query (``?robot=uav2``)
 VOICE_BODY_LIMIT = VOICE_BODY_MAX  # [bytes] an audio upload (``POST /api/voice``): 2 MiB
 # [bytes] routes whose bodies may be larger than auth.BODY_LIMIT (64 KiB)
 ROUTE_BODY_LIMITS: dict[str, int] = {"/api/voice": VOICE_BODY_LIMIT}
@@ -188,12 +190,12 @@ def create_app(session: Any, *, token: str | None = None,
         return {"path": str(session.trials.path), "trials": session.trials.records()}
 
     @app.get("/api/camera.jpg")
-    def camera() -> Response:
-        return _image_response(session.camera_jpeg(), "image/jpeg")
+    def camera(robot: str | None = Query(default=None, max_length=ROBOT_NAME_MAX)) -> Response:
+        return _image_response(session.camera_jpeg(robot), "image/jpeg")
 
     @app.get("/api/grid.png")
-    def grid() -> Response:
-        return _image_response(session.grid_png(), "image/png")
+    def grid(robot: str | None = Query(default=None, max_length=ROBOT_NAME_MAX)) -> Response:
+        return _image_response(session.grid_png(robot), "image/png")
 
     add_voice_route(app, session)
 

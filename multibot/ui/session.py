@@ -470,13 +470,19 @@ class Session:
             "landmarks": [m.to_dict() for m in self.runtime.landmarks.all()],
             "path": self.runtime.planned_path(), "grid": self.runtime.grid_meta(),
             "detections": self.runtime.detections(), "camera": self.runtime.has_camera(),
+            # a fleet: every UGV's path and map, every UAV's route, every robot's camera
+            "paths": self.runtime.planned_paths(), "grids": self.runtime.grids_meta(),
+            "routes": self.runtime.search_routes(), "cameras": self.runtime.cameras(),
+            "detections_by": self.runtime.detections_by_robot(),
             "trial": self.trial_state(),
             "manual": {"allowed": sorted(self.manual.allowed)},
         }
 
-    def camera_jpeg(self) -> bytes | None:
-        """The UAV camera view; in Participant Control without the detector's help."""
-        return self.runtime.camera_jpeg(detect=self.mode != "participant")
+    def camera_jpeg(self, robot: str | None = None) -> bytes | None:
+        """A robot's camera view (the first UAV's unless ``robot`` names another); in
+        Participant Control without the detector's help. An unknown robot: RefusalError."""
+        return self.runtime.camera_jpeg(detect=self.mode != "participant", robot=robot)
 
-    def grid_png(self) -> bytes | None:
-        return self.runtime.grid_png()
+    def grid_png(self, robot: str | None = None) -> bytes | None:
+        """A UGV's map (the first UGV's unless ``robot`` names another)."""
+        return self.runtime.grid_png(robot)

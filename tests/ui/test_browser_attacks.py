@@ -2,7 +2,7 @@
 of 127.0.0.1), and a sandboxed frame in it (``Origin: null``), try to stop the robots, send a
 command, read the live state over the WebSocket and frame the dashboard. All refused.
 
-Debian's chromium driven by Playwright (``executable_path``), as tests/ui/test_browser.py.
+Debian's chromium driven by Playwright (``browser_page``, tests/ui/conftest.py).
 """
 
 import threading
@@ -11,13 +11,9 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 import pytest
 
 from multibot.ui.server import WebServer
-from tests.ui.test_browser import CHROMIUM, _free_port, browser_page  # noqa: F401
+from tests.ui.conftest import free_port, needs_chromium
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(not CHROMIUM.exists(), reason="Debian's chromium is missing at "
-                       "/usr/bin/chromium: run scripts/install-browser.sh"),
-]
+pytestmark = needs_chromium
 
 ATTACK = """
 window.results = {ws_messages: 0, ws_closed: false, posts: 0};
@@ -73,7 +69,7 @@ def attacker():
         def log_message(self, *args):
             pass
 
-    server = ThreadingHTTPServer(("127.0.0.1", _free_port()), Handler)
+    server = ThreadingHTTPServer(("127.0.0.1", free_port()), Handler)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     yield server.server_address[1], pages
@@ -84,7 +80,7 @@ def attacker():
 @pytest.fixture
 def dashboard(make_session):
     session = make_session(realtime_factor=2.0)
-    web = WebServer(session, "127.0.0.1", _free_port()).start()
+    web = WebServer(session, "127.0.0.1", free_port()).start()
     yield session, web
     web.stop()
 
@@ -97,7 +93,7 @@ def _untouched(session):
 
 @pytest.mark.parametrize("page_path", ["/", "/null"])
 def test_a_foreign_page_cannot_stop_command_or_watch(
-        dashboard, attacker, browser_page, page_path):  # noqa: F811
+        dashboard, attacker, browser_page, page_path):
     session, web = dashboard
     port, pages = attacker
     pages.update(_attacker_pages(web.port))
@@ -110,7 +106,7 @@ def test_a_foreign_page_cannot_stop_command_or_watch(
     _untouched(session)
 
 
-def test_the_dashboard_cannot_be_framed(dashboard, attacker, browser_page):  # noqa: F811
+def test_the_dashboard_cannot_be_framed(dashboard, attacker, browser_page):
     _, web = dashboard
     port, pages = attacker
     pages.update(_attacker_pages(web.port))

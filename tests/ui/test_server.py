@@ -124,6 +124,33 @@ def test_camera_and_grid_pictures(make_session):
     assert grid.content[:8] == b"\x89PNG\r\n\x1a\n"
     meta = client.get("/api/state").json()["grid"]
     assert meta["extent"][0] < 0 < meta["extent"][1] and meta["version"] >= 1
+    assert client.get("/api/state").json()["grids"]["ugv"] == meta
+    # any robot's camera by name (the UGV's looks ahead: another picture); a robot that is not
+    # here is a refusal that names the robots, never an error
+    front = client.get("/api/camera.jpg?robot=ugv")
+    assert front.status_code == 200 and front.content[:2] == b"\xff\xd8"
+    assert front.content != cam.content
+    for path, why in (("/api/camera.jpg?robot=uav7", "no robot 'uav7'; the robots are uav, ugv"),
+                      ("/api/grid.png?robot=uav", "no UGV 'uav'; the UGVs are ugv")):
+        refused = client.get(path)
+        assert refused.status_code == 409 and refused.json()["reason"] == why
+    assert client.get("/api/camera.jpg?robot=" + "u" * 40).status_code == 422
+
+
+def test_a_fleet_state_has_every_robots_camera_map_and_path(make_session):
+    from multibot.sim.worldgen import generate_world
+
+    session = make_session(world=generate_world(3, fleet={"uav": 2, "ugv": 2}))
+    client = _client(session)
+    state = client.get("/api/state").json()
+    assert state["cameras"] == ["uav1", "uav2", "ugv1", "ugv2"]
+    assert state["paths"] == {} and state["routes"] == {}
+    deadline = time.monotonic() + 10
+    while set(client.get("/api/state").json()["grids"]) != {"ugv1", "ugv2"}:
+        assert time.monotonic() < deadline, "the UGVs' maps never appeared"
+        time.sleep(0.2)
+    one, two = (client.get(f"/api/grid.png?robot={n}").content for n in ("ugv1", "ugv2"))
+    assert one[:4] == two[:4] == b"\x89PNG" and one != two
 
 
 def test_websocket_sends_the_world_then_live_state_with_new_log_lines(make_session):

@@ -2,20 +2,15 @@
 transcript in the command box, run it, see the robots move."""
 
 import math
-import tempfile
 
 import pytest
 
 from multibot.ui.server import WebServer
 from multibot.ui.session import Session
-from tests.ui.test_browser import ARGS, ARTIFACTS, CHROMIUM, _free_port, _log_has, _pose
+from tests.ui.conftest import ARTIFACTS, free_port, log_has, needs_chromium, pose
 from tests.voice.speech import needs_tools, spoken
 
-pytestmark = [
-    pytest.mark.browser,
-    pytest.mark.skipif(not CHROMIUM.exists(), reason="Debian's chromium is missing"),
-    needs_tools,
-]
+pytestmark = [*needs_chromium, needs_tools]
 pytest.importorskip("pocketsphinx")
 
 COMMAND = "the car drives to the point two, three"
@@ -26,29 +21,17 @@ SPEECH_S = 4.0  # [s] the recording with the silence after it
 def dashboard(tmp_path):
     session = Session(seed=2, realtime_factor=6.0, backend="tuned",
                       results_path=tmp_path / "trials.jsonl").start()
-    web = WebServer(session, "127.0.0.1", _free_port()).start()
+    web = WebServer(session, "127.0.0.1", free_port()).start()
     yield session, web
     web.stop()
     session.close()
 
 
 @pytest.fixture
-def microphone_page(tmp_path):
-    from playwright.sync_api import sync_playwright
-
+def microphone_page(tmp_path, open_page):
     wav = spoken(tmp_path, COMMAND, silence_after=1.5)
-    fake_mic = ["--use-fake-ui-for-media-stream", "--use-fake-device-for-media-stream",
-                f"--use-file-for-fake-audio-capture={wav}%noloop"]
-    with sync_playwright() as p, tempfile.TemporaryDirectory() as profile:
-        context = p.chromium.launch_persistent_context(
-            profile, executable_path=str(CHROMIUM), args=ARGS + fake_mic, headless=True,
-            viewport={"width": 1400, "height": 950})
-        page = context.pages[0] if context.pages else context.new_page()
-        errors = []
-        page.on("pageerror", lambda exc: errors.append(str(exc)))
-        page.errors = errors
-        yield page
-        context.close()
+    return open_page("--use-fake-ui-for-media-stream", "--use-fake-device-for-media-stream",
+                     f"--use-file-for-fake-audio-capture={wav}%noloop")
 
 
 def test_push_to_talk_fills_the_command_box_and_the_robots_move(dashboard, microphone_page):
@@ -57,7 +40,7 @@ def test_push_to_talk_fills_the_command_box_and_the_robots_move(dashboard, micro
     page.goto(web.url)
     page.wait_for_function("document.getElementById('conn').textContent === 'live'")
     page.wait_for_function("document.getElementById('row-ugv').dataset.x !== undefined")
-    ugv0 = _pose(page, "ugv")
+    ugv0 = pose(page, "ugv")
     page.locator("#talk").hover()  # scrolls it into view
     page.mouse.down()
     try:
@@ -75,14 +58,14 @@ def test_push_to_talk_fills_the_command_box_and_the_robots_move(dashboard, micro
     heard = page.input_value("#command")
     assert "two" in heard and "three" in heard, heard
     assert session.busy is False  # nothing moves before the operator accepts it
-    _log_has(page, f'heard "{heard}"', timeout=5_000)
+    log_has(page, f'heard "{heard}"', timeout=5_000)
     page.screenshot(path=str(ARTIFACTS / "dashboard-voice-heard.png"), full_page=True)
     page.click("#send")
-    _log_has(page, "Plan: 1. ugv.goPosition(x=2.0, y=3.0)", timeout=30_000)
+    log_has(page, "Plan: 1. ugv.goPosition(x=2.0, y=3.0)", timeout=30_000)
     page.wait_for_function(
         "([x, y]) => { const r = document.getElementById('row-ugv').dataset;"
         " return Math.hypot(r.x - x, r.y - y) > 1.0; }", arg=list(ugv0), timeout=90_000)
-    assert math.dist(_pose(page, "ugv"), ugv0) > 1.0
+    assert math.dist(pose(page, "ugv"), ugv0) > 1.0
     page.keyboard.press("Escape")  # STOP is still one keystroke away
-    _log_has(page, "STOP (web): robots ", timeout=5_000)
+    log_has(page, "STOP (web): robots ", timeout=5_000)
     assert page.errors == []

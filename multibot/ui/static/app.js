@@ -8,8 +8,9 @@ const cookieToken = (document.cookie.match(/(?:^|; )multibot_token=([^;]*)/) || 
 const TOKEN = params.get("token") || (cookieToken && decodeURIComponent(cookieToken)) || null;
 const withToken = (url) => TOKEN ? url + (url.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(TOKEN) : url;
 
-const ui = { world: null, state: null, trails: { uav: [], ugv: [] }, grid: null, gridVersion: null,
-             connected: false, dirty: true, lastSeq: 0 };
+// grids: each UGV's map picture by robot name; drawn: what the last frame of the map showed
+const ui = { world: null, state: null, trails: { uav: [], ugv: [] }, grids: {}, gridVersions: {},
+             camRobot: null, drawn: null, connected: false, dirty: true, lastSeq: 0 };
 window.multibot = ui;  // for tests and the curious operator
 
 // ------------------------------------------------------------------ REST
@@ -105,20 +106,23 @@ function onState(s) {
   }
   $("found").textContent = "landmarks found: " + (s.landmarks.length
     ? s.landmarks.map((l) => `${l.number} at (${l.x.toFixed(2)}, ${l.y.toFixed(2)})`).join(" · ") : "none");
-  $("detections").textContent = s.detections && s.detections.length
-    ? s.detections.map((d) => `${d.number} (${Math.round(d.confidence * 100)}%)`).join(", ") : "no detections";
+  updateCameraChoice(s);
+  const seen = (ui.camRobot && s.detections_by ? s.detections_by[ui.camRobot] : s.detections) || [];
+  $("detections").textContent = seen.length
+    ? seen.map((d) => `${d.number} (${Math.round(d.confidence * 100)}%)`).join(", ") : "no detections";
   const allowed = new Set(s.manual.allowed);
   document.querySelectorAll(".pad").forEach((p) => p.classList.toggle("disabled", !allowed.has(p.dataset.robot)));
   $("manual-who").textContent = MODE_TEXT[s.mode] || "";
-  if (s.grid && s.grid.version !== ui.gridVersion) loadGrid(s.grid);
+  for (const [name, meta] of Object.entries(s.grids || {}))
+    if (meta.version !== ui.gridVersions[name]) loadGrid(name, meta);
   updateTrial(s.trial);
 }
 
-function loadGrid(meta) {
-  ui.gridVersion = meta.version;
+function loadGrid(name, meta) {
+  ui.gridVersions[name] = meta.version;
   const img = new Image();
-  img.onload = () => { ui.grid = { img, meta }; ui.dirty = true; };
-  img.src = withToken(`/api/grid.png?v=${meta.version}`);
+  img.onload = () => { ui.grids[name] = { img, meta }; ui.dirty = true; };
+  img.src = withToken(`/api/grid.png?robot=${encodeURIComponent(name)}&v=${meta.version}`);
 }
 
 // ------------------------------------------------------------------ map
@@ -148,12 +152,14 @@ function draw() {
     ctx.beginPath(); ctx.moveTo(X(v), Y(-half)); ctx.lineTo(X(v), Y(half)); ctx.stroke();
     ctx.beginPath(); ctx.moveTo(X(-half), Y(v)); ctx.lineTo(X(half), Y(v)); ctx.stroke();
   }
-  // occupancy grid as it grows
-  if (ui.grid) {
-    const e = ui.grid.meta.extent;  // [xmin, xmax, ymin, ymax], image north-up
+  // occupancy grids as they grow: every UGV's, one over the other (the merged map)
+  const drawn = { robots: [], labels: [], paths: [], routes: [], grids: [] };
+  for (const [name, grid] of Object.entries(ui.grids)) {
+    const e = grid.meta.extent;  // [xmin, xmax, ymin, ymax], image north-up
     ctx.globalAlpha = 0.75; ctx.imageSmoothingEnabled = false;
-    ctx.drawImage(ui.grid.img, X(e[0]), Y(e[3]), (e[1] - e[0]) * scale, (e[3] - e[2]) * scale);
+    ctx.drawImage(grid.img, X(e[0]), Y(e[3]), (e[1] - e[0]) * scale, (e[3] - e[2]) * scale);
     ctx.globalAlpha = 1;
+    drawn.grids.push(name);
   }
   // obstacles (boxes: centre x, y, size w, h, yaw)
   ctx.fillStyle = "#55606c"; ctx.strokeStyle = "#8a97a4";
@@ -178,25 +184,30 @@ function draw() {
   }
   const s = ui.state;
   if (s) {
-    // planned path
-    if (s.path && s.path.length > 1) {
+    const many = Object.keys(s.robots).length > 2;
+    // each UGV's planned path (in a fleet with its name at the goal)
+    for (const [name, path] of Object.entries(s.paths || {})) {
+      if (!path || path.length < 2) continue;
       ctx.strokeStyle = "#ab47bc"; ctx.lineWidth = 2.5; ctx.setLineDash([8, 5]);
-      ctx.beginPath(); s.path.forEach((p, i) => (i ? ctx.lineTo(X(p[0]), Y(p[1])) : ctx.moveTo(X(p[0]), Y(p[1])))); ctx.stroke();
+      ctx.beginPath(); path.forEach((p, i) => (i ? ctx.lineTo(X(p[0]), Y(p[1])) : ctx.moveTo(X(p[0]), Y(p[1])))); ctx.stroke();
       ctx.setLineDash([]);
-      const g = s.path[s.path.length - 1];
+      const g = path[path.length - 1];
       ctx.fillStyle = "#ab47bc"; ctx.beginPath(); ctx.arc(X(g[0]), Y(g[1]), 5, 0, 2 * Math.PI); ctx.fill();
+      if (many) { ctx.font = "11px sans-serif"; ctx.fillText(name, X(g[0]), Y(g[1]) - 10); drawn.labels.push(name + " goal"); }
+      drawn.paths.push(name);
     }
-    // the UAV's search route: passed legs dim, the rest dotted
-    const cur = s.current;
-    if (cur && cur.route && cur.route.length > 1) {
+    // each searching UAV's route: passed legs dim, the rest dotted
+    for (const [name, r] of Object.entries(s.routes || {})) {
+      if (!r.route || r.route.length < 2) continue;
       ctx.lineWidth = 1.5; ctx.setLineDash([2, 4]);
-      cur.route.forEach((p, i) => {
+      r.route.forEach((p, i) => {
         if (!i) return;
-        const q = cur.route[i - 1];
-        ctx.strokeStyle = i <= cur.route_next ? "#4fc3f733" : "#4fc3f7aa";
+        const q = r.route[i - 1];
+        ctx.strokeStyle = i <= r.next ? "#4fc3f733" : "#4fc3f7aa";
         ctx.beginPath(); ctx.moveTo(X(q[0]), Y(q[1])); ctx.lineTo(X(p[0]), Y(p[1])); ctx.stroke();
       });
       ctx.setLineDash([]);
+      drawn.routes.push(name);
     }
     // trails
     for (const [name, t] of Object.entries(ui.trails)) {
@@ -223,10 +234,13 @@ function draw() {
       ctx.setLineDash([]);
     }
     // the robots where the robot layer believes they are (its estimates)
-    const names = Object.keys(s.robots), many = names.length > 2;
+    const names = Object.keys(s.robots);
     for (const n of names) if (!n.startsWith("uav")) drawUgv(s.robots[n], X, Y, scale, many ? n : "");
     for (const n of names) if (n.startsWith("uav")) drawUav(s.robots[n], X, Y, scale, many ? n : "");
+    drawn.robots = names.filter((n) => s.robots[n]);
+    if (many) drawn.labels.push(...drawn.robots);
   }
+  ui.drawn = drawn;
 }
 
 function drawUgv(r, X, Y, scale, label) {
@@ -256,15 +270,38 @@ function drawUav(r, X, Y, scale, label) {
 requestAnimationFrame(draw);
 
 // ------------------------------------------------------------------ camera
-const cam = $("camera");
+// one UAV and one UGV: the UAV's camera; a fleet: a selector over every robot's camera
+const cam = $("camera"), camChoice = $("camera-robot");
+function updateCameraChoice(s) {
+  const names = s.cameras || [];
+  camChoice.hidden = names.length < 2;
+  if (camChoice.options.length !== names.length || names.some((n, i) => camChoice.options[i].value !== n)) {
+    camChoice.replaceChildren(...names.map((n) => new Option(n, n)));
+    if (ui.camRobot && names.includes(ui.camRobot)) camChoice.value = ui.camRobot;
+  }
+  if (names.length < 2) { ui.camRobot = null; return; }
+  if (!names.includes(ui.camRobot)) ui.camRobot = names[0];
+  $("camera-title").textContent = ui.camRobot.startsWith("ugv") ? "Front camera" : "Downward camera";
+}
+camChoice.addEventListener("change", () => {
+  ui.camRobot = camChoice.value; camChoice.blur();
+  cam.classList.remove("live"); cam.removeAttribute("src"); delete cam.dataset.robot;
+});
 let camBusy = false;
 setInterval(() => {
-  if (camBusy || document.hidden || !ui.state || !ui.state.camera) return;
+  const s = ui.state;
+  if (camBusy || document.hidden || !s || !(s.camera || (s.cameras && s.cameras.length))) return;
   camBusy = true;
-  const img = new Image();
-  img.onload = () => { cam.src = img.src; cam.classList.add("live"); camBusy = false; };
+  const robot = ui.camRobot, img = new Image();
+  img.onload = () => {
+    camBusy = false;
+    if (robot !== ui.camRobot) return;  // switched meanwhile: not this robot's frame
+    cam.src = img.src; cam.classList.add("live");
+    if (robot) cam.dataset.robot = robot;
+  };
   img.onerror = () => { camBusy = false; };
-  img.src = withToken(`/api/camera.jpg?ts=${Date.now()}`);
+  const which = robot ? `robot=${encodeURIComponent(robot)}&` : "";
+  img.src = withToken(`/api/camera.jpg?${which}ts=${Date.now()}`);
 }, 300);
 
 // ------------------------------------------------------------------ commands and STOP
