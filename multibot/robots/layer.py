@@ -209,8 +209,10 @@ class RobotLayer:
     def detection_worker(self) -> DetectionWorker:
         """The thread that runs the detector on camera frames (started on first use)."""
         with self.lock:
-            if self._worker is None:
-                self._worker = DetectionWorker(self.detector)
+            if self._worker is None:  # room for every UAV's frames in flight (a search keeps
+                # at most two): one UAV's frames never push out another's unseen
+                self._worker = DetectionWorker(
+                    self.detector, max_pending=2 * max(1, len(self.team.uavs())))
             return self._worker
 
     def close(self) -> None:

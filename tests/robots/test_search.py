@@ -133,3 +133,52 @@ def test_two_uavs_searching_together_each_cover_half_the_area():
     half_w = extent[0] / 2
     assert max(x for x, _ in west) + half_w > 0.0 and min(x for x, _ in east) - half_w < 0.0
     assert coverage((-18.0, -18.0), half, extent, cfg, part=(0, 1)) == whole
+
+
+class _SlowDetector:
+    """The packaged digit detector on a loaded machine: each frame takes ``delay`` [s] of wall
+    time, more than the search's frame period at the pace the simulator runs."""
+
+    def __init__(self, delay: float) -> None:
+        from multibot.robots.perception.detector import DigitDetector
+
+        self.detector, self.delay = DigitDetector(), delay
+
+    def detect(self, image, info=None, pose=None):
+        import time
+
+        time.sleep(self.delay)
+        return self.detector.detect(image, info, pose)
+
+
+def test_a_split_search_ends_when_detection_runs_behind_the_frames_in_real_time():
+    """Two UAVs split the arena for one digit with asynchronous detection (as over ROS 2) that
+    is slower than the frames come (20 ms of wall time per frame at x20, the detector 60 ms):
+    the finder's second look must end with the detections of a frame taken since, not wait for
+    a moment with no frame in flight (which never came: both searches timed out at 180 s)."""
+    from multibot.app.robots import open_robots
+    from multibot.domain.competency import default_library
+    from multibot.robots.layer import LayerConfig
+    from multibot.sim.worldgen import generate_world
+
+    world = generate_world(0, fleet={"uav": 2, "ugv": 2})
+    number = 4  # the digit of bench missions' split scenario on seed 0
+    backend = open_robots("sim", world, seed=0, realtime_factor=20.0)
+    library = default_library().for_site(world.site).for_fleet(backend.team.robots)
+    plan = Plan((Task("uav1", "searchNum", {"number": number}),
+                 Task("uav2", "searchNum", {"number": number}, after=())))
+    with Dispatcher(backend.team, library, LandmarkLibrary(), site=world.site,
+                    detector=_SlowDetector(0.06),
+                    config=LayerConfig(sync_detection=False)) as dispatcher:
+        try:
+            t0 = backend.team.clock.now()
+            results = dispatcher.execute(plan)
+            took = backend.team.clock.now() - t0
+        finally:
+            backend.close()
+    assert [r.status.value for r in results] == ["succeeded", "succeeded"], \
+        [r.reason for r in results]
+    assert sum("found_by" in r.data for r in results) == 1  # one found it, the other stopped
+    mark = world.landmark(number)
+    assert all(math.dist((r.data["x"], r.data["y"]), (mark.x, mark.y)) < 0.5 for r in results)
+    assert took < 60.0

@@ -15,6 +15,12 @@ again: the UAV flies to it (at ``confirm_altitude``) and looks once more.
 In a fleet, UAVs that look for the same digit at the same time split the area: UAV k of n flies
 the pattern over the k-th of n strips side by side (``part``), each on its own altitude layer;
 the first to confirm the digit ends the search of the others ("found by").
+
+A look (at a waypoint reached, or over a sighting) waits for the detections of a frame taken
+after it began, never for a moment with no frame in flight: with asynchronous detection (real
+time, over ROS 2) slower than the frame period, and two searchers sharing the detection thread,
+such a moment may never come (the look loop then spun until the search timed out, and its
+partner with it).
 """
 
 from __future__ import annotations
@@ -150,8 +156,9 @@ class Searcher:
         self.cfg = cfg
         self._last_stamp = -math.inf
         self._next_frame = -math.inf
-        self._pending: list[tuple[CameraImage, Any]] = []
-        self.frames = 0  # frames sent to detection
+        self._pending: list[tuple[int, CameraImage, Any]] = []  # (frame index, frame, future)
+        self.frames = 0  # frames sent to detection (the last one's index)
+        self.read = 0  # index of the last frame whose detections were read
 
     def _tip(self, wanted: int | None) -> tuple[float, float] | None:
         """In a fleet: the wanted digit as another UAV saw it in passing (once per search),
@@ -172,6 +179,10 @@ class Searcher:
         """Frames sent whose detections have not been read yet."""
         return bool(self._pending)
 
+    def settled(self, upto: int) -> bool:
+        """Every frame sent up to index ``upto`` has been read (or dropped by the worker)."""
+        return all(index > upto for index, _, _ in self._pending)
+
     def poll(self, wanted: int | None) -> tuple[float, float] | None:
         """Send a frame if one is due, collect finished detections; the wanted digit's floor
         position if it was seen in this step."""
@@ -190,18 +201,20 @@ class Searcher:
                 self._last_stamp = frame.stamp
                 self._next_frame = now + self.cfg.frame_period
                 self.frames += 1
-                self._pending.append((frame, layer.detection_worker().submit(frame)))
+                self._pending.append((self.frames, frame,
+                                      layer.detection_worker().submit(frame)))
         found = None
-        still: list[tuple[CameraImage, Any]] = []
-        for frame, fut in self._pending:
+        still: list[tuple[int, CameraImage, Any]] = []
+        for index, frame, fut in self._pending:
             if layer.config.sync_detection or fut.done():
-                if fut.cancelled():
+                if fut.cancelled():  # dropped by the worker, behind: not a look
                     continue
                 for number, x, y in self._floor_fixes(frame, fut.result(timeout=30.0)):
                     if number == wanted:
                         found = (x, y)
+                self.read = max(self.read, index)
             else:
-                still.append((frame, fut))
+                still.append((index, frame, fut))
         self._pending = still
         if still:  # real-time mode: let the detection thread run (it shares the interpreter)
             time.sleep(0)
@@ -251,6 +264,7 @@ def _fly(layer: RobotLayer, uav: UavPilot, searcher: Searcher | None, wanted: in
     if brake is None and searcher is not None:
         brake = searcher.cfg.brake
     uav.begin_goto(x, y, z, yaw=0.0, brake=brake)
+    arrived: int | None = None  # the last frame sent before arriving
     while True:
         with layer.control(name):
             state = uav.step_goto()
@@ -260,8 +274,13 @@ def _fly(layer: RobotLayer, uav: UavPilot, searcher: Searcher | None, wanted: in
             seen = searcher.poll(wanted) if searcher is not None else None
             if seen is not None:
                 return seen
-            if state is NavState.ARRIVED and (searcher is None or not searcher.pending):
-                return None  # (and every frame sent on the way has been looked at)
+            if state is NavState.ARRIVED:
+                if searcher is None:
+                    return None
+                if arrived is None:
+                    arrived = searcher.frames
+                if searcher.settled(arrived):  # every frame sent on the way has been looked at
+                    return None
             if layer.now() > deadline:
                 layer.halt(robot=name)
                 raise TaskFailed("the search timed out")
@@ -289,7 +308,7 @@ def _confirm(layer: RobotLayer, searcher: Searcher, number: int, z: float, deadl
          within=cfg.confirm_radius if within is None else within)
     for _ in range(cfg.confirm_looks):
         before, seen = searcher.frames, None
-        while searcher.frames == before or searcher.pending:
+        while searcher.read <= before:  # until a frame taken since has been looked at
             with layer.control(searcher.name):
                 uav.step_goto()
                 seen = searcher.poll(number) or seen
