@@ -6,8 +6,13 @@ Rules over the parser's tokens and tasks, applied only at such a site:
 - "both drones", "all drones", "all robots", "every robot": the task once per robot meant
   (of that type, or every robot that can do it), at the same time;
 - "while", "at the same time", "meanwhile", "simultaneously", "in parallel", "both ... and":
-  each robot's tasks run in order, the robots at the same time (``after``), unless the command
-  also orders steps ("then", "after", "once", ...): then it stays one sequence.
+  each robot's tasks run in order, the robots at the same time (``after``);
+- both kinds in one command ("A while B, then C"): the steps that "then" (a sentence mark,
+  "after that", ...) separates run one after the other, each step's robots as that step says:
+  C waits for A and B, which run at once. Each step is parsed on its own (with the steps
+  before it as context) only to learn its ``after``: its tasks must be those of the whole
+  command, else the command stays one sequence, as does one whose parallel cue sits beside a
+  subordinate clause ("once", "after", "when" ...).
 """
 
 from __future__ import annotations
@@ -15,9 +20,14 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task
 from multibot.nlu.normalize import index_token
+from multibot.nlu.segment import split_strong
+
+# (the tokens of one step, the tasks of the steps before it) -> its tasks
+StepParser = Callable[[list[str], list[Task]], list[Task]]
 
 ORDINALS = {"first": "1", "second": "2", "third": "3", "fourth": "4"}
 ALL_WORDS = frozenset({"both", "all", "every", "each"})
@@ -113,4 +123,45 @@ def fleet_tasks(tasks: list[Task], tokens: list[str], library: CompetencyLibrary
         previous = indices
     if all(t.after is None or t.after == ((i - 1,) if i else ()) for i, t in enumerate(out)):
         out = [Task(t.robot, t.task, t.params) for t in out]  # nothing runs in parallel
+    return out
+
+
+def _parallel_cue(tokens: list[str]) -> bool:
+    return bool(PARALLEL_WORDS & set(tokens)) or any(_has_phrase(tokens, p)
+                                                     for p in PARALLEL_PHRASES)
+
+
+def _plain(tasks: list[Task]) -> list[tuple[str, str, dict]]:
+    return [(t.robot, t.task, t.params) for t in tasks]
+
+
+def fleet_plan(tasks: list[Task], tokens: list[str], library: CompetencyLibrary,
+               parse_step: StepParser) -> list[Task]:
+    """``tasks`` (the whole command's, in order) with the ``after`` that the fleet phrases of
+    ``tokens`` say, steps mixed with parallel cues included (see the module docstring)."""
+    whole = fleet_tasks(tasks, tokens, library)
+    steps = split_strong(tokens)
+    if len(steps) < 2 or not any(_parallel_cue(s) for s in steps) or \
+            any(SEQUENCE_WORDS & set(s) for s in steps):
+        return whole  # one step, no parallel cue, or a subordinate clause in a step
+    out: list[Task] = []
+    sinks: tuple[int, ...] = ()  # the tasks of the step before that nothing there waits for
+    done: list[Task] = []
+    try:
+        for step in steps:
+            part = fleet_tasks(parse_step(step, done), step, library)
+            done += [Task(t.robot, t.task, t.params) for t in part]
+            base, waited = len(out), set()
+            for i, t in enumerate(part):
+                inside = t.after if t.after is not None else ((i - 1,) if i else ())
+                waited |= set(inside)
+                after = tuple(base + j for j in inside) if inside else sinks
+                out.append(Task(t.robot, t.task, t.params, after))
+            sinks = tuple(base + i for i in range(len(part)) if i not in waited)
+    except RefusalError:  # a step that means nothing alone: the command stays one sequence
+        return whole
+    if _plain(out) != _plain(whole):  # the steps alone read otherwise: keep the whole reading
+        return whole
+    if all(t.after == ((i - 1,) if i else ()) for i, t in enumerate(out)):
+        return whole  # nothing runs in parallel after all
     return out

@@ -18,7 +18,7 @@ from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task
 from multibot.nlu.datagen import template_words
-from multibot.nlu.fleet import fleet_tasks, fleet_tokens
+from multibot.nlu.fleet import fleet_plan, fleet_tokens
 from multibot.nlu.followup import follow_up
 from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
 from multibot.nlu.intent import ClauseClassifier
@@ -318,10 +318,19 @@ class SemanticParser:
     def parse(self, command: str, context: list[Task] | None = None) -> list[Task]:
         """Task codes for ``command``; ``context`` is the previous plan, if any (follow-ups such
         as "the car too", and the implicit subject of "go back")."""
-        tokens = self.normalizer.tokens(command)
-        if not tokens:
+        said = self.normalizer.tokens(command)
+        if not said:
             raise RefusalError("the command is empty")
-        said = tokens
+        tasks, planned = self._parse_tokens(command, said, context)
+        if not planned or not self.library.fleet:  # a follow-up is the plan it repeats
+            return tasks
+        return fleet_plan(tasks, said, self.library, lambda step, done: self._parse_tokens(
+            command, step, [*(context or []), *done])[0])
+
+    def _parse_tokens(self, command: str, tokens: list[str],
+                      context: list[Task] | None) -> tuple[list[Task], bool]:
+        """Tasks for the normalised ``tokens`` of ``command`` (before the fleet's ``after``),
+        and whether they were planned here (False: a follow-up's repetition of ``context``)."""
         if self.library.fleet:  # "the second car" -> "car 2"; "while" -> two steps
             tokens = fleet_tokens(tokens, lambda t, i: self._alias_at(t, i) is not None)
         self._guard(command, tokens)
@@ -338,10 +347,9 @@ class SemanticParser:
                           [n for p in pieces for n in p.numbers],
                           [q for p in pieces for q in p.points], history, self.library)
         if again is not None:
-            return again
+            return again, False
         self.classify(pieces)
-        tasks = self.resolve(pieces, history)
-        return fleet_tasks(tasks, said, self.library) if self.library.fleet else tasks
+        return self.resolve(pieces, history), True
 
     def _guard(self, command: str, tokens: list[str]) -> None:
         """Refuse what cannot be read, robots that are not ours and relative moves."""

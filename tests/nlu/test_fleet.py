@@ -48,3 +48,43 @@ def test_a_sequence_stays_a_sequence_and_one_uav_one_ugv_sites_are_as_before(pla
     plain = make_planner("tuned", default_library(), memory_turns=0)
     out = plain.plan("the UAV searches for 4 while the UGV moves to 1, 1")
     assert all(t.after is None for t in out.tasks)
+
+
+def test_while_mixed_with_then_runs_each_step_after_the_one_before(plan):
+    # the paper's hand-off with a second branch: the car's second task waits for both
+    assert plan("the UAV searches for 3 while the car goes to 1,1, then the car goes to the "
+                "number 3") == [("uav", "searchNum", ()), ("ugv", "goPosition", ()),
+                                ("ugv", "goToNum", (0, 1))]
+    assert plan("drone 1 searches for 3 while car 2 goes to 1, 1. Then car 2 goes to "
+                "number 3") == [("uav1", "searchNum", ()), ("ugv2", "goPosition", ()),
+                                ("ugv2", "goToNum", (0, 1))]
+    # a sequence first, then two branches that both wait for it
+    assert plan("drone 2 takes off, then drone 1 looks for 5 at the same time as car 1 goes "
+                "to 3,3") == [("uav2", "takeoff", ()), ("uav1", "searchNum", (0,)),
+                              ("ugv1", "goPosition", (0,))]
+    # "both" after "then": each of them waits for both searches
+    assert plan("the first drone looks for 5 while the second drone looks for 6, then both "
+                "cars go to number 5") == [("uav1", "searchNum", ()), ("uav2", "searchNum", ()),
+                                           ("ugv1", "goToNum", (0, 1)),
+                                           ("ugv2", "goToNum", (0, 1))]
+
+
+def test_while_beside_a_subordinate_clause_stays_one_sequence(plan):
+    steps = plan("once drone 1 has found 3, car 1 goes to it while drone 2 takes off")
+    assert all(after is None for _, _, after in steps)
+
+
+def test_the_steps_of_a_mixed_command_are_the_whole_commands_tasks():
+    from multibot.domain.tasks import Task
+    from multibot.nlu.fleet import fleet_plan
+
+    library = default_library().for_fleet(fleet_names(parse_fleet("uav=2,ugv=2")))
+    tokens = "drone 1 looks for 3 while car 1 goes to 1 , 1 then car 1 goes home".split()
+    whole = [Task("uav1", "searchNum", {"number": 3}), Task("ugv1", "goPosition",
+                                                            {"x": 1.0, "y": 1.0}),
+             Task("ugv1", "returnToStart", {})]
+
+    def steps(step, done):  # reads the first step's point otherwise than the whole command
+        return whole[:2] if not done else [Task("ugv1", "goPosition", {"x": 2.0, "y": 2.0})]
+
+    assert fleet_plan(whole, tokens, library, steps) == whole  # one sequence, as written
