@@ -454,12 +454,13 @@ class Session:
                        "progress": job.progress,
                        "route": job.route if job.searching else None,
                        "route_next": job.route_next}
+        active = dict(self.runtime.dispatcher.active)  # each robot's task now (a fleet: many)
         for name, robot in robots.items():
             manual = self.manual.latest.get(name)
             if robot["state"] in ("braking", "halted"):  # after STOP, from its odometry
                 continue
-            if current and job is not None and job.code is not None and job.code.robot == name:
-                robot["state"] = job.code.task
+            if current and name in active:
+                robot["state"] = active[name].task
             elif manual is not None and not manual.is_zero:
                 robot["state"] = "manual"
         return {

@@ -192,6 +192,10 @@ def test_a_fleet_dashboard_shows_every_robot_its_path_map_and_camera(make_sessio
         page.fill("#command", "everyone moves")
         page.press("#command", "Enter")
         log_has(page, "Searching for target", timeout=60_000)
+        # every robot's row says the task it carries out now, all three at once
+        page.wait_for_function(
+            "() => ['uav1', 'ugv1', 'ugv2'].map(n => document.querySelector(`#row-${n} .st`)"
+            ".textContent).join() === 'searchNum,goPosition,goPosition'", timeout=30_000)
         page.wait_for_function(
             "() => { const d = window.multibot.drawn;"
             " return d.paths.includes('ugv1') && d.paths.includes('ugv2')"
