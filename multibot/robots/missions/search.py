@@ -16,11 +16,11 @@ In a fleet, UAVs that look for the same digit at the same time split the area: U
 the pattern over the k-th of n strips side by side (``part``), each on its own altitude layer;
 the first to confirm the digit ends the search of the others ("found by").
 
-A look (at a waypoint reached, or over a sighting) waits for the detections of a frame taken
-after it began, never for a moment with no frame in flight: with asynchronous detection (real
-time, over ROS 2) slower than the frame period, and two searchers sharing the detection thread,
-such a moment may never come (the look loop then spun until the search timed out, and its
-partner with it).
+A look over a sighting waits for the detections of a frame taken after it began, and a waypoint
+reached for those of the frames sent on the way; never for a moment with no frame in flight:
+with asynchronous detection (real time, over ROS 2) slower than the frame period, and two
+searchers sharing the detection thread, such a moment may never come (the look loop then spun
+until the search timed out, and its partner with it).
 """
 
 from __future__ import annotations
