@@ -49,6 +49,7 @@ def test_training_crops_are_labelled_with_their_rotation():
 @pytest.mark.slow
 def test_tiny_training_run_exports_an_onnx_model(tmp_path):
     pytest.importorskip("torch")
+    pytest.importorskip("onnx")  # both come with the [train] extra
     from multibot.training.perception import train
 
     out = tmp_path / "tiny.onnx"
