@@ -240,15 +240,15 @@ def run_benchmark(commands: list[str], *, models: tuple[str, ...] = ("library", 
             "summary": summarise(rows), "per_voice": per_voice(rows), "rows": rows}
 
 
-def confirmations(rows: list[dict[str, Any]], threshold: float,
-                  key: str = "confidence") -> dict[str, float]:
+def confirmations(rows: list[dict[str, Any]],
+                  unasked: Callable[[dict[str, Any]], bool]) -> dict[str, float]:
     """How often the operator would be asked to confirm a right plan, and how often a wrong
     plan (one that would move robots: not refused, not an override) would run unasked, when
-    the interfaces ask below ``threshold`` of ``key``."""
+    the interfaces run a row's plan without asking where ``unasked(row)``."""
     right = [r for r in rows if r["correct"]]
     wrong = [r for r in rows if not r["correct"] and r.get("runs", True)]
-    return {"right_asked": sum(r[key] < threshold for r in right) / max(1, len(right)),
-            "wrong_unasked": sum(r[key] >= threshold for r in wrong) / max(1, len(wrong)),
+    return {"right_asked": sum(not unasked(r) for r in right) / max(1, len(right)),
+            "wrong_unasked": sum(unasked(r) for r in wrong) / max(1, len(wrong)),
             "right": len(right), "wrong_that_would_run": len(wrong)}
 
 

@@ -62,12 +62,13 @@ def bench_voice(args: argparse.Namespace) -> int:
     report = voice.run_benchmark(commands, models=models, snrs=(None, args.snr),
                                  generic_every=max(1, args.generic_every), voices=voices,
                                  progress=lambda line: print(line, file=sys.stderr))
-    from multibot.voice.listen import CONFIRM_BELOW
+    from multibot.voice.listen import CONFIRM_BELOW, WORD_FLOOR, runs_unasked
 
     for model, rows in report["rows"].items():
-        report.setdefault("confirmations", {})[model] = voice.confirmations(rows, CONFIRM_BELOW)
+        report.setdefault("confirmations", {})[model] = voice.confirmations(
+            rows, lambda r: runs_unasked(r["confidence"], r["lowest_posterior"]))
         report.setdefault("confirmations_before", {})[model] = voice.confirmations(
-            rows, voice.OLD_CONFIRM_BELOW, key="lowest_posterior")
+            rows, lambda r: r["lowest_posterior"] >= voice.OLD_CONFIRM_BELOW)
         if args.fit_confidence:
             report.setdefault("confidence_weights", {})[model] = voice.fit_confidence(rows)
     if args.json:
@@ -77,7 +78,8 @@ def bench_voice(args: argparse.Namespace) -> int:
     else:
         print(voice.format_report(report))
         for model, c in report["confirmations"].items():
-            print(f"\n{model}: asked below {CONFIRM_BELOW:g}: {c['right_asked'] * 100:.1f} % of "
+            print(f"\n{model}: asked below {CONFIRM_BELOW:g} (or a word below {WORD_FLOOR:g}): "
+                  f"{c['right_asked'] * 100:.1f} % of "
                   f"{c['right']} right plans; {c['wrong_unasked'] * 100:.1f} % of "
                   f"{c['wrong_that_would_run']} wrong plans that would move robots ran unasked")
             old = report["confirmations_before"][model]

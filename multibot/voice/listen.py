@@ -17,6 +17,14 @@ from multibot.voice.recognizer import shared_recognizer
 from multibot.voice.sources import RECORD_SECONDS, AudioSource, default_source
 
 CONFIRM_BELOW = 0.8  # calibrated P(right plan) under which the operator confirms (docs/voice.md)
+# ... and any word heard below this posterior also asks (the rule before the calibration): the
+# calibrated score alone let most wrong plans of the frozen sets run unasked (docs/voice.md).
+WORD_FLOOR = 0.3
+
+
+def runs_unasked(confidence: float, lowest_posterior: float) -> bool:
+    """A transcript whose plan runs without the operator's confirmation."""
+    return confidence >= CONFIRM_BELOW and lowest_posterior >= WORD_FLOOR
 
 
 @dataclass(frozen=True)
@@ -24,10 +32,11 @@ class Heard:
     text: str
     confidence: float
     override: str | None  # "stop", "hold", "land" or None
+    lowest_posterior: float = 1.0  # of any word heard
 
     @property
     def confident(self) -> bool:
-        return self.confidence >= CONFIRM_BELOW
+        return runs_unasked(self.confidence, self.lowest_posterior)
 
     def to_dict(self) -> dict[str, Any]:
         return {"transcript": self.text, "confidence": round(self.confidence, 3),
@@ -37,7 +46,8 @@ class Heard:
 def hear(audio: Audio) -> Heard:
     """Transcribe one recording with the process's shared library-model recogniser."""
     heard = shared_recognizer().transcribe(audio)
-    return Heard(heard.text, heard.confidence, spoken_override(heard.text))
+    return Heard(heard.text, heard.confidence, spoken_override(heard.text),
+                 heard.lowest_posterior)
 
 
 def listen(source: AudioSource | None = None, seconds: float | None = None,

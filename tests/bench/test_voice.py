@@ -89,7 +89,16 @@ def test_confirmations_count_right_plans_asked_and_wrong_ones_run_unasked():
             {"correct": False, "confidence": 0.8, "runs": True},
             {"correct": False, "confidence": 0.1, "runs": True},
             {"correct": False, "confidence": 0.9, "runs": False}]  # refused: nothing moves
-    c = confirmations(rows, 0.5)
+    c = confirmations(rows, lambda r: r["confidence"] >= 0.5)
     assert c["right_asked"] == 0.5 and c["wrong_unasked"] == 0.5
     assert c["right"] == 2 and c["wrong_that_would_run"] == 2
-    assert confirmations(rows, 0.0)["right_asked"] == 0.0
+    assert confirmations(rows, lambda r: True)["right_asked"] == 0.0
+
+
+def test_a_plan_runs_unasked_only_when_both_scores_are_high():
+    from multibot.voice.listen import Heard, runs_unasked
+
+    assert runs_unasked(0.9, 0.5)
+    assert not runs_unasked(0.9, 0.1)  # one word barely heard: ask, whatever the numbers say
+    assert not runs_unasked(0.5, 0.9)
+    assert not Heard("drone take off", 0.95, None, lowest_posterior=0.05).confident
