@@ -117,6 +117,11 @@ class Normalizer:
         self._index = re.compile(
             rf"\b({names})(?:(?:[-_#]|\s*#\s*|\s+(?:number|no\.?|nr\.?|num\.?)\s*)?(\d+)\b"
             rf"|\s+(\d)(?=\s*,\s*[a-z]|\s+[a-z]){_UNIT_AFTER})")
+        # "drone two flies": a number word right after a robot's name is written as a digit
+        # first, so that the rule above reads it as an index exactly as "drone 2 flies".
+        digit_words = "|".join(w for w, v in UNITS.items() if 1 <= v <= 9)
+        self._index_word = re.compile(
+            rf"\b({names})(\s+(?:number\s+|no\.?\s*|#\s*)?)({digit_words})\b")
         self._english = _english_words()
         self._cache: dict[str, str] = {}
 
@@ -170,6 +175,8 @@ class Normalizer:
         text = re.sub(r"\b(gotonum|searchnum|gotopoint|goposition|takeoff|hold)\s*\(\s*"
                       r"(-?\d+(?:\.\d+)?)\s*\)", r"\1 \2", text)  # searchNum(3)
         text = re.sub(r"\(\s*\)", " ", text)  # goToUavLoc()
+        text = self._index_word.sub(lambda m: f"{m.group(1)}{m.group(2)}{UNITS[m.group(3)]}",
+                                    text)
         text = self._index.sub(lambda m: f"{m.group(1)} {index_token(m.group(2) or m.group(3))}",
                                text)
         text = re.sub(r"(?<=[a-z])-(?=[a-z])", "", text)  # take-off -> takeoff

@@ -26,6 +26,12 @@ def test_a_robot_named_by_number_or_ordinal(plan):
     assert plan("the second car goes to point 3, 4") == [("ugv2", "goPosition", None)]
 
 
+def test_a_robot_number_said_as_a_word_is_an_index_never_an_altitude(plan):
+    # what a recogniser writes for a spoken "drone 2" (the voice benchmark found "z = 2")
+    assert plan("drone two flies to 3,3") == [("uav2", "goToPoint", None)]
+    assert plan("car number two goes to number three") == [("ugv2", "goToNum", None)]
+
+
 def test_both_and_all_mean_one_task_per_robot_at_the_same_time(plan):
     assert plan("both drones look for number 5") == [("uav1", "searchNum", ()),
                                                      ("uav2", "searchNum", ())]

@@ -101,3 +101,9 @@ def test_right_as_an_adverb_and_a_hash_number_are_read(parser, library, text, ex
 def test_a_move_that_does_not_say_where_is_refused(parser, library, text):
     with pytest.raises(RefusalError, match="does not say where"):
         codes(parser, library, text)
+
+
+def test_a_robot_number_in_words_is_an_index_too(parser, library):
+    with pytest.raises(RefusalError, match="there is no drone 2"):
+        codes(parser, library, "drone two flies to 3,3")
+    assert codes(parser, library, "take off the drone two meters") == ["uav.takeoff(altitude=2.0)"]
