@@ -175,6 +175,15 @@ def _side_planes(info: CameraInfo) -> np.ndarray:
     return planes
 
 
+def box_may_be_seen(box: Box, pose: Pose, info: CameraInfo) -> bool:
+    """Whether any part of ``box`` can be in the image of a camera at robot ``pose``
+    (conservative: its bounding sphere is not wholly outside one of the view's side planes)."""
+    r_wc, t_wc = camera_pose(info, pose)
+    half = box.height / 2
+    rel = (np.array([box.x, box.y, half]) - t_wc) @ r_wc  # centre in camera coordinates
+    return bool((_side_planes(info) @ rel).min() > -math.hypot(box.radius, half))
+
+
 def _draw_boxes(img: np.ndarray, sets: list[BoxSet], r_wc: np.ndarray, t_wc: np.ndarray,
                 info: CameraInfo, paints: list[Paint]) -> None:
     """Painter's algorithm over box faces, filled in grey (their colours kept in ``paints``):

@@ -36,9 +36,9 @@ import numpy as np
 
 from multibot.domain.angles import wrap_angle
 from multibot.domain.fleet import robot_type
-from multibot.robots.camera import project, rotation_world_body
+from multibot.robots.camera import rotation_world_body
 from multibot.robots.interface import CameraImage, CameraInfo, FlightMode, Imu, Pose
-from multibot.sim.camera import GreyFrame, add_grey_noise, render_grey
+from multibot.sim.camera import GreyFrame, add_grey_noise, box_may_be_seen, render_grey
 from multibot.sim.config import STREAM, UGV_BODY, UGV_COLOUR, SimConfig, SimEvent, TickRng
 from multibot.sim.lidar import Lidar
 from multibot.sim.quadrotor import Quadrotor
@@ -457,15 +457,9 @@ class Simulator:
 
     @staticmethod
     def _in_view(box: Box, pose: Pose, info: CameraInfo) -> bool:
-        """Whether any part of ``box`` can project into the image (conservative)."""
-        base = box.corners()
-        pts = np.vstack([np.column_stack([base, np.zeros(4)]),
-                         np.column_stack([base, np.full(4, box.height)])])
-        uv, z = project(pts, info, pose)
-        if (z <= 0.05).any():
-            return True
-        return not ((uv[:, 0] < -2).all() or (uv[:, 0] > info.width + 2).all() or
-                    (uv[:, 1] < -2).all() or (uv[:, 1] > info.height + 2).all())
+        """Whether any part of ``box`` can project into the image (conservative: its bounding
+        sphere against the view's four side planes, ``box_may_be_seen``)."""
+        return box_may_be_seen(box, pose, info)
 
     def _ugv_box(self, pose: Pose) -> tuple[Box, tuple[int, int, int]]:
         length, width, height = UGV_BODY

@@ -141,3 +141,17 @@ def test_the_simulators_grey_frames_are_a_function_of_the_seed():
     assert a == b
     assert a != _frames(3)
     assert len({f[1] for f in a}) == 4  # fresh noise (and a moving view) every frame
+
+
+def test_a_box_may_be_seen_only_near_the_view():
+    from multibot.sim.camera import box_may_be_seen
+
+    down = Pose(0.0, 0.0, 5.0)  # footprint +-5 m across, +-3.75 m along the body x axis
+    ugv = (UGV_BODY[0], UGV_BODY[1], 0.0, UGV_BODY[2])
+    assert box_may_be_seen(Box(1.0, 2.0, *ugv), down, CFG.camera_info)
+    assert box_may_be_seen(Box(0.0, 5.2, *ugv), down, CFG.camera_info)  # its edge reaches in
+    assert not box_may_be_seen(Box(0.0, 7.0, *ugv), down, CFG.camera_info)
+    assert not box_may_be_seen(Box(-9.0, 0.0, *ugv), down, CFG.camera_info)
+    front = Pose(0.0, 0.0, 0.0, yaw=0.0)  # the UGV's front camera looks along +x
+    assert box_may_be_seen(Box(4.0, 0.5, *ugv), front, CFG.front_info)
+    assert not box_may_be_seen(Box(-4.0, 0.0, *ugv), front, CFG.front_info)
