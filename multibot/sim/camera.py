@@ -1,17 +1,22 @@
 """Pinhole cameras over the arena: the UAV's downward camera and the UGV's front camera.
 
-Rendering is vectorised (OpenCV), never per pixel in Python:
+Rendering is vectorised (OpenCV), never per pixel in Python, and in grey (``render_grey``):
+the frame is the luma ``cv2.cvtColor(..., COLOR_BGR2GRAY)`` gives of the colour frame, which is
+what the digit detector reads; the coloured polygons are kept aside (``GreyFrame.paints``) and
+painted over the grey frame only when a reader asks for colour (``GreyFrame.colour``):
 
 1. the floor (``floor.py``: a periodic concrete-and-grid tile and one patch per sticker) is the
    plane z = 0, so its image is one homography ``H = K [r1 r2 t]`` of the arena plane (Hartley
-   & Zisserman, *Multiple View Geometry*, §8.1.1), applied in grey with ``cv2.warpPerspective``
-   to the tile and to the stickers in view; the texture level is picked from a mipmap pyramid by
-   the ground sample distance, so stickers stay crisp and unaliased from 1 m to 10 m altitude;
-   the grey floor becomes the BGR frame, and what lies beyond the walls is painted over it;
+   & Zisserman, *Multiple View Geometry*, §8.1.1), applied with ``cv2.warpPerspective`` to the
+   tile and to the stickers in view; the texture level is picked from a mipmap pyramid by the
+   ground sample distance, so stickers stay crisp and unaliased from 1 m to 10 m altitude;
+   what lies beyond the walls is filled over it (looking down: one half-plane per wall);
 2. above the horizon (front camera) the sky is filled;
 3. boxes and walls are drawn face by face (painter's order, far to near, back faces culled,
    faces clipped in 3D at the near plane, then in the image to a rectangle a little larger
-   than the image, Sutherland-Hodgman) with ``cv2.fillConvexPoly``.
+   than the image, Sutherland-Hodgman) with ``cv2.fillConvexPoly``, in grey without
+   anti-aliasing (the stickers, which the detector reads, keep their filtering);
+4. noise is added to the one grey channel with the std the detector saw of colour noise.
 
 The camera model is multibot/robots/camera.py (shared with the detector); conventions follow
 ``CameraInfo`` (multibot/robots/interface.py): camera x right, y down,
