@@ -101,6 +101,19 @@ def test_a_task_for_any_drone_goes_to_the_nearer_one_and_the_plan_shows_it(capsy
     assert set(out["final"]) == {"uav1", "uav2", "ugv1", "ugv2"}
 
 
+def test_a_car_then_the_car_is_one_car_end_to_end(capsys):
+    code = main(["run", "a car goes to 1,1, then the car goes to the number 3", "--seed", "1",
+                 "--fleet", "uav=2,ugv=2", "--backend", "tuned", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0, out["reason"]
+    first, second = (t["robot"] for t in out["plan"]["tasks"])
+    assert first == second in ("ugv1", "ugv2") and "the same ugv" in out["plan"]["assigned"][1]
+    other = {"ugv1": "ugv2", "ugv2": "ugv1"}[first]
+    start = generate_world(1, fleet=FLEET).start(other)
+    assert math.dist((out["final"][other]["x"], out["final"][other]["y"]),
+                     (start.x, start.y)) < 0.05  # the other car never moved
+
+
 def test_stop_one_robot_ends_its_task_and_the_others_go_on():
     from multibot.robots.events import TaskStarted
 
