@@ -7,6 +7,9 @@ turn rate [rad/s], and the predictive geofence and ceiling (a robot driven at fu
 or the ceiling brakes in time). Here only the sticks' own range is set (climb and UAV yaw rate),
 and a dead-man timer stops a robot whose commands stop coming (a lost key-up, a closed tab).
 Every change of command and every action goes to ``audit`` (the session's audit log).
+
+In a fleet the operator drives any robot of a type the mode hands over (``allow`` takes types:
+``ugv`` is every UGV), by name (``uav2``); an unknown name is a refusal and nothing moves.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from multibot.domain.errors import RefusalError
+from multibot.domain.fleet import robot_type
 from multibot.robots.control.uav import DEFAULT_TAKEOFF_ALTITUDE
 from multibot.robots.interface import FlightMode
 from multibot.robots.layer import RobotLayer
@@ -55,7 +59,8 @@ def _stick(value: float, limit: float) -> float:
 
 
 class ManualControl:
-    """Clamped velocity commands for the robots the current mode hands to the operator."""
+    """Clamped velocity commands for the robots the current mode hands to the operator
+    (``allowed``: robot types; every robot of such a type may be driven)."""
 
     def __init__(self, layer: RobotLayer, *, timeout: float = DEADMAN_TIMEOUT,
                  audit: Callable[..., None] | None = None) -> None:
@@ -69,9 +74,10 @@ class ManualControl:
         self.latest: dict[str, ManualCommand] = {}
 
     def allow(self, robots: set[str] | frozenset[str], reason: str = "") -> None:
-        """Hand these robots to the operator; the others stop if they were driven by hand."""
+        """Hand the robots of these types to the operator; the others stop if they were
+        driven by hand."""
         with self._lock:
-            taken = set(self._last) - set(robots)
+            taken = {r for r in self._last if robot_type(r) not in robots}
             self.allowed = frozenset(robots)
             self._reason = reason or "manual control is off in this mode"
         for robot in taken:
@@ -81,9 +87,10 @@ class ManualControl:
                 wz: float = 0.0) -> ManualCommand:
         """Clamp and send one velocity command; raises ``RefusalError`` if not allowed."""
         self._check(robot)
-        if robot == "uav":
-            if self.layer.team.uav.status().mode in (FlightMode.LANDED, None):
-                raise RefusalError("the UAV is on the ground: take off first (button or T)")
+        if robot_type(robot) == "uav":
+            if self.layer.team.robots[robot].status().mode in (FlightMode.LANDED, None):
+                raise RefusalError(f"the {robot.upper()} is on the ground: take off first "
+                                  "(button or T)")
             vz, wz = _stick(vz, VERTICAL_SPEED_MAX), _stick(wz, YAW_RATE_MAX)
         cmd = ManualCommand(robot, *self.layer.drive(robot, vx, vy, vz, wz))
         with self._lock:
@@ -102,17 +109,18 @@ class ManualControl:
         if self._audit is not None:
             self._audit(robot=robot, action=action, **fields)
 
-    def takeoff(self, altitude: float = DEFAULT_TAKEOFF_ALTITUDE) -> None:
-        """Lift off to ``altitude`` [m]; in the air already, nothing changes (a take-off
-        never sends a flying UAV down to the take-off altitude)."""
-        self._check("uav")
-        self._record("uav", "takeoff", altitude=altitude)
-        self.layer.takeoff_now(altitude)
+    def takeoff(self, altitude: float = DEFAULT_TAKEOFF_ALTITUDE, robot: str = "uav") -> None:
+        """Lift ``robot`` (a UAV) off to ``altitude`` [m]; in the air already, refused (a
+        take-off never sends a flying UAV down to the take-off altitude)."""
+        self._check_uav(robot)
+        self._record(robot, "takeoff", altitude=altitude)
+        self.layer.takeoff_now(altitude, robot)
 
-    def land(self) -> None:
-        self._check("uav")
-        self._record("uav", "land")
-        self.layer.land_now()
+    def land(self, robot: str = "uav") -> None:
+        """``robot`` (a UAV) lands now."""
+        self._check_uav(robot)
+        self._record(robot, "land")
+        self.layer.land_now(robot)
 
     def tick(self) -> list[str]:
         """Dead-man check; call a few times a second. Returns the robots it stopped."""
@@ -133,11 +141,17 @@ class ManualControl:
 
     # ------------------------------------------------------------------ internals
     def _check(self, robot: str) -> None:
-        if robot not in ("uav", "ugv"):
-            raise RefusalError(f"no robot {robot!r} to drive: uav or ugv")
-        if robot not in self.allowed:
+        names = list(self.layer.team.robots)
+        if robot not in names:
+            raise RefusalError(f"no robot {robot!r} to drive: the robots are {', '.join(names)}")
+        if robot_type(robot) not in self.allowed:
             raise RefusalError(
                 f"the {robot.upper()} is not under manual control: {self._reason}")
+
+    def _check_uav(self, robot: str) -> None:
+        self._check(robot)
+        if robot_type(robot) != "uav":
+            raise RefusalError(f"{robot} is not a UAV: only a UAV takes off or lands")
 
     def _halt(self, robot: str) -> None:
         with self._lock:

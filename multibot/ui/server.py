@@ -75,7 +75,7 @@ class ModeBody(_Body):
 
 
 class ManualBody(_Body):
-    robot: Literal["uav", "ugv"]
+    robot: str = Field(min_length=1, max_length=32)  # uav, ugv; in a fleet uav2, ugv1 ...
     vx: float = 0.0
     vy: float = 0.0
     vz: float = 0.0
@@ -164,10 +164,10 @@ def create_app(session: Any, *, token: str | None = None,
     @app.post("/api/manual")
     def manual(body: ManualBody) -> dict[str, Any]:
         if body.action == "takeoff":
-            session.manual.takeoff()
+            session.manual.takeoff(robot=body.robot)
             return {"status": "ok", "action": "takeoff"}
         if body.action == "land":
-            session.manual.land()
+            session.manual.land(body.robot)
             return {"status": "ok", "action": "land"}
         cmd = session.manual.command(body.robot, vx=body.vx, vy=body.vy, vz=body.vz, wz=body.wz)
         return {"status": "ok", "command": cmd.to_dict()}

@@ -476,7 +476,10 @@ class Session:
             "routes": self.runtime.search_routes(), "cameras": self.runtime.cameras(),
             "detections_by": self.runtime.detections_by_robot(),
             "trial": self.trial_state(),
-            "manual": {"allowed": sorted(self.manual.allowed)},
+            # the types the operator may drive, and the robots of each (a fleet: pads pick one)
+            "manual": {"allowed": sorted(self.manual.allowed),
+                       "robots": {kind: [n for n in robots if robot_type(n) == kind]
+                                  for kind in ("uav", "ugv")}},
         }
 
     def camera_jpeg(self, robot: str | None = None) -> bytes | None:

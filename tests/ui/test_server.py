@@ -1,6 +1,7 @@
 """The dashboard's REST and WebSocket API over a real session (only the model is scripted)."""
 
 import json
+import math
 import time
 
 import pytest
@@ -91,7 +92,9 @@ def test_modes_and_manual_control(make_session):
     assert landed.status_code == 409 and "take off" in landed.json()["reason"]
     assert client.post("/api/manual", json={"robot": "uav", "action": "takeoff"}).status_code \
         == 200
-    assert client.post("/api/manual", json={"robot": "tank", "vx": 1}).status_code == 422
+    tank = client.post("/api/manual", json={"robot": "tank", "vx": 1})
+    assert tank.status_code == 409 and "the robots are uav, ugv" in tank.json()["reason"]
+    assert client.post("/api/manual", json={"robot": "", "vx": 1}).status_code == 422
 
 
 def test_trial_timer_and_questionnaire_write_the_results_file(make_session, tmp_path):
@@ -151,6 +154,41 @@ def test_a_fleet_state_has_every_robots_camera_map_and_path(make_session):
         time.sleep(0.2)
     one, two = (client.get(f"/api/grid.png?robot={n}").content for n in ("ugv1", "ugv2"))
     assert one[:4] == two[:4] == b"\x89PNG" and one != two
+
+
+def _xy(client, robot):
+    r = client.get("/api/state").json()["robots"][robot]
+    return r["x"], r["y"]
+
+
+def test_in_a_fleet_manual_control_drives_the_robot_named_and_refuses_unknown_ones(make_session):
+    from multibot.sim.worldgen import generate_world
+
+    session = make_session(world=generate_world(3, fleet={"uav": 2, "ugv": 2}))
+    client = _client(session)
+    manual = client.get("/api/state").json()["manual"]
+    assert manual == {"allowed": [], "robots": {"uav": ["uav1", "uav2"], "ugv": ["ugv1", "ugv2"]}}
+    client.post("/api/mode", json={"mode": "mix"})  # the UGVs by hand, the UAVs by MultiBotGPT
+    assert client.post("/api/manual", json={"robot": "uav2", "action": "takeoff"}).status_code \
+        == 409
+    before = {n: _xy(client, n) for n in ("ugv1", "ugv2")}
+    for name in ("ugv7", "uav", "ugv"):  # no such robot in this fleet: refused, nothing moves
+        refused = client.post("/api/manual", json={"robot": name, "vx": 0.5})
+        assert refused.status_code == 409 and "ugv1, ugv2" in refused.json()["reason"]
+    ok = client.post("/api/manual", json={"robot": "ugv2", "vx": 9.0})
+    assert ok.json()["command"]["vx"] == session.library.robots["ugv"].limits.speed_max  # limits
+    deadline = time.monotonic() + 20
+    while math.dist(_xy(client, "ugv2"), before["ugv2"]) < 0.3:
+        client.post("/api/manual", json={"robot": "ugv2", "vx": 0.5})  # within the dead-man time
+        assert time.monotonic() < deadline, "ugv2 never moved"
+        time.sleep(0.2)
+    assert math.dist(_xy(client, "ugv1"), before["ugv1"]) < 0.02
+    assert client.post("/api/stop", json={}).status_code == 200  # STOP halts it too
+    assert session.manual.latest["ugv2"].is_zero
+    client.post("/api/mode", json={"mode": "participant"})
+    assert client.post("/api/manual", json={"robot": "uav2", "action": "takeoff"}).status_code \
+        == 200
+    assert client.post("/api/manual", json={"robot": "ugv1", "action": "land"}).status_code == 409
 
 
 def test_websocket_sends_the_world_then_live_state_with_new_log_lines(make_session):

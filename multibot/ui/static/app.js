@@ -112,6 +112,7 @@ function onState(s) {
     ? seen.map((d) => `${d.number} (${Math.round(d.confidence * 100)}%)`).join(", ") : "no detections";
   const allowed = new Set(s.manual.allowed);
   document.querySelectorAll(".pad").forEach((p) => p.classList.toggle("disabled", !allowed.has(p.dataset.robot)));
+  updatePadChoice(s.manual.robots || {});
   $("manual-who").textContent = MODE_TEXT[s.mode] || "";
   for (const [name, meta] of Object.entries(s.grids || {}))
     if (meta.version !== ui.gridVersions[name]) loadGrid(name, meta);
@@ -334,14 +335,35 @@ const UGV_KEYS = new Set(["ArrowUp", "ArrowDown", "ArrowLeft", "ArrowRight"]);
 const SPEED = { uav: 2.0, uavZ: 0.8, uavYaw: 0.8, ugv: 0.8, ugvTurn: 1.0 };  // [m/s], [rad/s]
 const typing = () => ["INPUT", "SELECT", "TEXTAREA"].includes(document.activeElement.tagName);
 const normKey = (k) => (k.length === 1 ? k.toLowerCase() : k);
-function manualAllowed(robot) { return ui.state && ui.state.manual.allowed.includes(robot); }
+function manualAllowed(kind) { return ui.state && ui.state.manual.allowed.includes(kind); }
+// which robot each pad drives (a pad per type; a fleet: a selector, the first robot by default)
+const padRobot = { uav: "uav", ugv: "ugv" };
+function updatePadChoice(robots) {
+  document.querySelectorAll(".pad-robot").forEach((sel) => {
+    const kind = sel.dataset.type, names = robots[kind] || [];
+    sel.hidden = names.length < 2;
+    if (sel.options.length !== names.length || names.some((n, i) => sel.options[i].value !== n)) {
+      sel.replaceChildren(...names.map((n) => new Option(n, n)));
+      if (names.includes(padRobot[kind])) sel.value = padRobot[kind];
+    }
+    if (names.length && !names.includes(padRobot[kind])) { padRobot[kind] = names[0]; sel.value = names[0]; }
+  });
+}
+document.querySelectorAll(".pad-robot").forEach((sel) => sel.addEventListener("change", async () => {
+  const kind = sel.dataset.type, before = padRobot[kind];
+  padRobot[kind] = sel.value; sel.blur();
+  if (wasMoving[kind]) {  // the robot driven so far stops now, not at its dead-man timeout
+    wasMoving[kind] = false;
+    await api("/api/manual", { robot: before, vx: 0, vy: 0, vz: 0, wz: 0 });
+  }
+}));
 
 document.addEventListener("keydown", (ev) => {
   if (ev.key === "Escape") { ev.preventDefault(); stopAll(); return; }
   if (typing()) return;
   const k = normKey(ev.key);
   if ((k === "t" || k === "g") && !ev.repeat && manualAllowed("uav")) {
-    api("/api/manual", { robot: "uav", action: k === "t" ? "takeoff" : "land" })
+    api("/api/manual", { robot: padRobot.uav, action: k === "t" ? "takeoff" : "land" })
       .then((res) => { if (res.status !== "ok") localNote(res.reason, "error"); });
     return;
   }
@@ -356,23 +378,23 @@ document.querySelectorAll(".keys button[data-key]").forEach((b) => {
   b.addEventListener("pointerleave", up); b.addEventListener("pointercancel", up);
 });
 document.querySelectorAll(".keys button[data-action]").forEach((b) => b.addEventListener("click", async () => {
-  const res = await api("/api/manual", { robot: "uav", action: b.dataset.action });
+  const res = await api("/api/manual", { robot: padRobot.uav, action: b.dataset.action });
   if (res.status !== "ok") localNote(res.reason, "error");
 }));
 
-const wasMoving = { uav: false, ugv: false };
-function manualCommand(robot) {
-  const h = (k) => (keys.has(k) ? 1 : 0);
-  if (robot === "uav") return { robot, vx: SPEED.uav * (h("d") - h("a")), vy: SPEED.uav * (h("w") - h("s")),
+const wasMoving = { uav: false, ugv: false };  // per pad (robot type)
+function manualCommand(kind) {
+  const h = (k) => (keys.has(k) ? 1 : 0), robot = padRobot[kind];
+  if (kind === "uav") return { robot, vx: SPEED.uav * (h("d") - h("a")), vy: SPEED.uav * (h("w") - h("s")),
                                 vz: SPEED.uavZ * (h("r") - h("f")), wz: SPEED.uavYaw * (h("q") - h("e")) };
   return { robot, vx: SPEED.ugv * (h("ArrowUp") - h("ArrowDown")), wz: SPEED.ugvTurn * (h("ArrowLeft") - h("ArrowRight")) };
 }
 setInterval(async () => {
-  for (const robot of ["uav", "ugv"]) {
-    if (!manualAllowed(robot)) { wasMoving[robot] = false; continue; }
-    const cmd = manualCommand(robot), moving = cmd.vx || cmd.vy || cmd.vz || cmd.wz;
-    if (moving || wasMoving[robot]) {
-      wasMoving[robot] = !!moving;
+  for (const kind of ["uav", "ugv"]) {
+    if (!manualAllowed(kind)) { wasMoving[kind] = false; continue; }
+    const cmd = manualCommand(kind), moving = cmd.vx || cmd.vy || cmd.vz || cmd.wz;
+    if (moving || wasMoving[kind]) {
+      wasMoving[kind] = !!moving;
       const res = await api("/api/manual", cmd);
       if (res.status !== "ok") { localNote(res.reason, "error"); keys.clear(); }
     }
