@@ -222,3 +222,37 @@ def test_a_fleet_dashboard_shows_every_robot_its_path_map_and_camera(make_sessio
         assert page.errors == []
     finally:
         web.stop()
+
+
+def test_in_a_fleet_the_pad_drives_the_robot_picked_and_stop_halts_it(make_session,
+                                                                       browser_page):
+    from multibot.sim.worldgen import generate_world
+
+    session = make_session(seed=2, realtime_factor=6.0,
+                           world=generate_world(2, fleet={"uav": 2, "ugv": 2}))
+    web = WebServer(session, "127.0.0.1", free_port()).start()
+    try:
+        page = browser_page
+        page.goto(web.url)
+        page.wait_for_function("document.getElementById('conn').textContent === 'live'")
+        page.wait_for_function("document.getElementById('row-ugv2')?.dataset.x !== undefined")
+        page.select_option("#mode", "mix")
+        page.wait_for_function("!document.querySelector('.pad[data-robot=ugv]')"
+                               ".classList.contains('disabled')")
+        pick = page.locator(".pad-robot[data-type=ugv]")
+        assert pick.is_visible() and pick.input_value() == "ugv1"  # the first UGV by default
+        page.select_option(".pad-robot[data-type=ugv]", "ugv2")
+        one, two = pose(page, "ugv1"), pose(page, "ugv2")
+        page.locator("body").click(position={"x": 5, "y": 5})  # focus off the inputs
+        page.keyboard.down("ArrowUp")
+        page.wait_for_function(
+            "([x, y]) => { const r = document.getElementById('row-ugv2').dataset;"
+            " return Math.hypot(r.x - x, r.y - y) > 0.3; }", arg=list(two), timeout=30_000)
+        page.click("#stop")
+        page.keyboard.up("ArrowUp")
+        log_has(page, "STOP (web)", timeout=10_000)
+        assert math.dist(pose(page, "ugv1"), one) < 0.02  # the other UGV never moved
+        assert session.manual.latest["ugv2"].is_zero
+        assert page.errors == []
+    finally:
+        web.stop()
