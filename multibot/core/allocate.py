@@ -14,11 +14,12 @@ and no robot form a chain when each waits (directly or through others) for the o
 soonest (its first task's end plus each further task's travel and fixed part, from where the one
 before leaves it). After a first task with a goal the rest costs every candidate the same, so
 this is the robot best for the first task; it differs where the first task has no goal ("the
-drone takes off, then it searches for 5": the drone nearest 5) or a robot is free later. A task has at most one successor in a chain: of two tasks for the type that
-wait for the same one at the same time ("a drone takes off, then it searches for 3 while a drone
-searches for 5"), the first continues the chain and the second is allocated on its own, as are
-branches that wait for nothing ("both drones", "while", split searches); named robots (``uav2``)
-are never part of a chain.
+drone takes off, then it searches for 5": the drone nearest 5) or a robot is free later.
+A task has at most one successor in a chain: of two tasks for the type that wait for the same
+one at the same time ("a drone takes off, then it searches for 3 while a drone searches for
+5"), the first continues the chain and the second is allocated on its own, as are branches that
+wait for nothing ("both drones", "while", split searches); named robots (``uav2``) are never
+part of a chain.
 """
 
 from __future__ import annotations

@@ -9,7 +9,8 @@ per robot at a time, in plan order), so branches run in parallel on the robots' 
 failed task stops only the tasks that depend on it (``skipped``), and every task still gets its
 typed result. UAVs looking for the same digit at the same time split the area between them.
 
-In a fleet, a task for a robot type (``uav``) goes to the robot that can finish it soonest
+In a fleet, a task for a robot type (``uav``) goes to the robot that can finish it soonest, and
+a chain of such tasks one after the other ("a car ..., then the car ...") to one robot
 (``multibot.core.allocate``); the plan keeps the choice (``Plan.assigned``).
 Before anything moves, every task is checked against the competency library and the robot layer's
 safety limits; one refusal refuses the whole plan (no robot moves).
