@@ -23,13 +23,14 @@ from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task
-from multibot.nlu.normalize import index_token
+from multibot.nlu.normalize import index_token, index_value
 from multibot.nlu.segment import split_strong
 
 # (the tokens of one step, the tasks of the steps before it) -> its tasks
 StepParser = Callable[[list[str], list[Task]], list[Task]]
 
 ORDINALS = {"first": "1", "second": "2", "third": "3", "fourth": "4"}
+OTHER_WORDS = frozenset({"other", "another"})
 ALL_WORDS = frozenset({"both", "all", "every", "each"})
 EVERYONE = frozenset({"robot", "robots", "everyone", "everybody", "team"})
 PARALLEL_WORDS = frozenset({"while", "meanwhile", "simultaneously", "concurrently"})
@@ -38,12 +39,16 @@ SEQUENCE_WORDS = frozenset({"then", "after", "afterwards", "before", "once", "wh
                             "next", "later", "until"})
 
 
-def fleet_tokens(tokens: list[str], is_robot: Callable[[list[str], int], bool]) -> list[str]:
-    """"the second car goes" -> "the car <index 2> goes" (``is_robot(tokens, i)``: whether a
-    robot name starts at ``i``); a parallel cue ("while", "at the same time") -> "and", so
-    that the parser sees two steps (``fleet_tasks`` then runs them at once)."""
+def fleet_tokens(tokens: list[str], robot_at: Callable[[list[str], int], tuple[str, int] | None],
+                 instances: Callable[[str], list[str]] | None = None) -> list[str]:
+    """"the second car goes" -> "the car <index 2> goes" (``robot_at(tokens, i)``: the robot
+    type and name length if a robot name starts at ``i``); "the other car" -> the car that is
+    not the one named before (``other_robot``; ``instances(type)``: the fleet's names of a
+    type); a parallel cue ("while", "at the same time") -> "and", so that the parser sees two
+    steps (``fleet_tasks`` then runs them at once)."""
     out: list[str] = []
     pending: str | None = None
+    mentions: dict[str, tuple[int, int | None]] = {}  # type -> (end in out, index said or None)
     i = 0
     while i < len(tokens):
         tok = tokens[i]
@@ -52,9 +57,28 @@ def fleet_tokens(tokens: list[str], is_robot: Callable[[list[str], int], bool]) 
             out.append("and")
             i += len(phrase) if phrase is not None else 1
             continue
-        if tok in ORDINALS and is_robot(tokens, i + 1):
+        if tok in ORDINALS and robot_at(tokens, i + 1):
             pending = ORDINALS[tok]
             i += 1
+            continue
+        found = robot_at(tokens, i + 1) if tok in OTHER_WORDS and instances else None
+        if found is not None and instances is not None:
+            kind, length = found
+            if tok == "another":
+                out.append("a")
+            pending = other_robot(kind, instances(kind), mentions.get(kind), out)
+            i += 1
+            continue
+        found = robot_at(tokens, i)
+        if found is not None:
+            kind, length = found
+            out.extend(tokens[i:i + length])
+            i += length
+            said = index_value(tokens[i]) if i < len(tokens) else None
+            if pending is not None:
+                out.append(index_token(pending))
+                said, pending = int(pending), None
+            mentions[kind] = (len(out), said)
             continue
         out.append(tok)
         if pending is not None:
@@ -62,6 +86,25 @@ def fleet_tokens(tokens: list[str], is_robot: Callable[[list[str], int], bool]) 
             pending = None
         i += 1
     return out
+
+
+def other_robot(kind: str, names: list[str], before: tuple[int, int | None] | None,
+                out: list[str]) -> str | None:
+    """The index of "the other <kind>": not the one mentioned ``before`` (at ``out``'s
+    position, with the index it was given, if any). An unnamed earlier mention becomes robot 1
+    (written into ``out``) and this one robot 2: an operator who says "the other" means two
+    different robots, which allocation alone cannot promise. ``None``: no earlier mention
+    ("another drone looks for 6": any drone)."""
+    numbers = sorted(int(n[len(kind):]) for n in names if n[len(kind):].isdigit())
+    if len(numbers) < 2:
+        raise RefusalError(f"there is no other {kind}: the site has {', '.join(names) or 'none'}")
+    if before is None:
+        return None
+    end, said = before
+    if said is None:
+        out.insert(end, index_token(str(numbers[0])))
+        said = numbers[0]
+    return str(next(n for n in numbers if n != said))
 
 
 def _has_phrase(tokens: list[str], phrase: tuple[str, ...]) -> bool:

@@ -371,7 +371,7 @@ class SemanticParser:
         """Tasks for the normalised ``tokens`` of ``command`` (before the fleet's ``after``),
         and whether they were planned here (False: a follow-up's repetition of ``context``)."""
         if self.library.fleet:  # "the second car" -> "car 2"; "while" -> two steps
-            tokens = fleet_tokens(tokens, lambda t, i: self._alias_at(t, i) is not None)
+            tokens = fleet_tokens(tokens, self._alias_at, self.library.instances)
         self._guard(command, tokens)
         masked, slots = extract(tokens)
         pieces = [self._piece(toks, slots) for seg in segment(masked)

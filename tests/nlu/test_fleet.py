@@ -94,3 +94,24 @@ def test_the_steps_of_a_mixed_command_are_the_whole_commands_tasks():
         return whole[:2] if not done else [Task("ugv1", "goPosition", {"x": 2.0, "y": 2.0})]
 
     assert fleet_plan(whole, tokens, library, steps) == whole  # one sequence, as written
+
+
+def test_the_other_robot_is_a_different_one(plan):
+    assert plan("a drone searches for 3, then the other drone searches for 5") == [
+        ("uav1", "searchNum", None), ("uav2", "searchNum", None)]
+    assert plan("drone two takes off, then the other drone searches for 4") == [
+        ("uav2", "takeoff", None), ("uav1", "searchNum", None)]
+    assert plan("another drone looks for 6") == [("uav", "searchNum", None)]  # any drone
+
+
+def test_an_ordinal_before_a_two_word_name_names_that_robot(plan):
+    assert plan("the first aerial vehicle takes off") == [("uav1", "takeoff", None)]
+
+
+def test_the_other_robot_of_a_type_with_one_robot_is_refused():
+    from multibot.core.planner import make_planner
+
+    planner = make_planner("tuned", default_library().for_fleet(
+        fleet_names(parse_fleet("uav=1,ugv=2"))), memory_turns=0)
+    out = planner.plan("the drone takes off, then the other drone searches for 4")
+    assert not out.tasks and "no other uav" in (out.error or "")
