@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-MODULES = ("plan", "nlu", "sim", "perception", "run", "ui", "safety", "voice")
+MODULES = ("plan", "nlu", "llm", "sim", "perception", "run", "ui", "safety", "voice")
 
 
 def robots_arg(parser: argparse.ArgumentParser) -> None:

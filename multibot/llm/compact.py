@@ -1,0 +1,146 @@
+"""The compact plan format of the fine-tuned local model, its short prompt and its grammar.
+
+The fine-tuned model (``multibot train llm``) does not read the rule text: it has learned the
+mapping from commands to task codes, so its prompt is only the command, and it answers in a
+compact form that costs few tokens to generate (a JSON plan is ~20 tokens a task, this ~5):
+
+    uav takeoff; uav searchNum 3; ugv goToNum 3
+    uav goToPoint 2 5 z=6          (required parameters in library order, optional ones named)
+    none                           (the robots cannot do what the command asks)
+
+A value outside a limit is written as the operator said it ("look for 12" -> ``uav searchNum
+12``) and refused by validation with the library's reason, like any backend's reply.
+``to_reply`` turns the compact text into the common reply format (``multibot/core/rules.py``);
+``compact_grammar`` is its GBNF for llama.cpp, built from the library, with values narrowed to
+the command's numbers and robots to those it names, like ``constraints.plan_grammar``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+from multibot.core.rules import reply_json
+from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.tasks import Task
+from multibot.llm.constraints import MAX_TASKS, _lit, _rule_name, number_rule
+
+REFUSAL = "none"
+SEPARATOR = "; "
+REFUSAL_REASON = ("the command asks for something the robots cannot do (an unknown capability "
+                  "or robot, or a ground robot asked to fly)")
+PROMPT = "Command: {command}\nPlan:"
+
+
+def prompt(command: str) -> str:
+    """The model's whole prompt for one command (the answer follows after a space)."""
+    return PROMPT.format(command=" ".join(command.split()))
+
+
+def _value(v: float) -> str:
+    f = float(v)
+    return str(int(f)) if f.is_integer() and abs(f) < 1e15 else repr(f)
+
+
+def to_compact(tasks: Iterable[dict], library: CompetencyLibrary) -> str:
+    """The compact text of task dicts (``{"robot", "task", "params"}``); no task: ``none``."""
+    out = []
+    for t in tasks:
+        spec = library.robots[t["robot"]].tasks[t["task"]]
+        params = t.get("params") or {}
+        words = [t["robot"], t["task"]]
+        for name, pspec in spec.params.items():
+            if name not in params:
+                continue
+            words.append(_value(params[name]) if pspec.required
+                         else f"{name}={_value(params[name])}")
+        out.append(" ".join(words))
+    return SEPARATOR.join(out) if out else REFUSAL
+
+
+class CompactError(ValueError):
+    """The text is not in the compact format (or names what the library lacks)."""
+
+
+def _number(text: str) -> int | float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise CompactError(f"not a number: {text!r}") from None
+    if not math.isfinite(v):
+        raise CompactError(f"not a finite number: {text!r}")
+    return int(v) if v.is_integer() and "." not in text else v
+
+
+def from_compact(text: str, library: CompetencyLibrary) -> list[Task]:
+    """The tasks of a compact text; ``none``: no task; raises CompactError."""
+    text = text.strip()
+    if text == REFUSAL:
+        return []
+    tasks = []
+    for part in text.split(";"):
+        words = part.split()
+        if len(words) < 2:
+            raise CompactError(f"a task needs a robot and a task: {part.strip()!r}")
+        robot = library.robots.get(words[0])
+        if robot is None:
+            raise CompactError(f"unknown robot {words[0]!r}")
+        spec = robot.tasks.get(words[1])
+        if spec is None:
+            raise CompactError(f"{words[0]} has no task {words[1]!r}")
+        required = [n for n, p in spec.params.items() if p.required]
+        params: dict[str, int | float] = {}
+        positional = [w for w in words[2:] if "=" not in w]
+        if len(positional) != len(required):
+            raise CompactError(f"{words[1]} takes {len(required)} values, got {len(positional)}")
+        params.update(zip(required, (_number(w) for w in positional), strict=True))
+        for w in words[2:]:
+            if "=" in w:
+                name, _, value = w.partition("=")
+                if name not in spec.params or spec.params[name].required or name in params:
+                    raise CompactError(f"{words[1]} has no optional parameter {name!r}")
+                params[name] = _number(value)
+        tasks.append(Task(words[0], words[1], params))
+    return tasks
+
+
+def to_reply(text: str, library: CompetencyLibrary) -> str:
+    """The common reply format for a compact text (a refusal with the reason for ``none``)."""
+    tasks = from_compact(text, library)
+    return reply_json(tasks) if tasks else reply_json((), REFUSAL_REASON)
+
+
+def compact_grammar(library: CompetencyLibrary, *, numbers: Iterable[float] | None = None,
+                    robots: Iterable[str] | None = None, max_tasks: int = MAX_TASKS) -> str:
+    """GBNF of a compact reply (root rule ``root``): ``none`` or 1..``max_tasks`` tasks of
+    the library; with ``numbers``, values only from them; with ``robots``, only those."""
+    keep = None if robots is None else set(robots)
+    nums = None if numbers is None else list(numbers)
+    rules: dict[str, str] = {}
+    task_alts = []
+    for rname, robot in library.robots.items():
+        if keep is not None and rname not in keep:
+            continue
+        for tname, task in robot.tasks.items():
+            body = [_lit(f"{rname} {tname}")]
+            ok = True
+            for pname, pspec in task.params.items():
+                value = number_rule(pspec, nums)
+                if value is None:
+                    if pspec.required:
+                        ok = False
+                    continue
+                vr = _rule_name("c", rname, tname, pname)
+                rules[vr] = value
+                body.append(f'" " {vr}' if pspec.required else f'(" {pname}=" {vr})?')
+            if ok:
+                tr = _rule_name("ct", rname, tname)
+                rules[tr] = " ".join(body)
+                task_alts.append(tr)
+    # the answer follows "Plan:" after one space (how the model was trained)
+    head = {"root": f'" " {_lit(REFUSAL)}'}
+    if task_alts:
+        more = f"({_lit(SEPARATOR)} task){{0,{max_tasks - 1}}}"
+        head = {"root": f'" " ({_lit(REFUSAL)} | task {more})',
+                "task": " | ".join(task_alts)}
+    return "\n".join(f"{n} ::= {b}" for n, b in {**head, **rules}.items()) + "\n"
