@@ -11,7 +11,7 @@ STAMP := $(VENV)/.installed
 export CMAKE_ARGS ?= -DLLAVA_BUILD=OFF -DGGML_NATIVE=OFF -DGGML_AVX2=ON -DGGML_FMA=ON -DGGML_F16C=ON
 export OMP_WAIT_POLICY ?= PASSIVE
 
-.PHONY: venv demo test lint train-nlu train-perception clean
+.PHONY: venv demo test lint train-nlu train-llm train-perception clean
 
 venv: $(STAMP)
 
@@ -43,6 +43,11 @@ lint: $(STAMP)
 train-nlu: $(STAMP)
 	@$(BIN)/python -m pip install "torch==2.13.0" "onnx==1.23.2"
 	@$(BIN)/multibot train nlu
+
+train-llm: $(STAMP)
+	@$(BIN)/python -m pip install "torch==2.13.0" "transformers==5.18.0" "peft==0.21.0" \
+		"accelerate==1.16.0" "gguf==0.19.0"
+	@$(BIN)/multibot train llm --seed 0
 
 train-perception: $(STAMP)
 	@$(BIN)/python -m pip install "torch==2.13.0" "onnx==1.23.2"

@@ -1,4 +1,4 @@
-"""``multibot train llm``: fine-tune the local model's LoRA adapter (needs the ``[train]`` extra)."""
+"""``multibot train llm``: fine-tune the local model's LoRA adapter (the ``[train]`` extra)."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     t = train.add_parser("llm", help="fine-tune the local model (LoRA adapter, seeded)")
     t.add_argument("--seed", type=seed, default=0)
-    t.add_argument("--examples", type=integer(10, 1_000_000, "commands"), default=5000,
-                   metavar="N", help="generated training commands (default 5000)")
+    t.add_argument("--examples", type=integer(10, 1_000_000, "commands"), default=1500,
+                   metavar="N", help="generated training commands (default 1500)")
     t.add_argument("--epochs", type=float, default=2.0, help="passes over them (default 2)")
     t.add_argument("--layers", type=integer(1, 30, "blocks"), default=12, metavar="K",
                    help="adapt the top K decoder blocks (default 12)")

@@ -54,6 +54,7 @@ BUILTIN_MODULES: dict[str, str] = {
     "openai": "multibot.llm.openai_chat",
     "similarity": "multibot.llm.similarity",
     "scripted": "multibot.llm.scripted",
+    "hybrid": "multibot.llm.hybrid",
 }
 # Modules of other areas that register backends of their own when imported, if present.
 EXTRA_MODULES: tuple[str, ...] = ("multibot.nlu.backend",)

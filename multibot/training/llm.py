@@ -85,8 +85,8 @@ def _run_blocks(model: Any, hidden: Any, blocks: Any) -> Any:
     return hidden
 
 
-def train(out: str | Path = DEFAULT_ADAPTER, *, seed: int = 0, examples: int = 5000,
-          epochs: float = 2.0, layers: int = 12, rank: int = 16, alpha: float = 32.0,
+def train(out: str | Path = DEFAULT_ADAPTER, *, seed: int = 0, examples: int = 1500,
+          epochs: float = 2.0, layers: int = 12, rank: int = 16, alpha: int = 32,
           lr: float = 1e-3, batch: int = 16, threads: int = 1, minutes: float | None = None,
           library: CompetencyLibrary | None = None, model_path: str | Path | None = None,
           log: Callable[[str], None] = print) -> dict:
@@ -153,7 +153,9 @@ def train(out: str | Path = DEFAULT_ADAPTER, *, seed: int = 0, examples: int = 5
                          n_head=model.config.num_attention_heads,
                          n_head_kv=model.config.num_key_value_heads, metadata=meta)
     return {"path": str(out), "bytes": size, "commands": len(data), "tokens": n_tokens,
-            "steps": done, "planned_steps": steps, "final_loss": float(np.mean(losses[-25:])),
+            "steps": done, "planned_steps": steps,
+            "first_loss": float(np.mean(losses[:5])) if losses else None,
+            "final_loss": float(np.mean(losses[-25:])) if losses else None,
             "cache_s": round(t1 - t0, 1), "train_s": round(t2 - t1, 1),
             "tokens_per_s": round(n_tokens * done / len(batches) / max(t2 - t1, 1e-9), 1),
             "seconds": round(time.perf_counter() - t0, 1)}

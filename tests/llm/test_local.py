@@ -29,7 +29,8 @@ def test_few_shot_turns_replace_the_examples_section(library):
 @pytest.fixture(scope="module")
 def backend(library):
     pytest.importorskip("llama_cpp")
-    b = make_backend("local", library, n_ctx=1024, max_tokens=64, few_shot=False)
+    b = make_backend("local", library, adapter="none", n_ctx=1024, max_tokens=64,
+                     few_shot=False)
     yield b
     b.close()
 
@@ -72,7 +73,8 @@ def test_the_prefix_cache_carries_over_to_a_new_process(library, short_rules, tm
     chat = [Message("system", short_rules), Message("user", "UAV take off")]
     replies, restored = [], []
     for _ in range(2):  # two backends, as two processes would have
-        b = make_backend("local", library, n_ctx=1024, max_tokens=48, few_shot=False)
+        b = make_backend("local", library, adapter="none", n_ctx=1024, max_tokens=48,
+                         few_shot=False)
         replies.append(b.complete(chat))
         restored.append(b.restored_tokens)
         b.close()
@@ -84,7 +86,8 @@ def test_the_prefix_cache_carries_over_to_a_new_process(library, short_rules, tm
 def test_a_corrupt_cache_file_is_ignored(library, short_rules, tmp_path, monkeypatch):
     pytest.importorskip("llama_cpp")
     monkeypatch.setenv("MULTIBOT_CACHE_DIR", str(tmp_path))
-    b = make_backend("local", library, n_ctx=1024, max_tokens=48, few_shot=False)
+    b = make_backend("local", library, adapter="none", n_ctx=1024, max_tokens=48,
+                         few_shot=False)
     chat = [Message("system", short_rules), Message("user", "UAV take off")]
     path = b._prefix_file(chat)
     path.parent.mkdir(parents=True, exist_ok=True)

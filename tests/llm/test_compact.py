@@ -1,0 +1,56 @@
+"""The compact plan format of the fine-tuned local model, and its grammar."""
+
+import json
+
+import pytest
+
+from multibot.llm.compact import (
+    REFUSAL,
+    CompactError,
+    compact_grammar,
+    from_compact,
+    prompt,
+    to_compact,
+    to_reply,
+)
+
+PLAN = [{"robot": "uav", "task": "goToPoint", "params": {"x": 3, "y": -4.5, "z": 6}},
+        {"robot": "ugv", "task": "goToNum", "params": {"number": 5}},
+        {"robot": "uav", "task": "takeoff", "params": {}}]
+
+
+def test_round_trip(library):
+    text = to_compact(PLAN, library)
+    assert text == "uav goToPoint 3 -4.5 z=6; ugv goToNum 5; uav takeoff"
+    assert [t.to_dict() for t in from_compact(text, library)] == PLAN
+    assert json.loads(to_reply(text, library)) == {"tasks": PLAN}
+
+
+def test_no_task_is_a_refusal(library):
+    assert to_compact([], library) == REFUSAL
+    reply = json.loads(to_reply(" none ", library))
+    assert reply["tasks"] == [] and reply["error"]
+
+
+@pytest.mark.parametrize("text", ["boat dance", "uav dance", "uav searchNum", "uav searchNum 3 4",
+                                  "uav goToPoint 1 2 w=3", "uav searchNum x", "uav takeoff "
+                                  "altitude=inf", "uav", "; ;"])
+def test_unreadable_text_is_an_error(library, text):
+    with pytest.raises(CompactError):
+        from_compact(text, library)
+
+
+def test_prompt_is_the_command_only(library):
+    assert prompt("  the UAV\ntakes off ") == "Command: the UAV takes off\nPlan:"
+
+
+def test_grammar_parses_and_narrows(library):
+    llama_cpp = pytest.importorskip("llama_cpp")
+    full = compact_grammar(library)
+    narrow = compact_grammar(library, numbers=[4], robots=["ugv"])
+    for text in (full, narrow):
+        llama_cpp.LlamaGrammar.from_string(text, verbose=False)
+    assert '"uav ' not in narrow and '"4"' in narrow and "goToNum" in narrow
+    assert "goPosition" in narrow  # x = y = 4 is possible
+    only_refusal = compact_grammar(library, numbers=[], robots=[])
+    assert only_refusal.strip() == 'root ::= " " "none"'
