@@ -172,15 +172,19 @@ def bench_backend(spec: str, sets: dict[str, list[dict]], *,
     try:
         for set_name, records in sets.items():
             plans, lat = [], []
+            cpu: list[float] = []  # CPU time of the process (all threads): fair on a shared machine
             for i, rec in enumerate(records):
                 planner.reset()
-                t = time.perf_counter()
+                t, c = time.perf_counter(), time.process_time()
                 plan = planner.plan(rec["command"])
                 lat.append((time.perf_counter() - t) * 1000.0)
+                cpu.append((time.process_time() - c) * 1000.0)
                 plans.append(plan.to_dict())
                 if progress and (i + 1) % 25 == 0:
                     progress(f"{name} {set_name}: {i + 1}/{len(records)}")
             out["sets"][set_name] = score(records, plans, lat)
+            out["sets"][set_name]["cpu_median_ms"] = float(np.median(cpu)) if cpu else None
+            out["sets"][set_name]["cpu_p95_ms"] = float(np.percentile(cpu, 95)) if cpu else None
     finally:
         planner.close()
     return out

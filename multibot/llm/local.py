@@ -139,7 +139,7 @@ class LocalBackend(LLMBackend):
     name = "local"
 
     def __init__(self, library: CompetencyLibrary, *, model_path: str | Path | None = None,
-                 adapter: str | Path | None = "default", n_threads: int = 2,
+                 adapter: str | Path | None = "default", n_threads: int | None = None,
                  n_ctx: int | None = None, max_tokens: int | None = None,
                  few_shot: bool = False, grammar: bool = True, command_numbers: bool = True,
                  command_robots: bool = True, close_bias: float | None = None, seed: int = 0,
@@ -148,6 +148,8 @@ class LocalBackend(LLMBackend):
         self.model_path = Path(model_path) if model_path else default_model_path()
         self.adapter = resolve_adapter(adapter)
         tuned = self.adapter is not None
+        # one thread for the short prompt: measured faster on a shared 2-core machine (docs/nlu.md)
+        n_threads = int(n_threads or (1 if tuned else 2))
         self.n_ctx = int(n_ctx or (512 if tuned else 4096))
         self.prefix_cache = prefix_cache and llama is None and not tuned
         self._cache_file: Path | None = None  # set at the first call, from its prefix
