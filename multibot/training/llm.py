@@ -154,8 +154,9 @@ def train(out: str | Path = DEFAULT_ADAPTER, *, seed: int = 0, examples: int = 1
                          n_head_kv=model.config.num_key_value_heads, metadata=meta)
     return {"path": str(out), "bytes": size, "commands": len(data), "tokens": n_tokens,
             "steps": done, "planned_steps": steps,
-            "first_loss": float(np.mean(losses[:5])) if losses else None,
-            "final_loss": float(np.mean(losses[-25:])) if losses else None,
+            # mean loss over the first and the last pass (an epoch's worth of steps)
+            "first_loss": float(np.mean(losses[:len(batches)])) if losses else None,
+            "final_loss": float(np.mean(losses[-len(batches):])) if losses else None,
             "cache_s": round(t1 - t0, 1), "train_s": round(t2 - t1, 1),
             "tokens_per_s": round(n_tokens * done / len(batches) / max(t2 - t1, 1e-9), 1),
             "seconds": round(time.perf_counter() - t0, 1)}

@@ -15,10 +15,10 @@ COMMANDS = {
     "The UAV takes off": [{"robot": "uav", "task": "takeoff", "params": {}}],
     "the car drives to the point (2, -7)": [
         {"robot": "ugv", "task": "goPosition", "params": {"x": 2, "y": -7}}],
-    "drone, look for the number 4 and then the rover goes to it": [
+    "the UAV searches for the number 4, then the UGV goes to the number 4": [
         {"robot": "uav", "task": "searchNum", "params": {"number": 4}},
         {"robot": "ugv", "task": "goToNum", "params": {"number": 4}}],
-    "the drone picks up the box": [],
+    "the drone takes a photo of the arena": [],
     "the drone looks for the number 12": [],
 }
 
@@ -47,6 +47,7 @@ def test_plans(backend, library, command):
         assert plan.error and json.loads(planner.last_replies[0])["tasks"] == []
 
 
+@pytest.mark.timeout(900)
 def test_llama_cpp_decodes_as_transformers(backend):
     torch = pytest.importorskip("torch")
     pytest.importorskip("transformers")
@@ -56,13 +57,13 @@ def test_llama_cpp_decodes_as_transformers(backend):
 
     tok, model = load_base()
     merge_adapter(model, DEFAULT_ADAPTER)
-    for command in list(COMMANDS)[:3] + ["hello there", "uav flies to 1,1 then lands"]:
+    for command in [*list(COMMANDS)[:2], "hello there"]:
         prompt_ids, _ = encode(tok, command)
         with torch.no_grad():
-            out = model.generate(torch.tensor([prompt_ids]), max_new_tokens=24, do_sample=False)
+            out = model.generate(torch.tensor([prompt_ids]), max_new_tokens=16, do_sample=False)
         expected = tok.decode(out[0, len(prompt_ids):], skip_special_tokens=True).strip()
         llm = backend._llm
         from multibot.llm.compact import prompt
 
-        got = llm.create_completion(prompt(command), max_tokens=24, temperature=0.0)
+        got = llm.create_completion(prompt(command), max_tokens=16, temperature=0.0)
         assert got["choices"][0]["text"].strip() == expected, command

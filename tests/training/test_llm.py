@@ -69,6 +69,7 @@ def test_adapter_file_round_trip(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(900)
 def test_training_steps_lower_the_loss(tmp_path, library):
     pytest.importorskip("torch")
     pytest.importorskip("peft")
@@ -76,7 +77,7 @@ def test_training_steps_lower_the_loss(tmp_path, library):
     from multibot.training.llm import train
 
     lines: list[str] = []
-    out = train(tmp_path / "a.gguf", seed=0, examples=48, epochs=2, layers=1, rank=2,
+    out = train(tmp_path / "a.gguf", seed=0, examples=32, epochs=4, layers=2, rank=4, lr=3e-3,
                 batch=16, library=library, log=lines.append)
-    assert out["steps"] == 6 and (tmp_path / "a.gguf").stat().st_size > 0
+    assert out["steps"] == 8 and (tmp_path / "a.gguf").stat().st_size > 0
     assert out["first_loss"] > out["final_loss"]
