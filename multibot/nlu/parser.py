@@ -18,7 +18,7 @@ from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task
 from multibot.nlu.datagen import template_words
-from multibot.nlu.fleet import fleet_tasks, fleet_tokens
+from multibot.nlu.fleet import fleet_plan, fleet_tokens
 from multibot.nlu.followup import follow_up
 from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
 from multibot.nlu.intent import ClauseClassifier
@@ -65,6 +65,45 @@ RELATIVE_WORDS = frozenset({"north", "south", "east", "west", "northeast", "nort
                             "southeast", "southwest", "forward", "forwards", "backward",
                             "backwards", "leftward", "leftwards", "rightward", "rightwards",
                             "sideways", "higher", "lower"})
+SIDE_WORDS = frozenset({"left", "right"})
+LENGTH_UNITS = frozenset({"m", "meter", "meters", "metre", "metres", "feet", "foot", "ft", "yards",
+                          "cm", "km"})
+MOVE_VERBS = frozenset({"go", "goes", "move", "moves", "fly", "flies", "drive", "drives", "turn",
+                        "turns", "veer", "veers", "step", "steps", "shift", "shifts", "slide",
+                        "slides", "strafe", "strafes", "head", "heads", "steer", "steers"})
+
+
+DESTINATION_CUES = frozenset({"to", "towards", "toward", "into", "onto", "at", "until"})
+TRAILING_WORDS = frozenset({"please", "now", "pls", "asap", "immediately", ".", "!", "?", ","})
+
+
+def dangling(tokens: list[str]) -> bool:
+    """The piece ends on "to" (or "towards", "at"...): where to is missing ("car, drive to")."""
+    kept = [t for t in tokens if t not in TRAILING_WORDS]
+    return bool(kept) and kept[-1] in DESTINATION_CUES
+
+
+def ends_motion(token: str) -> bool:
+    """After "go right": the end of a clause or a distance, not "right under it" / "right to 3"."""
+    return token in ("", "by", "then", "and", ",", ".", ";") or token in LENGTH_UNITS or \
+        token.replace(".", "", 1).isdigit()
+
+
+def relative_turns(tokens: list[str]) -> set[str]:
+    """Directions relative to the robot: "3 m to the left", "go right", "left by 2", "2 m up"."""
+    found = set()
+    for i, t in enumerate(tokens):
+        before = tokens[i - 1] if i else ""
+        after = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if t in SIDE_WORDS and (before in ("the", "your", "its") and i > 1 and tokens[i - 2] == "to"
+                                or before in LENGTH_UNITS or after == "by"
+                                or before in MOVE_VERBS and ends_motion(after)):
+            found.add(t)
+        elif t in ("up", "down", "back", "ahead") and before in LENGTH_UNITS:
+            found.add(t)  # "2 m up": by how much, not to where
+    return found
+
+
 NONE_WORDS = FILLER_WORDS | frozenset("""
 number numbers digit digits landmark landmarks marker sign sticker altitude height elevation
 level point position coordinates coordinate location spot place meters metres meter metre m
@@ -318,10 +357,19 @@ class SemanticParser:
     def parse(self, command: str, context: list[Task] | None = None) -> list[Task]:
         """Task codes for ``command``; ``context`` is the previous plan, if any (follow-ups such
         as "the car too", and the implicit subject of "go back")."""
-        tokens = self.normalizer.tokens(command)
-        if not tokens:
+        said = self.normalizer.tokens(command)
+        if not said:
             raise RefusalError("the command is empty")
-        said = tokens
+        tasks, planned = self._parse_tokens(command, said, context)
+        if not planned or not self.library.fleet:  # a follow-up is the plan it repeats
+            return tasks
+        return fleet_plan(tasks, said, self.library, lambda step, done: self._parse_tokens(
+            command, step, [*(context or []), *done])[0])
+
+    def _parse_tokens(self, command: str, tokens: list[str],
+                      context: list[Task] | None) -> tuple[list[Task], bool]:
+        """Tasks for the normalised ``tokens`` of ``command`` (before the fleet's ``after``),
+        and whether they were planned here (False: a follow-up's repetition of ``context``)."""
         if self.library.fleet:  # "the second car" -> "car 2"; "while" -> two steps
             tokens = fleet_tokens(tokens, lambda t, i: self._alias_at(t, i) is not None)
         self._guard(command, tokens)
@@ -338,10 +386,9 @@ class SemanticParser:
                           [n for p in pieces for n in p.numbers],
                           [q for p in pieces for q in p.points], history, self.library)
         if again is not None:
-            return again
+            return again, False
         self.classify(pieces)
-        tasks = self.resolve(pieces, history)
-        return fleet_tasks(tasks, said, self.library) if self.library.fleet else tasks
+        return self.resolve(pieces, history), True
 
     def _guard(self, command: str, tokens: list[str]) -> None:
         """Refuse what cannot be read, robots that are not ours and relative moves."""
@@ -354,7 +401,7 @@ class SemanticParser:
         alien = foreign_agent(tokens)
         if alien is not None:
             raise RefusalError(f"unknown robot {alien!r}: the robots are {self._roster()}")
-        rel = RELATIVE_WORDS & set(tokens)
+        rel = (RELATIVE_WORDS & set(tokens)) | relative_turns(tokens)
         if rel:
             raise RefusalError(f"relative moves ({sorted(rel)[0]!r}) are not supported: "
                                "give a point (x, y) in the arena frame")
@@ -387,6 +434,8 @@ class SemanticParser:
                 raise RefusalError(f"no robot has the skill asked for in {p.surface!r}")
             if p.label == "UNREAD":
                 raise RefusalError(f"not understood: {p.surface!r} (nothing is done)")
+            if p.label != "NONE" and dangling(p.tokens):
+                raise RefusalError(f"{p.surface!r} does not say where: nothing is done")
             if p.prob < self.min_confidence:
                 raise RefusalError(f"not understood: {p.surface!r}")
             if p.label not in ("NONE", "NEGATED") and not self._asks(p):
