@@ -92,8 +92,9 @@ def check_team(team: RobotTeam, *, active: bool = False) -> None:
     clock.sleep(0.2)
     now = clock.now()
     _require(now >= t0 + 0.2 - 1e-6, "Clock.sleep(0.2) must let 0.2 s pass")
-    _check_odometry(uav.odometry(), "uav", now)
-    _check_odometry(ugv.odometry(), "ugv", now)
+    for who, driver in (("uav", uav), ("ugv", ugv)):
+        odometry = driver.odometry()
+        _check_odometry(odometry, who, clock.now())
     imu = uav.imu()
     _require(isinstance(imu, Imu) and len(imu.angular_velocity) == 3
              and len(imu.linear_acceleration) == 3, "uav.imu() must return Imu with 3-vectors")
@@ -109,8 +110,9 @@ def check_team(team: RobotTeam, *, active: bool = False) -> None:
                  bool(np.all(scan.ranges[hit] <= scan.range_max + 1e-6)),
                  "finite LiDAR ranges must lie in [range_min, range_max]")
         _require(scan.angle_increment > 0, "LaserScan.angle_increment must be positive")
-    _check_frame(uav.camera(), "uav", now)
-    _check_frame(ugv.camera(), "ugv", now)
+    for who, driver in (("uav", uav), ("ugv", ugv)):
+        frame = driver.camera()  # "the future": after the clock as read once the frame is here
+        _check_frame(frame, who, clock.now())
     if active:
         _check_active(team)
 

@@ -27,6 +27,7 @@ def wavs(tmp_path_factory):
 @needs_tools
 def test_a_confident_transcript_runs_like_a_typed_command(make_session, wavs, monkeypatch):
     monkeypatch.setattr(listen, "CONFIRM_BELOW", 0.0)
+    monkeypatch.setattr(listen, "WORD_FLOOR", 0.0)  # always sure
     session = make_session([reply(("uav", "takeoff", {"altitude": 5.0}))], realtime_factor=8.0)
     console, out = _console(session, WavSource(wavs("the drone takes off to five meters")))
     console.run_lines(["voice"])
