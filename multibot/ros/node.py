@@ -47,8 +47,20 @@ class RosRuntime:
         self.node = rclpy.create_node(node_name, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+        # The executor's heartbeat: the watchdogs judge silence as of the time it last read its
+        # queues, so a process too busy to run this thread (GIL, load) is not a lost robot.
+        self._beats = [time.monotonic()] * 2
+        self._beat_timer = self.node.create_timer(HEARTBEAT_PERIOD, self._beat)
         self._thread = threading.Thread(target=self._spin, name="ros-spin", daemon=True)
         self._thread.start()
+
+    def _beat(self) -> None:
+        self._beats = [self._beats[1], time.monotonic()]
+
+    def read_until(self) -> float:
+        """A time [monotonic s] by which the executor had taken every message that had arrived
+        (the older of its last two heartbeats: between them it waited on its queues)."""
+        return self._beats[0]
 
     def _spin(self) -> None:
         try:
@@ -64,11 +76,17 @@ class RosRuntime:
         self._thread.join(timeout=2.0)
 
 
+HEARTBEAT_PERIOD = 0.05  # [s wall] of the executor's heartbeat timer
+STALLED_READER = 5.0  # [s wall] a reader silent this long is itself broken: judge as of now
+
+
 class Link:
     """Watchdog over one robot's messages (wall time): present while they keep coming."""
 
-    def __init__(self, robot: str, source: str, timeout: float) -> None:
+    def __init__(self, robot: str, source: str, timeout: float,
+                 read_until: Callable[[], float] | None = None) -> None:
         self.robot, self.source, self.timeout = robot, source, timeout
+        self._read_until = read_until  # when the thread that feeds the link last read (or None)
         self._last: float | None = None
         self._reported = False
         self.losses = 0
@@ -78,7 +96,16 @@ class Link:
         self._reported = False
 
     def age(self) -> float:
-        return float("inf") if self._last is None else time.monotonic() - self._last
+        """Seconds of silence, as of the last time the feeding thread read its messages (unless
+        that thread itself has not run for ``STALLED_READER`` s: then as of now)."""
+        if self._last is None:
+            return float("inf")
+        now = time.monotonic()
+        if self._read_until is not None:
+            read = self._read_until()
+            if now - read < STALLED_READER:
+                now = min(now, max(read, self._last))
+        return now - self._last
 
     @property
     def seen(self) -> bool:
@@ -120,7 +147,8 @@ class RosClock(Clock):
         self._cond = threading.Condition()
         self._t: float | None = None
         self._t0 = time.monotonic()
-        self.link = Link("simulator", settings.clock_topic, settings.watchdog)
+        self.link = Link("simulator", settings.clock_topic, settings.watchdog,
+                         runtime.read_until)
         if self._sim:
             runtime.node.create_subscription(ClockMsg, settings.clock_topic, self._on_clock,
                                              qos("reliable", 10))
