@@ -59,7 +59,10 @@ class MavlinkUav(UavDriver):
         self.settings = s = settings
         self.name = name
         self._clock = clock
-        self.link = Link(name, f"MAVLink on {s.mavlink_url}", watchdog)
+        # the receiving thread's last two loop starts: silence is judged as of its reads
+        self._beats = (time.monotonic(), time.monotonic())
+        self.link = Link(name, f"MAVLink on {s.mavlink_url}", watchdog,
+                         lambda: self._beats[0])
         self._conn = mavutil.mavlink_connection(s.mavlink_url, source_system=s.source_system,
                                                 source_component=mavlink.MAV_COMP_ID_MISSIONPLANNER)
         self._target = s.system_id
@@ -85,6 +88,7 @@ class MavlinkUav(UavDriver):
     # ------------------------------------------------------------------ receiving
     def _receive(self) -> None:
         while not self._stop.is_set():
+            self._beats = (self._beats[1], time.monotonic())
             try:
                 msg = self._conn.recv_match(blocking=True, timeout=0.05)
             except OSError:
