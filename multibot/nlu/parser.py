@@ -24,7 +24,7 @@ from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unre
 from multibot.nlu.intent import ClauseClassifier
 from multibot.nlu.normalize import TASK_CODES, Normalizer, index_value
 from multibot.nlu.segment import segment
-from multibot.nlu.slots import Slots, canonical_text, extract, placeholder_kind
+from multibot.nlu.slots import UNIT_WORDS, Slots, canonical_text, extract, placeholder_kind
 
 AERIAL_WORDS = frozenset({"fly", "flies", "flying", "flew", "hover", "hovers", "hovering",
                           "launch", "launches",
@@ -66,13 +66,10 @@ RELATIVE_WORDS = frozenset({"north", "south", "east", "west", "northeast", "nort
                             "backwards", "leftward", "leftwards", "rightward", "rightwards",
                             "sideways", "higher", "lower"})
 SIDE_WORDS = frozenset({"left", "right"})
-LENGTH_UNITS = frozenset({"m", "meter", "meters", "metre", "metres", "feet", "foot", "ft", "yards",
-                          "cm", "km"})
+LENGTH_UNITS = UNIT_WORDS | {"feet", "foot", "ft", "yards", "cm", "km"}
 MOVE_VERBS = frozenset({"go", "goes", "move", "moves", "fly", "flies", "drive", "drives", "turn",
                         "turns", "veer", "veers", "step", "steps", "shift", "shifts", "slide",
                         "slides", "strafe", "strafes", "head", "heads", "steer", "steers"})
-
-
 DESTINATION_CUES = frozenset({"to", "towards", "toward", "into", "onto", "at", "until"})
 TRAILING_WORDS = frozenset({"please", "now", "pls", "asap", "immediately", ".", "!", "?", ","})
 

@@ -49,18 +49,10 @@ class RosRuntime:
         self.executor.add_node(self.node)
         # The executor's heartbeat: the watchdogs judge silence as of the time it last read its
         # queues, so a process too busy to run this thread (GIL, load) is not a lost robot.
-        self._beats = [time.monotonic()] * 2
-        self._beat_timer = self.node.create_timer(HEARTBEAT_PERIOD, self._beat)
+        self.heartbeat = Heartbeat()
+        self._beat_timer = self.node.create_timer(HEARTBEAT_PERIOD, self.heartbeat.beat)
         self._thread = threading.Thread(target=self._spin, name="ros-spin", daemon=True)
         self._thread.start()
-
-    def _beat(self) -> None:
-        self._beats = [self._beats[1], time.monotonic()]
-
-    def read_until(self) -> float:
-        """A time [monotonic s] by which the executor had taken every message that had arrived
-        (the older of its last two heartbeats: between them it waited on its queues)."""
-        return self._beats[0]
 
     def _spin(self) -> None:
         try:
@@ -78,6 +70,23 @@ class RosRuntime:
 
 HEARTBEAT_PERIOD = 0.05  # [s wall] of the executor's heartbeat timer
 STALLED_READER = 5.0  # [s wall] a reader silent this long is itself broken: judge as of now
+
+
+class Heartbeat:
+    """The loop of a thread that reads messages (an executor, a MAVLink receiver) beats once per
+    turn; ``read_until`` is a time by which it had taken every message that had arrived."""
+
+    def __init__(self) -> None:
+        now = time.monotonic()
+        self._beats = (now, now)
+
+    def beat(self) -> None:
+        self._beats = (self._beats[1], time.monotonic())
+
+    def read_until(self) -> float:
+        """[monotonic s] the older of the last two beats: between them the reader waited on its
+        queue, so whatever had arrived by the first was taken."""
+        return self._beats[0]
 
 
 class Link:
@@ -148,7 +157,7 @@ class RosClock(Clock):
         self._t: float | None = None
         self._t0 = time.monotonic()
         self.link = Link("simulator", settings.clock_topic, settings.watchdog,
-                         runtime.read_until)
+                         runtime.heartbeat.read_until)
         if self._sim:
             runtime.node.create_subscription(ClockMsg, settings.clock_topic, self._on_clock,
                                              qos("reliable", 10))

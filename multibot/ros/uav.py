@@ -39,7 +39,7 @@ from multibot.robots.interface import (
 from multibot.ros import conversions as conv
 from multibot.ros import px4
 from multibot.ros.config import UavSettings
-from multibot.ros.node import LazyCamera, Link, PoseHistory, RosClock, RosRuntime
+from multibot.ros.node import Heartbeat, LazyCamera, Link, PoseHistory, RosClock, RosRuntime
 from multibot.ros.px4 import mavlink
 
 
@@ -59,10 +59,9 @@ class MavlinkUav(UavDriver):
         self.settings = s = settings
         self.name = name
         self._clock = clock
-        # the receiving thread's last two loop starts: silence is judged as of its reads
-        self._beats = (time.monotonic(), time.monotonic())
+        self._heartbeat = Heartbeat()  # the receiving thread's: silence as of its reads
         self.link = Link(name, f"MAVLink on {s.mavlink_url}", watchdog,
-                         lambda: self._beats[0])
+                         self._heartbeat.read_until)
         self._conn = mavutil.mavlink_connection(s.mavlink_url, source_system=s.source_system,
                                                 source_component=mavlink.MAV_COMP_ID_MISSIONPLANNER)
         self._target = s.system_id
@@ -88,7 +87,7 @@ class MavlinkUav(UavDriver):
     # ------------------------------------------------------------------ receiving
     def _receive(self) -> None:
         while not self._stop.is_set():
-            self._beats = (self._beats[1], time.monotonic())
+            self._heartbeat.beat()
             try:
                 msg = self._conn.recv_match(blocking=True, timeout=0.05)
             except OSError:

@@ -45,7 +45,7 @@ class RosUgv(UgvDriver):
         self.settings = s = settings
         self.name = name
         self._clock = clock
-        self.link = Link(name, s.topic(s.odom), watchdog, runtime.read_until)
+        self.link = Link(name, s.topic(s.odom), watchdog, runtime.heartbeat.read_until)
         ox, oy, oyaw = s.odom_origin
         self._origin = Pose(ox, oy, 0.0, 0.0, 0.0, oyaw)
         self._lock = threading.Lock()

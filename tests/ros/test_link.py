@@ -31,3 +31,15 @@ def test_a_reader_stalled_for_long_no_longer_hides_a_silence():
     link.touch()
     time.sleep(0.08)
     assert not link.present()
+
+
+def test_a_heartbeat_vouches_only_for_the_turn_before_its_last():
+    from multibot.ros.node import Heartbeat
+
+    beat = Heartbeat()
+    start = beat.read_until()
+    time.sleep(0.01)
+    beat.beat()
+    assert beat.read_until() == start  # one beat: the reader may not have read since
+    beat.beat()
+    assert beat.read_until() > start
