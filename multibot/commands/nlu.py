@@ -17,7 +17,8 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="backend to measure, NAME[:KEY=VALUE,...] (repeatable; "
                         "default: tuned, similarity)")
     b.add_argument("--set", action="append",
-                   choices=("dev", "heldout", "heldout2", "heldout3", "heldout4", "zh", "probe", "all"),
+                   choices=("dev", "heldout", "heldout2", "heldout3", "heldout4", "zh", "probe",
+                            "all"),
                    help="command set(s) to measure (repeatable; default: all of dev, "
                         "heldout, heldout2, heldout3, heldout4, zh)")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")

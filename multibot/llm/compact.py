@@ -18,6 +18,7 @@ the command's numbers and robots to those it names, like ``constraints.plan_gram
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable
 
 from multibot.core.rules import reply_json
@@ -35,6 +36,46 @@ PROMPT = "Command: {command}\nPlan:"
 def prompt(command: str) -> str:
     """The model's whole prompt for one command (the answer follows after a space)."""
     return PROMPT.format(command=" ".join(command.split()))
+
+
+_NUMERAL = re.compile(r"-?\d+(?:\.\d+)?")
+
+
+class CommandReader:
+    """What the fine-tuned model reads of a command: the parser's normalised tokens with each
+    robot written by its own name (``SemanticParser.canonical_tokens``: Chinese to English,
+    number words to numerals, typos of domain words corrected, "drone3" as a robot index token,
+    "the quadcopter" as "the uav"). The same text in training and at run time, so the model
+    learns the command's structure, not its many spellings."""
+
+    def __init__(self, library: CompetencyLibrary) -> None:
+        from multibot.nlu.parser import SemanticParser  # the parser's normaliser, no classifier
+
+        self._parser = SemanticParser(library)
+        self._robots = set(library.robots)
+
+    def text(self, command: str) -> str:
+        return " ".join(self._parser.canonical_tokens(command))
+
+    @staticmethod
+    def numbers(text: str) -> list[float]:
+        """The numerals of a model text, in order (a robot index token is not one)."""
+        return [float(t) for t in text.split() if _NUMERAL.fullmatch(t)]
+
+    def robots(self, text: str) -> set[str]:
+        """The library's robots that a model text names."""
+        return {w for w in text.split() if w in self._robots}
+
+
+def unused_numbers(text: str, tasks: Iterable[Task]) -> list[float]:
+    """The numbers of a model text that no task's value uses (a duration in minutes counts as
+    used by its seconds). A plan that leaves out a number the operator gave has left out what
+    it was said for: a clause not read, an altitude dropped."""
+    used: set[float] = set()
+    for t in tasks:
+        for v in t.params.values():
+            used |= {float(v), float(v) / 60.0}
+    return [n for n in CommandReader.numbers(text) if n not in used]
 
 
 def _value(v: float) -> str:

@@ -47,7 +47,15 @@ from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import LLMError, RefusalError
 from multibot.domain.language import LLMBackend, Message
 from multibot.llm import prefix_cache
-from multibot.llm.compact import REFUSAL_REASON, CompactError, compact_grammar, from_compact, prompt
+from multibot.llm.compact import (
+    REFUSAL_REASON,
+    CommandReader,
+    CompactError,
+    compact_grammar,
+    from_compact,
+    prompt,
+    unused_numbers,
+)
 from multibot.llm.constraints import plan_grammar
 from multibot.llm.similarity import extract_numbers, mentioned_robots
 
@@ -143,7 +151,8 @@ class LocalBackend(LLMBackend):
                  n_ctx: int | None = None, max_tokens: int | None = None,
                  few_shot: bool = False, grammar: bool = True, command_numbers: bool = True,
                  command_robots: bool = True, close_bias: float | None = None, seed: int = 0,
-                 prefix_cache: bool = True, llama: Any = None, **options: Any) -> None:
+                 prefix_cache: bool = True, check_numbers: bool = True, llama: Any = None,
+                 **options: Any) -> None:
         super().__init__(library)
         self.model_path = Path(model_path) if model_path else default_model_path()
         self.adapter = resolve_adapter(adapter)
@@ -156,6 +165,8 @@ class LocalBackend(LLMBackend):
         self.restored_tokens = 0  # tokens read from the cache file (0: none)
         self.max_tokens = int(max_tokens or (64 if tuned else 160))
         self.few_shot = few_shot
+        # refuse a plan that leaves out a number of the command (docs: ``unused_numbers``)
+        self.check_numbers = _flag(check_numbers)
         grammar = _flag(grammar)
         self.grammar_text = (compact_grammar(library) if tuned else plan_grammar(library)) \
             if grammar else None
@@ -172,6 +183,8 @@ class LocalBackend(LLMBackend):
 
             self._grammar = llama_cpp.LlamaGrammar.from_string(self.grammar_text, verbose=False)
         self._lock = threading.Lock()
+        # what the fine-tuned model reads of a command (the same text as in its training)
+        self.reader = CommandReader(library) if tuned else None
         self.close_bias = float(close_bias if close_bias is not None else (0 if tuned else 6))
         self._logit_bias = self._closing_bias() if self.close_bias else None
 
@@ -200,12 +213,15 @@ class LocalBackend(LLMBackend):
 
         said = [m.content for m in messages
                 if m.role == "user" and not m.content.startswith(REPAIR_PREFIX)]
-        if self.adapter is not None:  # the fine-tuned model reads only the command
-            said = said[-1:]
-        numbers = [n for text in said for n in command_values(text)] \
-            if self.command_numbers else None
-        robots = set().union(*(mentioned_robots(t, self.library) for t in said)) \
-            if self.command_robots else set()
+        if self.reader is not None:  # the fine-tuned model reads only the command, normalised
+            text = self.reader.text(said[-1]) if said else ""
+            numbers: list[float] | None = command_values(text) if self.command_numbers else None
+            robots = self.reader.robots(text) if self.command_robots else set()
+        else:
+            numbers = [n for text in said for n in command_values(text)] \
+                if self.command_numbers else None
+            robots = set().union(*(mentioned_robots(t, self.library) for t in said)) \
+                if self.command_robots else set()
         key = (tuple(dict.fromkeys(float(n) for n in numbers)) if numbers is not None else None,
                tuple(sorted(robots)))
         if key not in self._grammars:
@@ -257,10 +273,11 @@ class LocalBackend(LLMBackend):
         """The fine-tuned model's compact answer for one command (greedy)."""
         if not command.strip():
             return "none"
+        text = self.reader.text(command) if self.reader is not None else command
         with self._lock:
             try:
                 out = self._llm.create_completion(
-                    prompt(command), grammar=self.grammar_for([Message("user", command)]),
+                    prompt(text), grammar=self.grammar_for([Message("user", command)]),
                     max_tokens=self.max_tokens, temperature=0.0, logit_bias=self._logit_bias)
             except (ValueError, RuntimeError) as exc:  # e.g. the command exceeds the context
                 raise LLMError(f"the local model failed: {exc}") from None
@@ -269,13 +286,20 @@ class LocalBackend(LLMBackend):
     def _complete_compact(self, messages: list[Message]) -> str:
         """The reply for the planner: the compact answer, checked against the library (a value
         outside a limit becomes a refusal with the library's reason, without a repair turn)."""
-        answer = self.compact_reply(operator_command(messages))
+        command = operator_command(messages)
+        answer = self.compact_reply(command)
         try:
             tasks = from_compact(answer, self.library)
         except CompactError as exc:
             return reply_json((), f"the local model's answer is not a plan ({exc})")
         if not tasks:
             return reply_json((), REFUSAL_REASON)
+        if self.reader is not None and self.check_numbers:
+            left = unused_numbers(self.reader.text(command), tasks)
+            if left:
+                said = ", ".join(f"{n:g}" for n in dict.fromkeys(left))
+                return reply_json((), f"the plan leaves out {said} that the command gives "
+                                      "(a part of the command not understood)")
         try:
             return reply_json(validate_tasks(tasks, self.library))
         except RefusalError as exc:

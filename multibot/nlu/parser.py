@@ -213,6 +213,24 @@ class SemanticParser:
         return [self._piece(toks, slots) for seg in segment(masked)
                 for toks in self._split_run_on(seg)]
 
+    def canonical_tokens(self, command: str) -> list[str]:
+        """The normalised tokens of ``command`` with every robot name or alias written as the
+        robot's own name ("the quadcopter" -> "the uav"): what the fine-tuned local model reads
+        (``multibot/llm/local.py``), so that it sees one spelling of each robot and of each
+        number, in English whatever the command's language."""
+        toks = self.normalizer.tokens(command)
+        out: list[str] = []
+        i = 0
+        while i < len(toks):
+            found = self._alias_at(toks, i)
+            if found:
+                out.append(found[0])
+                i += found[1]
+            else:
+                out.append(toks[i])
+                i += 1
+        return out
+
     def _alias_at(self, toks: list[str], i: int) -> tuple[str, int] | None:
         """(robot, length) if a robot name starts at ``toks[i]`` ("drones" too)."""
         for n in range(self._longest, 0, -1):

@@ -44,9 +44,10 @@ def load_base(model_path: str | Path | None = None) -> tuple[Any, Any]:
     return tok, model
 
 
-def encode(tok: Any, command: str, target: str | None = None) -> tuple[list[int], list[int]]:
-    """(prompt ids, answer ids + end of sequence) as llama.cpp sees them (no BOS)."""
-    ids = tok(prompt(command), add_special_tokens=False).input_ids
+def encode(tok: Any, text: str, target: str | None = None) -> tuple[list[int], list[int]]:
+    """(prompt ids, answer ids + end of sequence) as llama.cpp sees them (no BOS); ``text`` is
+    what the model reads of a command (``CommandReader.text``)."""
+    ids = tok(prompt(text), add_special_tokens=False).input_ids
     answer = [] if target is None else tok(" " + target, add_special_tokens=False).input_ids + [
         tok.eos_token_id]
     return list(ids), list(answer)
@@ -105,7 +106,7 @@ def train(out: str | Path = DEFAULT_ADAPTER, *, seed: int = 0, examples: int = 1
     n_layers = model.config.num_hidden_layers
     cut = n_layers - layers
     data = records(library, seed, examples)
-    seqs = [encode(tok, r["command"], r["target"]) for r in data]
+    seqs = [encode(tok, r["text"], r["target"]) for r in data]
     batches = _batches(seqs, batch, tok.eos_token_id, rng)
     n_tokens = sum(len(p) + len(a) for p, a in seqs)
     log(f"{len(data)} commands, {n_tokens} tokens, {len(batches)} batches; "

@@ -10,14 +10,19 @@ and random characters are ``none``. The held-out sets are never read here.
 
 from __future__ import annotations
 
+import re
 import string
 
 from multibot.domain.competency import CompetencyLibrary
-from multibot.llm.compact import to_compact
+from multibot.llm.compact import CommandReader, to_compact
 from multibot.nlu.compose import EXTRA, SIX, Composer
 
 # shares of the generated commands
-MIX = {"single": 0.48, "sequence": 0.30, "refusal": 0.17, "noise": 0.05}
+MIX = {"single": 0.44, "sequence": 0.30, "refusal": 0.14, "foreign": 0.07, "noise": 0.05}
+# vehicles, animals and people that are not robots of ours (a command to one is refused)
+FOREIGN = ("submarine", "boat", "ship", "robot dog", "dog", "helicopter", "plane", "tank",
+           "train", "bus", "tractor", "forklift", "bicycle", "motorbike", "humanoid", "robot arm",
+           "turtlebot", "satellite", "balloon", "cat", "horse", "person", "taxi", "yacht")
 
 
 def _refusal(comp: Composer) -> tuple[str, list[dict]]:
@@ -48,6 +53,27 @@ def _refusal(comp: Composer) -> tuple[str, list[dict]]:
     return comp._finish(comp._wrap(text, None)), tasks
 
 
+def _foreign(comp: Composer) -> str:
+    """A command of one of the six tasks addressed to a vehicle that is not ours."""
+    g = comp.g
+    kind = str(g.pick(list(SIX)))
+    robot = "uav" if kind in ("takeoff", "goToPoint", "searchNum") else "ugv"
+    c = g.clause(kind, robot)
+    other = str(g.pick(FOREIGN))
+    text = c.text
+    for name in sorted(g.names[robot] + [robot.upper()], key=len, reverse=True):
+        hit = re.search(rf"\b{re.escape(name)}\b", text, flags=re.IGNORECASE)
+        if hit:
+            text = text[:hit.start()] + other + text[hit.end():]
+            break
+    else:
+        text = f"the {other}, {text}" if g.p(0.5) else f"{text}, {other}"
+    # the other robot must not be named anywhere else in it ("... under the drone")
+    for name in g.names["uav"] + g.names["ugv"]:
+        text = re.sub(rf"\b{re.escape(name)}\b", other, text, flags=re.IGNORECASE)
+    return comp._finish(text)
+
+
 def _noise(comp: Composer) -> str:
     """Random printable characters, or a command piece with no action ("hey drone, thanks")."""
     g = comp.g
@@ -59,7 +85,9 @@ def _noise(comp: Composer) -> str:
 
 
 def records(library: CompetencyLibrary, seed: int, n: int) -> list[dict]:
-    """``n`` distinct ``{"command", "target"}`` pairs (compact text), drawn from ``seed``."""
+    """``n`` ``{"command", "text", "target"}`` records, drawn from ``seed``: the command, what
+    the model reads of it (``CommandReader``; distinct between records) and the compact plan."""
+    reader = CommandReader(library)
     comp = Composer(library, seed)
     g = comp.g
     kinds = list(SIX) * 5 + list(EXTRA) * 3
@@ -75,11 +103,14 @@ def records(library: CompetencyLibrary, seed: int, n: int) -> list[dict]:
         elif draw < shares[0] + shares[1]:
             rec = comp.sequence(2 if g.p(0.6) else 3)
             command, tasks = rec["command"], rec["tasks"]
-        elif draw < shares[0] + shares[1] + shares[2]:
+        elif draw < sum(shares[:3]):
             command, tasks = _refusal(comp)
+        elif draw < sum(shares[:4]):
+            command, tasks = _foreign(comp), []
         else:
             command, tasks = _noise(comp), []
         command = " ".join(command.split())
-        if command and command not in seen:
-            seen[command] = to_compact(tasks, library)
-    return [{"command": c, "target": t} for c, t in seen.items()]
+        text = reader.text(command)
+        if text and text not in seen:
+            seen[text] = (command, to_compact(tasks, library))
+    return [{"command": c, "text": text, "target": t} for text, (c, t) in seen.items()]

@@ -54,3 +54,28 @@ def test_grammar_parses_and_narrows(library):
     assert "goPosition" in narrow  # x = y = 4 is possible
     only_refusal = compact_grammar(library, numbers=[], robots=[])
     assert only_refusal.strip() == 'root ::= " " "none"'
+
+
+def test_the_reader_writes_one_spelling(library):
+    from multibot.llm.compact import CommandReader
+
+    reader = CommandReader(library)
+    assert reader.text("The quadcopter flies to (two, -3.5)") == "the uav flies to ( 2 , -3.5 )"
+    zh = reader.text("无人机寻找数字3，然后小车前往数字6的位置")
+    assert zh.startswith("uav ") and " ugv " in zh and reader.numbers(zh) == [3.0, 6.0]
+    assert reader.robots(zh) == {"uav", "ugv"}
+    # a robot index is not a number the plan must use
+    assert reader.numbers(reader.text("drone3 flies to 2,2")) == [2.0, 2.0]
+
+
+def test_a_plan_that_leaves_out_a_number_is_caught():
+    from multibot.domain.tasks import Task
+    from multibot.llm.compact import unused_numbers
+
+    text = "the uav take off to 30 m , then search for number 4"
+    assert unused_numbers(text, [Task("uav", "takeoff"), Task("uav", "searchNum", {"number": 4})]
+                          ) == [30.0]
+    assert unused_numbers(text, [Task("uav", "takeoff", {"altitude": 30}),
+                                 Task("uav", "searchNum", {"number": 4})]) == []
+    # a duration said in minutes is used by its seconds
+    assert unused_numbers("uav hover for 2 minutes", [Task("uav", "hold", {"seconds": 120})]) == []

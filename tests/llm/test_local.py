@@ -145,3 +145,39 @@ def test_plan_jsonl_with_the_default_local_backend(tmp_path):
     # parameter accepts: a refusal, or a uav task without parameters (takeoff)
     assert (first["tasks"] == [] and first["error"]) or all(
         t["robot"] == "uav" and not t["params"] for t in first["tasks"])
+
+
+class _Answers:
+    """A stand-in for ``llama_cpp.Llama`` that answers every prompt with one compact text (the
+    edge of the unit: what the backend does with a reply)."""
+
+    def __init__(self, answer: str) -> None:
+        self.answer = answer
+        self.prompts: list[str] = []
+
+    def create_completion(self, prompt, **kwargs):
+        self.prompts.append(prompt)
+        return {"choices": [{"text": " " + self.answer}]}
+
+    def n_vocab(self) -> int:
+        return 0
+
+
+def test_a_reply_that_drops_a_number_is_refused(library):
+    from multibot.core.planner import Planner
+    from multibot.llm.local import DEFAULT_ADAPTER, LocalBackend
+
+    if not DEFAULT_ADAPTER.is_file():
+        pytest.skip("no adapter")
+    fake = _Answers("uav takeoff; uav searchNum 4")
+    backend = LocalBackend(library, llama=fake)
+    plan = Planner(library, backend, memory_turns=0, repair_attempts=0).plan(
+        "the quadcopter takes off to 30 m and then searches for the number four")
+    assert not plan.tasks and "30" in plan.error
+    # the model reads the normalised command, robots by their own names
+    assert "uav" in fake.prompts[0] and "quadcopter" not in fake.prompts[0]
+    assert "4" in fake.prompts[0]
+    fake.answer = "uav takeoff altitude=3; uav searchNum 4"
+    plan = Planner(library, backend, memory_turns=0, repair_attempts=0).plan(
+        "the drone takes off to 3 m, then it looks for number 4")
+    assert [t.task for t in plan.tasks] == ["takeoff", "searchNum"]
