@@ -199,6 +199,10 @@ class LocalBackend(LLMBackend):
                 text = self._llm.detokenize([i]).decode("utf-8", "ignore").strip()
             except Exception:  # noqa: BLE001 - special tokens
                 continue
+            if self.adapter is not None:  # the compact reply: "; " goes on to another task
+                if text.startswith(";"):
+                    out[i] = -self.close_bias
+                continue
             if "]" in text and "[" not in text:
                 out[i] = self.close_bias
             elif text.startswith("}") and "," in text:

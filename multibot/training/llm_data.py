@@ -15,10 +15,15 @@ import string
 
 from multibot.domain.competency import CompetencyLibrary
 from multibot.llm.compact import CommandReader, to_compact
-from multibot.nlu.compose import EXTRA, SIX, Composer
+from multibot.nlu.compose import EXTRA, FOLLOW, ROBOT_OF, SIX, Composer
 
 # shares of the generated commands
-MIX = {"single": 0.44, "sequence": 0.30, "refusal": 0.14, "foreign": 0.07, "noise": 0.05}
+MIX = {"single": 0.42, "sequence": 0.24, "subordinate": 0.08, "refusal": 0.14, "foreign": 0.07,
+       "noise": 0.05}
+# two steps with the second written first: "before B, A", "B once A" (A runs first)
+SUBORDINATE = ("before {b}, {a}", "{a} before {b}", "after {a}, {b}", "{b} after {a}",
+               "once {a}, {b}", "{b} once {a}", "when {a}, {b}", "as soon as {a}, {b}",
+               "{b}, but first {a}", "first {a}; {b} after that")
 # vehicles, animals and people that are not robots of ours (a command to one is refused)
 FOREIGN = ("submarine", "boat", "ship", "robot dog", "dog", "helicopter", "plane", "tank",
            "train", "bus", "tractor", "forklift", "bicycle", "motorbike", "humanoid", "robot arm",
@@ -51,6 +56,16 @@ def _refusal(comp: Composer) -> tuple[str, list[dict]]:
             text = f"{text} and then {other.text}"
             tasks = tasks + list(other.tasks) if tasks else []
     return comp._finish(comp._wrap(text, None)), tasks
+
+
+def _subordinate(comp: Composer) -> tuple[str, list[dict]]:
+    """Two steps of different robots joined by a subordinate word, in either written order."""
+    g = comp.g
+    first = str(g.pick(list(SIX)))
+    second = str(g.pick([k for k in FOLLOW.get(first, SIX) if k in SIX] or list(SIX)))
+    a, b = g.clause(first, ROBOT_OF[first]), g.clause(second, ROBOT_OF[second])
+    text = str(g.pick(SUBORDINATE)).format(a=a.text, b=b.text)
+    return comp._finish(text), [*a.tasks, *b.tasks]
 
 
 def _foreign(comp: Composer) -> str:
@@ -104,8 +119,10 @@ def records(library: CompetencyLibrary, seed: int, n: int) -> list[dict]:
             rec = comp.sequence(2 if g.p(0.6) else 3)
             command, tasks = rec["command"], rec["tasks"]
         elif draw < sum(shares[:3]):
-            command, tasks = _refusal(comp)
+            command, tasks = _subordinate(comp)
         elif draw < sum(shares[:4]):
+            command, tasks = _refusal(comp)
+        elif draw < sum(shares[:5]):
             command, tasks = _foreign(comp), []
         else:
             command, tasks = _noise(comp), []

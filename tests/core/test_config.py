@@ -7,7 +7,14 @@ from multibot.domain.errors import ConfigError
 def test_defaults_without_file_or_environment(tmp_path):
     cfg = load_config(env={"HOME": str(tmp_path)})
     assert cfg.backend == DEFAULT_BACKEND == "tuned"
-    assert cfg.openai.timeout == 15.0 and cfg.local.n_threads == 2
+    assert cfg.openai.timeout == 15.0 and cfg.local.n_threads is None
+
+
+def test_the_local_backend_keeps_its_own_defaults(tmp_path):
+    """Settings not given stay out of the options, so the fine-tuned local model runs with its
+    own defaults (one thread, no closing prior), not those of the rule-text prompt."""
+    opts = load_config(env={"HOME": str(tmp_path)}).backend_options("local")
+    assert not {"n_threads", "n_ctx", "max_tokens", "close_bias"} & set(opts)
 
 
 def test_environment_over_file_over_defaults(tmp_path):
