@@ -152,9 +152,11 @@ def to_reply(text: str, library: CompetencyLibrary) -> str:
 
 
 def compact_grammar(library: CompetencyLibrary, *, numbers: Iterable[float] | None = None,
-                    robots: Iterable[str] | None = None, max_tasks: int = MAX_TASKS) -> str:
+                    robots: Iterable[str] | None = None, max_tasks: int = MAX_TASKS,
+                    min_tasks: int = 1) -> str:
     """GBNF of a compact reply (root rule ``root``): ``none`` or 1..``max_tasks`` tasks of
-    the library; with ``numbers``, values only from them; with ``robots``, only those."""
+    the library; with ``numbers``, values only from them; with ``robots``, only those; with
+    ``min_tasks`` > 1, at least that many tasks and no ``none``."""
     keep = None if robots is None else set(robots)
     nums = None if numbers is None else list(numbers)
     rules: dict[str, str] = {}
@@ -181,7 +183,8 @@ def compact_grammar(library: CompetencyLibrary, *, numbers: Iterable[float] | No
     # the answer follows "Plan:" after one space (how the model was trained)
     head = {"root": f'" " {_lit(REFUSAL)}'}
     if task_alts:
-        more = f"({_lit(SEPARATOR)} task){{0,{max_tasks - 1}}}"
-        head = {"root": f'" " ({_lit(REFUSAL)} | task {more})',
+        more = f"({_lit(SEPARATOR)} task){{{min_tasks - 1},{max_tasks - 1}}}"
+        plan = f"task {more}" if min_tasks > 1 else f"({_lit(REFUSAL)} | task {more})"
+        head = {"root": f'" " {plan}',
                 "task": " | ".join(task_alts)}
     return "\n".join(f"{n} ::= {b}" for n, b in {**head, **rules}.items()) + "\n"

@@ -79,3 +79,9 @@ def test_a_plan_that_leaves_out_a_number_is_caught():
                                  Task("uav", "searchNum", {"number": 4})]) == []
     # a duration said in minutes is used by its seconds
     assert unused_numbers("uav hover for 2 minutes", [Task("uav", "hold", {"seconds": 120})]) == []
+
+
+def test_a_grammar_for_longer_plans_has_no_refusal(library):
+    g = compact_grammar(library, numbers=[3], min_tasks=2)
+    assert '"none"' not in g and "{1,7}" in g
+    assert '"none"' in compact_grammar(library, numbers=[3])

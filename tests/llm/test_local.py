@@ -181,3 +181,23 @@ def test_a_reply_that_drops_a_number_is_refused(library):
     plan = Planner(library, backend, memory_turns=0, repair_attempts=0).plan(
         "the drone takes off to 3 m, then it looks for number 4")
     assert [t.task for t in plan.tasks] == ["takeoff", "searchNum"]
+
+
+def test_a_step_dropped_at_the_end_is_asked_for_again(library):
+    from multibot.core.planner import Planner
+    from multibot.llm.local import DEFAULT_ADAPTER, LocalBackend
+
+    if not DEFAULT_ADAPTER.is_file():
+        pytest.skip("no adapter")
+
+    class Shorter(_Answers):  # greedy stops a step early; asked for more, it gives the step
+        def create_completion(self, prompt, **kwargs):
+            self.prompts.append(prompt)
+            text = "uav takeoff" if len(self.prompts) == 1 else "uav takeoff; uav goToPoint -2 4"
+            return {"choices": [{"text": " " + text}]}
+
+    fake = Shorter("")
+    backend = LocalBackend(library, llama=fake)
+    plan = Planner(library, backend, memory_turns=0, repair_attempts=0).plan(
+        "take off, then fly to (-2, 4)")
+    assert [t.task for t in plan.tasks] == ["takeoff", "goToPoint"] and len(fake.prompts) == 2
