@@ -13,15 +13,14 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
              train: argparse._SubParsersAction) -> None:
     t = train.add_parser("llm", help="fine-tune the local model (LoRA adapter, seeded)")
     t.add_argument("--seed", type=seed, default=0)
-    t.add_argument("--examples", type=integer(10, 1_000_000, "commands"), default=1500,
-                   metavar="N", help="generated training commands (default 1500)")
+    t.add_argument("--examples", type=integer(10, 1_000_000, "commands"), default=3000,
+                   metavar="N", help="generated training commands (default 3000)")
     t.add_argument("--epochs", type=float, default=2.0, help="passes over them (default 2)")
-    t.add_argument("--layers", type=integer(1, 30, "blocks"), default=12, metavar="K",
-                   help="adapt the top K decoder blocks (default 12)")
+    t.add_argument("--layers", type=integer(1, 30, "blocks"), default=18, metavar="K",
+                   help="adapt the top K decoder blocks (default 18)")
     t.add_argument("--minutes", type=float, help="stop the training loop after this long")
-    t.add_argument("--threads", type=integer(1, 64, "threads"), default=1,
-                   help="torch threads (default 1: measured faster than 2 on a shared 2-core "
-                        "machine)")
+    t.add_argument("--threads", type=integer(1, 64, "threads"), default=2,
+                   help="torch threads (default 2; the committed adapter was trained with 2)")
     t.add_argument("--out", metavar="FILE.gguf", help="where to write the adapter")
     t.set_defaults(func=train_llm)
 

@@ -56,6 +56,7 @@ from multibot.llm.compact import (
     from_compact,
     prompt,
     unused_numbers,
+    without_repeats,
 )
 from multibot.llm.constraints import MAX_TASKS, plan_grammar
 from multibot.llm.similarity import extract_numbers, mentioned_robots
@@ -306,6 +307,7 @@ class LocalBackend(LLMBackend):
             return reply_json((), f"the local model's answer is not a plan ({exc})")
         if not tasks:
             return reply_json((), REFUSAL_REASON)
+        tasks = without_repeats(tasks)
         if self.reader is not None and self.check_numbers:
             tasks, left = self._account_for_numbers(command, tasks)
             if left:
@@ -334,7 +336,7 @@ class LocalBackend(LLMBackend):
             except CompactError:
                 continue
             if not unused_numbers(text, longer):
-                return longer, []
+                return without_repeats(longer), []
         return tasks, left
 
     def close(self) -> None:

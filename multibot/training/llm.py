@@ -86,9 +86,9 @@ def _run_blocks(model: Any, hidden: Any, blocks: Any) -> Any:
     return hidden
 
 
-def train(out: str | Path = DEFAULT_ADAPTER, *, seed: int = 0, examples: int = 1500,
-          epochs: float = 2.0, layers: int = 12, rank: int = 16, alpha: int = 32,
-          lr: float = 1e-3, batch: int = 16, threads: int = 1, minutes: float | None = None,
+def train(out: str | Path = DEFAULT_ADAPTER, *, seed: int = 0, examples: int = 3000,
+          epochs: float = 2.0, layers: int = 18, rank: int = 16, alpha: int = 32,
+          lr: float = 1e-3, batch: int = 16, threads: int = 2, minutes: float | None = None,
           library: CompetencyLibrary | None = None, model_path: str | Path | None = None,
           log: Callable[[str], None] = print) -> dict:
     """Train and write the adapter; returns a summary. ``minutes`` caps the training loop."""

@@ -85,3 +85,14 @@ def test_a_grammar_for_longer_plans_has_no_refusal(library):
     g = compact_grammar(library, numbers=[3], min_tasks=2)
     assert '"none"' not in g and "{1,7}" in g
     assert '"none"' in compact_grammar(library, numbers=[3])
+
+
+def test_a_step_written_twice_is_one():
+    from multibot.domain.tasks import Task
+    from multibot.llm.compact import without_repeats
+
+    go = Task("uav", "goToPoint", {"x": 5, "y": 5})
+    hold = Task("uav", "hold", {"seconds": 5})
+    assert without_repeats([go, go]) == [go]
+    assert without_repeats([go, hold, hold, go]) == [go, hold, hold, go]  # two waits: 10 s
+    assert without_repeats([go, Task("uav", "goToPoint", {"x": 5, "y": 4})])[1].params["y"] == 4

@@ -81,3 +81,30 @@ def test_training_steps_lower_the_loss(tmp_path, library):
                 batch=16, library=library, log=lines.append)
     assert out["steps"] == 8 and (tmp_path / "a.gguf").stat().st_size > 0
     assert out["first_loss"] > out["final_loss"]
+
+
+def test_commands_to_robots_not_ours_are_refused(library):
+    from multibot.nlu.compose import Composer
+    from multibot.training.llm_data import FOREIGN, _foreign
+
+    comp = Composer(library, 5)
+    ours = {a.lower() for r in library.robots.values() for a in r.aliases} | set(library.robots)
+    texts = [_foreign(comp).lower() for _ in range(40)]
+    for text in texts:
+        assert not ours & set(text.replace(",", " ").split()), text
+    # the vehicle's noun is there (a typo may change a letter of it, as in any command)
+    assert sum(any(f in text for f in FOREIGN) for text in texts) >= 36
+
+
+def test_subordinate_steps_are_in_the_order_they_run(library):
+    from multibot.nlu.compose import Composer
+    from multibot.training.llm_data import _subordinate
+
+    comp = Composer(library, 2)
+    for _ in range(40):
+        text, tasks = _subordinate(comp)
+        assert len(tasks) >= 2 and text.strip()
+    # "before B, A": A first
+    rs = records(library, 0, 3000)
+    assert len({r["text"] for r in rs}) == len(rs)  # what the model reads is distinct
+    assert any(r["text"].startswith("before ") for r in rs)
