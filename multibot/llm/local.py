@@ -20,6 +20,15 @@ inline + ``close_bias`` + ``command_numbers``: A 12/24 (bias 6), B 16/32 (bias 4
 unreadable reply left. All 56 (A, B): + ``command_robots`` 33/56 against 28/56 without.
 Hence the defaults.
 
+With the fine-tuned adapter (the default, ``multibot/data/llm/plan-lora.gguf``) the model reads
+only the command, normalised by ``compact.CommandReader`` (Chinese to English, number words to
+numerals, typos of domain words corrected, every robot alias as the robot's own name: the same
+text it was trained on), and answers in the compact format under the compact grammar. Its answer
+is then checked against the command: a step repeated right after itself where twice does
+nothing more is one (``without_repeats``); a plan that leaves out a number of the command is
+asked for again with one and two tasks more (a step dropped at the end) and refused if no such
+plan uses every number (``unused_numbers``: no labelled command of the sets leaves a number out).
+
 Latency: the chat always begins with the same rule text, and llama.cpp keeps the KV cache of
 the longest common token prefix between calls, so after the first call only the command and
 the reply are evaluated. With ``prefix_cache`` that KV cache is also kept in a file between

@@ -31,8 +31,10 @@ AERIAL_WORDS = frozenset({"fly", "flies", "flying", "flew", "hover", "hovers", "
                           "soar", "soars", "climb", "climbs", "climbing", "ascend", "ascends",
                           "airborne", "takeoff"})
 LIFT_VERBS = frozenset({"take", "takes", "taking", "took", "lift", "lifts", "lifting"})
+# words after which a robot's name is the object of the action, not who does it ("drive under
+# the drone"); "with" is not one: "goToUavLoc with the ugv" names who does it
 OBJECT_CUES = frozenset({"under", "underneath", "below", "beneath", "to", "where", "of", "reach",
-                         "reaches", "with", "meet", "meets", "toward", "towards", "near"})
+                         "reaches", "meet", "meets", "toward", "towards", "near"})
 VOCATIVE_WORDS = frozenset({"drone", "car", "the", "our", "your", "my", "hey", "hi", "ok", "okay",
                             "hello", "dear", "you", "please", "now", "too", "also", "robot"})
 MOTION_WORDS = frozenset({"go", "goes", "drive", "drives", "move", "moves", "head", "heads",
@@ -58,9 +60,9 @@ SUBJECT_VERBS = frozenset({"fly", "flies", "go", "goes", "drive", "drives", "mov
                            "proceed", "proceeds", "wait", "waits", "crawl", "crawls", "jump",
                            "jumps", "ride", "rides", "arrive", "arrives", "should", "must",
                            "will", "can", "needs", "has", "is"})
-SPLIT_CUES = OBJECT_CUES | {"from", "behind", "beside", "by", "for", "follow", "follows", "over",
-                            "above", "around", "than", "and", "like", "next", "using", "use",
-                            "have", "let", "make", "send", "get", "bring", "tell", "ask"}
+SPLIT_CUES = OBJECT_CUES | {"with", "from", "behind", "beside", "by", "for", "follow", "follows",
+                            "over", "above", "around", "than", "and", "like", "next", "using",
+                            "use", "have", "let", "make", "send", "get", "bring", "tell", "ask"}
 RELATIVE_WORDS = frozenset({"north", "south", "east", "west", "northeast", "northwest",
                             "southeast", "southwest", "forward", "forwards", "backward",
                             "backwards", "leftward", "leftwards", "rightward", "rightwards",

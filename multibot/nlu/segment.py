@@ -95,6 +95,7 @@ def order_subordinates(step: list[str]) -> list[list[str]]:
 
 
 GO_AND = frozenset({"go", "goes", "come", "comes", "try", "tries"})
+ALSO_BEFORE = frozenset({"to", "at", "towards", "toward", "over", "under", "below", "there"})
 GERUNDS = frozenset({"looking", "searching", "hunting", "scanning", "seeking", "to"})
 
 
@@ -104,6 +105,9 @@ def split_weak(clause: list[str]) -> list[list[str]]:
     for i, tok in enumerate(clause):
         if tok == "and" and i > 0 and clause[i - 1] in GO_AND:  # "go and find 5": one action
             continue
+        if tok == "also" and clause[i + 1:i + 2] and (clause[i + 1] in ALSO_BEFORE or
+                                                      clause[i + 1].startswith("<")):
+            continue  # "fly also to 4 4": inside one action, not between two
         if tok in WEAK_MARKS:
             pieces.append([])
         elif tok in GERUNDS and i > 0 and clause[i - 1] == "off" and (

@@ -115,3 +115,20 @@ def test_unknown_skill_refuses_the_whole_command(parser: SemanticParser) -> None
 ])
 def test_negation_and_notations(parser: SemanticParser, command: str, expected: list) -> None:
     assert codes(parser.parse(command)) == expected
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    # a task code's two values without a comma are a point, not two digits
+    ("goToPoint 2 5 with the drone", [("uav", "goToPoint", {"x": 2.0, "y": 5.0})]),
+    ("goPosition -1 -2", [("ugv", "goPosition", {"x": -1.0, "y": -2.0})]),
+    # "with the car" names who does it, not what it goes to
+    ("goToUavLoc with the car", [("ugv", "goToUavLoc", {})]),
+    ("drive under the quadcopter with the rover", [("ugv", "goToUavLoc", {})]),
+    # "also" inside one action does not split it
+    ("the car drives to 1 1, then the drone flies also to 1 1",
+     [("ugv", "goPosition", {"x": 1.0, "y": 1.0}), ("uav", "goToPoint", {"x": 1.0, "y": 1.0})]),
+    ("用小车去(1,2)", [("ugv", "goPosition", {"x": 1.0, "y": 2.0})]),
+])
+def test_codes_with_a_robot_also_and_use(parser: SemanticParser, command: str,
+                                         expected: list) -> None:
+    assert codes(parser.parse(command)) == expected
