@@ -2,7 +2,7 @@
 
 Commands come from the template generator of the parser's training data
 (``multibot/nlu/compose.py``, ``multibot/nlu/datagen.py``): single tasks (the paper's six and
-land / return / hold), landings at a point, sequences of 2-3 steps, two steps joined by a
+land / return / hold), sequences of 2-3 steps, two steps joined by a
 subordinate word in either written order ("before B, A", "B once A"), commands to refuse, and
 the six tasks addressed to vehicles that are not ours ("the submarine dives to 3, 3"). A value
 outside a limit is kept as written in the target (``uav searchNum 12``: validation refuses it
@@ -22,8 +22,8 @@ from multibot.llm.compact import CommandReader, to_compact
 from multibot.nlu.compose import EXTRA, FOLLOW, ROBOT_OF, SIX, Composer
 
 # shares of the generated commands
-MIX = {"single": 0.39, "land_at": 0.03, "sequence": 0.24, "subordinate": 0.08, "refusal": 0.14,
-       "foreign": 0.07, "noise": 0.05}
+MIX = {"single": 0.42, "sequence": 0.24, "subordinate": 0.08, "refusal": 0.14, "foreign": 0.07,
+       "noise": 0.05}
 # two steps with the second written first: "before B, A", "B once A" (A runs first)
 SUBORDINATE = ("before {b}, {a}", "{a} before {b}", "after {a}, {b}", "{b} after {a}",
                "once {a}, {b}", "{b} once {a}", "when {a}, {b}", "as soon as {a}, {b}",
@@ -60,15 +60,6 @@ def _refusal(comp: Composer) -> tuple[str, list[dict]]:
             text = f"{text} and then {other.text}"
             tasks = tasks + list(other.tasks) if tasks else []
     return comp._finish(comp._wrap(text, None)), tasks
-
-
-def _land_at(comp: Composer) -> tuple[str, list[dict]]:
-    """A landing at a point (two steps from one clause: fly there, land; the landing is the step
-    a model most often leaves out)."""
-    c = comp.g.clause("land")
-    while len(c.tasks) < 2:
-        c = comp.g.clause("land")
-    return comp._finish(comp._wrap(c.text, None)), list(c.tasks)
 
 
 def _subordinate(comp: Composer) -> tuple[str, list[dict]]:
@@ -129,15 +120,13 @@ def records(library: CompetencyLibrary, seed: int, n: int) -> list[dict]:
             rec = comp.single(str(g.pick(kinds)))
             command, tasks = rec["command"], rec["tasks"]
         elif draw < sum(shares[:2]):
-            command, tasks = _land_at(comp)
-        elif draw < sum(shares[:3]):
             rec = comp.sequence(2 if g.p(0.6) else 3)
             command, tasks = rec["command"], rec["tasks"]
-        elif draw < sum(shares[:4]):
+        elif draw < sum(shares[:3]):
             command, tasks = _subordinate(comp)
-        elif draw < sum(shares[:5]):
+        elif draw < sum(shares[:4]):
             command, tasks = _refusal(comp)
-        elif draw < sum(shares[:6]):
+        elif draw < sum(shares[:5]):
             command, tasks = _foreign(comp), []
         else:
             command, tasks = _noise(comp), []
