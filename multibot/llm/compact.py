@@ -39,6 +39,7 @@ def prompt(command: str) -> str:
 
 
 _NUMERAL = re.compile(r"-?\d+(?:\.\d+)?")
+_STEP_WORDS = frozenset({"then", "finally", "afterwards", "afterward", ";", "lastly"})
 
 
 class CommandReader:
@@ -65,6 +66,37 @@ class CommandReader:
     def robots(self, text: str) -> set[str]:
         """The library's robots that a model text names."""
         return {w for w in text.split() if w in self._robots}
+
+    def refusal(self, text: str) -> str | None:
+        """Why a command must be refused before any model reads it, else None: the parser's
+        refusal rules that need no understanding (the words alone say it): a move relative to
+        the robot ("3 m to the left"), a vehicle that is not ours, a verb no robot here does."""
+        from multibot.nlu.guards import foreign_agent
+        from multibot.nlu.parser import never_task, relative_turns
+
+        tokens = text.split()
+        turns = relative_turns(tokens)
+        if turns:
+            return (f"'{sorted(turns)[0]}' is a direction relative to the robot; give a point "
+                    "in the arena instead")
+        other = foreign_agent(tokens)
+        if other:
+            return f"there is no {other} among the robots"
+        english = self._parser.normalizer.english
+        verb = next((t for t in tokens if never_task(t, english)), None)
+        if verb:
+            return f"no robot here can '{verb}'"
+        return None
+
+    @staticmethod
+    def least_steps(text: str) -> int:
+        """The fewest steps a model text asks for by its sequence words: one, and one more for
+        each "then" / "finally" / "afterwards" / ";" ("find 8 then land": two; not "next", as
+        in "next to")."""
+        tokens = text.split()
+        # "; then", ", then", "and then": one boundary
+        return 1 + sum(t in _STEP_WORDS and not (i and tokens[i - 1] in _STEP_WORDS)
+                       for i, t in enumerate(tokens))
 
 
 # tasks whose repetition, right after itself, does nothing more (at the point, found, landed...)

@@ -163,7 +163,7 @@ class LocalBackend(LLMBackend):
                  few_shot: bool = False, grammar: bool = True, command_numbers: bool = True,
                  command_robots: bool = True, close_bias: float | None = None, seed: int = 0,
                  prefix_cache: bool = True, check_numbers: bool = True, retry_steps: int = 2,
-                 llama: Any = None,
+                 input_guards: bool = True, llama: Any = None,
                  **options: Any) -> None:
         super().__init__(library)
         self.model_path = Path(model_path) if model_path else default_model_path()
@@ -180,6 +180,8 @@ class LocalBackend(LLMBackend):
         # refuse a plan that leaves out a number of the command (docs: ``unused_numbers``)
         self.check_numbers = _flag(check_numbers)
         self.retry_steps = int(retry_steps)  # longer plans tried when one leaves a number out
+        # the parser's word-level refusal rules before the model (CommandReader.refusal)
+        self.input_guards = _flag(input_guards)
         grammar = _flag(grammar)
         self.grammar_text = (compact_grammar(library) if tuned else plan_grammar(library)) \
             if grammar else None
@@ -309,6 +311,10 @@ class LocalBackend(LLMBackend):
         """The reply for the planner: the compact answer, checked against the library (a value
         outside a limit becomes a refusal with the library's reason, without a repair turn)."""
         command = operator_command(messages)
+        if self.reader is not None and self.input_guards:
+            reason = self.reader.refusal(self.reader.text(command))
+            if reason:
+                return reply_json((), reason)
         answer = self.compact_reply(command)
         try:
             tasks = from_compact(answer, self.library)
@@ -336,7 +342,8 @@ class LocalBackend(LLMBackend):
         uses every number is kept, else the first plan and what it leaves out."""
         text = self.reader.text(command) if self.reader is not None else command
         left = unused_numbers(text, tasks)
-        for extra in range(1, self.retry_steps + 1) if left else ():
+        short = len(tasks) < CommandReader.least_steps(text)
+        for extra in range(1, self.retry_steps + 1) if left or short else ():
             if len(tasks) + extra > MAX_TASKS:
                 break
             try:
@@ -346,7 +353,7 @@ class LocalBackend(LLMBackend):
                 continue
             if not unused_numbers(text, longer):
                 return without_repeats(longer), []
-        return tasks, left
+        return tasks, left  # a plan still short of the sequence words but using every number
 
     def close(self) -> None:
         llm, self._llm = self._llm, None

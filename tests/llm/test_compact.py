@@ -96,3 +96,26 @@ def test_a_step_written_twice_is_one():
     assert without_repeats([go, go]) == [go]
     assert without_repeats([go, hold, hold, go]) == [go, hold, hold, go]  # two waits: 10 s
     assert without_repeats([go, Task("uav", "goToPoint", {"x": 5, "y": 4})])[1].params["y"] == 4
+
+
+@pytest.mark.parametrize(("command", "refused"), [
+    ("the drone flies 3 m to the left", True),
+    ("the submarine dives to 3, 3", True),
+    ("drone, orbit the tower", True),
+    ("the drone flies to 3, 3 and then it lands", False),
+    ("the car drives to 2, 2", False),
+])
+def test_word_level_refusals_before_the_model(library, command, refused):
+    from multibot.llm.compact import CommandReader
+
+    reader = CommandReader(library)
+    assert (reader.refusal(reader.text(command)) is not None) == refused
+
+
+def test_sequence_words_count_steps():
+    from multibot.llm.compact import CommandReader
+
+    assert CommandReader.least_steps("uav find number 8 then return to start") == 2
+    assert CommandReader.least_steps("uav take off , then fly to ( 1 , 1 ) and then land") == 3
+    assert CommandReader.least_steps("ugv drive next to the uav") == 1
+    assert CommandReader.least_steps("uav lift off ; then head to ( -4 , 6 )") == 2
