@@ -42,6 +42,39 @@ _NUMERAL = re.compile(r"-?\d+(?:\.\d+)?")
 _STEP_WORDS = frozenset({"then", "finally", "afterwards", "afterward", ";", "lastly"})
 
 
+_MINUTES = {"min": 60, "mins": 60, "minute": 60, "minutes": 60, "hour": 3600, "hours": 3600,
+            "hr": 3600, "hrs": 3600}
+
+
+def _numeral(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() else f"{value:g}"
+
+
+def durations_in_seconds(tokens: list[str]) -> list[str]:
+    """Durations said in minutes or hours written in seconds ("2 minutes" -> "120 seconds",
+    "half a minute" -> "30 seconds", "an hour" -> "3600 seconds"): one unit for the model, whose
+    answer is in seconds, so it copies a number instead of multiplying one."""
+    out: list[str] = []
+    i = 0
+    while i < len(tokens):
+        tok = tokens[i]
+        nxt = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if _NUMERAL.fullmatch(tok) and nxt in _MINUTES:
+            out += [_numeral(float(tok) * _MINUTES[nxt]), "seconds"]
+            i += 2
+        elif tok == "half" and nxt in ("a", "an") and tokens[i + 2:i + 3] and \
+                tokens[i + 2] in _MINUTES:
+            out += [_numeral(_MINUTES[tokens[i + 2]] / 2), "seconds"]
+            i += 3
+        elif tok in ("a", "an") and nxt in _MINUTES and nxt not in ("min", "mins", "hr", "hrs"):
+            out += [_numeral(_MINUTES[nxt]), "seconds"]
+            i += 2
+        else:
+            out.append(tok)
+            i += 1
+    return out
+
+
 class CommandReader:
     """What the fine-tuned model reads of a command: the parser's normalised tokens with each
     robot written by its own name (``SemanticParser.canonical_tokens``: Chinese to English,
@@ -56,7 +89,7 @@ class CommandReader:
         self._robots = set(library.robots)
 
     def text(self, command: str) -> str:
-        return " ".join(self._parser.canonical_tokens(command))
+        return " ".join(durations_in_seconds(self._parser.canonical_tokens(command)))
 
     @staticmethod
     def numbers(text: str) -> list[float]:

@@ -88,6 +88,16 @@ def ends_motion(token: str) -> bool:
         token.replace(".", "", 1).isdigit()
 
 
+STRAIGHT_WORDS = frozenset({"forward", "forwards", "backward", "backwards", "ahead", "back", "up",
+                            "down"})
+
+
+def _is_length(tokens: list[str]) -> bool:
+    """``tokens`` begin with a number and a unit of length ("2 meters")."""
+    return len(tokens) == 2 and tokens[0].replace(".", "", 1).isdigit() and \
+        tokens[1] in LENGTH_UNITS
+
+
 def relative_turns(tokens: list[str]) -> set[str]:
     """Directions relative to the robot: "3 m to the left", "go right", "left by 2", "2 m up"."""
     found = set()
@@ -98,8 +108,11 @@ def relative_turns(tokens: list[str]) -> set[str]:
                                 or before in LENGTH_UNITS or after == "by"
                                 or before in MOVE_VERBS and ends_motion(after)):
             found.add(t)
-        elif t in ("up", "down", "back", "ahead") and before in LENGTH_UNITS:
+        elif t in ("up", "down", "back", "ahead", "forward", "forwards", "backward",
+                   "backwards") and before in LENGTH_UNITS:
             found.add(t)  # "2 m up": by how much, not to where
+        elif t in STRAIGHT_WORDS and _is_length(tokens[i + 1:i + 3]):
+            found.add(t)  # "go forward 2 meters"
     return found
 
 

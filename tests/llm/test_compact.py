@@ -119,3 +119,16 @@ def test_sequence_words_count_steps():
     assert CommandReader.least_steps("uav take off , then fly to ( 1 , 1 ) and then land") == 3
     assert CommandReader.least_steps("ugv drive next to the uav") == 1
     assert CommandReader.least_steps("uav lift off ; then head to ( -4 , 6 )") == 2
+
+
+@pytest.mark.parametrize(("tokens", "expected"), [
+    ("hover for 2 minutes", "hover for 120 seconds"),
+    ("wait half a minute", "wait 30 seconds"),
+    ("wait a minute , then 1.5 min", "wait 60 seconds , then 90 seconds"),
+    ("hold for an hour", "hold for 3600 seconds"),
+    ("fly to 2 , 3 at 4 m", "fly to 2 , 3 at 4 m"),  # metres stay
+])
+def test_durations_are_written_in_seconds(tokens, expected):
+    from multibot.llm.compact import durations_in_seconds
+
+    assert " ".join(durations_in_seconds(tokens.split())) == expected
