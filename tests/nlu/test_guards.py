@@ -46,6 +46,8 @@ def codes(parser, library, text, context=None):
     ("fly the drone 3 meters to the left", "relative moves"),
     ("go left 2 m", "relative moves"),
     ("UAV, move 2 m up", "relative moves"),
+    ("rover, drive backwards 3 metres", "relative moves"),
+    ("drone go up 2 m", "relative moves"),
     ("car, turn left then go to number 3", "relative moves"),
     ("bring the digit 4 to the car", "cannot carry"),
     ("the UAV flies to 3,4 and then paints the wall", "no robot has the skill"),
