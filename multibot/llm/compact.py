@@ -100,21 +100,19 @@ class CommandReader:
         """The library's robots that a model text names."""
         return {w for w in text.split() if w in self._robots}
 
-    def refusal(self, text: str) -> str | None:
+    def refusal(self, command: str) -> str | None:
         """Why a command must be refused before any model reads it, else None: the parser's
-        refusal rules that need no understanding (the words alone say it): a move relative to
-        the robot ("3 m to the left"), a vehicle that is not ours, a verb no robot here does."""
-        from multibot.nlu.guards import foreign_agent
-        from multibot.nlu.parser import never_task, relative_turns
+        refusal rules that need no understanding (the words alone say it: a token it cannot
+        read, a vehicle that is not ours, a move relative to the robot; ``SemanticParser.guard``)
+        and a verb no robot here does."""
+        from multibot.domain.errors import RefusalError
+        from multibot.nlu.parser import never_task
 
-        tokens = text.split()
-        turns = relative_turns(tokens)
-        if turns:
-            return (f"'{sorted(turns)[0]}' is a direction relative to the robot; give a point "
-                    "in the arena instead")
-        other = foreign_agent(tokens)
-        if other:
-            return f"there is no {other} among the robots"
+        tokens = self._parser.normalizer.tokens(command)
+        try:
+            self._parser.guard(command, tokens)
+        except RefusalError as exc:
+            return exc.reason
         english = self._parser.normalizer.english
         verb = next((t for t in tokens if never_task(t, english)), None)
         if verb:

@@ -312,7 +312,7 @@ class LocalBackend(LLMBackend):
         outside a limit becomes a refusal with the library's reason, without a repair turn)."""
         command = operator_command(messages)
         if self.reader is not None and self.input_guards:
-            reason = self.reader.refusal(self.reader.text(command))
+            reason = self.reader.refusal(command)
             if reason:
                 return reply_json((), reason)
         answer = self.compact_reply(command)

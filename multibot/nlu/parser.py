@@ -402,7 +402,7 @@ class SemanticParser:
         and whether they were planned here (False: a follow-up's repetition of ``context``)."""
         if self.library.fleet:  # "the second car" -> "car 2"; "while" -> two steps
             tokens = fleet_tokens(tokens, self._alias_at, self.library.instances)
-        self._guard(command, tokens)
+        self.guard(command, tokens)
         masked, slots = extract(tokens)
         pieces = [self._piece(toks, slots) for seg in segment(masked)
                   for toks in self._split_run_on(seg)]
@@ -420,8 +420,9 @@ class SemanticParser:
         self.classify(pieces)
         return self.resolve(pieces, history), True
 
-    def _guard(self, command: str, tokens: list[str]) -> None:
-        """Refuse what cannot be read, robots that are not ours and relative moves."""
+    def guard(self, command: str, tokens: list[str]) -> None:
+        """Refuse what cannot be read, robots that are not ours and relative moves (``tokens``:
+        the normalised tokens of ``command``); raises RefusalError."""
         quoted = command.strip()
         quoted = repr(quoted if len(quoted) <= 80 else quoted[:77] + "...")
         special = frozenset(t for t in tokens if index_value(t) is not None)

@@ -104,12 +104,13 @@ def test_a_step_written_twice_is_one():
     ("drone, orbit the tower", True),
     ("the drone flies to 3, 3 and then it lands", False),
     ("the car drives to 2, 2", False),
+    ("G2`#u!ymD-Vnx+$}|?K5pM/5x6iW^", True),
 ])
 def test_word_level_refusals_before_the_model(library, command, refused):
     from multibot.llm.compact import CommandReader
 
     reader = CommandReader(library)
-    assert (reader.refusal(reader.text(command)) is not None) == refused
+    assert (reader.refusal(command) is not None) == refused
 
 
 def test_sequence_words_count_steps():
