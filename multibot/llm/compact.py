@@ -23,8 +23,10 @@ from collections.abc import Iterable
 
 from multibot.core.rules import reply_json
 from multibot.domain.competency import CompetencyLibrary
+from multibot.domain.errors import RefusalError
 from multibot.domain.tasks import Task
 from multibot.llm.constraints import MAX_TASKS, _lit, _rule_name, number_rule
+from multibot.nlu.parser import SemanticParser, never_task
 
 REFUSAL = "none"
 SEPARATOR = "; "
@@ -83,13 +85,18 @@ class CommandReader:
     learns the command's structure, not its many spellings."""
 
     def __init__(self, library: CompetencyLibrary) -> None:
-        from multibot.nlu.parser import SemanticParser  # the parser's normaliser, no classifier
-
-        self._parser = SemanticParser(library)
+        self._parser = SemanticParser(library)  # its normaliser and guard; no classifier loaded
         self._robots = set(library.robots)
+        self._last: tuple[str, str] | None = None  # (command, text): one command, read once
 
     def text(self, command: str) -> str:
-        return " ".join(durations_in_seconds(self._parser.canonical_tokens(command)))
+        # a command is read by the grammar, the prompt and the checks of one planning call
+        last = self._last  # one read: another thread may replace it
+        if last is not None and last[0] == command:
+            return last[1]
+        text = " ".join(durations_in_seconds(self._parser.canonical_tokens(command)))
+        self._last = (command, text)
+        return text
 
     @staticmethod
     def numbers(text: str) -> list[float]:
@@ -105,9 +112,6 @@ class CommandReader:
         refusal rules that need no understanding (the words alone say it: a token it cannot
         read, a vehicle that is not ours, a move relative to the robot; ``SemanticParser.guard``)
         and a verb no robot here does."""
-        from multibot.domain.errors import RefusalError
-        from multibot.nlu.parser import never_task
-
         tokens = self._parser.normalizer.tokens(command)
         try:
             self._parser.guard(command, tokens)
@@ -150,13 +154,10 @@ def without_repeats(tasks: list[Task]) -> list[Task]:
 
 
 def unused_numbers(text: str, tasks: Iterable[Task]) -> list[float]:
-    """The numbers of a model text that no task's value uses (a duration in minutes counts as
-    used by its seconds). A plan that leaves out a number the operator gave has left out what
-    it was said for: a clause not read, an altitude dropped."""
-    used: set[float] = set()
-    for t in tasks:
-        for v in t.params.values():
-            used |= {float(v), float(v) / 60.0}
+    """The numbers of a model text that no task's value uses (durations are in seconds there:
+    ``durations_in_seconds``). A plan that leaves out a number the operator gave has left out
+    what it was said for: a clause not read, an altitude dropped."""
+    used = {float(v) for t in tasks for v in t.params.values()}
     return [n for n in CommandReader.numbers(text) if n not in used]
 
 

@@ -324,7 +324,7 @@ class LocalBackend(LLMBackend):
             return reply_json((), REFUSAL_REASON)
         tasks = without_repeats(tasks)
         if self.reader is not None and self.check_numbers:
-            tasks, left = self._account_for_numbers(command, tasks)
+            tasks, left = self._account_for_numbers(command, self.reader.text(command), tasks)
             if left:
                 said = ", ".join(f"{n:g}" for n in dict.fromkeys(left))
                 return reply_json((), f"the plan leaves out {said} that the command gives "
@@ -334,13 +334,14 @@ class LocalBackend(LLMBackend):
         except RefusalError as exc:
             return reply_json((), exc.reason)
 
-    def _account_for_numbers(self, command: str, tasks: list[Task]) -> tuple[list[Task],
-                                                                               list[float]]:
-        """(plan, numbers of the command it leaves out). A greedy plan that leaves a number out
-        has most often stopped a step early (the last step of a sequence dropped), so the model
-        is asked again for the most likely plan with one and then two tasks more; the first that
-        uses every number is kept, else the first plan and what it leaves out."""
-        text = self.reader.text(command) if self.reader is not None else command
+    def _account_for_numbers(self, command: str, text: str,
+                             tasks: list[Task]) -> tuple[list[Task], list[float]]:
+        """(plan, numbers of the command it leaves out); ``text`` is what the model read of
+        ``command``. A greedy plan that leaves a number out, or has fewer steps than the
+        sequence words ask for, has most often stopped a step early (the last step of a sequence
+        dropped), so the model is asked again for the most likely plan with one and then two
+        tasks more; the first that uses every number is kept, else the first plan and what it
+        leaves out."""
         left = unused_numbers(text, tasks)
         short = len(tasks) < CommandReader.least_steps(text)
         for extra in range(1, self.retry_steps + 1) if left or short else ():
@@ -353,7 +354,7 @@ class LocalBackend(LLMBackend):
                 continue
             if not unused_numbers(text, longer):
                 return without_repeats(longer), []
-        return tasks, left  # a plan still short of the sequence words but using every number
+        return tasks, left  # no longer plan used every number: the first one
 
     def close(self) -> None:
         llm, self._llm = self._llm, None

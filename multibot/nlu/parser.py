@@ -108,11 +108,8 @@ def relative_turns(tokens: list[str]) -> set[str]:
                                 or before in LENGTH_UNITS or after == "by"
                                 or before in MOVE_VERBS and ends_motion(after)):
             found.add(t)
-        elif t in ("up", "down", "back", "ahead", "forward", "forwards", "backward",
-                   "backwards") and before in LENGTH_UNITS:
-            found.add(t)  # "2 m up": by how much, not to where
-        elif t in STRAIGHT_WORDS and _is_length(tokens[i + 1:i + 3]):
-            found.add(t)  # "go forward 2 meters"
+        elif t in STRAIGHT_WORDS and (before in LENGTH_UNITS or _is_length(tokens[i + 1:i + 3])):
+            found.add(t)  # "2 m up", "go forward 2 meters": by how much, not to where
     return found
 
 

@@ -76,7 +76,7 @@ def _foreign(comp: Composer) -> str:
     """A command of one of the six tasks addressed to a vehicle that is not ours."""
     g = comp.g
     kind = str(g.pick(list(SIX)))
-    robot = "uav" if kind in ("takeoff", "goToPoint", "searchNum") else "ugv"
+    robot = ROBOT_OF[kind]
     c = g.clause(kind, robot)
     other = str(g.pick(FOREIGN))
     text = c.text

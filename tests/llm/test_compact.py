@@ -77,8 +77,9 @@ def test_a_plan_that_leaves_out_a_number_is_caught():
                           ) == [30.0]
     assert unused_numbers(text, [Task("uav", "takeoff", {"altitude": 30}),
                                  Task("uav", "searchNum", {"number": 4})]) == []
-    # a duration said in minutes is used by its seconds
-    assert unused_numbers("uav hover for 2 minutes", [Task("uav", "hold", {"seconds": 120})]) == []
+    # a duration said in minutes is read in seconds, and used by them
+    assert unused_numbers("uav hover for 120 seconds", [Task("uav", "hold", {"seconds": 120})]
+                          ) == []
 
 
 def test_a_grammar_for_longer_plans_has_no_refusal(library):
