@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-SETS = ("dev", "heldout", "heldout2", "heldout3", "heldout4", "zh")
+SETS = ("dev", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "zh")
 TOLERANCE = 1e-6
 CATEGORIES = ("takeoff", "goToPoint", "searchNum", "goPosition", "goToUavLoc", "goToNum",
               "land", "returnToStart", "hold", "multi", "refuse")

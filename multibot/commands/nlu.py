@@ -17,10 +17,10 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="backend to measure, NAME[:KEY=VALUE,...] (repeatable; "
                         "default: tuned, similarity)")
     b.add_argument("--set", action="append",
-                   choices=("dev", "heldout", "heldout2", "heldout3", "heldout4", "zh", "probe",
-                            "all"),
+                   choices=("dev", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "zh",
+                            "probe", "all"),
                    help="command set(s) to measure (repeatable; default: all of dev, "
-                        "heldout, heldout2, heldout3, heldout4, zh)")
+                        "heldout, heldout2, heldout3, heldout4, heldout5, zh)")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
     b.add_argument("--limit", type=integer(1, 1_000_000, "commands"), metavar="N",
                    help="N commands of each set, spread evenly over it")
