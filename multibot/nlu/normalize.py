@@ -56,6 +56,20 @@ _FORCED = {"tak": "take", "of": None, "flys": "flies", "dron": "drone", "numbr":
 # Task codes of the competency library typed as verbs (lower case, as the tokenizer sees them).
 TASK_CODES = frozenset({"takeoff", "gotopoint", "searchnum", "goposition", "gotouavloc",
                         "gotonum", "returntostart", "land", "hold", "rtl"})
+# Spoken hesitations and chat interjections: they say nothing, so they are dropped ("um", "lol")
+DISFLUENCIES = frozenset("""um umm ummm uh uhh uhm er erm hmm hm mm ah lol lmao rofl haha hehe
+gg btw yo bro dude mate""".split())
+# Chat spellings of English words, read as the words ("can u", "alt 8 m")
+CHAT_WORDS = {"u": "you", "ur": "your", "r": "are", "thx": "thanks", "tnx": "thanks",
+              "wanna": "want to", "gonna": "going to", "gotta": "got to", "cuz": "because",
+              "coz": "because", "alt": "altitude", "asap": "now"}
+# An item marker that opens a sentence: "1)", "2.", "step 3:", "task 2)", "exercise 4:".
+# Its number is no value of the task, so the marker is a sentence boundary and nothing else.
+_ITEM = re.compile(r"(?:^|(?<=[.!?;]\s))\s*(?:(?:step|task|exercise|trial|item|part|stage|"
+                   r"phase|question)\s*)?\(?\d{1,2}\s*[:).](?=\s+[a-z(\"'])")
+# A heading before a colon that opens a sentence ("lab sheet, step 1:", "note:"): dropped when
+# none of its words is a word of the domain (a robot, a task, x / y / z: "uav: land" stays)
+_HEADING = re.compile(r"(?:^|(?<=[.!?;]\s))(\s*)([a-z][a-z ,'-]{0,40}?(?:\s+\d{1,2})?)\s*:(?=\s)")
 INDEX_PREFIX = "ridx"  # robot index token: ridx + digits as letters (drone3 -> drone ridxd)
 _UNIT_AFTER = r"(?!\s*(?:m\b|meters?\b|metres?\b|mtrs?\b|,\s*-?\d|and\b|then\b|\.\d|\d))"
 
@@ -125,6 +139,17 @@ class Normalizer:
         self._english = _english_words()
         self._cache: dict[str, str] = {}
 
+    def _drop_items(self, text: str) -> str:
+        """Item markers and headings without a domain word, as sentence boundaries."""
+        text = _ITEM.sub(". ", text)
+        keep = self.lexicon | TASK_CODES | {"x", "y", "z"}
+
+        def heading(m: re.Match[str]) -> str:
+            words = re.findall(r"[a-z]+", m.group(2))
+            return m.group(0) if set(words) & keep else m.group(1) + ". "
+        text = _HEADING.sub(heading, text)
+        return re.sub(r"(?<![\d.])\.(?:\s*\.(?!\d))+", ".", text).lstrip(". ")
+
     @property
     def english(self) -> frozenset[str]:
         """Whole words of the encoder's vocabulary (what reads as English)."""
@@ -170,6 +195,9 @@ class Normalizer:
     def tokens(self, text: str) -> list[str]:
         """Normalised tokens of ``text`` (see the module docstring)."""
         text = to_english(normalize_punctuation(text)).lower().replace("’", "'")
+        text = re.sub(r"\bi\.e\.?(?=\s|,|$)", "that is", text)
+        text = re.sub(r"\be\.g\.?(?=\s|,|$)", "for example", text)
+        text = self._drop_items(text)
         text = re.sub(r"(?<=[a-z])_(?=[a-z])", "", text)  # go_to_num -> gotonum
         text = re.sub(r"\b(uav|ugv)\.(?=[a-z])", r"\1 ", text)  # uav.searchNum
         text = re.sub(r"\b(gotonum|searchnum|gotopoint|goposition|takeoff|hold)\s*\(\s*"
@@ -189,6 +217,11 @@ class Normalizer:
         for i, tok in enumerate(raw):
             if tok.endswith("'s"):
                 tok = tok[:-2]
+            if tok in DISFLUENCIES:
+                continue
+            if tok in CHAT_WORDS:
+                words.extend(CHAT_WORDS[tok].split())
+                continue
             if tok == "of" and words and words[-1] in ("take", "takes", "took", "taking") and (
                     i + 1 == len(raw) or not raw[i + 1].isalpha() or raw[i + 1] in
                     ("then", "and", "to", "now", "please", "first")):
@@ -219,6 +252,8 @@ def numbers_from_words(words: list[str]) -> list[str]:
             continue
         if sign and value.startswith("-"):
             value = value[1:]
+        if words[j2:j2 + 3] in (["and", "a", "half"], ["and", "one", "half"]) and "." not in value:
+            value, j2 = f"{value}.5", j2 + 3  # "one and a half metres"
         out.append(sign + value)
         i = j2
     return out
