@@ -18,6 +18,7 @@ from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task
 from multibot.nlu.datagen import template_words
+from multibot.nlu.discourse import is_group_call, is_report, is_talk, takes_back
 from multibot.nlu.fleet import fleet_plan, fleet_tokens
 from multibot.nlu.followup import follow_up
 from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
@@ -92,6 +93,9 @@ STRAIGHT_WORDS = frozenset({"forward", "forwards", "backward", "backwards", "ahe
                             "down"})
 
 
+LIFTED = frozenset({"off", "takeoff", "launch", "launches", "airborne"})  # words of a takeoff
+
+
 def _is_length(tokens: list[str]) -> bool:
     """``tokens`` begin with a number and a unit of length ("2 meters")."""
     return len(tokens) == 2 and tokens[0].replace(".", "", 1).isdigit() and \
@@ -109,6 +113,9 @@ def relative_turns(tokens: list[str]) -> set[str]:
                                 or before in MOVE_VERBS and ends_motion(after)):
             found.add(t)
         elif t in STRAIGHT_WORDS and (before in LENGTH_UNITS or _is_length(tokens[i + 1:i + 3])):
+            lift = [j for j in range(max(0, i - 6), i) if tokens[j] in LIFTED]
+            if t == "up" and lift and not MOVE_VERBS & set(tokens[lift[-1]:i]):
+                continue  # "lift off, 6 m up": the altitude of the takeoff ("and go 2 m up": no)
             found.add(t)  # "2 m up", "go forward 2 meters": by how much, not to where
     return found
 
@@ -190,6 +197,11 @@ class Piece:
     surface: str = ""  # the piece as the operator wrote it (values as typed), for refusals
     implied: str | None = None  # the robot a task-code verb implies (goPosition: ugv)
     words: list[str] = field(default_factory=list)  # tokens with robot names canonical
+    reported: bool = False  # tells what is done ("the drone already found 5"): no step
+
+    @property
+    def valued(self) -> bool:
+        return bool(self.points or self.numbers or self.altitudes or self.durations)
 
 class SemanticParser:
     """``parse(command) -> list[Task]`` (unvalidated) or a ``RefusalError`` with a reason."""
@@ -369,6 +381,13 @@ class SemanticParser:
             elif piece.label == "NONE" and content_words(piece.words, self.robot_words
                                                          | NONE_WORDS):
                 piece.label = "UNREAD"  # words that ask for something the parser cannot say
+            if not piece.valued and piece.label != "NEGATED" and (
+                    is_talk(piece.tokens, piece.label, self.normalizer.lexicon,
+                            self.robot_words, bool(piece.robots))
+                    or is_group_call(piece.tokens) and not piece.robots) and not any(
+                    never_task(t, self.normalizer.english) for t in piece.tokens):
+                piece.label, piece.prob = "TALK", 1.0  # around the orders: dropped
+            piece.reported = is_report(piece.tokens)
             words = set(piece.tokens)
             if piece.label == "LAND" and TAKEOFF_CUES & words and not LAND_CUES & words:
                 piece.label = "TAKEOFF"  # opposites: "leaves the ground" is no landing
@@ -458,6 +477,11 @@ class SemanticParser:
 
     def resolve(self, pieces: list[Piece], history: list[Task] | None = None) -> list[Task]:
         for p in pieces:
+            if takes_back(p.tokens):
+                raise RefusalError(f"{p.surface!r} takes the command back: nothing is done")
+        history = [*(history or []), *self._reported([p for p in pieces if p.reported])]
+        pieces = [p for p in pieces if not p.reported and p.label != "TALK"]
+        for p in pieces:
             if p.label == "UNKNOWN":
                 raise RefusalError(f"no robot has the skill asked for in {p.surface!r}")
             if p.label == "UNREAD":
@@ -474,6 +498,17 @@ class SemanticParser:
         history = history or []
         self._assign_robots(actions, history[-1].robot if history else None)
         return self._tasks(actions, history)
+
+    def _reported(self, reports: list[Piece]) -> list[Task]:
+        """What reports say is done: no step, but what a reference later refers to."""
+        done: list[Task] = []
+        self._assign_robots(reports)
+        for p in reports:
+            try:
+                done += self._action_tasks(p, done, [])
+            except RefusalError:
+                continue  # a report that says nothing a task could refer to
+        return done
 
     def _asks(self, p: Piece) -> bool:
         """Whether a piece has the words an action needs: a word that is not a filler, a
@@ -595,7 +630,8 @@ class SemanticParser:
         ground = self._kind(robot) == "ground"
         if ground and (a.label in ("TAKEOFF", "LAND") or (
                 a.aerial and a.label in ("POINT", "NUMGO", "HOME", "HOLD")
-                and not any(self._kind(r) == "aerial" for r in a.robots))):
+                and not any(self._kind(r) == "aerial" for r in a.robots))
+                or a.label in ("UNDER", "REF") and self._flies_itself(a, robot)):
             raise RefusalError(f"the {robot} is a ground robot and cannot fly")
         if a.label == "LAND" and "on" in a.tokens:
             after_on = a.tokens[a.tokens.index("on") + 1:]
@@ -667,14 +703,16 @@ class SemanticParser:
                     raise RefusalError("which number should the robot go to?")
                 a.numbers = [ref]
             return [Task(robot, "goToNum", {"number": n}) for n in a.numbers]
+        if label == "UNDER" and not ground and not UNDER_CUES & set(a.tokens):
+            label = a.label = "REF"  # "the UAV flies to the same point": where the last went
         if label == "UNDER":
             if not ground:
                 raise RefusalError(f"the {robot} cannot go to the point under the UAV")
             return [Task(robot, "goToUavLoc", {})]
         if label == "REF":
             for t in reversed(done):
-                if t.task in ("searchNum", "goToNum"):
-                    return [Task(robot, "goToNum", dict(t.params))]
+                if t.task in ("searchNum", "goToNum"):  # a UAV sent to a digit searches for it
+                    return [Task(robot, "goToNum" if ground else "searchNum", dict(t.params))]
                 if ground and t.task == "goToPoint" and PRONOUNS & set(a.tokens):
                     return [Task(robot, "goToUavLoc", {})]  # "the car goes to it": the UAV
                 if t.task in ("goToPoint", "goPosition"):
@@ -684,6 +722,15 @@ class SemanticParser:
                 return [Task(robot, "goToUavLoc", {})]
             raise RefusalError("where should the robot go?")
         raise RefusalError(f"not understood: {a.text!r}")
+
+    @staticmethod
+    def _flies_itself(a: Piece, robot: str) -> bool:
+        """Whether the verb of ``robot`` in ``a`` is a flight ("the car flies above the drone",
+        "car, fly there"), not a word about another robot ("under the flying drone")."""
+        own = CANON_NAME.get(robot, robot)
+        words = [w for w in a.words if w not in ("should", "will", "must", "can", "to", ",")]
+        return bool(words) and (words[0] in AERIAL_WORDS or any(
+            w == own and nxt in AERIAL_WORDS for w, nxt in zip(words, words[1:], strict=False)))
 
     @staticmethod
     def _last_number(done: list[Task]) -> float | int | None:

@@ -50,3 +50,20 @@ def test_damerau_levenshtein_counts_a_swap_as_one() -> None:
     assert damerau_levenshtein("nubmer", "number") == 1
     assert damerau_levenshtein("dron", "drone") == 1
     assert damerau_levenshtein("car", "rover") > 2
+
+
+def test_hesitations_chat_words_and_item_markers(library) -> None:
+    from multibot.nlu.normalize import Normalizer
+
+    n = Normalizer({a for r in library.robots.values() for a in r.aliases})
+    assert n.tokens("um okay so the drone should uh take off lol") == [
+        "okay", "so", "the", "drone", "should", "take", "off"]
+    assert n.tokens("can u launch, alt 8 m") == ["can", "you", "launch", ",", "altitude", "8",
+                                                 "m"]
+    # an item marker's number is no value: "1)", "Step 2:", a heading without a domain word
+    assert n.tokens("1) The drone takes off. 2) It flies to (2, 2).") == [
+        "the", "drone", "takes", "off", ".", "it", "flies", "to", "(", "2", ",", "2", ")", "."]
+    assert n.tokens("Lab sheet, step 1: the UAV lands") == ["the", "uav", "lands"]
+    assert n.tokens("uav: land") == ["uav", ":", "land"]  # a robot's name is no heading
+    assert n.tokens("go to (3, 4) then land")[3:6] == ["3", ",", "4"]
+    assert n.tokens("take off to one and a half metres")[-2:] == ["1.5", "metres"]

@@ -29,7 +29,8 @@ def test_heldout_commands_are_not_generated(library):
     from multibot.bench.nlu import load_set
 
     held = {" ".join(r["command"].split())
-            for s in ("heldout", "heldout2", "heldout3", "heldout4", "heldout5", "zh") for r in load_set(s)}
+            for s in ("heldout", "heldout2", "heldout3", "heldout4", "heldout5", "zh")
+            for r in load_set(s)}
     assert not held & {r["command"] for r in records(library, 0, 3000)}
 
 

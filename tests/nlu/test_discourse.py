@@ -1,0 +1,85 @@
+"""Talk around the orders: remarks and circumstances dropped, reports as context, take-backs
+refused (the rules alone and through the parser with its learned classes)."""
+
+from __future__ import annotations
+
+import pytest
+
+from multibot.domain.errors import RefusalError
+from multibot.nlu.discourse import is_group_call, is_report, is_talk, takes_back
+from multibot.nlu.parser import SemanticParser
+
+LEXICON = frozenset({"take", "off", "fly", "go", "land", "there", "it", "the", "drone", "car"})
+ROBOTS = frozenset({"drone", "car"})
+
+
+@pytest.fixture(scope="module")
+def parser(library) -> SemanticParser:
+    return SemanticParser(library)
+
+
+def codes(parser: SemanticParser, command: str) -> list[tuple]:
+    return [(t.robot, t.task, t.params) for t in parser.parse(command)]
+
+
+def test_remarks_are_talk_unless_a_domain_word_makes_them_orders() -> None:
+    assert is_talk("we need eyes up there".split(), "REF", LEXICON, ROBOTS, named=False)
+    assert is_talk("now that the batteries are swapped".split(), "UNKNOWN", LEXICON, ROBOTS,
+                   named=False)
+    assert not is_talk("we need to take off now".split(), "TAKEOFF", LEXICON, ROBOTS, False)
+    assert not is_talk("it lands".split(), "LAND", LEXICON | {"lands"}, ROBOTS, named=False)
+    assert not is_talk("pick up the box".split(), "UNKNOWN", LEXICON, ROBOTS, named=False)
+    # a robot's name: talk only as a remark with "is"
+    assert is_talk("that is where the car is".split(), "REF", LEXICON, ROBOTS, named=True)
+    assert not is_talk("now that the car goes there".split(), "REF", LEXICON, ROBOTS, True)
+
+
+def test_reports_take_backs_and_group_calls() -> None:
+    assert is_report("the drone already found number 5".split())
+    assert not is_report("take off already".split())
+    assert takes_back("never mind".split()) and takes_back("let not do that for now".split())
+    assert takes_back("do not do that".split()) and not takes_back("do not land".split())
+    assert is_group_call("both of you move !".split()) and not is_group_call("move".split())
+
+
+def test_talk_around_an_order_is_dropped(parser: SemanticParser) -> None:
+    assert codes(parser, "Now that the batteries have been swapped, I'd like the drone to take "
+                         "off") == [("uav", "takeoff", {})]
+    assert codes(parser, "Ground unit, go to number nine, that's where the survivor is!") == [
+        ("ugv", "goToNum", {"number": 9})]
+    assert codes(parser, "fly to 3 3, that is where the car is") == [
+        ("uav", "goToPoint", {"x": 3.0, "y": 3.0})]  # the car named in a remark does not move
+    assert codes(parser, "Both of you move! Drone to (3, 7), rover to (3, 6).") == [
+        ("uav", "goToPoint", {"x": 3.0, "y": 7.0}), ("ugv", "goPosition", {"x": 3.0, "y": 6.0})]
+
+
+def test_a_report_is_no_step_but_a_reference(parser: SemanticParser) -> None:
+    assert codes(parser, "The drone already found number 5 earlier, so please drive the rover "
+                         "to number 5 now.") == [("ugv", "goToNum", {"number": 5})]
+    assert codes(parser, "the drone already found 5, car go to it") == [
+        ("ugv", "goToNum", {"number": 5})]
+    with pytest.raises(RefusalError):
+        parser.parse("the drone already took off")
+
+
+@pytest.mark.parametrize("command", [
+    "fly to 3 3, never mind", "take off. cancel that",
+    "I was thinking about having the drone search for number 3 later, but let's not do that "
+    "for now."])
+def test_a_take_back_refuses_the_whole_command(parser: SemanticParser, command: str) -> None:
+    with pytest.raises(RefusalError, match="takes the command back"):
+        parser.parse(command)
+
+
+@pytest.mark.parametrize("command", ["the car flies above the drone", "car, fly there",
+                                     "无人机找数字3，然后小车飞到无人机上方"])
+def test_a_ground_robot_that_flies_to_the_uav_is_refused(parser, command: str) -> None:
+    with pytest.raises(RefusalError, match="cannot fly"):
+        parser.parse(command)
+
+
+def test_the_uav_sent_to_the_same_point_flies_there(parser: SemanticParser) -> None:
+    assert codes(parser, "First, I'd like the car to drive to (-3, 4), and after that, the UAV "
+                         "should fly to the same point.") == [
+        ("ugv", "goPosition", {"x": -3.0, "y": 4.0}), ("uav", "goToPoint", {"x": -3.0, "y": 4.0})]
+    assert codes(parser, "car drive under the flying drone") == [("ugv", "goToUavLoc", {})]
