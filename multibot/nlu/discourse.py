@@ -35,7 +35,8 @@ REPORT_VERBS = frozenset({"found", "has", "have", "had", "was", "were", "is", "a
 TAKE_BACK_PAIRS = frozenset({("never", "mind"), ("scratch", "that"), ("forget", "it"),
                              ("forget", "that"), ("forget", "about"), ("cancel", "that"),
                              ("cancel", "it"), ("let", "not"), ("lets", "not"), ("ignore", "that"),
-                             ("disregard", "that")})
+                             ("disregard", "that"), ("actually", "no"), ("no", "wait"),
+                             ("wait", "no"), ("second", "thought"), ("not", "anymore")})
 TAKE_BACK_WORDS = frozenset({"cancel", "abort", "disregard", "nevermind"})
 # A call to every robot, without a task of its own ("both of you move!", "all robots, go")
 GROUP_WORDS = frozenset({"both", "all", "everyone", "everybody", "guys", "team", "robots"})

@@ -50,7 +50,8 @@ had get gets go ahead on so and or but for to at of in with by from over out rog
 wilco affirmative understood acknowledged confirm confirmed ready standby stand attention
 listen come yes yeah yep sure possible able whenever anytime moment second now let lets
 let's mission task job command order orders operator control tower base station
-me done good work thing nope oh
+me done good work thing nope oh very much lot appreciated appreciate sir madam buddy friend
+folks dear
 """.split())
 
 

@@ -136,6 +136,16 @@ class Normalizer:
         digit_words = "|".join(w for w, v in UNITS.items() if 1 <= v <= 9)
         self._index_word = re.compile(
             rf"\b({names})(\s+(?:number\s+|no\.?\s*|#\s*)?)({digit_words})\b")
+        # "the flying one", "the ground bot": the robot of the alias that word begins
+        firsts: dict[str, set[str]] = {}
+        for a in names_given:
+            parts = a.lower().split()
+            if len(parts) > 1:
+                firsts.setdefault(parts[0], set()).add(a.lower())
+        one_of = {w: sorted(al)[0] for w, al in firsts.items() if w not in ("robot", "unmanned")}
+        self._one = re.compile(rf"\b({'|'.join(map(re.escape, one_of))})\s+(?:one|bot)\b") \
+            if one_of else None
+        self._one_alias = one_of
         self._english = _english_words()
         self._cache: dict[str, str] = {}
 
@@ -198,6 +208,8 @@ class Normalizer:
         text = re.sub(r"\bi\.e\.?(?=\s|,|$)", "that is", text)
         text = re.sub(r"\be\.g\.?(?=\s|,|$)", "for example", text)
         text = self._drop_items(text)
+        if self._one is not None:
+            text = self._one.sub(lambda m: self._one_alias[m.group(1)], text)
         text = re.sub(r"(?<=[a-z])_(?=[a-z])", "", text)  # go_to_num -> gotonum
         text = re.sub(r"\b(uav|ugv)\.(?=[a-z])", r"\1 ", text)  # uav.searchNum
         text = re.sub(r"\b(gotonum|searchnum|gotopoint|goposition|takeoff|hold)\s*\(\s*"

@@ -24,7 +24,8 @@ SECOND_WORDS = {"s": 1.0, "sec": 1.0, "secs": 1.0, "second": 1.0, "seconds": 1.0
                 "min": 60.0, "mins": 60.0, "minute": 60.0, "minutes": 60.0}
 ALT_WORDS = frozenset({"altitude", "height", "z", "elevation"})
 POINT_WORDS = frozenset({"point", "coordinate", "coordinates", "coords", "position", "location",
-                         "spot", "place", "to", "at", "pos", "gotopoint", "goposition"})
+                         "spot", "place", "to", "at", "pos", "gotopoint", "goposition",
+                         "waypoint", "setpoint", "target", "destination", "goal"})
 _LINKS = frozenset({"=", ":", "is", "equals", "equal", "of", "at", "as"})
 _OPEN = {"(": ")", "[": "]", "{": "}", "<": ">"}
 _SEPS = frozenset({",", ";", "/", "|"})

@@ -83,3 +83,11 @@ def test_the_uav_sent_to_the_same_point_flies_there(parser: SemanticParser) -> N
                          "should fly to the same point.") == [
         ("ugv", "goPosition", {"x": -3.0, "y": 4.0}), ("uav", "goToPoint", {"x": -3.0, "y": 4.0})]
     assert codes(parser, "car drive under the flying drone") == [("ugv", "goToUavLoc", {})]
+
+
+def test_self_corrections_and_thanks(parser: SemanticParser) -> None:
+    with pytest.raises(RefusalError, match="takes the command back"):
+        parser.parse("drone, take off. actually no, land.")
+    assert codes(parser, "Hello! Could the drone please take off? Thank you very much.") == [
+        ("uav", "takeoff", {})]
+    assert codes(parser, "uav waypoint 3 4") == [("uav", "goToPoint", {"x": 3.0, "y": 4.0})]

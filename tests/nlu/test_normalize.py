@@ -67,3 +67,12 @@ def test_hesitations_chat_words_and_item_markers(library) -> None:
     assert n.tokens("uav: land") == ["uav", ":", "land"]  # a robot's name is no heading
     assert n.tokens("go to (3, 4) then land")[3:6] == ["3", ",", "4"]
     assert n.tokens("take off to one and a half metres")[-2:] == ["1.5", "metres"]
+
+
+def test_the_flying_one_is_a_robot_not_a_number(library) -> None:
+    from multibot.nlu.normalize import Normalizer
+
+    n = Normalizer({a for r in library.robots.values() for a in r.aliases})
+    assert n.tokens("the flying one goes to 4, -2")[:3] == ["the", "flying", "robot"]
+    assert n.tokens("ground bot, go to landmark 7")[:2] == ["ground", "robot"]
+    assert "1" in n.tokens("go to number one")
