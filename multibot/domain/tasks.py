@@ -103,3 +103,22 @@ class TaskResult:
         out.update(self.data)
         out["seconds"] = round(self.finished - self.started, 3)
         return out
+
+
+# tasks whose repetition, right after itself, does nothing more (at the point, found, landed...)
+IDEMPOTENT = frozenset({"takeoff", "goToPoint", "searchNum", "goPosition", "goToUavLoc",
+                        "goToNum", "land", "returnToStart"})
+
+
+def without_repeats(tasks: list[Task]) -> list[Task]:
+    """``tasks`` without a task that repeats the one before it exactly, where doing it twice
+    does nothing more than once (greedy decoding of a small model tends to write a step twice;
+    "go to 5,5, then go to 5,5" moves no robot further). A repeated hold is kept: it waits
+    twice as long."""
+    out: list[Task] = []
+    for t in tasks:
+        if out and t.task in IDEMPOTENT and (t.robot, t.task, t.params) == (
+                out[-1].robot, out[-1].task, out[-1].params):
+            continue
+        out.append(t)
+    return out

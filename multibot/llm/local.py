@@ -55,7 +55,7 @@ from multibot.core.validate import validate_tasks
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import LLMError, RefusalError
 from multibot.domain.language import LLMBackend, Message
-from multibot.domain.tasks import Task
+from multibot.domain.tasks import Task, without_repeats
 from multibot.llm import prefix_cache
 from multibot.llm.compact import (
     REFUSAL_REASON,
@@ -65,7 +65,6 @@ from multibot.llm.compact import (
     from_compact,
     prompt,
     unused_numbers,
-    without_repeats,
 )
 from multibot.llm.constraints import MAX_TASKS, plan_grammar
 from multibot.llm.similarity import extract_numbers, mentioned_robots

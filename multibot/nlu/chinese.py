@@ -22,7 +22,7 @@ _HAN = re.compile(r"[\u3400-\u9fff\uf900-\ufaff]")
 # Markers: ``@POS`` (position of what precedes), ``@UNDER`` (under what precedes).
 LEXICON: dict[str, str] = {
     # robots (ours)
-    "无人机": "drone", "无人飞机": "drone", "飞机": "drone", "飞行器": "drone",
+    "无人机": "drone", "无人飞机": "drone", "飞机": "drone", "飞行器": "drone", "飞行高度": "altitude",
     "四旋翼": "drone", "四轴": "drone", "多旋翼": "drone", "旋翼机": "drone", "航拍机": "drone",
     "小飞机": "drone", "空中机器人": "drone",
     "小车": "car", "无人车": "car", "车": "car", "车辆": "car", "地面机器人": "ground robot",
@@ -180,6 +180,7 @@ def to_english(text: str) -> str:
     out = " ".join("".join(_words(text)).split())
     out = re.sub(r"\bnumber (-?\d+(?:\.\d+)?) (?:number|landmark)\b", r"number \1", out)
     out = re.sub(r"\b(?:number|landmark) (?:number|landmark)\b", "number", out)
+    out = re.sub(r"(= ?-?\d+(?:\.\d+)?) @POS", r"\1", out)  # y等于2的地方: the point itself
     out = re.sub(_NP + r" @POS", lambda m: f"the position of number {m.group(2)}", out)
     out = re.sub(_ROBOT_NP + r" @UNDER", r"under the \1", out)
     out = re.sub(_ROBOT_NP + r" @POS", r"the position of the \1", out)

@@ -20,7 +20,8 @@ CIRCUMSTANCES = frozenset({("now", "that"), ("when", "you"), ("whenever", "you")
 # chance"): talk when the classifier sees no task in it or it holds no word of the domain
 # beyond function words ("we need to take off now" and "it lands" stay orders).
 REMARKS = frozenset({"we", "we're", "we've", "that", "it", "there", "this", "these", "those",
-                     "they", "they're", "since", "because", "you"})
+                     "they", "they're", "since", "because", "you", "is", "if", "using", "with",
+                     "via"})
 # Function words of the domain lexicon that do not make a remark an order.
 LEXICON_FUNCTION = frozenset({"there", "where", "it", "your", "our", "the", "my", "then", "after",
                               "before", "once", "finally", "first", "next", "afterwards",
@@ -43,6 +44,11 @@ GROUP_WORDS = frozenset({"both", "all", "everyone", "everybody", "guys", "team",
 GROUP_CALL = GROUP_WORDS | frozenset({"of", "you", "move", "go", "now", "get", "going",
                                       "together", "two", "the", "let", "please", "ok", "okay",
                                       "hey", "right"})
+# Obstacle avoidance asked for in words: every motion plans around obstacles already
+AVOID_WORDS = frozenset({"avoid", "avoiding", "around", "dodge", "dodging", "plan", "planning",
+                         "past", "careful", "carefully", "without", "hitting", "bumping", "into"})
+OBSTACLES = frozenset({"obstacle", "obstacles", "box", "boxes", "wall", "walls", "crate",
+                       "crates", "anything", "things"})
 TASK_LABELS = frozenset({"NONE", "UNREAD", "UNKNOWN"})  # the labels of no task
 
 
@@ -63,6 +69,13 @@ def is_talk(tokens: list[str], label: str, lexicon: frozenset[str],
         return False
     domain = set(words) & (lexicon - LEXICON_FUNCTION - robot_words)
     return not domain or (label in TASK_LABELS and not named)
+
+
+def is_manner(tokens: list[str]) -> bool:
+    """Whether a piece asks only for what every motion does: plan around obstacles."""
+    words = set(_words(tokens))
+    return bool(words & OBSTACLES) and bool(words & AVOID_WORDS) and words <= (
+        AVOID_WORDS | OBSTACLES | {"the", "all", "any", "and", "of", "them", "please", "to", "be"})
 
 
 def is_report(tokens: list[str]) -> bool:

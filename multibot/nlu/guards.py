@@ -51,8 +51,13 @@ wilco affirmative understood acknowledged confirm confirmed ready standby stand 
 listen come yes yeah yep sure possible able whenever anytime moment second now let lets
 let's mission task job command order orders operator control tower base station
 me done good work thing nope oh very much lot appreciated appreciate sir madam buddy friend
-folks dear
-""".split())
+folks dear morning afternoon evening greetings grateful obliged delighted glad pleasure
+execute acknowledge instruct instructs tell ask kind trouble test testing advance
+""".split()) 
+# Adjectives an operator puts before a robot's name ("little car!!", "the brave drone")
+ADJECTIVES = frozenset("""little small big tiny cute brave good old new red blue green yellow
+white black grey gray nice clever smart poor silly""".split())
+FILLER_WORDS = FILLER_WORDS | ADJECTIVES
 
 
 _LETTERS = "abcdefghijklmnopqrstuvwxyz"

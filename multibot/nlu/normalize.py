@@ -58,11 +58,17 @@ TASK_CODES = frozenset({"takeoff", "gotopoint", "searchnum", "goposition", "goto
                         "gotonum", "returntostart", "land", "hold", "rtl"})
 # Spoken hesitations and chat interjections: they say nothing, so they are dropped ("um", "lol")
 DISFLUENCIES = frozenset("""um umm ummm uh uhh uhm er erm hmm hm mm ah lol lmao rofl haha hehe
-gg btw yo bro dude mate""".split())
+gg btw yo bro dude mate vroom wow yay woo woohoo whee yippee hooray beep boop""".split())
+# Courtesy words of other languages that English speakers mix in ("por favor", "danke")
+FOREIGN_COURTESY = frozenset("""por favor gracias porfa danke bitte merci arigato arigatou
+onegai onegaishimasu kudasai shukriya dhanyavaad dhanyavad kripya shukran spasibo pozhaluysta
+pozhaluista grazie prego obrigado xiexie namaste salaam""".split())
 # Chat spellings of English words, read as the words ("can u", "alt 8 m")
 CHAT_WORDS = {"u": "you", "ur": "your", "r": "are", "thx": "thanks", "tnx": "thanks",
               "wanna": "want to", "gonna": "going to", "gotta": "got to", "cuz": "because",
-              "coz": "because", "alt": "altitude", "asap": "now"}
+              "coz": "because", "alt": "altitude", "asap": "now", "rtb": "return to base",
+              "rth": "return to home", "agl": "", "numeral": "number", "numerals": "numbers",
+              "him": "it", "her": "it", "id": "number"}
 # An item marker that opens a sentence: "1)", "2.", "step 3:", "task 2)", "exercise 4:".
 # Its number is no value of the task, so the marker is a sentence boundary and nothing else.
 _ITEM = re.compile(r"(?:^|(?<=[.!?;]\s))\s*(?:(?:step|task|exercise|trial|item|part|stage|"
@@ -70,6 +76,12 @@ _ITEM = re.compile(r"(?:^|(?<=[.!?;]\s))\s*(?:(?:step|task|exercise|trial|item|p
 # A heading before a colon that opens a sentence ("lab sheet, step 1:", "note:"): dropped when
 # none of its words is a word of the domain (a robot, a task, x / y / z: "uav: land" stays)
 _HEADING = re.compile(r"(?:^|(?<=[.!?;]\s))(\s*)([a-z][a-z ,'-]{0,40}?(?:\s+\d{1,2})?)\s*:(?=\s)")
+# The centre of the arena, which is the origin of its frame ("the very centre", "the middle
+# of the field"); "middle" alone only after "to / at the"
+_AREA = r"(?: of the (?:arena|field|map|area|grid|room|square|court))"
+_CENTRE = re.compile(rf"\b(?:the )?(?:very |exact )?(?:centre|center){_AREA}?\b"
+                     rf"|(?<=\b(?:to|at) )the (?:very |exact )?middle{_AREA}?\b"
+                     rf"|\bthe (?:very |exact )?middle{_AREA}\b")
 INDEX_PREFIX = "ridx"  # robot index token: ridx + digits as letters (drone3 -> drone ridxd)
 _UNIT_AFTER = r"(?!\s*(?:m\b|meters?\b|metres?\b|mtrs?\b|,\s*-?\d|and\b|then\b|\.\d|\d))"
 
@@ -219,7 +231,15 @@ class Normalizer:
                                     text)
         text = self._index.sub(lambda m: f"{m.group(1)} {index_token(m.group(2) or m.group(3))}",
                                text)
+        text = re.sub(rf"\b({'|'.join(TENS)})-(?=(?:{'|'.join(UNITS)})\b)", r"\1 ", text)  # 45
         text = re.sub(r"(?<=[a-z])-(?=[a-z])", "", text)  # take-off -> takeoff
+        text = re.sub(r"\bequals? to\b", "equals", text)  # "x equal to 2.5"
+        text = re.sub(r"\bgoal (?:pose|point|position|location)\b", "waypoint", text)
+        text = _CENTRE.sub(" (0, 0) ", text)  # the arena's centre is its origin
+        # "the number the drone found": the number of the last search, as "it" refers to it
+        text = re.sub(r"\bthe (?:number|digit|landmark|marker)(?: that| which)?(?: (?:the|our|"
+                      r"your) [a-z]+| it)? (?:has |had |just )?(?:found|located|spotted|detected|"
+                      r"discovered|saw)\b", "it", text)
         text = re.sub(r"\bgoto\b", "go to", text)
         text = re.sub(r"\b(?:no|nr|num)\.\s*(?=\d)", "number ", text)  # "No. 3"
         text = re.sub(r"#\s*(?=\d)", " number ", text)  # "to #2" (a robot's "uav #2" is done above)
@@ -229,7 +249,7 @@ class Normalizer:
         for i, tok in enumerate(raw):
             if tok.endswith("'s"):
                 tok = tok[:-2]
-            if tok in DISFLUENCIES:
+            if tok in DISFLUENCIES or tok in FOREIGN_COURTESY:
                 continue
             if tok in CHAT_WORDS:
                 words.extend(CHAT_WORDS[tok].split())
@@ -239,7 +259,40 @@ class Normalizer:
                     ("then", "and", "to", "now", "please", "first")):
                 tok = "off"
             words.append(self.correct(tok))
-        return numbers_from_words(words)
+        return compass_points(numbers_from_words(words))
+
+
+_COMPASS = {"east": ("x", 1), "west": ("x", -1), "north": ("y", 1), "south": ("y", -1)}
+_POINT_HEADS = frozenset({"point", "position", "coordinates", "coordinate", "location", "spot",
+                          "waypoint"})
+_LENGTHS = frozenset({"m", "meter", "meters", "metre", "metres"})
+
+
+def compass_points(tokens: list[str]) -> list[str]:
+    """``position 7 east, 1 north`` -> ``position ( 7 , 1 )``: after a word for a point, two
+    values with compass words are the arena's x (east) and y (north), not a relative move."""
+    out = list(tokens)
+    i = 0
+    while i < len(out):
+        if out[i] in _POINT_HEADS:
+            axes: dict[str, float] = {}
+            j = i + 1
+            while len(axes) < 2 and j < len(out) and _is_num(out[j]):
+                k = j + 1 + (j + 1 < len(out) and out[j + 1] in _LENGTHS)
+                if k >= len(out) or out[k] not in _COMPASS:
+                    break
+                axis, sign = _COMPASS[out[k]]
+                if axis in axes:
+                    break
+                axes[axis] = sign * float(out[j])
+                j = k + 1
+                while j < len(out) and out[j] in (",", "and") and len(axes) < 2:
+                    j += 1
+            if len(axes) == 2:
+                x, y = (f"{axes[a]:g}" for a in ("x", "y"))
+                out[i + 1:j] = ["(", x, ",", y, ")"]
+        i += 1
+    return out
 
 
 def _is_num(tok: str) -> bool:

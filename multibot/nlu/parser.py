@@ -16,12 +16,18 @@ from dataclasses import dataclass, field
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
-from multibot.domain.tasks import Task
+from multibot.domain.tasks import Task, without_repeats
 from multibot.nlu.datagen import template_words
-from multibot.nlu.discourse import is_group_call, is_report, is_talk, takes_back
+from multibot.nlu.discourse import is_group_call, is_manner, is_report, is_talk, takes_back
 from multibot.nlu.fleet import fleet_plan, fleet_tokens
 from multibot.nlu.followup import follow_up
-from multibot.nlu.guards import FILLER_WORDS, content_words, foreign_agent, unreadable
+from multibot.nlu.guards import (
+    ADJECTIVES,
+    FILLER_WORDS,
+    content_words,
+    foreign_agent,
+    unreadable,
+)
 from multibot.nlu.intent import ClauseClassifier
 from multibot.nlu.normalize import TASK_CODES, Normalizer, index_value
 from multibot.nlu.segment import segment
@@ -37,7 +43,8 @@ LIFT_VERBS = frozenset({"take", "takes", "taking", "took", "lift", "lifts", "lif
 OBJECT_CUES = frozenset({"under", "underneath", "below", "beneath", "to", "where", "of", "reach",
                          "reaches", "meet", "meets", "toward", "towards", "near"})
 VOCATIVE_WORDS = frozenset({"drone", "car", "the", "our", "your", "my", "hey", "hi", "ok", "okay",
-                            "hello", "dear", "you", "please", "now", "too", "also", "robot"})
+                            "hello", "dear", "you", "please", "now", "too", "also", "robot"}
+                           | ADJECTIVES)
 MOTION_WORDS = frozenset({"go", "goes", "drive", "drives", "move", "moves", "head", "heads",
                           "travel", "travels", "navigate", "navigates", "reach", "reaches",
                           "proceed", "proceeds", "roll", "rolls", "ride", "rides"})
@@ -51,6 +58,7 @@ CODE_WORDS = {"takeoff": ("takeoff", "uav"), "gotopoint": ("go to point", "uav")
               "searchnum": ("search for number", "uav"), "goposition": ("go to position", "ugv"),
               "gotouavloc": ("go under the drone", "ugv"), "gotonum": ("go to number", "ugv"),
               "returntostart": ("return to the start", None), "rtl": ("return to launch", None),
+              "waypoint": ("go to point", None), "setpoint": ("go to point", None),
               "land": ("land", None), "hold": ("hold", None)}
 SUBJECT_VERBS = frozenset({"fly", "flies", "go", "goes", "drive", "drives", "move", "moves",
                            "dive", "dives", "walk", "walks", "run", "runs", "swim", "swims",
@@ -120,7 +128,7 @@ def relative_turns(tokens: list[str]) -> set[str]:
     return found
 
 
-NONE_WORDS = FILLER_WORDS | frozenset("""
+NONE_WORDS = FILLER_WORDS | frozenset("""target desired commanded pose
 number numbers digit digits landmark landmarks marker sign sticker altitude height elevation
 level point position coordinates coordinate location spot place meters metres meter metre m
 high seconds second sec secs minutes minute min x y z keep maintain hold stay remain climb
@@ -157,6 +165,7 @@ TAKEOFF_CUES = frozenset({"takeoff", "take", "takes", "lift", "lifts", "launch",
                           "climb", "climbs", "rise", "rises"})
 UNDER_CUES = frozenset({"under", "underneath", "below", "beneath"})
 REF_WORDS = frozenset({"it", "there", "here", "that", "its"})
+POINTING = frozenset({"right", "directly", "exactly", "just", "like", "!", ",", ".", "straight"})
 VERB_BEFORE = frozenset({"you", "please", "can", "could", "should", "must", "to", "and", "then",
                          "now", "kindly", "first"})
 VERB_NOUNS = frozenset({"position", "place", "spot", "locate", "park"})
@@ -381,14 +390,21 @@ class SemanticParser:
             elif piece.label == "NONE" and content_words(piece.words, self.robot_words
                                                          | NONE_WORDS):
                 piece.label = "UNREAD"  # words that ask for something the parser cannot say
+            elif piece.label == "UNKNOWN" and not piece.valued and not content_words(
+                    piece.words, self.robot_words | NONE_WORDS):
+                piece.label = "NONE"  # "execute.", "over.": no word of a skill at all
             if not piece.valued and piece.label != "NEGATED" and (
                     is_talk(piece.tokens, piece.label, self.normalizer.lexicon,
                             self.robot_words, bool(piece.robots))
-                    or is_group_call(piece.tokens) and not piece.robots) and not any(
+                    or (is_group_call(piece.tokens) or is_manner(piece.tokens))
+                    and not piece.robots) and not any(
                     never_task(t, self.normalizer.english) for t in piece.tokens):
                 piece.label, piece.prob = "TALK", 1.0  # around the orders: dropped
             piece.reported = is_report(piece.tokens)
             words = set(piece.tokens)
+            if piece.label in ("NONE", "UNREAD") and UNDER_CUES & words and words <= (
+                    UNDER_CUES | REF_WORDS | POINTING | self.robot_words | FILLER_WORDS):
+                piece.label = "UNDER"  # "..., right under it!": the step before, said again
             if piece.label == "LAND" and TAKEOFF_CUES & words and not LAND_CUES & words:
                 piece.label = "TAKEOFF"  # opposites: "leaves the ground" is no landing
             elif piece.label == "TAKEOFF" and LAND_CUES & words and not TAKEOFF_CUES & words:
@@ -524,6 +540,9 @@ class SemanticParser:
                         w not in FILLER_WORDS and w not in PARTICLES and w not in VALUE_WORDS):
                     return True
             return False
+        if p.label == "LAND" and LAND_CUES & set(words) or p.label == "TAKEOFF" and (
+                TAKEOFF_CUES & set(words)):
+            return True  # "drone, come down"
         goes = {"go", "goes", "get", "gets", "come", "comes"} & set(words)
         return bool(p.objects and words) or bool(goes and REF_WORDS & set(words)) or any(
             w not in FILLER_WORDS and w not in PARTICLES for w in words)
@@ -547,6 +566,12 @@ class SemanticParser:
                 actions.append(p)
                 continue
             later_action = any(q.label != "NONE" for q in pieces[idx + 1:])
+            if actions and p.points and actions[-1].label in ("REF", "UNDER") and not (
+                    actions[-1].valued or UNDER_CUES & set(actions[-1].tokens)):
+                actions[-1].label = "POINT"  # "uav waypoint: x=2, y=5": where it goes
+                actions[-1].points += p.points
+                actions[-1].altitudes += p.altitudes
+                continue
             if actions and p.points and actions[-1].label not in ("POINT", "LAND"):
                 p.label = "POINT"  # "take off, then (4, 4)": go there
                 actions.append(p)
@@ -611,12 +636,10 @@ class SemanticParser:
         tasks: list[Task] = []
         for i, a in enumerate(actions):
             later = actions[i + 1:]
-            new = self._action_tasks(a, [*(history or []), *tasks], later)
-            if a.label == "REF" and new and tasks and new == tasks[-1:]:
-                continue  # "the car to ... drive to it": one reference, said twice
-            if new and tasks and new == tasks[-1:] and new[0].task in ("land", "returnToStart"):
-                continue  # "goes down and lands": one landing
-            tasks.extend(new)
+            tasks.extend(self._action_tasks(a, [*(history or []), *tasks], later))
+        # a step said twice that does nothing more the second time: "goes down and lands",
+        # "drive under the drone! right under it!", "take off now! I want to see it fly"
+        tasks = without_repeats(tasks)
         if not tasks:
             raise RefusalError("the command asks for no task the robots know")
         return tasks

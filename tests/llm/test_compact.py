@@ -89,8 +89,7 @@ def test_a_grammar_for_longer_plans_has_no_refusal(library):
 
 
 def test_a_step_written_twice_is_one():
-    from multibot.domain.tasks import Task
-    from multibot.llm.compact import without_repeats
+    from multibot.domain.tasks import Task, without_repeats
 
     go = Task("uav", "goToPoint", {"x": 5, "y": 5})
     hold = Task("uav", "hold", {"seconds": 5})

@@ -91,3 +91,29 @@ def test_self_corrections_and_thanks(parser: SemanticParser) -> None:
     assert codes(parser, "Hello! Could the drone please take off? Thank you very much.") == [
         ("uav", "takeoff", {})]
     assert codes(parser, "uav waypoint 3 4") == [("uav", "goToPoint", {"x": 3.0, "y": 4.0})]
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("little car, drive under the drone! like right under it!", [("ugv", "goToUavLoc", {})]),
+    ("drone come down and land please, it's time for lunch!", [("uav", "land", {})]),
+    ("Hi robot! Make the drone take off now, pleeease!! I want to see it fly!!",
+     [("uav", "takeoff", {})]),
+    ("UAV waypoint: x=2, y=5, z=6. Execute.", [("uav", "goToPoint", {"x": 2.0, "y": 5.0,
+                                                                      "z": 6.0})]),
+    ("Rover: goal pose x = -9, y = -1, plan around the boxes.",
+     [("ugv", "goPosition", {"x": -9.0, "y": -1.0})]),
+    ("drone find the number six and then the car goes to the number the drone found!",
+     [("uav", "searchNum", {"number": 6}), ("ugv", "goToNum", {"number": 6})]),
+    ("让无人车移动到x等于负4，y等于2的地方。", [("ugv", "goPosition", {"x": -4.0, "y": 2.0})]),
+    ("无人机飞往x=-2，y=6的位置，飞行高度3米", [("uav", "goToPoint", {"x": -2.0, "y": 6.0,
+                                                                 "z": 3.0})]),
+])
+def test_operators_words_around_the_order(parser, command: str, expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+def test_a_compound_number_word_is_read_whole(parser: SemanticParser) -> None:
+    with pytest.raises(RefusalError):  # 25 m: above the ceiling (was a takeoff without one)
+        from multibot.core.validate import validate_tasks
+        validate_tasks(parser.parse("take off to an altitude of twenty-five metres"),
+                       parser.library)

@@ -76,3 +76,18 @@ def test_the_flying_one_is_a_robot_not_a_number(library) -> None:
     assert n.tokens("the flying one goes to 4, -2")[:3] == ["the", "flying", "robot"]
     assert n.tokens("ground bot, go to landmark 7")[:2] == ["ground", "robot"]
     assert "1" in n.tokens("go to number one")
+
+
+def test_courtesy_compound_numbers_compass_points_and_the_centre(library) -> None:
+    from multibot.nlu.normalize import Normalizer
+
+    n = Normalizer({a for r in library.robots.values() for a in r.aliases})
+    assert n.tokens("hover for forty-five seconds, por favor") == ["hover", "for", "45",
+                                                                   "seconds", ","]
+    assert n.tokens("x equal to 2.5") == ["x", "equals", "2.5"]
+    assert n.tokens("the position seven east, one north")[-5:] == ["(", "7", ",", "1", ")"]
+    assert n.tokens("go 3 m east") == ["go", "3", "m", "east"]  # no point word: relative
+    assert n.tokens("fly to the very centre") == ["fly", "to", "(", "0", ",", "0", ")"]
+    assert "(" not in n.tokens("in the middle of the mission")
+    assert n.tokens("go to the number the drone found") == ["go", "to", "it"]
+    assert n.tokens("ugv, rtb") == ["ugv", ",", "return", "to", "base"]

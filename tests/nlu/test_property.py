@@ -24,7 +24,7 @@ from multibot.nlu.parser import SemanticParser
 ACTION_WORDS = re.compile(
     r"take|launch|lift|airborne|up|fly|flies|flew|go|goes|went|gone|going|move|drive|head|"
     r"travel|navigat|proceed|reach|arriv|visit|reposition|relocat|search|find|found|look|locat|"
-    r"scout|seek|hunt|land|touch|return|back|home|rtl|hover|hold|wait|stay|pause|climb|ascend|"
+    r"scout|seek|hunt|land|touch|return|back|home|rtl|rtb|rth|hover|hold|wait|stay|pause|climb|ascend|"
     r"rise|get|send|bring|come|put|position|under|below|beneath|there|to|want|need|like|"
     r"place|park|sit|visit|flight|begin|start|way|make|survey|figure|where|spot|check|scan|"
     r"explor|identif|detect|discover|pinpoint|track|determin|trace|approach|catch|ride|roll|"
@@ -34,7 +34,7 @@ ACTION_WORDS = re.compile(
 NAMING = re.compile(r"\d|uav|ugv|drone|car|rover|copter|quad|robot|vehicle|aircraft|truck|"
                     r"flyer|buggy|cart|uas|unit|number|start|home|base|launch|takeoff|"
                     r"无人机|小车|车|零|一|二|两|三|四|五|六|七|八|九|十|起点|出发|take|land|"
-                    r"hover|wait|hold|off|rtl|here|there|it|airborne|launch|lift|fly|flies|climb|"
+                    r"hover|wait|hold|off|rtl|rtb|rth|here|there|it|airborne|launch|lift|fly|flies|climb|"
                     r"ascend|descen|search|find|look|locate|air|down|"
                     r"起飞|降|落|着陆|悬停|返航|升空|飞|天", re.IGNORECASE)
 
@@ -96,7 +96,8 @@ def test_random_text_never_moves_without_the_words_for_it(parser, library, text)
 @given(st.text(alphabet="bcdfghjklmnpqrstvwxzBCDFGHJKLMNPQRSTVWXZ0123456789 <>~|#@!?%^&*,.;:()",
                max_size=24))
 def test_garbage_without_vowels_never_moves(parser, library, text):
-    assume("rtl" not in text.lower())  # "RTL": PX4's return-to-launch, a word of the domain
+    # "RTL": PX4's return-to-launch; "RTB" / "RTH": return to base / home, words of the domain
+    assume(not any(code in text.lower() for code in ("rtl", "rtb", "rth")))
     assert plan(parser, library, text) == []
 
 
