@@ -22,7 +22,8 @@ _HAN = re.compile(r"[\u3400-\u9fff\uf900-\ufaff]")
 # Markers: ``@POS`` (position of what precedes), ``@UNDER`` (under what precedes).
 LEXICON: dict[str, str] = {
     # robots (ours)
-    "无人机": "drone", "无人飞机": "drone", "飞机": "drone", "飞行器": "drone", "飞行高度": "altitude",
+    "无人机": "drone", "无人飞机": "drone", "飞机": "drone", "飞行器": "drone",
+    "飞行高度": "altitude",
     "四旋翼": "drone", "四轴": "drone", "多旋翼": "drone", "旋翼机": "drone", "航拍机": "drone",
     "小飞机": "drone", "空中机器人": "drone",
     "小车": "car", "无人车": "car", "车": "car", "车辆": "car", "地面机器人": "ground robot",

@@ -53,7 +53,7 @@ let's mission task job command order orders operator control tower base station
 me done good work thing nope oh very much lot appreciated appreciate sir madam buddy friend
 folks dear morning afternoon evening greetings grateful obliged delighted glad pleasure
 execute acknowledge instruct instructs tell ask kind trouble test testing advance
-""".split()) 
+""".split())
 # Adjectives an operator puts before a robot's name ("little car!!", "the brave drone")
 ADJECTIVES = frozenset("""little small big tiny cute brave good old new red blue green yellow
 white black grey gray nice clever smart poor silly""".split())
