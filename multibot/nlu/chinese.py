@@ -176,6 +176,11 @@ def to_english(text: str) -> str:
         return text
     text = re.sub(r"(\d)\s*点\s*(\d)", r"\1.\2", text)  # 3点5米
     text = re.sub(r"负\s*(?=[\d零〇一二两三四五六七八九十])", " minus ", text)
+    # 二号无人机: a robot's index (there is no drone 2 unless the fleet has one), not a digit
+    text = re.sub(r"第?([\d一二两三四五六七八九])\s*号\s*(无人机|无人车|小车|车|飞机|机器人)",
+                  lambda m: f"{m.group(2)} {_DIGITS.get(m.group(1), m.group(1))} ", text)
+    # 小车到数字3了吗？: a question, not an order
+    text = re.sub(r"([^，。！？；,.!?;]+?)了?吗\s*(?=[？?。！!，,]|$)", r" did \1 ?", text)
     text = re.sub(r"(\d+)\s*号", r" number \1 ", text)  # 8号
     text = re.sub(r"第?([一二三四五六七八九])号", lambda m: f" number {_DIGITS[m.group(1)]} ", text)
     out = " ".join("".join(_words(text)).split())

@@ -32,6 +32,12 @@ REPORT_MARKERS = frozenset({"already", "earlier", "previously"})
 REPORT_VERBS = frozenset({"found", "has", "have", "had", "was", "were", "is", "are", "took",
                           "went", "reached", "landed", "located", "spotted", "did", "flew",
                           "drove", "got", "arrived", "saw", "knows", "searched"})
+# Narration of what someone said or did, which is no order ("yesterday he told the drone ...")
+NARRATION_TIMES = frozenset({"yesterday"})
+NARRATORS = frozenset({"he", "she", "someone", "somebody", "friend", "colleague", "boss",
+                       "they"})
+NARRATION_VERBS = frozenset({"told", "said", "asked", "ordered", "wanted", "suggested", "says",
+                             "tells"})
 # Words that take back what was asked ("never mind", "scratch that", "let's not do that").
 TAKE_BACK_PAIRS = frozenset({("never", "mind"), ("scratch", "that"), ("forget", "it"),
                              ("forget", "that"), ("forget", "about"), ("cancel", "that"),
@@ -49,6 +55,19 @@ AVOID_WORDS = frozenset({"avoid", "avoiding", "around", "dodge", "dodging", "pla
                          "past", "careful", "carefully", "without", "hitting", "bumping", "into"})
 OBSTACLES = frozenset({"obstacle", "obstacles", "box", "boxes", "wall", "walls", "crate",
                        "crates", "anything", "things"})
+# A sentence that asks about something ("did the car reach number 4?", "how long does the drone
+# take to fly to (5, 5)?") is no order: what it names is context, as a report's. "where is 5?"
+# is the paper's way of asking for a search, and "can / could / would you ...?" are requests.
+QUESTION_WORDS = frozenset({"did", "does", "do", "is", "are", "was", "were", "has", "have", "had",
+                            "how", "what", "why", "which", "who", "whose", "whether", "when"})
+REQUEST_OPENINGS = (("do", "you", "mind"), ("how", "about"), ("is", "it", "possible"),
+                    ("are", "you", "able"), ("is", "there", "any", "way"))
+REQUEST_MODALS = frozenset({"can", "could", "would", "will"})
+SENTENCE_MARKS = frozenset({".", "!", "?", ";"})
+# Small talk that carries no order ("lovely weather today", "weather looks fine")
+SMALL_TALK = frozenset("""weather sky sun sunny rain rainy raining windy wind cloudy cold hot warm
+lovely beautiful nice fine today tonight day week weekend anyway looks seems feels going things
+outside here lunch coffee break""".split())
 TASK_LABELS = frozenset({"NONE", "UNREAD", "UNKNOWN"})  # the labels of no task
 
 
@@ -79,14 +98,52 @@ def is_manner(tokens: list[str]) -> bool:
 
 
 def is_report(tokens: list[str]) -> bool:
-    """Whether a piece reports what is done ("the drone already found 5") instead of asking."""
+    """Whether a piece reports what is done ("the drone already found 5", "yesterday he told
+    the drone to fly to (2, 2)") instead of asking."""
     words = set(tokens)
-    return bool(words & REPORT_MARKERS) and bool(words & REPORT_VERBS)
+    return bool(words & REPORT_MARKERS) and bool(words & REPORT_VERBS) or bool(
+        words & NARRATION_TIMES) or bool(words & NARRATORS and words & NARRATION_VERBS)
+
+
+def is_question(sentence: list[str]) -> bool:
+    """Whether a sentence (tokens up to its mark) asks about something rather than for it."""
+    words = _words(sentence)
+    if not sentence or sentence[-1] != "?" or not words or words[0] not in QUESTION_WORDS:
+        return False
+    if any(tuple(words[:len(r)]) == r for r in REQUEST_OPENINGS) or "please" in words:
+        return False
+    # "when you get a chance, could the drone fly to (0, 8)?": a request after a circumstance
+    return not any(tok == "," and nxt in REQUEST_MODALS
+                   for tok, nxt in zip(sentence, sentence[1:], strict=False))
+
+
+def question_chunks(tokens: list[str]) -> list[tuple[list[str], bool]]:
+    """``tokens`` cut into runs of sentences: (run, whether it is a question)."""
+    chunks: list[tuple[list[str], bool]] = []
+    start = 0
+    for i, tok in enumerate(tokens):
+        if tok in SENTENCE_MARKS or i == len(tokens) - 1:
+            sentence = tokens[start:i + 1]
+            asked = is_question(sentence)
+            if chunks and chunks[-1][1] == asked:
+                chunks[-1][0].extend(sentence)
+            else:
+                chunks.append((list(sentence), asked))
+            start = i + 1
+    return chunks
+
+
+def is_small_talk(words: list[str], ignorable: frozenset[str]) -> bool:
+    """Whether a piece's words beyond ``ignorable`` ones (fillers) are all small talk."""
+    rest = [w for w in _words(words) if w not in ignorable]
+    return bool(rest) and set(rest) <= SMALL_TALK
 
 
 def takes_back(tokens: list[str]) -> bool:
     """Whether a piece takes back what the command asks ("never mind", "let's not do that")."""
     words = _words(tokens)
+    if words[-2:] != ["never", "mind"]:  # "never mind the weather, search ...": a remark
+        words = [w for w in words if w != "mind"]
     pairs = set(zip(words, words[1:], strict=False))
     do_not_do = any(words[i:i + 3] == ["do", "not", "do"] for i in range(len(words)))
     return bool(pairs & TAKE_BACK_PAIRS or set(words) & TAKE_BACK_WORDS or do_not_do)

@@ -234,6 +234,7 @@ class Normalizer:
         text = re.sub(rf"\b({'|'.join(TENS)})-(?=(?:{'|'.join(UNITS)})\b)", r"\1 ", text)  # 45
         text = re.sub(r"(?<=[a-z])-(?=[a-z])", "", text)  # take-off -> takeoff
         text = re.sub(r"\bequals? to\b", "equals", text)  # "x equal to 2.5"
+        text = _rewrite_phrases(text)
         text = re.sub(r"\bgoal (?:pose|point|position|location)\b", "waypoint", text)
         text = _CENTRE.sub(" (0, 0) ", text)  # the arena's centre is its origin
         # "the number the drone found": the number of the last search, as "it" refers to it
@@ -243,6 +244,9 @@ class Normalizer:
         text = re.sub(r"\bgoto\b", "go to", text)
         text = re.sub(r"\b(?:no|nr|num)\.\s*(?=\d)", "number ", text)  # "No. 3"
         text = re.sub(r"#\s*(?=\d)", " number ", text)  # "to #2" (a robot's "uav #2" is done above)
+        # "don't forget to search", "make sure to land": the order itself
+        text = re.sub(r"\b(?:do not|don't|dont|remember to|make sure to|be sure to) forget "
+                      r"(?:to )?|\b(?:remember|make sure|be sure) to\b", " ", text)
         text = re.sub(r"\b(do|does|did|should|must|can|could|would)n[o']?t\b", r"\1 not", text)
         raw = _TOKEN.findall(text)
         words: list[str] = []
@@ -259,7 +263,59 @@ class Normalizer:
                     ("then", "and", "to", "now", "please", "first")):
                 tok = "off"
             words.append(self.correct(tok))
-        return compass_points(numbers_from_words(words))
+        return compass_points(in_metres(numbers_from_words(words)))
+
+
+# Phrases said in many ways, rewritten to the one the parser reads (before tokenising)
+_PHRASES = (
+    (r"\s*(?:->|=>|→)\s*", " to "),  # "rover -> digit 6"
+    (r"\bcomma\b", ","),  # "three comma minus two"
+    (r"\b([xyz])(?=[-+]?\d)", r"\1 "),  # "x4 y-4"
+    (r"(?<![\w.])\+(?=\d)", ""),  # "+3"
+    (r"(?<![\w.])-0(?![.\d])", "0"),  # "-0"
+    (r"\bplus (?=\d|zero|one|two|three|four|five|six|seven|eight|nine|ten)", ""),  # "y plus 4"
+    (r"\bunder no circumstances\b", "never"),
+    (r"\bno more\b", "not"),  # "no more searching"
+    (r"\bhalf an? (metres?|meters?|m|minutes?|hours?|seconds?)\b", r"0.5 \1"),
+    (r"\ban? (metre|meter|minute|hour|second) and a half\b", r"1.5 \1s"),
+    # a clock time or a count of people or things is no value of a task
+    (r"\b\d{1,2}(?::\d\d)?\s*(?:o'clock|am|pm|a\.m\.|p\.m\.)(?![a-z])", " time "),
+    (r"\b(?:the )?(?:\d+|two|three|four|five|both) of us\b", "we"),
+    (r"\bwe (?:\d+|two|three|four|five)\b", "we"),
+    (r"\b(?:\d+|two|three|four|five|a few|some|several) (?:things|points to make|requests)\b",
+     "things"),
+    # "once that's done": after the step before, which is the order as written
+    (r"\b(?:once|when|after|as soon as) (?:that|this|it)(?:'s| is| has been| was)? "
+     r"(?:done|finished|complete|completed|over)\b", "then"),
+    (r"\b(?:once|when) (?:done|finished)\b", "then"),
+    (r"\bafter it\b(?=\s*,?\s*(?:the|our|your)\b)", "after that"),
+)
+
+
+def _rewrite_phrases(text: str) -> str:
+    for pattern, repl in _PHRASES:
+        text = re.sub(pattern, repl, text)
+    return text
+
+
+_LENGTH_SCALE = {"cm": 0.01, "centimetre": 0.01, "centimetres": 0.01, "centimeter": 0.01,
+                 "centimeters": 0.01, "mm": 0.001, "km": 1000.0, "kilometre": 1000.0,
+                 "kilometres": 1000.0, "kilometer": 1000.0, "kilometers": 1000.0,
+                 "ft": 0.3048, "foot": 0.3048, "feet": 0.3048}
+
+
+def in_metres(tokens: list[str]) -> list[str]:
+    """Lengths in other units as metres: ``250 cm`` -> ``2.5 m``, ``40 feet`` -> ``12.19 m``
+    (then refused above the ceiling), ``3 km`` -> ``3000 m`` (outside the arena)."""
+    out: list[str] = []
+    for tok in tokens:
+        scale = _LENGTH_SCALE.get(tok)
+        if scale is not None and out and _is_num(out[-1]):
+            out[-1] = f"{round(float(out[-1]) * scale, 2):g}"
+            out.append("m")
+            continue
+        out.append(tok)
+    return out
 
 
 _COMPASS = {"east": ("x", 1), "west": ("x", -1), "north": ("y", 1), "south": ("y", -1)}
@@ -290,6 +346,9 @@ def compass_points(tokens: list[str]) -> list[str]:
                     j += 1
             if len(axes) == 2:
                 x, y = (f"{axes[a]:g}" for a in ("x", "y"))
+                if out[j:j + 6] in (["of", "(", "0", ",", "0", ")"],
+                                    ["from", "(", "0", ",", "0", ")"]):
+                    j += 6  # "... south of the centre": the origin itself
                 out[i + 1:j] = ["(", x, ",", y, ")"]
         i += 1
     return out

@@ -18,9 +18,17 @@ from multibot.domain.errors import RefusalError
 from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task, without_repeats
 from multibot.nlu.datagen import template_words
-from multibot.nlu.discourse import is_group_call, is_manner, is_report, is_talk, takes_back
+from multibot.nlu.discourse import (
+    is_group_call,
+    is_manner,
+    is_report,
+    is_small_talk,
+    is_talk,
+    question_chunks,
+    takes_back,
+)
 from multibot.nlu.fleet import fleet_plan, fleet_tokens
-from multibot.nlu.followup import follow_up
+from multibot.nlu.followup import FILL, TOO_WORDS, follow_up, retarget
 from multibot.nlu.guards import (
     ADJECTIVES,
     FILLER_WORDS,
@@ -101,6 +109,9 @@ STRAIGHT_WORDS = frozenset({"forward", "forwards", "backward", "backwards", "ahe
                             "down"})
 
 
+POINT_NOUNS = frozenset({"point", "position", "coordinates", "location", "waypoint", "spot"})
+ORDINALS = frozenset({"second", "third", "fourth", "fifth", "2nd", "3rd", "4th", "5th", "other",
+                      "another"})
 LIFTED = frozenset({"off", "takeoff", "launch", "launches", "airborne"})  # words of a takeoff
 
 
@@ -176,6 +187,7 @@ NUMBER_WORDS = frozenset({"number", "numbers", "digit", "digits", "landmark", "l
                           "marker", "sticker", "sign"})
 POLITE = frozenset({"please", "pls", "plz", "kindly", "thanks", "thank", "now", "ok", "okay",
                     "hey", "hi", "at", "the", "a", "an", "just", "then", "and", "also", "too"})
+ALSO_PIECE = (FILL | TOO_WORDS | POLITE) - {"same", "again", "repeat"}  # "and the car as well"
 VALUE_WORDS = frozenset({"the", "at", "and", "then", "also", "too", "number", "numbers",
                          "digit", "digits", "point", "points", "position", "coordinates",
                          "coordinate", "coords", "pos", "grid", "location", "spot", "place",
@@ -242,9 +254,18 @@ class SemanticParser:
     # -- stage 1: deterministic preparation ----------------------------------------------------
     def pieces(self, command: str) -> list[Piece]:
         """Pieces of ``command`` in execution order, with robot names and slot values."""
-        masked, slots = extract(self.normalizer.tokens(command))
-        return [self._piece(toks, slots) for seg in segment(masked)
-                for toks in self._split_run_on(seg)]
+        return self._pieces(*extract(self.normalizer.tokens(command)))
+
+    def _pieces(self, masked: list[str], slots: Slots) -> list[Piece]:
+        """Pieces of masked tokens; those of a question are context ("reported"), not steps."""
+        pieces: list[Piece] = []
+        for chunk, asked in question_chunks(masked):
+            for seg in segment(chunk):
+                for toks in self._split_run_on(seg):
+                    piece = self._piece(toks, slots)
+                    piece.reported = asked
+                    pieces.append(piece)
+        return pieces
 
     def canonical_tokens(self, command: str) -> list[str]:
         """The normalised tokens of ``command`` with every robot name or alias written as the
@@ -400,7 +421,10 @@ class SemanticParser:
                     and not piece.robots) and not any(
                     never_task(t, self.normalizer.english) for t in piece.tokens):
                 piece.label, piece.prob = "TALK", 1.0  # around the orders: dropped
-            piece.reported = is_report(piece.tokens)
+            if piece.label in ("NONE", "UNREAD", "UNKNOWN") and not piece.valued and (
+                    is_small_talk(piece.tokens, FILLER_WORDS)):
+                piece.label = "TALK"  # "lovely weather today"
+            piece.reported = piece.reported or is_report(piece.tokens)
             words = set(piece.tokens)
             if piece.label in ("NONE", "UNREAD") and UNDER_CUES & words and words <= (
                     UNDER_CUES | REF_WORDS | POINTING | self.robot_words | FILLER_WORDS):
@@ -435,9 +459,7 @@ class SemanticParser:
         if self.library.fleet:  # "the second car" -> "car 2"; "while" -> two steps
             tokens = fleet_tokens(tokens, self._alias_at, self.library.instances)
         self.guard(command, tokens)
-        masked, slots = extract(tokens)
-        pieces = [self._piece(toks, slots) for seg in segment(masked)
-                  for toks in self._split_run_on(seg)]
+        pieces = self._pieces(*extract(tokens))
         if not pieces:
             raise RefusalError("the command asks for no task the robots know")
         self._guard_subjects(pieces)
@@ -464,6 +486,11 @@ class SemanticParser:
         alien = foreign_agent(tokens)
         if alien is not None:
             raise RefusalError(f"unknown robot {alien!r}: the robots are {self._roster()}")
+        for i, tok in enumerate(tokens[:-1]):  # "the second car" where there is one car
+            found = self._alias_at(tokens, i + 1)
+            if tok in ORDINALS and found and not self.library.fleet:
+                raise RefusalError(f"there is no {tok} {found[0]}; the robots are "
+                                   f"{', '.join(self.library.robots)}")
         rel = (RELATIVE_WORDS & set(tokens)) | relative_turns(tokens)
         if rel:
             raise RefusalError(f"relative moves ({sorted(rel)[0]!r}) are not supported: "
@@ -507,7 +534,15 @@ class SemanticParser:
             if p.prob < self.min_confidence:
                 raise RefusalError(f"not understood: {p.surface!r}")
             if p.label not in ("NONE", "NEGATED") and not self._asks(p):
-                raise RefusalError(f"not understood: {p.surface!r} (no word asks for a task)")
+                if not (p.valued and self._only_values(p)):
+                    raise RefusalError(f"not understood: {p.surface!r} (no word asks for a "
+                                       "task)")
+                if any(q is not p and q.label not in ("NONE", "NEGATED") for q in pieces):
+                    p.label = "NONE"  # "to 7 m with the copter - lift off": its values
+        for p in pieces:
+            if p.label == "NONE" and p.robots and not p.valued and TOO_WORDS & set(p.tokens) \
+                    and set(p.words) <= ALSO_PIECE | set(CANON_NAME.values()):
+                p.label = "ALSO"  # "drone to 3 3. car too.": the step before, by this robot
         actions = self._merge(pieces)
         if not actions:
             raise RefusalError("the command asks for no task the robots know")
@@ -525,6 +560,11 @@ class SemanticParser:
             except RefusalError:
                 continue  # a report that says nothing a task could refer to
         return done
+
+    def _only_values(self, p: Piece) -> bool:
+        """A piece of values and the words around them only ("to the 5 with the car")."""
+        return all(placeholder_kind(w) or not w.isalpha() or w in VALUE_WORDS or w in POLITE
+                   or w in self._names or w in ("to", "with") for w in p.words)
 
     def _asks(self, p: Piece) -> bool:
         """Whether a piece has the words an action needs: a word that is not a filler, a
@@ -591,6 +631,11 @@ class SemanticParser:
             elif p.altitudes and CLIMB_WORDS & set(p.tokens):  # "climb to 5 m": a takeoff
                 p.label = "TAKEOFF"
                 actions.append(p)
+            elif p.points and POINT_NOUNS & set(p.words):
+                p.label = "POINT"  # "car: point (-4, -4), go."
+                p.robots = [r for q in pieces[:idx] if q.label == "NONE" for r in q.robots][-1:] \
+                    + p.robots
+                actions.append(p)
             elif p.points or p.altitudes or p.numbers or p.durations:
                 raise RefusalError(f"not understood: {p.surface!r} (a value without a task)")
         for upto, robot in vocative_back:  # "fly to (4, 4), drone": name the steps before it
@@ -634,9 +679,13 @@ class SemanticParser:
 
     def _tasks(self, actions: list[Piece], history: list[Task] | None = None) -> list[Task]:
         tasks: list[Task] = []
+        last: list[Task] = []
         for i, a in enumerate(actions):
-            later = actions[i + 1:]
-            tasks.extend(self._action_tasks(a, [*(history or []), *tasks], later))
+            if a.label == "ALSO":
+                last = retarget(last, a.robot or "ugv", self.library)
+            else:
+                last = self._action_tasks(a, [*(history or []), *tasks], actions[i + 1:])
+            tasks.extend(last)
         # a step said twice that does nothing more the second time: "goes down and lands",
         # "drive under the drone! right under it!", "take off now! I want to see it fly"
         tasks = without_repeats(tasks)

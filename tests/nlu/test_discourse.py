@@ -117,3 +117,47 @@ def test_a_compound_number_word_is_read_whole(parser: SemanticParser) -> None:
         from multibot.core.validate import validate_tasks
         validate_tasks(parser.parse("take off to an altitude of twenty-five metres"),
                        parser.library)
+
+
+@pytest.mark.parametrize("command", [
+    "did the car reach number 4?", "How long does the drone take to fly to (5, 5)?",
+    "what would happen if the drone flew to 3,3?", "小车到数字3了吗？",
+    "Yesterday he told the drone to fly to (2, 2).",
+    "Under no circumstances should the drone land.",
+    "the second car goes to number 4", "二号无人机起飞"])
+def test_questions_narration_and_robots_not_ours_move_nothing(parser, command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("where is number 4? send the drone to look", [("uav", "searchNum", {"number": 4})]),
+    ("When you get a chance, could the drone fly to (0, 8)?",
+     [("uav", "goToPoint", {"x": 0.0, "y": 8.0})]),
+    ("Hi there, lovely weather today. Anyway, could the quadcopter lift off to 4 m?",
+     [("uav", "takeoff", {"altitude": 4.0})]),
+    ("Drone, never mind the weather, search for the number 1.", [("uav", "searchNum",
+                                                                  {"number": 1})]),
+    ("It's 8 am; car, go to the number 4.", [("ugv", "goToNum", {"number": 4})]),
+    ("the 2 of us need the drone to find 4", [("uav", "searchNum", {"number": 4})]),
+    ("take off, and don't forget to search for 7 afterwards",
+     [("uav", "takeoff", {}), ("uav", "searchNum", {"number": 7})]),
+    ("Search for the 1, and once that's done land.", [("uav", "searchNum", {"number": 1}),
+                                                      ("uav", "land", {})]),
+    ("drone to 3 3. car too.", [("uav", "goToPoint", {"x": 3.0, "y": 3.0}),
+                                ("ugv", "goPosition", {"x": 3.0, "y": 3.0})]),
+    ("To 7 m with the copter - lift off please.", [("uav", "takeoff", {"altitude": 7.0})]),
+    ("To the 5 with the car, please.", [("ugv", "goToNum", {"number": 5})]),
+    ("Car: point minus four comma minus four, go.", [("ugv", "goPosition",
+                                                      {"x": -4.0, "y": -4.0})]),
+    ("truck, drive to the point 350 cm east and 1 m south of the centre",
+     [("ugv", "goPosition", {"x": 3.5, "y": -1.0})]),
+    ("UAV go to x = -0, y = +3", [("uav", "goToPoint", {"x": 0.0, "y": 3.0})]),
+])
+def test_orders_among_other_words(parser, command: str, expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+def test_in_command_also_is_refused_where_the_robot_cannot(parser: SemanticParser) -> None:
+    with pytest.raises(RefusalError, match="cannot do what the uav did"):
+        parser.parse("drone find 3, car too")

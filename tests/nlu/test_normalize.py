@@ -91,3 +91,14 @@ def test_courtesy_compound_numbers_compass_points_and_the_centre(library) -> Non
     assert "(" not in n.tokens("in the middle of the mission")
     assert n.tokens("go to the number the drone found") == ["go", "to", "it"]
     assert n.tokens("ugv, rtb") == ["ugv", ",", "return", "to", "base"]
+
+
+def test_other_units_become_metres(library) -> None:
+    from multibot.nlu.normalize import Normalizer
+
+    n = Normalizer({a for r in library.robots.values() for a in r.aliases})
+    assert n.tokens("take off to 250 cm")[-2:] == ["2.5", "m"]
+    assert n.tokens("climb to 40 feet")[-2:] == ["12.19", "m"]  # then above the ceiling
+    assert n.tokens("fly 3 km north")[1:3] == ["3000", "m"]
+    assert n.tokens("hover for a minute and a half")[-2:] == ["1.5", "minutes"]
+    assert n.tokens("fly to 0,0 at half a metre")[-2:] == ["0.5", "metre"]
