@@ -56,6 +56,13 @@ LEXICON: dict[str, str] = {
     "初始位置": "the start", "出发位置": "the start", "起飞点": "the start", "家": "home",
     "基地": "base",
     "悬停": "hover", "盘旋": "hover", "等待": "wait", "等": "wait", "停留": "stay",
+    "就地": "in place", "在空中": "in the air", "空中": "in the air",
+    "横坐标": "x", "纵坐标": "y", "厘米": " cm", "公分": " cm",
+    "半分钟": "30 seconds", "一分半钟": "90 seconds", "一分半": "90 seconds",
+    "半小时": "30 minutes",
+    "在什么位置": "", "什么位置": "", "在什么地方": "", "什么地方": "", "就行": "", "就好": "",
+    "找到后": ", then", "找到以后": ", then", "找到之后": ", then", "也": "also",
+    "辛苦了": "thanks", "好的": "ok", "风": "wind", "有点": "a bit", "大": "strong",
     "保持": "hold", "原地": "in place", "停": "stop", "停止": "stop", "停下": "stop",
     "拍照": "take a photo", "照相": "take a photo", "拍": "shoot", "照片": "photo",
     "唱歌": "sing a song", "跳舞": "dance", "抓": "grab", "送": "deliver",
@@ -176,6 +183,12 @@ def to_english(text: str) -> str:
         return text
     text = re.sub(r"(\d)\s*点\s*(\d)", r"\1.\2", text)  # 3点5米
     text = re.sub(r"负\s*(?=[\d零〇一二两三四五六七八九十])", " minus ", text)
+    text = re.sub(r"([一二两三四五六七八九\d])米五", r"\1点五米", text)  # 两米五: 2.5 m
+    # 场地中心以东3米、以北2米: a point of the arena frame (x east, y north)
+    text = re.sub(r"(?:场地|场)?中心以?([东西])(\d+(?:\.\d+)?)米[、，,]?以?([南北])"
+                  r"(\d+(?:\.\d+)?)米(?:的)?(?:点|位置|地方)?",
+                  lambda m: f" ({'' if m.group(1) == '东' else '-'}{m.group(2)}, "
+                            f"{'' if m.group(3) == '北' else '-'}{m.group(4)}) ", text)
     # 二号无人机: a robot's index (there is no drone 2 unless the fleet has one), not a digit
     text = re.sub(r"第?([\d一二两三四五六七八九])\s*号\s*(无人机|无人车|小车|车|飞机|机器人)",
                   lambda m: f"{m.group(2)} {_DIGITS.get(m.group(1), m.group(1))} ", text)
@@ -186,9 +199,11 @@ def to_english(text: str) -> str:
     out = " ".join("".join(_words(text)).split())
     out = re.sub(r"\bnumber (-?\d+(?:\.\d+)?) (?:number|landmark)\b", r"number \1", out)
     out = re.sub(r"\b(?:number|landmark) (?:number|landmark)\b", "number", out)
-    out = re.sub(r"(= ?-?\d+(?:\.\d+)?) @POS", r"\1", out)  # y等于2的地方: the point itself
+    # y等于2的地方, 坐标负六、负二那里: the point itself, not a digit's position
+    out = re.sub(r"((?:=|,|\bx|\by|coordinates?)\s*(?:minus )?-?\d+(?:\.\d+)?) @POS", r"\1", out)
     out = re.sub(_NP + r" @POS", lambda m: f"the position of number {m.group(2)}", out)
     out = re.sub(_ROBOT_NP + r" @UNDER", r"under the \1", out)
+    out = re.sub(r"\b(to|at|go|drive|fly|move|reach) @POS", r"\1 there", out)  # 开到那里
     out = re.sub(_ROBOT_NP + r" @POS", r"the position of the \1", out)
     out = out.replace("@POS", "there").replace("@UNDER", "under")
     out = re.sub(r"\bto (go to|fly to|drive to|move to)\b", r"\1", out)

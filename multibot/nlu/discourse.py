@@ -27,6 +27,8 @@ LEXICON_FUNCTION = frozenset({"there", "where", "it", "your", "our", "the", "my"
                               "before", "once", "finally", "first", "next", "afterwards",
                               "please", "equals", "equal"})
 COPULAS = frozenset({"is", "was", "are", "were"})
+STATES = frozenset({"in", "place", "position", "ready", "done", "finished", "set", "there",
+                    "here", "back"})
 # A report of what is done: one of these with a verb of the past or the present.
 REPORT_MARKERS = frozenset({"already", "earlier", "previously"})
 REPORT_VERBS = frozenset({"found", "has", "have", "had", "was", "were", "is", "are", "took",
@@ -63,11 +65,20 @@ QUESTION_WORDS = frozenset({"did", "does", "do", "is", "are", "was", "were", "ha
 REQUEST_OPENINGS = (("do", "you", "mind"), ("how", "about"), ("is", "it", "possible"),
                     ("are", "you", "able"), ("is", "there", "any", "way"))
 REQUEST_MODALS = frozenset({"can", "could", "would", "will"})
+# A purpose, then the steps: "we need to verify ...", "let's check ..." (verbs of no task here)
+PURPOSE_OPENINGS = (("we", "need", "to"), ("we", "want", "to"), ("we", "have", "to"),
+                    ("we", "must"), ("let",), ("let", "us"), ("the", "plan", "is", "to"),
+                    ("the", "goal", "is", "to"), ("the", "idea", "is", "to"), ("i", "want", "to"),
+                    ("our", "job", "is", "to"))
+PURPOSE_VERBS = frozenset({"verify", "inspect", "check", "confirm", "investigate", "mark", "test",
+                           "survey", "explore", "examine", "assess", "study", "observe",
+                           "monitor", "map", "see", "learn", "know", "understand", "find",
+                           "figure", "make", "validate", "evaluate", "document"})
 SENTENCE_MARKS = frozenset({".", "!", "?", ";"})
 # Small talk that carries no order ("lovely weather today", "weather looks fine")
 SMALL_TALK = frozenset("""weather sky sun sunny rain rainy raining windy wind cloudy cold hot warm
 lovely beautiful nice fine today tonight day week weekend anyway looks seems feels going things
-outside here lunch coffee break""".split())
+outside here lunch coffee break bit strong""".split())
 TASK_LABELS = frozenset({"NONE", "UNREAD", "UNKNOWN"})  # the labels of no task
 
 
@@ -97,6 +108,12 @@ def is_manner(tokens: list[str]) -> bool:
         AVOID_WORDS | OBSTACLES | {"the", "all", "any", "and", "of", "them", "please", "to", "be"})
 
 
+def is_state(words: list[str], robot_words: frozenset[str]) -> bool:
+    """Whether a piece only says where a robot is ("once the rover is in place")."""
+    w = [t for t in _words(words) if t not in ("the", "our", "your", "it") and t not in robot_words]
+    return bool(w) and w[0] in COPULAS and set(w[1:]) <= STATES and len(w) > 1
+
+
 def is_report(tokens: list[str]) -> bool:
     """Whether a piece reports what is done ("the drone already found 5", "yesterday he told
     the drone to fly to (2, 2)") instead of asking."""
@@ -117,18 +134,32 @@ def is_question(sentence: list[str]) -> bool:
                    for tok, nxt in zip(sentence, sentence[1:], strict=False))
 
 
-def question_chunks(tokens: list[str]) -> list[tuple[list[str], bool]]:
-    """``tokens`` cut into runs of sentences: (run, whether it is a question)."""
-    chunks: list[tuple[list[str], bool]] = []
+def is_purpose(sentence: list[str]) -> bool:
+    """Whether a sentence states the mission's purpose ("Mission: inspect the north-east
+    corner.", "We need to verify landmark 4.", "Let's check sign 5.") rather than a step."""
+    words = _words(sentence)
+    if words[:1] == ["purpose"] and sentence[1:2] == [":"]:
+        return True  # a heading such as "Mission:" / "Our job today:" (the normaliser's mark)
+    for opening in PURPOSE_OPENINGS:
+        n = len(opening)
+        if tuple(words[:n]) == opening and words[n:n + 1] and words[n] in PURPOSE_VERBS:
+            return True
+    return False
+
+
+def sentence_chunks(tokens: list[str]) -> list[tuple[list[str], str]]:
+    """``tokens`` cut into runs of sentences of one kind: "order", "question" or "purpose"."""
+    chunks: list[tuple[list[str], str]] = []
     start = 0
     for i, tok in enumerate(tokens):
         if tok in SENTENCE_MARKS or i == len(tokens) - 1:
             sentence = tokens[start:i + 1]
-            asked = is_question(sentence)
-            if chunks and chunks[-1][1] == asked:
+            kind = "question" if is_question(sentence) else (
+                "purpose" if is_purpose(sentence) else "order")
+            if chunks and chunks[-1][1] == kind:
                 chunks[-1][0].extend(sentence)
             else:
-                chunks.append((list(sentence), asked))
+                chunks.append((list(sentence), kind))
             start = i + 1
     return chunks
 

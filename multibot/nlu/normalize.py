@@ -71,7 +71,7 @@ CHAT_WORDS = {"u": "you", "ur": "your", "r": "are", "thx": "thanks", "tnx": "tha
               "him": "it", "her": "it", "id": "number"}
 # An item marker that opens a sentence: "1)", "2.", "step 3:", "task 2)", "exercise 4:".
 # Its number is no value of the task, so the marker is a sentence boundary and nothing else.
-_ITEM = re.compile(r"(?:^|(?<=[.!?;]\s))\s*(?:(?:step|task|exercise|trial|item|part|stage|"
+_ITEM = re.compile(r"(?:^|(?<=[.!?;)]\s))\s*(?:(?:step|task|exercise|trial|item|part|stage|"
                    r"phase|question)\s*)?\(?\d{1,2}\s*[:).](?=\s+[a-z(\"'])")
 # A heading before a colon that opens a sentence ("lab sheet, step 1:", "note:"): dropped when
 # none of its words is a word of the domain (a robot, a task, x / y / z: "uav: land" stays)
@@ -79,9 +79,12 @@ _HEADING = re.compile(r"(?:^|(?<=[.!?;]\s))(\s*)([a-z][a-z ,'-]{0,40}?(?:\s+\d{1
 # The centre of the arena, which is the origin of its frame ("the very centre", "the middle
 # of the field"); "middle" alone only after "to / at the"
 _AREA = r"(?: of the (?:arena|field|map|area|grid|room|square|court))"
-_CENTRE = re.compile(rf"\b(?:the )?(?:very |exact )?(?:centre|center){_AREA}?\b"
+_CENTRE = re.compile(rf"\b(?:the )?(?:very |exact )?(?:(?:arena|field|map)(?:'s)? )?"
+                     rf"(?:centre|center){_AREA}?\b"
                      rf"|(?<=\b(?:to|at) )the (?:very |exact )?middle{_AREA}?\b"
                      rf"|\bthe (?:very |exact )?middle{_AREA}\b")
+PURPOSE_HEADINGS = frozenset({"mission", "purpose", "goal", "objective", "aim", "job", "plan",
+                              "background", "context", "situation", "intent"})
 INDEX_PREFIX = "ridx"  # robot index token: ridx + digits as letters (drone3 -> drone ridxd)
 _UNIT_AFTER = r"(?!\s*(?:m\b|meters?\b|metres?\b|mtrs?\b|,\s*-?\d|and\b|then\b|\.\d|\d))"
 
@@ -168,7 +171,10 @@ class Normalizer:
 
         def heading(m: re.Match[str]) -> str:
             words = re.findall(r"[a-z]+", m.group(2))
-            return m.group(0) if set(words) & keep else m.group(1) + ". "
+            if set(words) & keep and not set(words) & PURPOSE_HEADINGS:
+                return m.group(0)
+            # "Mission:", "Our job today:": what follows is the purpose, unless it is all
+            return m.group(1) + (". purpose :" if set(words) & PURPOSE_HEADINGS else ". ")
         text = _HEADING.sub(heading, text)
         return re.sub(r"(?<![\d.])\.(?:\s*\.(?!\d))+", ".", text).lstrip(". ")
 
@@ -288,6 +294,8 @@ _PHRASES = (
     (r"\b(?:once|when|after|as soon as) (?:that|this|it)(?:'s| is| has been| was)? "
      r"(?:done|finished|complete|completed|over)\b", "then"),
     (r"\b(?:once|when) (?:done|finished)\b", "then"),
+    (r"\b(?:once|when|after) (?:it is |it's |it has been |it was )?(?:found|located|spotted|"
+     r"detected)\b", "then"),
     (r"\bafter it\b(?=\s*,?\s*(?:the|our|your)\b)", "after that"),
 )
 

@@ -23,8 +23,9 @@ from multibot.nlu.discourse import (
     is_manner,
     is_report,
     is_small_talk,
+    is_state,
     is_talk,
-    question_chunks,
+    sentence_chunks,
     takes_back,
 )
 from multibot.nlu.fleet import fleet_plan, fleet_tokens
@@ -110,6 +111,8 @@ STRAIGHT_WORDS = frozenset({"forward", "forwards", "backward", "backwards", "ahe
 
 
 POINT_NOUNS = frozenset({"point", "position", "coordinates", "location", "waypoint", "spot"})
+# an altitude for the whole flight: "... the whole time", "throughout"
+FLIGHT_LEVEL = frozenset({"whole", "throughout", "entire", "constant", "all"})
 ORDINALS = frozenset({"second", "third", "fourth", "fifth", "2nd", "3rd", "4th", "5th", "other",
                       "another"})
 LIFTED = frozenset({"off", "takeoff", "launch", "launches", "airborne"})  # words of a takeoff
@@ -119,6 +122,27 @@ def _is_length(tokens: list[str]) -> bool:
     """``tokens`` begin with a number and a unit of length ("2 meters")."""
     return len(tokens) == 2 and tokens[0].replace(".", "", 1).isdigit() and \
         tokens[1] in LENGTH_UNITS
+
+
+COMPASS = frozenset({"north", "south", "east", "west", "northeast", "northwest", "southeast",
+                     "southwest"})
+PLACE_NOUNS = frozenset({"corner", "side", "edge", "part", "end", "area", "quadrant", "wall",
+                         "half", "border", "boundary", "zone", "sector"})
+
+
+def relative_words(tokens: list[str]) -> set[str]:
+    """Words of a move relative to the robot ("go north", "move forward"); a compass word that
+    names a place of the arena ("the north-east corner", "to the south-west") is not one."""
+    found = set()
+    for i, t in enumerate(tokens):
+        if t not in RELATIVE_WORDS:
+            continue
+        before = tokens[i - 1] if i else ""
+        after = tokens[i + 1] if i + 1 < len(tokens) else ""
+        if t in COMPASS and (before in ("the", "its", "far") or after in PLACE_NOUNS):
+            continue
+        found.add(t)
+    return found
 
 
 def relative_turns(tokens: list[str]) -> set[str]:
@@ -197,6 +221,7 @@ CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise
                          "ascend", "ascends", "up", "go", "goes", "fly", "flies", "get", "gets",
                          "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
+ROBOT_WORDS = frozenset(CANON_NAME.values())  # robots' names as pieces' words have them
 
 
 @dataclass
@@ -219,6 +244,7 @@ class Piece:
     implied: str | None = None  # the robot a task-code verb implies (goPosition: ugv)
     words: list[str] = field(default_factory=list)  # tokens with robot names canonical
     reported: bool = False  # tells what is done ("the drone already found 5"): no step
+    purpose: bool = False  # states the mission's purpose: context where other steps follow
 
     @property
     def valued(self) -> bool:
@@ -259,11 +285,14 @@ class SemanticParser:
     def _pieces(self, masked: list[str], slots: Slots) -> list[Piece]:
         """Pieces of masked tokens; those of a question are context ("reported"), not steps."""
         pieces: list[Piece] = []
-        for chunk, asked in question_chunks(masked):
+        for chunk, kind in sentence_chunks(masked):
+            if kind == "purpose" and chunk[:2] == ["purpose", ":"]:
+                chunk = chunk[2:]
             for seg in segment(chunk):
                 for toks in self._split_run_on(seg):
                     piece = self._piece(toks, slots)
-                    piece.reported = asked
+                    piece.reported = kind == "question"
+                    piece.purpose = kind == "purpose"
                     pieces.append(piece)
         return pieces
 
@@ -401,7 +430,10 @@ class SemanticParser:
         for piece in pieces:
             if piece.robots and set(piece.text.split()) <= VOCATIVE_WORDS:
                 piece.label, piece.prob = "NONE", 1.0
+            by = [w for i, w in enumerate(piece.words) if w in ROBOT_WORDS and "with" in (
+                piece.words[i - 2:i] if i else [])]  # "3 with the drone": who does it
             if all(placeholder_kind(w) or not w.isalpha() or w in VALUE_WORDS
+                   or w in by and piece.valued
                    for w in piece.words):  # "(3, 4)", "then number 5": values for a neighbour
                 piece.label, piece.prob = "NONE", 1.0
             if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
@@ -418,7 +450,7 @@ class SemanticParser:
                     is_talk(piece.tokens, piece.label, self.normalizer.lexicon,
                             self.robot_words, bool(piece.robots))
                     or (is_group_call(piece.tokens) or is_manner(piece.tokens))
-                    and not piece.robots) and not any(
+                    and not piece.robots or is_state(piece.words, ROBOT_WORDS)) and not any(
                     never_task(t, self.normalizer.english) for t in piece.tokens):
                 piece.label, piece.prob = "TALK", 1.0  # around the orders: dropped
             if piece.label in ("NONE", "UNREAD", "UNKNOWN") and not piece.valued and (
@@ -426,6 +458,13 @@ class SemanticParser:
                 piece.label = "TALK"  # "lovely weather today"
             piece.reported = piece.reported or is_report(piece.tokens)
             words = set(piece.tokens)
+            if piece.label == "TAKEOFF" and not (TAKEOFF_CUES | LIFTED | LIFT_VERBS | {
+                    "taken", "launched"}) & words and ({"same"} | PRONOUNS
+                                                                         | {"there"}) & words:
+                piece.label = "REF"  # "drone fly to the same point at 2 m": no takeoff
+            if not piece.valued and COMPASS & words and words <= COMPASS | PLACE_NOUNS | {
+                    "to", "towards", "the", "far", "of", "arena", "field", ","}:
+                piece.label = "TALK"  # "to the south-west, to (-8, -8)": the point says where
             if piece.label in ("NONE", "UNREAD") and UNDER_CUES & words and words <= (
                     UNDER_CUES | REF_WORDS | POINTING | self.robot_words | FILLER_WORDS):
                 piece.label = "UNDER"  # "..., right under it!": the step before, said again
@@ -491,7 +530,7 @@ class SemanticParser:
             if tok in ORDINALS and found and not self.library.fleet:
                 raise RefusalError(f"there is no {tok} {found[0]}; the robots are "
                                    f"{', '.join(self.library.robots)}")
-        rel = (RELATIVE_WORDS & set(tokens)) | relative_turns(tokens)
+        rel = relative_words(tokens) | relative_turns(tokens)
         if rel:
             raise RefusalError(f"relative moves ({sorted(rel)[0]!r}) are not supported: "
                                "give a point (x, y) in the arena frame")
@@ -522,8 +561,15 @@ class SemanticParser:
         for p in pieces:
             if takes_back(p.tokens):
                 raise RefusalError(f"{p.surface!r} takes the command back: nothing is done")
+        ordered = any(not p.purpose and not p.reported and p.label not in (
+            "NONE", "NEGATED", "TALK") for p in pieces)
+        for p in pieces:
+            p.reported = p.reported or (p.purpose and ordered)
         history = [*(history or []), *self._reported([p for p in pieces if p.reported])]
         pieces = [p for p in pieces if not p.reported and p.label != "TALK"]
+        level = self._flight_level(pieces)
+        pieces = [p for p in pieces if not (p.altitudes and FLIGHT_LEVEL & set(p.tokens)
+                                            and not p.points and level is not None)]
         for p in pieces:
             if p.label == "UNKNOWN":
                 raise RefusalError(f"no robot has the skill asked for in {p.surface!r}")
@@ -548,13 +594,38 @@ class SemanticParser:
             raise RefusalError("the command asks for no task the robots know")
         history = history or []
         self._assign_robots(actions, history[-1].robot if history else None)
-        return self._tasks(actions, history)
+        tasks = self._tasks(actions, history)
+        if level is not None:  # "flying at 4 m the whole time, ...": every flight's altitude
+            tasks = [Task(t.robot, t.task, {**t.params, "z": level}) if t.task == "goToPoint"
+                     and "z" not in t.params else t for t in tasks]
+        return tasks
+
+    @staticmethod
+    def _flight_level(pieces: list[Piece]) -> float | None:
+        """An altitude said for the whole flight: "flying at 4 m the whole time", or before the
+        first point ("at an altitude of 7 m, fly to A, then to B"); None if there is none."""
+        for p in pieces:
+            if p.altitudes and not p.points and (FLIGHT_LEVEL & set(p.tokens) or (
+                    p.label == "NONE" and p.tokens[:1] == ["at"])):
+                return p.altitudes[0]  # "at an altitude of 7 m, fly ..."
+            if p.points:
+                toks = p.tokens
+                alt = next((i for i, t in enumerate(toks) if placeholder_kind(t) == "a"), None)
+                pt = next(i for i, t in enumerate(toks) if placeholder_kind(t) == "p")
+                lead = toks[:1] == ["at"] or FLIGHT_LEVEL & set(toks)
+                if alt is not None and alt < pt and lead and len(p.points) == 1:
+                    return p.altitudes[0]
+                return None
+        return None
 
     def _reported(self, reports: list[Piece]) -> list[Task]:
         """What reports say is done: no step, but what a reference later refers to."""
         done: list[Task] = []
         self._assign_robots(reports)
         for p in reports:
+            if p.label in ("NONE", "UNREAD", "UNKNOWN") and p.numbers and NUMBER_WORDS & set(
+                    p.tokens):
+                p.label = "SEARCH"  # "let's check sign 5": the digit it is about
             try:
                 done += self._action_tasks(p, done, [])
             except RefusalError:
@@ -593,6 +664,10 @@ class SemanticParser:
         pending: list[Piece] = []
         vocative_back: list[tuple[int, str]] = []
         pieces = [p for p in pieces if p.label != "NEGATED"]
+        for p, nxt in zip(pieces, pieces[1:], strict=False):
+            if p.label == "REF" and not p.valued and COMPASS & set(p.tokens) and nxt.points \
+                    and not REF_WORDS & set(p.tokens):
+                p.label = "NONE"  # "send the car to the south-west, to (-8, -8)": the point
         for idx, p in enumerate(pieces):
             if p.label != "NONE":
                 for q in pending:  # values and names said before the action
@@ -630,11 +705,11 @@ class SemanticParser:
                 vocative_back.append((len(actions), p.robots[0]))
             elif p.altitudes and CLIMB_WORDS & set(p.tokens):  # "climb to 5 m": a takeoff
                 p.label = "TAKEOFF"
+                p.robots = self._vocatives(pieces[:idx]) + p.robots  # "rover, climb": refused
                 actions.append(p)
             elif p.points and POINT_NOUNS & set(p.words):
                 p.label = "POINT"  # "car: point (-4, -4), go."
-                p.robots = [r for q in pieces[:idx] if q.label == "NONE" for r in q.robots][-1:] \
-                    + p.robots
+                p.robots = self._vocatives(pieces[:idx]) + p.robots
                 actions.append(p)
             elif p.points or p.altitudes or p.numbers or p.durations:
                 raise RefusalError(f"not understood: {p.surface!r} (a value without a task)")
@@ -657,6 +732,11 @@ class SemanticParser:
                 continue
             merged.append(a)
         return merged
+
+    @staticmethod
+    def _vocatives(before: list[Piece]) -> list[str]:
+        """The robot the last vocative before a piece names ("rover, ...")."""
+        return [r for q in before if q.label == "NONE" for r in q.robots][-1:]
 
     def _assign_robots(self, actions: list[Piece], current: str | None = None) -> None:
         for a in actions:
@@ -684,7 +764,8 @@ class SemanticParser:
             if a.label == "ALSO":
                 last = retarget(last, a.robot or "ugv", self.library)
             else:
-                last = self._action_tasks(a, [*(history or []), *tasks], actions[i + 1:])
+                last = self._action_tasks(a, [*(history or []), *tasks], actions[i + 1:],
+                                          planned=bool(tasks))
             tasks.extend(last)
         # a step said twice that does nothing more the second time: "goes down and lands",
         # "drive under the drone! right under it!", "take off now! I want to see it fly"
@@ -697,7 +778,10 @@ class SemanticParser:
         spec = self.library.robots.get(robot) or self.library.robots.get(robot_type(robot))
         return spec.kind if spec else "ground"
 
-    def _action_tasks(self, a: Piece, done: list[Task], later: list[Piece]) -> list[Task]:
+    def _action_tasks(self, a: Piece, done: list[Task], later: list[Piece],
+                      planned: bool = True) -> list[Task]:
+        """The tasks of action ``a`` after ``done`` (``planned``: the last of them is a step of
+        this command, not context such as a report or an earlier plan)."""
         robot = a.robot or "uav"
         ground = self._kind(robot) == "ground"
         if ground and (a.label in ("TAKEOFF", "LAND") or (
@@ -747,6 +831,11 @@ class SemanticParser:
             altitude = {"altitude": a.altitudes[0]} if a.altitudes else {}
             then = [Task(robot, "goToPoint", {"x": x, "y": y}) for x, y, _ in a.points]
             return [Task(robot, "takeoff", altitude), *then]  # "take off to (3, 4)"
+        if label == "POINT" and not a.altitudes and "same" in a.tokens and {
+                "altitude", "height", "level"} & set(a.tokens):
+            same = next((t.params.get("altitude", t.params.get("z")) for t in reversed(done)
+                         if t.robot == robot and t.task in ("takeoff", "goToPoint")), None)
+            a.altitudes = [same] if same is not None else []  # "at the same altitude"
         if label == "POINT":  # one task per point: "go to A, then B, then C"
             out = []
             for x, y, z in a.points:
@@ -759,11 +848,14 @@ class SemanticParser:
             return out
         if label == "SEARCH":
             if not a.numbers:
-                if done and done[-1].task == "searchNum":
+                if planned and done and done[-1].task == "searchNum":
                     return []  # "once it has found it": the search already asked for
                 if later and later[0].label == "SEARCH" and later[0].numbers:
                     return []  # "scout the area and locate digit 6": one search
                 nxt = next((q.numbers for q in later if q.numbers), None)
+                ref = self._last_number(done)
+                if not nxt and ref is not None and not planned:
+                    nxt = [ref]  # "let's check sign 5. drone, look for it"
                 if not nxt:
                     raise RefusalError("which number should be searched for?")
                 a.numbers = nxt[:1]
@@ -789,6 +881,8 @@ class SemanticParser:
                     return [Task(robot, "goToUavLoc", {})]  # "the car goes to it": the UAV
                 if t.task in ("goToPoint", "goPosition"):
                     p = {"x": t.params["x"], "y": t.params["y"]}
+                    if a.altitudes and not ground:
+                        p["z"] = a.altitudes[0]  # "fly to the same point at 2 m"
                     return [Task(robot, "goPosition" if ground else "goToPoint", p)]
             if ground:
                 return [Task(robot, "goToUavLoc", {})]

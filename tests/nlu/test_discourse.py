@@ -161,3 +161,47 @@ def test_orders_among_other_words(parser, command: str, expected: list) -> None:
 def test_in_command_also_is_refused_where_the_robot_cannot(parser: SemanticParser) -> None:
     with pytest.raises(RefusalError, match="cannot do what the uav did"):
         parser.parse("drone find 3, car too")
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("Mission: inspect the north-east corner. Drone, fly to (8, 8) at 6 m.",
+     [("uav", "goToPoint", {"x": 8.0, "y": 8.0, "z": 6.0})]),
+    ("We need to verify landmark 4. Drone, search for number 4, then send the rover to the "
+     "same number.", [("uav", "searchNum", {"number": 4}), ("ugv", "goToNum", {"number": 4})]),
+    ("Let's check sign 5. Quadrotor, look for it; once found, the UGV drives there.",
+     [("uav", "searchNum", {"number": 5}), ("ugv", "goToNum", {"number": 5})]),
+    ("Mission: take off and search for 3.", [("uav", "takeoff", {}),
+                                              ("uav", "searchNum", {"number": 3})]),
+    ("Let's take off. Then search for 3.", [("uav", "takeoff", {}),
+                                             ("uav", "searchNum", {"number": 3})]),
+    ("Send the UGV to the south-west, to (-8, -8).", [("ugv", "goPosition",
+                                                       {"x": -8.0, "y": -8.0})]),
+    ("Flying at 4 m the whole time, the drone visits (2, 3) and then (-3, -5).",
+     [("uav", "goToPoint", {"x": 2.0, "y": 3.0, "z": 4.0}),
+      ("uav", "goToPoint", {"x": -3.0, "y": -5.0, "z": 4.0})]),
+    ("take off to 5 m, then fly to 3 3", [("uav", "takeoff", {"altitude": 5.0}),
+                                          ("uav", "goToPoint", {"x": 3.0, "y": 3.0})]),
+    ("Aircraft takes off to 8 m then flies to x=0, y=-9 at the same altitude",
+     [("uav", "takeoff", {"altitude": 8.0}), ("uav", "goToPoint", {"x": 0.0, "y": -9.0,
+                                                                  "z": 8.0})]),
+    ("Car go to (-1.5, 6.5) and then drone fly to the same point at 2 m",
+     [("ugv", "goPosition", {"x": -1.5, "y": 6.5}), ("uav", "goToPoint", {"x": -1.5, "y": 6.5,
+                                                                         "z": 2.0})]),
+    ("Search for digits 1, 2 and 3 with the drone, then land it.",
+     [("uav", "searchNum", {"number": 1}), ("uav", "searchNum", {"number": 2}),
+      ("uav", "searchNum", {"number": 3}), ("uav", "land", {})]),
+    ("Once it has taken off, the drone should fly to point (7, -7).",
+     [("uav", "takeoff", {}), ("uav", "goToPoint", {"x": 7.0, "y": -7.0})]),
+    ("无人机飞到场地中心以东3米、以北2米的点", [("uav", "goToPoint", {"x": 3.0, "y": 2.0})]),
+    ("帮我把四旋翼起飞到两米五吧", [("uav", "takeoff", {"altitude": 2.5})]),
+    ("飞行器寻找数字4，找到后让地面机器人开到那里", [("uav", "searchNum", {"number": 4}),
+                                                  ("ugv", "goToNum", {"number": 4})]),
+])
+def test_mission_briefs(parser, command: str, expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+@pytest.mark.parametrize("command", ["Rover, climb to 3 metres.", "go north"])
+def test_no_climbing_car_and_no_relative_move(parser, command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
