@@ -2,9 +2,7 @@
 
 Commands come from the template generator of the parser's training data
 (``multibot/nlu/compose.py``, ``multibot/nlu/datagen.py``): single tasks (the paper's six and
-land / return / hold), sequences of 2-3 steps (also joined by commas alone: "A, B and C"), the
-task codes written as verbs ("goToNum 9", "goPosition -3 -3 with the ugv"), points also as two
-bare numbers ("go to 3 4"), two steps joined by a
+land / return / hold), sequences of 2-3 steps, two steps joined by a
 subordinate word in either written order ("before B, A", "B once A"), commands to refuse, and
 the six tasks addressed to vehicles that are not ours ("the submarine dives to 3, 3"). A value
 outside a limit is kept as written in the target (``uav searchNum 12``: validation refuses it
@@ -22,16 +20,10 @@ import string
 from multibot.domain.competency import CompetencyLibrary
 from multibot.llm.compact import CommandReader, to_compact
 from multibot.nlu.compose import EXTRA, FOLLOW, ROBOT_OF, SIX, Composer
-from multibot.nlu.datagen import Clause, Generator
 
 # shares of the generated commands
-MIX = {"single": 0.38, "sequence": 0.20, "listed": 0.06, "codes": 0.05, "subordinate": 0.08,
-       "refusal": 0.14, "foreign": 0.06, "noise": 0.03}
-# steps joined by commas alone, the last one maybe by "and": "A, B, C" / "A, B and C"
-LIST_JOINS = (", ", ", ", " and ", ", and ", "，")
-# the task codes as verbs, as operators who read the competency library write them
-CODE_FORMS = ("{code} {v}", "{r} {code} {v}", "{code} {v} with {r}", "{r}: {code}({v})",
-              "{code}({v}) for {r}", "{r}, {code} {v}", "{code} {v} {r}")
+MIX = {"single": 0.42, "sequence": 0.24, "subordinate": 0.08, "refusal": 0.14, "foreign": 0.07,
+       "noise": 0.05}
 # two steps with the second written first: "before B, A", "B once A" (A runs first)
 SUBORDINATE = ("before {b}, {a}", "{a} before {b}", "after {a}, {b}", "{b} after {a}",
                "once {a}, {b}", "{b} once {a}", "when {a}, {b}", "as soon as {a}, {b}",
@@ -40,84 +32,6 @@ SUBORDINATE = ("before {b}, {a}", "{a} before {b}", "after {a}, {b}", "{b} after
 FOREIGN = ("submarine", "boat", "ship", "robot dog", "dog", "helicopter", "plane", "tank",
            "train", "bus", "tractor", "forklift", "bicycle", "motorbike", "humanoid", "robot arm",
            "turtlebot", "satellite", "balloon", "cat", "horse", "person", "taxi", "yacht")
-
-
-class _LocalGenerator(Generator):
-    """The parser's generator, with points also written as two bare numbers ("go to 3 4");
-    kept out of the parser's own data so that its committed data stay as they are."""
-
-    def point_text(self, x: float, y: float, z: float | None = None) -> str:
-        if z is None and self.p(0.12):
-            return f"{self.num_text(x, words_ok=False)} {self.num_text(y, words_ok=False)}"
-        return super().point_text(x, y, z)
-
-
-def _composer(library: CompetencyLibrary, seed: int) -> Composer:
-    comp = Composer(library, seed)
-    comp.g = _LocalGenerator(library, comp.rng)
-    return comp
-
-
-def _step(comp: Composer, kind: str, robot: str | None) -> Clause:
-    """One valid clause of ``kind`` that names its robot."""
-    g = comp.g
-    c = g.clause(kind, robot)
-    while c.refuse or not c.tasks:
-        c = g.clause(kind, robot)
-    owner = c.tasks[-1]["robot"]
-    named = any(re.search(rf"\b{re.escape(a)}\b", c.text, flags=re.IGNORECASE)
-                for a in g.names[owner])
-    if not named:
-        return Clause(f"{g.robot(owner)} {c.text}" if g.p(0.5) else f"{g.robot(owner)}, {c.text}",
-                      c.label, c.tasks)
-    return c
-
-
-def _listed(comp: Composer) -> tuple[str, list[dict]]:
-    """Two or three steps joined by commas alone, or the last one by "and"."""
-    g = comp.g
-    kinds = [str(g.pick(list(SIX)))]
-    while len(kinds) < (2 if g.p(0.5) else 3):
-        nxt = [k for k in FOLLOW.get(kinds[-1], SIX) if k != "ref"] + list(EXTRA)
-        kinds.append(str(g.pick(nxt)))
-    steps = [_step(comp, k, ROBOT_OF.get(k)) for k in kinds]
-    text = steps[0].text
-    for i, c in enumerate(steps[1:], start=1):
-        last = i == len(steps) - 1
-        text += (str(g.pick(LIST_JOINS)) if last else ", ") + c.text
-    return comp._finish(text), [t for c in steps for t in c.tasks]
-
-
-def _code_values(g: Generator, task: dict) -> str:
-    p = task["params"]
-    if task["task"] in ("goToPoint", "goPosition"):
-        vals = [p["x"], p["y"]] + ([p["z"]] if "z" in p else [])
-        sep = str(g.pick([" ", ", ", ","]))
-        return sep.join(g.num_text(v, words_ok=False) for v in vals)
-    value = p.get("number", p.get("altitude", p.get("seconds")))
-    return "" if value is None else g.num_text(value, words_ok=False)
-
-
-def _codes(comp: Composer) -> tuple[str, list[dict]]:
-    """One or two tasks written as their task codes: "goToNum 9", "goPosition -3 -3 with the
-    ugv", "uav: searchNum(4)"."""
-    g = comp.g
-    pieces, tasks = [], []
-    for _ in range(1 if g.p(0.7) else 2):
-        kind = str(g.pick(list(SIX) + list(EXTRA)))
-        c = _step(comp, kind, ROBOT_OF.get(kind))
-        task = c.tasks[-1]
-        code = task["task"] if g.p(0.8) else task["task"].lower()
-        form = str(g.pick(CODE_FORMS))
-        v = _code_values(g, task)
-        if not v:
-            form = form.replace("({v})", "()" if g.p(0.5) else "").replace(" {v}", "")
-        pieces.append(form.format(code=code, v=v, r=g.robot(task["robot"])).strip())
-        tasks.append(task)
-    text = pieces[0] if len(pieces) == 1 else str(g.pick(
-        ["{a}, then {b}", "{a}; {b}", "{a} then {b}", "{a} and {b}"])).format(a=pieces[0],
-                                                                             b=pieces[1])
-    return comp._finish(text), tasks
 
 
 def _refusal(comp: Composer) -> tuple[str, list[dict]]:
@@ -193,7 +107,7 @@ def records(library: CompetencyLibrary, seed: int, n: int) -> list[dict]:
     """``n`` ``{"command", "text", "target"}`` records, drawn from ``seed``: the command, what
     the model reads of it (``CommandReader``; distinct between records) and the compact plan."""
     reader = CommandReader(library)
-    comp = _composer(library, seed)
+    comp = Composer(library, seed)
     g = comp.g
     kinds = list(SIX) * 5 + list(EXTRA) * 3
     shares = list(MIX.values())
@@ -209,14 +123,10 @@ def records(library: CompetencyLibrary, seed: int, n: int) -> list[dict]:
             rec = comp.sequence(2 if g.p(0.6) else 3)
             command, tasks = rec["command"], rec["tasks"]
         elif draw < sum(shares[:3]):
-            command, tasks = _listed(comp)
-        elif draw < sum(shares[:4]):
-            command, tasks = _codes(comp)
-        elif draw < sum(shares[:5]):
             command, tasks = _subordinate(comp)
-        elif draw < sum(shares[:6]):
+        elif draw < sum(shares[:4]):
             command, tasks = _refusal(comp)
-        elif draw < sum(shares[:7]):
+        elif draw < sum(shares[:5]):
             command, tasks = _foreign(comp), []
         else:
             command, tasks = _noise(comp), []
