@@ -19,20 +19,16 @@ import subprocess
 import sys
 import time
 from collections.abc import Callable
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-SETS = ("dev", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "zh")
+from multibot.bench.sets import set_path
+
 TOLERANCE = 1e-6
 CATEGORIES = ("takeoff", "goToPoint", "searchNum", "goPosition", "goToUavLoc", "goToNum",
               "land", "returnToStart", "hold", "multi", "refuse")
-
-
-def set_path(name: str) -> Path:
-    return Path(str(resources.files("multibot") / "data" / "nlu" / f"{name}.jsonl"))
 
 
 def load_set(name_or_path: str) -> list[dict]:

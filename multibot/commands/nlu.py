@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from multibot.bench.sets import OPTIONAL_SETS, SETS
 from multibot.commands.args import integer, seed
 
 
@@ -17,10 +18,9 @@ def register(commands: argparse._SubParsersAction, bench: argparse._SubParsersAc
                    help="backend to measure, NAME[:KEY=VALUE,...] (repeatable; "
                         "default: tuned, similarity)")
     b.add_argument("--set", action="append",
-                   choices=("dev", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "zh",
-                            "probe", "all"),
-                   help="command set(s) to measure (repeatable; default: all of dev, "
-                        "heldout, heldout2, heldout3, heldout4, heldout5, zh)")
+                   choices=(*SETS, *OPTIONAL_SETS, "all"),
+                   help=f"command set(s) to measure (repeatable; default: all of "
+                        f"{', '.join(SETS)})")
     b.add_argument("--file", metavar="FILE.jsonl", help="measure this command set instead")
     b.add_argument("--limit", type=integer(1, 1_000_000, "commands"), metavar="N",
                    help="N commands of each set, spread evenly over it")
@@ -48,7 +48,7 @@ def bench_nlu(args: argparse.Namespace) -> int:
 
     backends = args.backend or ["tuned", "similarity"]
     chosen = args.set or ["all"]
-    sets = [args.file] if args.file else (list(nlu.SETS) if "all" in chosen else chosen)
+    sets = [args.file] if args.file else (list(SETS) if "all" in chosen else chosen)
 
     def progress(line: str) -> None:
         if not args.quiet:
@@ -87,7 +87,7 @@ def train_nlu(args: argparse.Namespace) -> int:
 
     library = default_library()
     if not args.no_dev:
-        from multibot.bench.nlu import set_path
+        from multibot.bench.sets import set_path
 
         path = set_path("dev")
         records = dev_records(library, seed=args.dev_seed)

@@ -27,10 +27,10 @@ def test_out_of_range_values_are_kept_as_said(library):
 
 def test_heldout_commands_are_not_generated(library):
     from multibot.bench.nlu import load_set
+    from multibot.bench.sets import SETS
 
     held = {" ".join(r["command"].split())
-            for s in ("heldout", "heldout2", "heldout3", "heldout4", "heldout5", "zh")
-            for r in load_set(s)}
+            for s in SETS if s != "dev" for r in load_set(s)}
     assert not held & {r["command"] for r in records(library, 0, 3000)}
 
 

@@ -1,0 +1,15 @@
+"""The named command sets of ``multibot bench nlu`` (light: the command line reads it at start)."""
+
+from __future__ import annotations
+
+from importlib import resources
+from pathlib import Path
+
+# generated (dev) and written by hand (heldout*, zh); probe is measured on request only
+SETS = ("dev", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "heldout6", "heldout7",
+        "heldout8", "heldout9", "heldout10", "zh")
+OPTIONAL_SETS = ("probe",)
+
+
+def set_path(name: str) -> Path:
+    return Path(str(resources.files("multibot") / "data" / "nlu" / f"{name}.jsonl"))
