@@ -56,6 +56,7 @@ LEXICON: dict[str, str] = {
     "初始位置": "the start", "出发位置": "the start", "起飞点": "the start", "家": "home",
     "基地": "base",
     "悬停": "hover", "盘旋": "hover", "等待": "wait", "等": "wait", "停留": "stay",
+    "当前位置": "in place", "当前": "current", "待命": "hold", "归位": "return to the start",
     "就地": "in place", "在空中": "in the air", "空中": "in the air",
     "横坐标": "x", "纵坐标": "y", "厘米": " cm", "公分": " cm",
     "半分钟": "30 seconds", "一分半钟": "90 seconds", "一分半": "90 seconds",
@@ -184,6 +185,7 @@ def to_english(text: str) -> str:
     text = re.sub(r"(\d)\s*点\s*(\d)", r"\1.\2", text)  # 3点5米
     text = re.sub(r"负\s*(?=[\d零〇一二两三四五六七八九十])", " minus ", text)
     text = re.sub(r"([一二两三四五六七八九\d])米五", r"\1点五米", text)  # 两米五: 2.5 m
+    text = re.sub(r"([\u4e00-\u9fff])一\1", r"\1", text)  # 找一找: "have a look", no digit
     # 场地中心以东3米、以北2米: a point of the arena frame (x east, y north)
     text = re.sub(r"(?:场地|场)?中心以?([东西])(\d+(?:\.\d+)?)米[、，,]?以?([南北])"
                   r"(\d+(?:\.\d+)?)米(?:的)?(?:点|位置|地方)?",

@@ -27,6 +27,7 @@ LEXICON_FUNCTION = frozenset({"there", "where", "it", "your", "our", "the", "my"
                               "before", "once", "finally", "first", "next", "afterwards",
                               "please", "equals", "equal"})
 COPULAS = frozenset({"is", "was", "are", "were"})
+MODALS = frozenset({"has", "have", "must", "should", "needs", "need", "will", "shall", "can"})
 STATES = frozenset({"in", "place", "position", "ready", "done", "finished", "set", "there",
                     "here", "back"})
 # A report of what is done: one of these with a verb of the past or the present.
@@ -43,7 +44,8 @@ NARRATION_VERBS = frozenset({"told", "said", "asked", "ordered", "wanted", "sugg
 # Words that take back what was asked ("never mind", "scratch that", "let's not do that").
 TAKE_BACK_PAIRS = frozenset({("never", "mind"), ("scratch", "that"), ("forget", "it"),
                              ("forget", "that"), ("forget", "about"), ("cancel", "that"),
-                             ("cancel", "it"), ("let", "not"), ("lets", "not"), ("ignore", "that"),
+                             ("cancel", "it"), ("let", "not"), ("lets", "not"), ("us", "not"),
+                             ("ignore", "that"),
                              ("disregard", "that"), ("actually", "no"), ("no", "wait"),
                              ("wait", "no"), ("second", "thought"), ("not", "anymore")})
 TAKE_BACK_WORDS = frozenset({"cancel", "abort", "disregard", "nevermind"})
@@ -78,7 +80,7 @@ SENTENCE_MARKS = frozenset({".", "!", "?", ";"})
 # Small talk that carries no order ("lovely weather today", "weather looks fine")
 SMALL_TALK = frozenset("""weather sky sun sunny rain rainy raining windy wind cloudy cold hot warm
 lovely beautiful nice fine today tonight day week weekend anyway looks seems feels going things
-outside here lunch coffee break bit strong""".split())
+outside here lunch coffee break bit strong battery low getting running late""".split())
 TASK_LABELS = frozenset({"NONE", "UNREAD", "UNKNOWN"})  # the labels of no task
 
 
@@ -95,8 +97,9 @@ def is_talk(tokens: list[str], label: str, lexicon: frozenset[str],
     if not words:
         return False
     opens = tuple(words[:2]) in CIRCUMSTANCES or words[0] in REMARKS
-    if not opens or named and not (words[0] in REMARKS and words[1:2] and words[1] in COPULAS):
-        return False
+    if not opens or named and not (words[0] in REMARKS and words[1:2] and words[1] in COPULAS
+                                   and not set(words) & MODALS):
+        return False  # "that is where the car is": talk; "... where the car has to go": not
     domain = set(words) & (lexicon - LEXICON_FUNCTION - robot_words)
     return not domain or (label in TASK_LABELS and not named)
 
@@ -118,7 +121,8 @@ def is_report(tokens: list[str]) -> bool:
     """Whether a piece reports what is done ("the drone already found 5", "yesterday he told
     the drone to fly to (2, 2)") instead of asking."""
     words = set(tokens)
-    return bool(words & REPORT_MARKERS) and bool(words & REPORT_VERBS) or bool(
+    return bool(words & (REPORT_MARKERS | {"something", "anything"})) and bool(
+        words & REPORT_VERBS) or bool(
         words & NARRATION_TIMES) or bool(words & NARRATORS and words & NARRATION_VERBS)
 
 

@@ -68,7 +68,7 @@ CHAT_WORDS = {"u": "you", "ur": "your", "r": "are", "thx": "thanks", "tnx": "tha
               "wanna": "want to", "gonna": "going to", "gotta": "got to", "cuz": "because",
               "coz": "because", "alt": "altitude", "asap": "now", "rtb": "return to base",
               "rth": "return to home", "agl": "", "numeral": "number", "numerals": "numbers",
-              "him": "it", "her": "it", "id": "number"}
+              "him": "it", "her": "it", "id": "number", "n": "and"}
 # An item marker that opens a sentence: "1)", "2.", "step 3:", "task 2)", "exercise 4:".
 # Its number is no value of the task, so the marker is a sentence boundary and nothing else.
 _ITEM = re.compile(r"(?:^|(?<=[.!?;)]\s))\s*(?:(?:step|task|exercise|trial|item|part|stage|"
@@ -161,8 +161,14 @@ class Normalizer:
         self._one = re.compile(rf"\b({'|'.join(map(re.escape, one_of))})\s+(?:one|bot)\b") \
             if one_of else None
         self._one_alias = one_of
+        self._robot_names = re.compile(
+            r"\b(?:" + "|".join(sorted((re.escape(a.lower()) for a in names_given), key=len,
+                                       reverse=True)) + r")s?\b") if names_given else None
         self._english = _english_words()
         self._cache: dict[str, str] = {}
+
+    def _names_robot(self, text: str) -> bool:
+        return self._robot_names is not None and bool(self._robot_names.search(text))
 
     def _drop_items(self, text: str) -> str:
         """Item markers and headings without a domain word, as sentence boundaries."""
@@ -171,8 +177,9 @@ class Normalizer:
 
         def heading(m: re.Match[str]) -> str:
             words = re.findall(r"[a-z]+", m.group(2))
-            if set(words) & keep and not set(words) & PURPOSE_HEADINGS:
-                return m.group(0)
+            if self._names_robot(m.group(2)) or (
+                    set(words) & keep and not set(words) & PURPOSE_HEADINGS):
+                return m.group(0)  # "UAV:", "the ground vehicle's next job:" name who does it
             # "Mission:", "Our job today:": what follows is the purpose, unless it is all
             return m.group(1) + (". purpose :" if set(words) & PURPOSE_HEADINGS else ". ")
         text = _HEADING.sub(heading, text)
@@ -201,6 +208,11 @@ class Normalizer:
             hit = sorted(swaps & self.lexicon)  # are one other edit away from some domain word
             self._cache[word] = hit[0] if hit else word
             return self._cache[word]
+        anagram = sorted(word)  # "sreach": letters of "search" out of order, not "reach"
+        for cand in sorted(self.lexicon):
+            if len(cand) == len(word) and cand[0] == word[0] and sorted(cand) == anagram:
+                self._cache[word] = cand
+                return cand
         limit = 1 if len(word) <= 6 else 2
         best, best_d = word, limit + 1
         for cand in sorted(self.lexicon):
@@ -275,6 +287,23 @@ class Normalizer:
 # Phrases said in many ways, rewritten to the one the parser reads (before tokenising)
 _PHRASES = (
     (r"\s*(?:->|=>|→)\s*", " to "),  # "rover -> digit 6"
+    (r"\bw/\s*", "with "), (r"\bb4\b", "before"),  # chat: "w/ alt 3.5m", "b4 going home"
+    (r"\bwheres\b", "where is"), (r"\b(?:to )?wherever\b", "to where"),
+    (r"\b(that|it|there|here|what|where|who|he|she)'s\b", r"\1 is"),  # "that's" (not "drone's")
+    (r"\blet's\b", "let us"),
+    (r"\b(to|at|for|num|nr|number|digit|landmark|alt|altitude|by)(?=-?\d)", r"\1 "),  # "to5m"
+    (r"(?<=\d)-(?=[a-z])", " "),  # "a 5-second hover"
+    (r"\b(?:num|nr)\b", "number"), (r"\bloc\b", "location"), (r"\bsrch\b", "search"),
+    (r"\blift ?of{1,2}\b", "lift off"), (r"\btouch ?down\b", "land"), (r"\balights?\b", "land"),
+    (r"\bset (?:it |yourself )?down\b", "land"), (r"\bscour\b", "search"), (r"\bcomb\b", "search"),
+    (r"\b(?:about|around|roughly|approximately|approx|some)(?= -?\d)", ""),  # "about 4 metres"
+    (r"\b(?:the )?origin(?: of the (?:arena|field|map|frame))?\b", " (0, 0) "),
+    (r"\ba quarter of an? (minute|hour)\b", r"0.25 \1s"),
+    (r"\bto where (?:it|you|they|he|she|the \w+) (?:took off|started|began|launched|"
+     r"came from|set off|was launched)(?: from)?\b", "to the start"),
+    # "take off search for 8" (a transcript without "and"): two steps
+    (r"\b(take off|takeoff|lift off|launch)\s+(?:(?:um+|uh+|er|erm|like|so)\s+)*"
+     r"(?=(?:search|find|look|locate|fly|go|land|hover)\b)", r"\1 , "),
     (r"\bcomma\b", ","),  # "three comma minus two"
     (r"\b([xyz])(?=[-+]?\d)", r"\1 "),  # "x4 y-4"
     (r"(?<![\w.])\+(?=\d)", ""),  # "+3"
@@ -294,6 +323,9 @@ _PHRASES = (
     (r"\b(?:once|when|after|as soon as) (?:that|this|it)(?:'s| is| has been| was)? "
      r"(?:done|finished|complete|completed|over)\b", "then"),
     (r"\b(?:once|when) (?:done|finished)\b", "then"),
+    # "get airborne and, once it's up, look for 4": no second takeoff
+    (r"\b(?:once|when|after) (?:it is|you are|it gets|you get|it has got) "
+     r"(?:up|airborne|in the air|aloft)\b", "then"),
     (r"\b(?:once|when|after) (?:it is |it's |it has been |it was )?(?:found|located|spotted|"
      r"detected)\b", "then"),
     (r"\bafter it\b(?=\s*,?\s*(?:the|our|your)\b)", "after that"),

@@ -78,6 +78,7 @@ SUBJECT_VERBS = frozenset({"fly", "flies", "go", "goes", "drive", "drives", "mov
                            "proceed", "proceeds", "wait", "waits", "crawl", "crawls", "jump",
                            "jumps", "ride", "rides", "arrive", "arrives", "should", "must",
                            "will", "can", "needs", "has", "is"})
+AUXILIARIES = frozenset({"should", "must", "will", "can", "needs", "has", "is"})
 SPLIT_CUES = OBJECT_CUES | {"with", "from", "behind", "beside", "by", "for", "follow", "follows",
                             "over", "above", "around", "than", "and", "like", "next", "using",
                             "use", "have", "let", "make", "send", "get", "bring", "tell", "ask"}
@@ -113,8 +114,17 @@ STRAIGHT_WORDS = frozenset({"forward", "forwards", "backward", "backwards", "ahe
 POINT_NOUNS = frozenset({"point", "position", "coordinates", "location", "waypoint", "spot"})
 # an altitude for the whole flight: "... the whole time", "throughout"
 FLIGHT_LEVEL = frozenset({"whole", "throughout", "entire", "constant", "all"})
+# the rest of a cleft that names who does it ("... is what the UAV has to do", "that's the task
+# for the rover")
+HOLD_CUES = frozenset({"remain", "remains", "stay", "stays", "stationary", "hold", "holds", "wait",
+                       "waits", "hover", "hovers", "hovering", "keep", "keeps", "still"})
+CLEFT_WORDS = frozenset({"what", "is", "needs", "need", "has", "have", "to", "do", "must",
+                         "should", "task", "job", "that", "for", "it", "the", "mission", "turn",
+                         "next", "now", "your", "its"})
 ORDINALS = frozenset({"second", "third", "fourth", "fifth", "2nd", "3rd", "4th", "5th", "other",
                       "another"})
+CLIMB_VERBS = frozenset({"climb", "climbs", "rise", "rises", "ascend", "ascends", "descend",
+                         "descends", "get", "gets", "come", "comes"})
 LIFTED = frozenset({"off", "takeoff", "launch", "launches", "airborne"})  # words of a takeoff
 
 
@@ -155,6 +165,11 @@ def relative_turns(tokens: list[str]) -> set[str]:
                                 or before in LENGTH_UNITS or after == "by"
                                 or before in MOVE_VERBS and ends_motion(after)):
             found.add(t)
+        elif t in ("up", "down") and _is_length(tokens[i + 1:i + 3]) and not (
+                MOVE_VERBS | CLIMB_VERBS) & set(tokens[max(0, i - 2):i]):
+            continue  # "drone: up 5 m": a takeoff to 5 m ("go up 5 m": by how much)
+        elif t == "up" and before in LENGTH_UNITS and ")" in tokens[max(0, i - 6):i]:
+            continue  # "over the spot (3, 2), seven metres up": the altitude there
         elif t in STRAIGHT_WORDS and (before in LENGTH_UNITS or _is_length(tokens[i + 1:i + 3])):
             lift = [j for j in range(max(0, i - 6), i) if tokens[j] in LIFTED]
             if t == "up" and lift and not MOVE_VERBS & set(tokens[lift[-1]:i]):
@@ -163,7 +178,8 @@ def relative_turns(tokens: list[str]) -> set[str]:
     return found
 
 
-NONE_WORDS = FILLER_WORDS | frozenset("""target desired commanded pose
+NONE_WORDS = FILLER_WORDS | frozenset("""target desired commanded pose settle settles
+stabilise stabilize level
 number numbers digit digits landmark landmarks marker sign sticker altitude height elevation
 level point position coordinates coordinate location spot place meters metres meter metre m
 high seconds second sec secs minutes minute min x y z keep maintain hold stay remain climb
@@ -427,7 +443,7 @@ class SemanticParser:
         else:
             for piece, (label, prob) in zip(pieces, self.classifier.predict(texts), strict=True):
                 piece.label, piece.prob, piece.scores = label, prob, {label: prob}
-        for piece in pieces:
+        for k, piece in enumerate(pieces):
             if piece.robots and set(piece.text.split()) <= VOCATIVE_WORDS:
                 piece.label, piece.prob = "NONE", 1.0
             by = [w for i, w in enumerate(piece.words) if w in ROBOT_WORDS and "with" in (
@@ -458,6 +474,21 @@ class SemanticParser:
                 piece.label = "TALK"  # "lovely weather today"
             piece.reported = piece.reported or is_report(piece.tokens)
             words = set(piece.tokens)
+            plain = {w for w in words - FILLER_WORDS - self.robot_words if w.isalpha()}
+            if plain and plain <= {"home", "base", "back"} and plain & {"home", "base"} and (
+                    not piece.valued):
+                piece.label = "HOME"  # "ugv: home", "..., then home"
+            if plain == {"up"} and not piece.points and any(q.robots for q in pieces[:k + 1]):
+                piece.label = "TAKEOFF"  # "drone: up, 4 m", "drone: up 5 m, find 4"
+            if piece.robots and not piece.valued and plain <= CLEFT_WORDS and (
+                    plain or {"do", "task", "job", "turn"} & words):
+                piece.label = "NONE"  # "... is what the aircraft needs to do": who does it
+            if piece.tokens[:1] == ["where"] and piece.robots and not piece.valued and not (
+                    NUMBER_WORDS & words):
+                piece.reported = True  # "where is the car?": a question about a robot
+            timed = piece.durations or any(q.durations and q.label == "NONE" for q in pieces)
+            if piece.label == "TAKEOFF" and timed and not piece.altitudes and HOLD_CUES & words:
+                piece.label = "HOLD"  # "for 15 s the quadrotor is to remain stationary"
             if piece.label == "TAKEOFF" and not (TAKEOFF_CUES | LIFTED | LIFT_VERBS | {
                     "taken", "launched"}) & words and ({"same"} | PRONOUNS
                                                                          | {"there"}) & words:
@@ -539,7 +570,12 @@ class SemanticParser:
         """``the zork flies ...``: an unknown noun where a robot's name goes."""
         for p in pieces:
             t = p.tokens
-            if (len(t) >= 3 and t[0] in DETERMINERS and t[1].isalpha() and t[2] in SUBJECT_VERBS
+            verb = t[2] if len(t) >= 3 else ""
+            if verb in AUXILIARIES:  # "the zork is flying" yes, "the battery is getting low" no
+                nxt = t[3] if len(t) >= 4 else ""
+                stem = nxt[:-3] if nxt.endswith("ing") else nxt
+                verb = nxt if {stem, stem + "e", nxt} & (SUBJECT_VERBS - AUXILIARIES) else ""
+            if (len(t) >= 3 and t[0] in DETERMINERS and t[1].isalpha() and verb in SUBJECT_VERBS
                     and t[1] not in self.robot_words and t[1] not in NONE_WORDS):
                 raise RefusalError(f"unknown robot {t[1]!r}: the robots are {self._roster()}")
 
@@ -635,7 +671,8 @@ class SemanticParser:
     def _only_values(self, p: Piece) -> bool:
         """A piece of values and the words around them only ("to the 5 with the car")."""
         return all(placeholder_kind(w) or not w.isalpha() or w in VALUE_WORDS or w in POLITE
-                   or w in self._names or w in ("to", "with") for w in p.words)
+                   or w in self._names or w in ("to", "with", "it", "is", "that", "what", "this")
+                   for w in p.words)
 
     def _asks(self, p: Piece) -> bool:
         """Whether a piece has the words an action needs: a word that is not a filler, a
@@ -707,7 +744,7 @@ class SemanticParser:
                 p.label = "TAKEOFF"
                 p.robots = self._vocatives(pieces[:idx]) + p.robots  # "rover, climb": refused
                 actions.append(p)
-            elif p.points and POINT_NOUNS & set(p.words):
+            elif p.points and (POINT_NOUNS & set(p.words) or self._vocatives(pieces[:idx])):
                 p.label = "POINT"  # "car: point (-4, -4), go."
                 p.robots = self._vocatives(pieces[:idx]) + p.robots
                 actions.append(p)
@@ -873,6 +910,12 @@ class SemanticParser:
             if not ground:
                 raise RefusalError(f"the {robot} cannot go to the point under the UAV")
             return [Task(robot, "goToUavLoc", {})]
+        if label == "REF" and a.numbers and not a.points:  # "number 3 - the car should head there"
+            return [Task(robot, "goToNum" if ground else "searchNum", {"number": n})
+                    for n in a.numbers]
+        if label == "REF" and a.points:  # "(2, 2): the rover goes there"
+            return [Task(robot, "goPosition" if ground else "goToPoint", {"x": x, "y": y})
+                    for x, y, _ in a.points]
         if label == "REF":
             for t in reversed(done):
                 if t.task in ("searchNum", "goToNum"):  # a UAV sent to a digit searches for it

@@ -205,3 +205,38 @@ def test_mission_briefs(parser, command: str, expected: list) -> None:
 def test_no_climbing_car_and_no_relative_move(parser, command: str) -> None:
     with pytest.raises(RefusalError):
         parser.parse(command)
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("quad takeoff w/ alt 3.5m", [("uav", "takeoff", {"altitude": 3.5})]),
+    ("drone sreach for nr 7", [("uav", "searchNum", {"number": 7})]),
+    ("truck head to num1", [("ugv", "goToNum", {"number": 1})]),
+    ("car wait 10s b4 going home", [("ugv", "hold", {"seconds": 10.0}),
+                                    ("ugv", "returnToStart", {})]),
+    ("um take off uh search for number eight", [("uav", "takeoff", {}),
+                                                ("uav", "searchNum", {"number": 8})]),
+    ("drone: up 5 m, find 4", [("uav", "takeoff", {"altitude": 5.0}),
+                               ("uav", "searchNum", {"number": 4})]),
+    ("ugv: home", [("ugv", "returnToStart", {})]),
+    ("Number 3 — the car should head there.", [("ugv", "goToNum", {"number": 3})]),
+    ("The ground vehicle's next job: a drive to x 2, y -3.",
+     [("ugv", "goPosition", {"x": 2.0, "y": -3.0})]),
+    ("(-7.5, 4) — that's where the wheeled robot has to end up.",
+     [("ugv", "goPosition", {"x": -7.5, "y": 4.0})]),
+    ("For 15 s the quadrotor is to remain stationary in the air.",
+     [("uav", "hold", {"seconds": 15.0})]),
+    ("A 5-second hover followed by a landing is what the UAV should do.",
+     [("uav", "hold", {"seconds": 5.0}), ("uav", "land", {})]),
+    ("The battery is getting low, so please bring the quadcopter back home to where it took "
+     "off from.", [("uav", "returnToStart", {})]),
+    ("无人机，找一找数字6在哪里", [("uav", "searchNum", {"number": 6})]),
+    ("Drone, come back to where you took off from.", [("uav", "returnToStart", {})]),
+])
+def test_paraphrases_and_fast_typing(parser, command: str, expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+@pytest.mark.parametrize("command", ["wheres the car??", "go up 5 m"])
+def test_no_motion_for_questions_about_robots_or_relative_climbs(parser, command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
