@@ -204,7 +204,7 @@ def run(backends: list[str], set_names: list[str], *, limit: int | None = None,
 def table(result: dict) -> str:
     """A plain-text table of the figures."""
     cats = [c for c in CATEGORIES]
-    head = (f"{'backend':<16}{'set':<9}{'n':>5}{'acc%':>7}{'refuse':>8}{'med ms':>8}"
+    head = (f"{'backend':<16}{'set':<11}{'n':>5}{'acc%':>7}{'refuse':>8}{'med ms':>8}"
             f"{'p95 ms':>8}{'load s':>7}  " + " ".join(f"{c[:7]:>7}" for c in cats))
     lines = [head, "-" * len(head)]
     for name, res in result["backends"].items():
@@ -216,7 +216,8 @@ def table(result: dict) -> str:
             cells = " ".join(f"{100 * pc[c]['accuracy']:>7.1f}" if c in pc else f"{'-':>7}"
                              for c in cats)
             lines.append(
-                f"{name[:15]:<16}{Path(set_name).stem[:8]:<9}{s['n']:>5}{100 * s['accuracy']:>7.1f}"
+                f"{name[:15]:<16}{Path(set_name).stem[:10]:<11}{s['n']:>5}"
+                f"{100 * s['accuracy']:>7.1f}"
                 f"{s['refused']:>4}/{s['must_refuse']:<3}{s['latency_ms']['median']:>8.1f}"
                 f"{s['latency_ms']['p95']:>8.1f}{res['cold_load_s']:>7.2f}  {cells}")
     lines.append("")
