@@ -52,7 +52,8 @@ listen come yes yeah yep sure possible able whenever anytime moment second now l
 let's mission task job command order orders operator control tower base station
 me done good work thing nope oh very much lot appreciated appreciate sir madam buddy friend
 folks dear morning afternoon evening greetings grateful obliged delighted glad pleasure
-execute acknowledge instruct instructs tell ask kind trouble test testing advance
+execute acknowledge instruct instructs tell ask kind trouble test testing advance gently gentle
+nicely smoothly softly class worries prize star contestant
 """.split())
 # Adjectives an operator puts before a robot's name ("little car!!", "the brave drone")
 ADJECTIVES = frozenset("""little small big tiny cute brave good old new red blue green yellow

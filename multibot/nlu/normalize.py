@@ -58,7 +58,8 @@ TASK_CODES = frozenset({"takeoff", "gotopoint", "searchnum", "goposition", "goto
                         "gotonum", "returntostart", "land", "hold", "rtl"})
 # Spoken hesitations and chat interjections: they say nothing, so they are dropped ("um", "lol")
 DISFLUENCIES = frozenset("""um umm ummm uh uhh uhm er erm hmm hm mm ah lol lmao rofl haha hehe
-gg btw yo bro dude mate vroom wow yay woo woohoo whee yippee hooray beep boop""".split())
+gg btw yo bro dude mate vroom wow yay woo woohoo whee yippee hooray beep boop lah leh lor meh
+ta oi innit eh righto""".split())
 # Courtesy words of other languages that English speakers mix in ("por favor", "danke")
 FOREIGN_COURTESY = frozenset("""por favor gracias porfa danke bitte merci arigato arigatou
 onegai onegaishimasu kudasai shukriya dhanyavaad dhanyavad kripya shukran spasibo pozhaluysta
@@ -68,7 +69,9 @@ CHAT_WORDS = {"u": "you", "ur": "your", "r": "are", "thx": "thanks", "tnx": "tha
               "wanna": "want to", "gonna": "going to", "gotta": "got to", "cuz": "because",
               "coz": "because", "alt": "altitude", "asap": "now", "rtb": "return to base",
               "rth": "return to home", "agl": "", "numeral": "number", "numerals": "numbers",
-              "him": "it", "her": "it", "id": "number", "n": "and"}
+              "him": "it", "her": "it", "id": "number", "n": "and", "ya": "you", "yer": "your",
+              "gonnae": "going to", "tae": "to", "doon": "down", "revert": "return",
+              "reverts": "returns", "hustle": "hurry", "rv": "meet", "intimate": "tell"}
 # An item marker that opens a sentence: "1)", "2.", "step 3:", "task 2)", "exercise 4:".
 # Its number is no value of the task, so the marker is a sentence boundary and nothing else.
 _ITEM = re.compile(r"(?:^|(?<=[.!?;)]\s))\s*(?:(?:step|task|exercise|trial|item|part|stage|"
@@ -173,6 +176,7 @@ class Normalizer:
     def _drop_items(self, text: str) -> str:
         """Item markers and headings without a domain word, as sentence boundaries."""
         text = _ITEM.sub(". ", text)
+        text = _bare_items(text)
         keep = self.lexicon | TASK_CODES | {"x", "y", "z"}
 
         def heading(m: re.Match[str]) -> str:
@@ -287,6 +291,10 @@ class Normalizer:
 # Phrases said in many ways, rewritten to the one the parser reads (before tokenising)
 _PHRASES = (
     (r"\s*(?:->|=>|→)\s*", " to "),  # "rover -> digit 6"
+    # phrases of other Englishes that carry no order ("do the needful", "no worries", "can?")
+    (r"\b(?:do the needful|do one thing|no worries|game on)\b", " "), (r"\bcan\s*\?", " please"),
+    (r"\bstand ?by\b", "wait"),
+    (r"\b(?:seconds?|secs?|duration|time)\s*[=:]\s*(\d+(?:\.\d+)?)", r"for \1 seconds"),
     (r"\bw/\s*", "with "), (r"\bb4\b", "before"),  # chat: "w/ alt 3.5m", "b4 going home"
     (r"\bwheres\b", "where is"), (r"\b(?:to )?wherever\b", "to where"),
     (r"\b(that|it|there|here|what|where|who|he|she)'s\b", r"\1 is"),  # "that's" (not "drone's")
@@ -332,6 +340,18 @@ _PHRASES = (
 )
 
 
+def _bare_items(text: str) -> str:
+    """``... y=3 3) uav land``: a number with a closing bracket that closes nothing is an item
+    marker, a sentence boundary (its number is no value)."""
+    out, last = [], 0
+    for m in re.finditer(r"(?<![\w.(])\d{1,2}\)(?=\s+[a-z])", text):
+        before = "".join(out) + text[last:m.start()]
+        if before.count("(") == before.count(")"):
+            out.append(text[last:m.start()] + ". ")
+            last = m.end()
+    return "".join(out) + text[last:]
+
+
 def _rewrite_phrases(text: str) -> str:
     for pattern, repl in _PHRASES:
         text = re.sub(pattern, repl, text)
@@ -370,9 +390,10 @@ def compass_points(tokens: list[str]) -> list[str]:
     out = list(tokens)
     i = 0
     while i < len(out):
-        if out[i] in _POINT_HEADS:
+        if out[i] in _POINT_HEADS or _is_num(out[i]) and (i == 0 or not _is_num(out[i - 1])):
+            head = out[i] in _POINT_HEADS
             axes: dict[str, float] = {}
-            j = i + 1
+            j = i + 1 if head else i
             while len(axes) < 2 and j < len(out) and _is_num(out[j]):
                 k = j + 1 + (j + 1 < len(out) and out[j + 1] in _LENGTHS)
                 if k >= len(out) or out[k] not in _COMPASS:
@@ -384,12 +405,13 @@ def compass_points(tokens: list[str]) -> list[str]:
                 j = k + 1
                 while j < len(out) and out[j] in (",", "and") and len(axes) < 2:
                     j += 1
-            if len(axes) == 2:
+            centre = out[j:j + 6] in (["of", "(", "0", ",", "0", ")"],
+                                      ["from", "(", "0", ",", "0", ")"])
+            if len(axes) == 2 and (head or centre):  # "3 m east and 5 m north of the centre"
                 x, y = (f"{axes[a]:g}" for a in ("x", "y"))
-                if out[j:j + 6] in (["of", "(", "0", ",", "0", ")"],
-                                    ["from", "(", "0", ",", "0", ")"]):
+                if centre:
                     j += 6  # "... south of the centre": the origin itself
-                out[i + 1:j] = ["(", x, ",", y, ")"]
+                out[i + int(head):j] = ["(", x, ",", y, ")"]
         i += 1
     return out
 

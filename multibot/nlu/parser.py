@@ -39,6 +39,7 @@ from multibot.nlu.guards import (
 )
 from multibot.nlu.intent import ClauseClassifier
 from multibot.nlu.normalize import TASK_CODES, Normalizer, index_value
+from multibot.nlu.pasted import pasted_tasks
 from multibot.nlu.segment import segment
 from multibot.nlu.slots import UNIT_WORDS, Slots, canonical_text, extract, placeholder_kind
 
@@ -112,6 +113,13 @@ STRAIGHT_WORDS = frozenset({"forward", "forwards", "backward", "backwards", "ahe
 
 
 POINT_NOUNS = frozenset({"point", "position", "coordinates", "location", "waypoint", "spot"})
+# Task codes that, typed as the verb, fix the task ("goToNum" alone is no goToUavLoc); a point
+# task may become the other robot's point task, a digit task the other robot's digit task.
+STRICT_CODES = {"gotopoint": "goToPoint", "searchnum": "searchNum", "goposition": "goPosition",
+                "gotouavloc": "goToUavLoc", "gotonum": "goToNum", "returntostart": "returnToStart"}
+CODE_CLASS = {"goToPoint": {"goToPoint", "goPosition"}, "goPosition": {"goToPoint", "goPosition"},
+              "searchNum": {"searchNum", "goToNum"}, "goToNum": {"searchNum", "goToNum"},
+              "goToUavLoc": {"goToUavLoc"}, "returnToStart": {"returnToStart"}}
 # an altitude for the whole flight: "... the whole time", "throughout"
 FLIGHT_LEVEL = frozenset({"whole", "throughout", "entire", "constant", "all"})
 # the rest of a cleft that names who does it ("... is what the UAV has to do", "that's the task
@@ -261,6 +269,7 @@ class Piece:
     words: list[str] = field(default_factory=list)  # tokens with robot names canonical
     reported: bool = False  # tells what is done ("the drone already found 5"): no step
     purpose: bool = False  # states the mission's purpose: context where other steps follow
+    code: str | None = None  # a task code typed as the verb ("goToPoint x=3"): what it must be
 
     @property
     def valued(self) -> bool:
@@ -406,6 +415,7 @@ class SemanticParser:
             if tok in CODE_WORDS:
                 text, implied = CODE_WORDS[tok]
                 piece.implied = piece.implied or implied
+                piece.code = piece.code or STRICT_CODES.get(tok)
                 words.extend(text.split())
             else:
                 words.append(tok)
@@ -513,6 +523,9 @@ class SemanticParser:
     def parse(self, command: str, context: list[Task] | None = None) -> list[Task]:
         """Task codes for ``command``; ``context`` is the previous plan, if any (follow-ups such
         as "the car too", and the implicit subject of "go back")."""
+        pasted = pasted_tasks(command)
+        if pasted is not None:
+            return pasted
         said = self.normalizer.tokens(command)
         if not said:
             raise RefusalError("the command is empty")
@@ -803,6 +816,9 @@ class SemanticParser:
             else:
                 last = self._action_tasks(a, [*(history or []), *tasks], actions[i + 1:],
                                           planned=bool(tasks))
+                if a.code and not any(t.task in CODE_CLASS[a.code] for t in last):
+                    raise RefusalError(f"{a.surface!r}: {a.code} needs its parameters (see the "
+                                       "competency library): nothing is done")
             tasks.extend(last)
         # a step said twice that does nothing more the second time: "goes down and lands",
         # "drive under the drone! right under it!", "take off now! I want to see it fly"

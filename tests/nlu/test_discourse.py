@@ -240,3 +240,29 @@ def test_paraphrases_and_fast_typing(parser, command: str, expected: list) -> No
 def test_no_motion_for_questions_about_robots_or_relative_climbs(parser, command: str) -> None:
     with pytest.raises(RefusalError):
         parser.parse(command)
+
+
+@pytest.mark.parametrize("command", ["goToPoint x=3", "goToNum", "ugv goPosition y=4"])
+def test_a_task_code_without_its_parameters_is_refused(parser, command: str) -> None:
+    with pytest.raises(RefusalError, match="needs its parameters"):
+        parser.parse(command)
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ('{"robot": "uav", "task": "takeoff", "params": {"altitude": 3}}',
+     [("uav", "takeoff", {"altitude": 3})]),
+    ("uav hold seconds=5", [("uav", "hold", {"seconds": 5.0})]),
+    ("1) uav takeoff altitude=4 2) uav goToPoint x=2 y=3 3) uav land",
+     [("uav", "takeoff", {"altitude": 4.0}), ("uav", "goToPoint", {"x": 2.0, "y": 3.0}),
+      ("uav", "land", {})]),
+    ("Kindly do the needful and take off the drone.", [("uav", "takeoff", {})]),
+    ("Car go where drone is lah.", [("ugv", "goToUavLoc", {})]),
+    ("Please revert the car to the start position.", [("ugv", "returnToStart", {})]),
+    ("Rover, stand by for thirty seconds.", [("ugv", "hold", {"seconds": 30.0})]),
+    ("Drone go number 3 can?", [("uav", "searchNum", {"number": 3})]),
+    ("Drone, head three metres east and five metres north of the centre.",
+     [("uav", "goToPoint", {"x": 3.0, "y": 5.0})]),
+    ("Gonnae send the rover doon tae number 7?", [("ugv", "goToNum", {"number": 7})]),
+])
+def test_task_codes_and_other_englishes(parser, command: str, expected: list) -> None:
+    assert codes(parser, command) == expected
