@@ -343,7 +343,8 @@ _PHRASES = (
 def _bare_items(text: str) -> str:
     """``... y=3 3) uav land``: a number with a closing bracket that closes nothing is an item
     marker, a sentence boundary (its number is no value)."""
-    out, last = [], 0
+    out: list[str] = []
+    last = 0
     for m in re.finditer(r"(?<![\w.(])\d{1,2}\)(?=\s+[a-z])", text):
         before = "".join(out) + text[last:m.start()]
         if before.count("(") == before.count(")"):
