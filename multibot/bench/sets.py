@@ -8,7 +8,7 @@ from pathlib import Path
 # generated (dev) and written by hand (heldout*, zh); probe is measured on request only
 SETS = ("dev", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "heldout6", "heldout7",
         "heldout8", "heldout9", "heldout10", "heldout11", "heldout12", "heldout13", "heldout14",
-        "zh")
+        "heldout15", "heldout16", "zh")
 OPTIONAL_SETS = ("probe",)
 
 

@@ -57,6 +57,7 @@ LEXICON: dict[str, str] = {
     "基地": "base",
     "悬停": "hover", "盘旋": "hover", "等待": "wait", "等": "wait", "停留": "stay",
     "当前位置": "in place", "当前": "current", "待命": "hold", "归位": "return to the start",
+    "这个位置": "", "这个地方": "", "这个点": "",
     "就地": "in place", "在空中": "in the air", "空中": "in the air",
     "横坐标": "x", "纵坐标": "y", "厘米": " cm", "公分": " cm",
     "半分钟": "30 seconds", "一分半钟": "90 seconds", "一分半": "90 seconds",

@@ -124,6 +124,8 @@ CODE_CLASS = {"goToPoint": {"goToPoint", "goPosition"}, "goPosition": {"goToPoin
 FLIGHT_LEVEL = frozenset({"whole", "throughout", "entire", "constant", "all"})
 # the rest of a cleft that names who does it ("... is what the UAV has to do", "that's the task
 # for the rover")
+SEARCH_VERBS = frozenset({"look", "looks", "search", "searches", "find", "finds", "locate",
+                          "locates", "seek", "seeks", "scan", "scans", "hunt", "hunts"})
 HOLD_CUES = frozenset({"remain", "remains", "stay", "stays", "stationary", "hold", "holds", "wait",
                        "waits", "hover", "hovers", "hovering", "keep", "keeps", "still"})
 CLEFT_WORDS = frozenset({"what", "is", "needs", "need", "has", "have", "to", "do", "must",
@@ -499,10 +501,16 @@ class SemanticParser:
             timed = piece.durations or any(q.durations and q.label == "NONE" for q in pieces)
             if piece.label == "TAKEOFF" and timed and not piece.altitudes and HOLD_CUES & words:
                 piece.label = "HOLD"  # "for 15 s the quadrotor is to remain stationary"
-            if piece.label == "TAKEOFF" and not (TAKEOFF_CUES | LIFTED | LIFT_VERBS | {
-                    "taken", "launched"}) & words and ({"same"} | PRONOUNS
-                                                                         | {"there"}) & words:
+            uncued = piece.label == "TAKEOFF" and not (
+                TAKEOFF_CUES | LIFTED | LIFT_VERBS | {"taken", "launched"}) & words
+            if uncued and ({"same"} | PRONOUNS | {"there"}) & words:
                 piece.label = "REF"  # "drone fly to the same point at 2 m": no takeoff
+            elif uncued and SEARCH_VERBS & words:
+                piece.label = "SEARCH"  # "where is number 2? drone go look": the search
+            elif uncued and not piece.valued and not dangling(piece.tokens) and any(
+                    v in MOTION_WORDS | AERIAL_WORDS and nxt == "to"
+                    for v, nxt in zip(piece.tokens, piece.tokens[1:], strict=False)):
+                piece.label = "UNREAD"  # "fly to the moon": no point of the arena
             if not piece.valued and COMPASS & words and words <= COMPASS | PLACE_NOUNS | {
                     "to", "towards", "the", "far", "of", "arena", "field", ","}:
                 piece.label = "TALK"  # "to the south-west, to (-8, -8)": the point says where
@@ -634,6 +642,9 @@ class SemanticParser:
                                        "task)")
                 if any(q is not p and q.label not in ("NONE", "NEGATED") for q in pieces):
                     p.label = "NONE"  # "to 7 m with the copter - lift off": its values
+        for p, q in zip(pieces, pieces[1:], strict=False):
+            if p.label == "HOLD" and not p.durations and q.label == "HOLD" and q.durations:
+                p.label = "NONE"  # "stop and wait for half a minute": one hold, its robot
         for p in pieces:
             if p.label == "NONE" and p.robots and not p.valued and TOO_WORDS & set(p.tokens) \
                     and set(p.words) <= ALSO_PIECE | set(CANON_NAME.values()):

@@ -266,3 +266,19 @@ def test_a_task_code_without_its_parameters_is_refused(parser, command: str) -> 
 ])
 def test_task_codes_and_other_englishes(parser, command: str, expected: list) -> None:
     assert codes(parser, command) == expected
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("wher is number 2? drone go look", [("uav", "searchNum", {"number": 2})]),
+    ("I want to get copetr in the air, after that UAV go the spot x=6.5 y=negative eight now",
+     [("uav", "takeoff", {}), ("uav", "goToPoint", {"x": 6.5, "y": -8.0})]),
+    ("ugv stop and wait for half a minute", [("ugv", "hold", {"seconds": 30.0})]),
+    ("让小车去(8, -1)这个位置", [("ugv", "goPosition", {"x": 8.0, "y": -1.0})]),
+])
+def test_demo_day_visitors(parser, command: str, expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+def test_no_flight_to_a_place_outside_the_arena(parser: SemanticParser) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse("fly to the moon")
