@@ -1,7 +1,7 @@
 """Task codes pasted as the command: ``{"robot": "uav", "task": "takeoff", "params": {...}}``
-or a list of them, as the contract writes them. They are taken as written (the Clue Core still
-validates every one against the competency library); anything else that looks like JSON is
-refused, never read as words."""
+or a list of them (``after`` too), as the contract writes them. They are taken as written (the
+Clue Core still validates every one against the competency library); anything else that looks
+like JSON is refused, never read as words."""
 
 from __future__ import annotations
 
@@ -36,5 +36,9 @@ def pasted_tasks(command: str) -> list[Task] | None:
         if not isinstance(robot, str) or not isinstance(task, str) or not isinstance(params, dict) \
                 or set(item) - {"robot", "task", "params", "after"}:
             raise RefusalError(f"not a task code: {json.dumps(item)[:80]} (robot, task, params)")
-        tasks.append(Task(robot, task, params))
+        after = item.get("after")
+        if after is not None and not (isinstance(after, list) and all(
+                isinstance(i, int) and not isinstance(i, bool) for i in after)):
+            raise RefusalError(f"'after' must list task indices: {json.dumps(item)[:80]}")
+        tasks.append(Task(robot, task, params, None if after is None else tuple(after)))
     return tasks

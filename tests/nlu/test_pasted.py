@@ -28,3 +28,11 @@ def test_words_and_points_are_not_json() -> None:
 def test_broken_task_codes_are_refused(text: str) -> None:
     with pytest.raises(RefusalError):
         pasted_tasks(text)
+
+
+def test_after_is_kept_and_checked() -> None:
+    two = ('[{"robot": "uav", "task": "takeoff"}, {"robot": "ugv", "task": "goToUavLoc", '
+           '"after": []}]')
+    assert [t.after for t in pasted_tasks(two) or []] == [None, ()]
+    with pytest.raises(RefusalError):
+        pasted_tasks('[{"robot": "uav", "task": "land", "after": "first"}]')
