@@ -4,9 +4,11 @@ Operators wrap orders in talk: a circumstance or a remark that asks for nothing 
 batteries have been swapped, ...", "... that's where the survivor is!"), a report of what is
 done ("the drone already found number 5, so ..."), a call to everyone ("both of you, move!"),
 and sometimes they take the order back ("..., but let's not do that for now", "never mind").
-The parser drops the first three kinds as talk (a report still tells what "it" refers to) and
-refuses the whole command for the last. Each rule is narrow on purpose: a piece that holds a
-value or a robot's name is never talk, so nothing that could be an order is dropped by them.
+The parser drops remarks, circumstances and calls to everyone as talk; reports, questions and
+purpose sentences are context (no step, but what "it" refers to); a take-back refuses the whole
+command. Each rule is narrow on purpose: a piece that holds a value is never talk, and one that
+names a robot only as a remark with "is" and no modal ("that is where the car is"), so nothing
+that could be an order is dropped by them.
 """
 
 from __future__ import annotations

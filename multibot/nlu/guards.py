@@ -36,6 +36,9 @@ bulldozer crane humanoid android cyborg person people man woman human humans sol
 arm manipulator turtle turtlebot snake spider insect mule mouse robotdog
 """.split())
 
+# Adjectives an operator puts before a robot's name ("little car!!", "the brave drone")
+ADJECTIVES = frozenset("""little small big tiny cute brave good old new red blue green yellow
+white black grey gray nice clever smart poor silly""".split())
 # Words that carry no task: politeness, vocatives, fillers, radio procedure words, adverbs of
 # manner and time, function words. A piece without a task made only of these may be dropped.
 FILLER_WORDS = frozenset("""
@@ -54,11 +57,7 @@ me done good work thing nope oh very much lot appreciated appreciate sir madam b
 folks dear morning afternoon evening greetings grateful obliged delighted glad pleasure
 execute acknowledge instruct instructs tell ask kind trouble test testing advance gently gentle
 nicely smoothly softly class worries prize star contestant
-""".split())
-# Adjectives an operator puts before a robot's name ("little car!!", "the brave drone")
-ADJECTIVES = frozenset("""little small big tiny cute brave good old new red blue green yellow
-white black grey gray nice clever smart poor silly""".split())
-FILLER_WORDS = FILLER_WORDS | ADJECTIVES
+""".split()) | ADJECTIVES
 
 
 _LETTERS = "abcdefghijklmnopqrstuvwxyz"

@@ -82,10 +82,10 @@ _HEADING = re.compile(r"(?:^|(?<=[.!?;]\s))(\s*)([a-z][a-z ,'-]{0,40}?(?:\s+\d{1
 # The centre of the arena, which is the origin of its frame ("the very centre", "the middle
 # of the field"); "middle" alone only after "to / at the"
 _AREA = r"(?: of the (?:arena|field|map|area|grid|room|square|court))"
-_CENTRE = re.compile(rf"\b(?:the )?(?:very |exact )?(?:(?:arena|field|map)(?:'s)? )?"
-                     rf"(?:centre|center){_AREA}?\b"
-                     rf"|(?<=\b(?:to|at) )the (?:very |exact )?middle{_AREA}?\b"
-                     rf"|\bthe (?:very |exact )?middle{_AREA}\b")
+_CENTRE = (rf"\b(?:the )?(?:very |exact )?(?:(?:arena|field|map)(?:'s)? )?"
+           rf"(?:centre|center){_AREA}?\b"
+           rf"|(?<=\b(?:to|at) )the (?:very |exact )?middle{_AREA}?\b"
+           rf"|\bthe (?:very |exact )?middle{_AREA}\b")
 PURPOSE_HEADINGS = frozenset({"mission", "purpose", "goal", "objective", "aim", "job", "plan",
                               "background", "context", "situation", "intent"})
 INDEX_PREFIX = "ridx"  # robot index token: ridx + digits as letters (drone3 -> drone ridxd)
@@ -169,6 +169,9 @@ class Normalizer:
                                        reverse=True)) + r")s?\b") if names_given else None
         self._english = _english_words()
         self._cache: dict[str, str] = {}
+        self._anagrams: dict[tuple[str, str], str] = {}  # the first in sorted order wins
+        for cand in sorted(self.lexicon):
+            self._anagrams.setdefault(_anagram_key(cand), cand)
 
     def _names_robot(self, text: str) -> bool:
         return self._robot_names is not None and bool(self._robot_names.search(text))
@@ -212,11 +215,10 @@ class Normalizer:
             hit = sorted(swaps & self.lexicon)  # are one other edit away from some domain word
             self._cache[word] = hit[0] if hit else word
             return self._cache[word]
-        anagram = sorted(word)  # "sreach": letters of "search" out of order, not "reach"
-        for cand in sorted(self.lexicon):
-            if len(cand) == len(word) and cand[0] == word[0] and sorted(cand) == anagram:
-                self._cache[word] = cand
-                return cand
+        anagram = self._anagrams.get(_anagram_key(word))  # "sreach": search, not reach
+        if anagram is not None:
+            self._cache[word] = anagram
+            return anagram
         limit = 1 if len(word) <= 6 else 2
         best, best_d = word, limit + 1
         for cand in sorted(self.lexicon):
@@ -255,14 +257,8 @@ class Normalizer:
                                text)
         text = re.sub(rf"\b({'|'.join(TENS)})-(?=(?:{'|'.join(UNITS)})\b)", r"\1 ", text)  # 45
         text = re.sub(r"(?<=[a-z])-(?=[a-z])", "", text)  # take-off -> takeoff
-        text = re.sub(r"\bequals? to\b", "equals", text)  # "x equal to 2.5"
-        text = _rewrite_phrases(text)
-        text = re.sub(r"\bgoal (?:pose|point|position|location)\b", "waypoint", text)
-        text = _CENTRE.sub(" (0, 0) ", text)  # the arena's centre is its origin
-        # "the number the drone found": the number of the last search, as "it" refers to it
-        text = re.sub(r"\bthe (?:number|digit|landmark|marker)(?: that| which)?(?: (?:the|our|"
-                      r"your) [a-z]+| it)? (?:has |had |just )?(?:found|located|spotted|detected|"
-                      r"discovered|saw)\b", "it", text)
+        for pattern, repl in _PHRASES:
+            text = pattern.sub(repl, text)
         text = re.sub(r"\bgoto\b", "go to", text)
         text = re.sub(r"\b(?:no|nr|num)\.\s*(?=\d)", "number ", text)  # "No. 3"
         text = re.sub(r"#\s*(?=\d)", " number ", text)  # "to #2" (a robot's "uav #2" is done above)
@@ -289,7 +285,8 @@ class Normalizer:
 
 
 # Phrases said in many ways, rewritten to the one the parser reads (before tokenising)
-_PHRASES = (
+_PHRASES: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(p), r) for p, r in (
+    (r"\bequals? to\b", "equals"),  # "x equal to 2.5"
     (r"\s*(?:->|=>|→)\s*", " to "),  # "rover -> digit 6"
     # phrases of other Englishes that carry no order ("do the needful", "no worries", "can?")
     (r"\b(?:do the needful|do one thing|no worries|game on)\b", " "), (r"\bcan\s*\?", " please"),
@@ -337,7 +334,17 @@ _PHRASES = (
     (r"\b(?:once|when|after) (?:it is |it's |it has been |it was )?(?:found|located|spotted|"
      r"detected)\b", "then"),
     (r"\bafter it\b(?=\s*,?\s*(?:the|our|your)\b)", "after that"),
-)
+    (r"\bgoal (?:pose|point|position|location)\b", "waypoint"),
+    (_CENTRE, " (0, 0) "),  # the arena's centre is its origin
+    # "the number the drone found": the number of the last search, as "it" refers to it
+    (r"\bthe (?:number|digit|landmark|marker)(?: that| which)?(?: (?:the|our|your) [a-z]+| it)? "
+     r"(?:has |had |just )?(?:found|located|spotted|detected|discovered|saw)\b", "it"),
+))
+
+
+def _anagram_key(word: str) -> tuple[str, str]:
+    """Words with the same first letter and the same letters share the key."""
+    return word[:1], "".join(sorted(word))
 
 
 def _bare_items(text: str) -> str:
@@ -351,12 +358,6 @@ def _bare_items(text: str) -> str:
             out.append(text[last:m.start()] + ". ")
             last = m.end()
     return "".join(out) + text[last:]
-
-
-def _rewrite_phrases(text: str) -> str:
-    for pattern, repl in _PHRASES:
-        text = re.sub(pattern, repl, text)
-    return text
 
 
 _LENGTH_SCALE = {"cm": 0.01, "centimetre": 0.01, "centimetres": 0.01, "centimeter": 0.01,

@@ -122,12 +122,12 @@ CODE_CLASS = {"goToPoint": {"goToPoint", "goPosition"}, "goPosition": {"goToPoin
               "goToUavLoc": {"goToUavLoc"}, "returnToStart": {"returnToStart"}}
 # an altitude for the whole flight: "... the whole time", "throughout"
 FLIGHT_LEVEL = frozenset({"whole", "throughout", "entire", "constant", "all"})
-# the rest of a cleft that names who does it ("... is what the UAV has to do", "that's the task
-# for the rover")
 SEARCH_VERBS = frozenset({"look", "looks", "search", "searches", "find", "finds", "locate",
                           "locates", "seek", "seeks", "scan", "scans", "hunt", "hunts"})
 HOLD_CUES = frozenset({"remain", "remains", "stay", "stays", "stationary", "hold", "holds", "wait",
                        "waits", "hover", "hovers", "hovering", "keep", "keeps", "still"})
+# the rest of a cleft that names who does it ("... is what the UAV has to do", "that's the task
+# for the rover")
 CLEFT_WORDS = frozenset({"what", "is", "needs", "need", "has", "have", "to", "do", "must",
                          "should", "task", "job", "that", "for", "it", "the", "mission", "turn",
                          "next", "now", "your", "its"})
@@ -578,8 +578,8 @@ class SemanticParser:
         if alien is not None:
             raise RefusalError(f"unknown robot {alien!r}: the robots are {self._roster()}")
         for i, tok in enumerate(tokens[:-1]):  # "the second car" where there is one car
-            found = self._alias_at(tokens, i + 1)
-            if tok in ORDINALS and found and not self.library.fleet:
+            found = self._alias_at(tokens, i + 1) if tok in ORDINALS else None
+            if found and not self.library.fleet:
                 raise RefusalError(f"there is no {tok} {found[0]}; the robots are "
                                    f"{', '.join(self.library.robots)}")
         rel = relative_words(tokens) | relative_turns(tokens)
@@ -625,8 +625,8 @@ class SemanticParser:
         history = [*(history or []), *self._reported([p for p in pieces if p.reported])]
         pieces = [p for p in pieces if not p.reported and p.label != "TALK"]
         level = self._flight_level(pieces)
-        pieces = [p for p in pieces if not (p.altitudes and FLIGHT_LEVEL & set(p.tokens)
-                                            and not p.points and level is not None)]
+        if level is not None:  # a piece that only says the flight's altitude is no step
+            pieces = [p for p in pieces if not self._sets_level(p)]
         for p in pieces:
             if p.label == "UNKNOWN":
                 raise RefusalError(f"no robot has the skill asked for in {p.surface!r}")
@@ -647,7 +647,7 @@ class SemanticParser:
                 p.label = "NONE"  # "stop and wait for half a minute": one hold, its robot
         for p in pieces:
             if p.label == "NONE" and p.robots and not p.valued and TOO_WORDS & set(p.tokens) \
-                    and set(p.words) <= ALSO_PIECE | set(CANON_NAME.values()):
+                    and set(p.words) <= ALSO_PIECE | ROBOT_WORDS:
                 p.label = "ALSO"  # "drone to 3 3. car too.": the step before, by this robot
         actions = self._merge(pieces)
         if not actions:
@@ -661,11 +661,16 @@ class SemanticParser:
         return tasks
 
     @staticmethod
+    def _sets_level(p: Piece) -> bool:
+        """``p`` says an altitude for the whole flight ("flying at 4 m the whole time")."""
+        return bool(p.altitudes and not p.points and FLIGHT_LEVEL & set(p.tokens))
+
+    @staticmethod
     def _flight_level(pieces: list[Piece]) -> float | None:
         """An altitude said for the whole flight: "flying at 4 m the whole time", or before the
         first point ("at an altitude of 7 m, fly to A, then to B"); None if there is none."""
         for p in pieces:
-            if p.altitudes and not p.points and (FLIGHT_LEVEL & set(p.tokens) or (
+            if SemanticParser._sets_level(p) or (p.altitudes and not p.points and (
                     p.label == "NONE" and p.tokens[:1] == ["at"])):
                 return p.altitudes[0]  # "at an altitude of 7 m, fly ..."
             if p.points:
