@@ -25,7 +25,7 @@ robots:
   uav:
     kind: aerial
     description: a quadrotor UAV with a downward-looking camera that recognises digit landmarks
-    aliases: [uav, drone, quadcopter, quadrotor, quad, copter, multicopter, multirotor, aircraft, flyer, uas,
+    aliases: [uav, drone, quadcopter, quadrotor, quad, copter, multicopter, multirotor, aircraft, flyer, uas, bird,
               aerial robot, aerial vehicle, flying robot, unmanned aerial vehicle]
     limits:
       altitude_min: 0.5     # [m]

@@ -28,12 +28,13 @@ PREFIXES = ("re", "un", "pre")
 # Nouns for things that could be taken for a robot and are none of ours.
 FOREIGN_AGENTS = frozenset("""
 submarine submarines sub boat boats ship ships yacht kayak canoe ferry vessel dog dogs puppy
-cat cats horse horses cow bird birds fish tank tanks train trains tram plane planes airplane
+cat cats horse horses cow fish tank tanks train trains tram plane planes airplane
 airplanes aeroplane jet jets helicopter helicopters chopper rocket rockets satellite balloon
 blimp airship glider kite hovercraft spaceship spacecraft ufo missile torpedo bike bikes bicycle
 motorcycle motorbike scooter skateboard bus buses lorry van taxi tractor forklift excavator
 bulldozer crane humanoid android cyborg person people man woman human humans soldier pilot
 arm manipulator turtle turtlebot snake spider insect mule mouse robotdog
+quadruped quadrupeds biped bipeds hexapod legged
 """.split())
 
 # Adjectives an operator puts before a robot's name ("little car!!", "the brave drone")

@@ -11,7 +11,7 @@ value from the step they refer to, and a ground robot asked to fly is refused.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from multibot.domain.competency import CompetencyLibrary
 from multibot.domain.errors import RefusalError
@@ -247,6 +247,16 @@ CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise
                          "ascend", "ascends", "up", "go", "goes", "fly", "flies", "get", "gets",
                          "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
+JOIN_WORDS = frozenset({"and", "&", "plus"})
+JOINED = "<and>"  # the "and" between two robots that are one subject
+# Tokens after which a clause, and so its subject, begins
+CLAUSE_OPENERS = frozenset({",", ".", ";", ":", "!", "?", "then", "and", "now", "first", "please",
+                            "let", "have", "get", "make", "tell", "ok", "okay", "so", "next"})
+GROUP_SUBJECT = frozenset({"both", "all", "each", "together", "two"})
+GROUP_PAIRS = frozenset({("both", "robots"), ("both", "of"), ("all", "robots"), ("all", "of"),
+                         ("every", "robot"), ("each", "robot"), ("two", "robots"),
+                         ("you", "both"), ("you", "two"), ("both", "vehicles"),
+                         ("all", "vehicles")})
 ROBOT_WORDS = frozenset(CANON_NAME.values())  # robots' names as pieces' words have them
 
 
@@ -272,6 +282,7 @@ class Piece:
     reported: bool = False  # tells what is done ("the drone already found 5"): no step
     purpose: bool = False  # states the mission's purpose: context where other steps follow
     code: str | None = None  # a task code typed as the verb ("goToPoint x=3"): what it must be
+    joint: list[str] = field(default_factory=list)  # robots that each do it ("drone and car ...")
 
     @property
     def valued(self) -> bool:
@@ -315,7 +326,7 @@ class SemanticParser:
         for chunk, kind in sentence_chunks(masked):
             if kind == "purpose" and chunk[:2] == ["purpose", ":"]:
                 chunk = chunk[2:]
-            for seg in segment(chunk):
+            for seg in segment(self._join_subjects(chunk)):
                 for toks in self._split_run_on(seg):
                     piece = self._piece(toks, slots)
                     piece.reported = kind == "question"
@@ -354,6 +365,25 @@ class SemanticParser:
                 return self._alias[key[:-1] + (last[:-1],)], n
         return None
 
+    def _join_subjects(self, toks: list[str]) -> list[str]:
+        """``the drone and the car return to start``: one piece whose subject is both robots
+        (split at "and", the first robot would be a vocative whose task is lost)."""
+        out = list(toks)
+        i = 0
+        while i < len(out):
+            j = i + 1 if out[i] in DETERMINERS or out[i] == "both" else i
+            first = self._alias_at(out, j) if i == 0 or out[i - 1] in CLAUSE_OPENERS else None
+            k = j + first[1] if first else 0
+            if first and out[k:k + 1] and out[k] in JOIN_WORDS:
+                m = k + 2 if out[k + 1:k + 2] and out[k + 1] in DETERMINERS else k + 1
+                second = self._alias_at(out, m)
+                if second and second[0] != first[0]:
+                    out[k] = JOINED
+                    i = m + second[1]
+                    continue
+            i += 1
+        return out
+
     def _split_run_on(self, toks: list[str]) -> list[list[str]]:
         """Two clauses with no connective between them ("the UAV searches for 5 the car goes to
         1,1"): split before the second subject, a robot name that follows a value or a clause
@@ -371,7 +401,7 @@ class SemanticParser:
             cue = bool(before) and (before[-1] in SPLIT_CUES or (
                 len(before) > 1 and before[-1] in DETERMINERS and before[-2] in SPLIT_CUES))
             valued = any(placeholder_kind(t) for t in before)
-            verbed = subject_seen and len(before) >= 3
+            verbed = subject_seen and len(before) >= 3 and before[-1] != JOINED
             if before and not cue and (valued or verbed) and after and (
                     after[0] in SUBJECT_VERBS or after[0] in TASK_CODES or after[0] == ","):
                 return [before, *self._split_run_on(toks[start:])]
@@ -384,7 +414,13 @@ class SemanticParser:
         words: list[str] = []
         shown: list[str] = []
         i = 0
+        joined = False
         while i < len(toks):
+            if toks[i] == JOINED:  # "the drone and the car ...": both robots do it
+                joined = True
+                shown.append("and")
+                i += 1
+                continue
             found = self._alias_at(toks, i)
             if found:
                 robot, n = found
@@ -424,9 +460,30 @@ class SemanticParser:
             shown.append(slots.surface.get(tok, tok))
             i += 1
         piece.words = words
+        piece.joint = self._joint(piece, joined)
         piece.text = canonical_text(words)
         piece.surface = canonical_text(shown)
         return piece
+
+    def _joint(self, piece: Piece, joined: bool) -> list[str]:
+        """The robots that each do what ``piece`` asks: two robots named as its subject, or every
+        robot for "both robots", "all of you" (a site's fleet has its own rules for these)."""
+        lead: list[str] = []
+        robots = iter(piece.robots)
+        for w in piece.words:
+            if w in ROBOT_WORDS or w in self.robot_words:
+                r = next(robots, None)
+                if r is not None and r not in lead:
+                    lead.append(r)
+            elif w not in DETERMINERS and w not in GROUP_SUBJECT:
+                break
+        if joined and len(lead) >= 2:
+            return lead
+        pairs = set(zip(piece.words, piece.words[1:], strict=False))
+        if not piece.robots and not self.library.fleet and (
+                pairs & GROUP_PAIRS or set(piece.words) & {"everyone", "everybody"}):
+            return list(self.library.robots)
+        return []
 
     def _indexed(self, robot: str, index: int, name: list[str]) -> str:
         """The robot a name with an index stands for ("uav2"), or a refusal if there is none."""
@@ -508,9 +565,12 @@ class SemanticParser:
             elif uncued and SEARCH_VERBS & words:
                 piece.label = "SEARCH"  # "where is number 2? drone go look": the search
             elif uncued and not piece.valued and not dangling(piece.tokens) and any(
-                    v in MOTION_WORDS | AERIAL_WORDS and nxt == "to"
+                    v in MOTION_WORDS | AERIAL_WORDS and nxt in ("to", "out", "through", "away")
                     for v, nxt in zip(piece.tokens, piece.tokens[1:], strict=False)):
                 piece.label = "UNREAD"  # "fly to the moon": no point of the arena
+            elif uncued and not piece.robots and not (
+                    MOTION_WORDS | AERIAL_WORDS | {"get", "gets", "put", "send"}) & words:
+                piece.label = "UNREAD"  # "in the air": no robot, no verb
             if not piece.valued and COMPASS & words and words <= COMPASS | PLACE_NOUNS | {
                     "to", "towards", "the", "far", "of", "arena", "field", ","}:
                 piece.label = "TALK"  # "to the south-west, to (-8, -8)": the point says where
@@ -743,6 +803,8 @@ class SemanticParser:
                     p.durations += q.durations
                     if q.robots:  # a vocative names the subject: "car, go under the drone"
                         p.robots = q.robots[:1] + p.robots
+                    if q.joint and not p.joint:  # "drone and car, both return to start"
+                        p.joint = q.joint
                 pending = []
                 actions.append(p)
                 continue
@@ -755,6 +817,13 @@ class SemanticParser:
                 continue
             if actions and p.points and actions[-1].label not in ("POINT", "LAND"):
                 p.label = "POINT"  # "take off, then (4, 4)": go there
+                actions.append(p)
+                continue
+            subjects = set(actions[-1].robots) - set(actions[-1].objects) if actions else set()
+            other = bool(p.robots and subjects) and p.robots[0] not in subjects | set(
+                actions[-1].joint)
+            if other and not later_action:  # "drone to 2 2, car 3 3"; "..., then the car"
+                p.label = actions[-1].label if p.valued else "ALSO"
                 actions.append(p)
                 continue
             if actions and (p.points or p.altitudes or p.numbers or p.durations):
@@ -779,11 +848,18 @@ class SemanticParser:
                 actions.append(p)
             elif p.points or p.altitudes or p.numbers or p.durations:
                 raise RefusalError(f"not understood: {p.surface!r} (a value without a task)")
+        order: dict[int, list[str]] = {}
         for upto, robot in vocative_back:  # "fly to (4, 4), drone": name the steps before it
+            joint = actions[upto - 1].joint if upto else []
+            if robot in joint:  # "both robots go home: drone first, then car"
+                order.setdefault(upto - 1, []).append(robot)
+                continue
             for a in reversed(actions[:upto]):
                 if a.robots:
                     break
                 a.robots = [robot]
+        for k, named in order.items():
+            actions[k].joint = [*named, *(r for r in actions[k].joint if r not in named)]
         # an altitude alone after a takeoff / flight is its altitude ("lift off and climb to 3 m")
         merged: list[Piece] = []
         for a in actions:
@@ -821,7 +897,9 @@ class SemanticParser:
                 robot = a.implied
             a.explicit = robot is not None
             a.robot = robot or current or DEFAULT_ROBOT.get(a.label, "uav")
-            current = a.robot
+            if a.joint:
+                a.robot, a.explicit = a.joint[0], True
+            current = a.joint[-1] if a.joint else a.robot
 
     def _tasks(self, actions: list[Piece], history: list[Task] | None = None) -> list[Task]:
         tasks: list[Task] = []
@@ -829,6 +907,11 @@ class SemanticParser:
         for i, a in enumerate(actions):
             if a.label == "ALSO":
                 last = retarget(last, a.robot or "ugv", self.library)
+            elif a.joint:  # each robot in turn, in the order named
+                last = [t for r in a.joint for t in self._action_tasks(
+                    replace(a, robot=r, points=list(a.points), numbers=list(a.numbers),
+                            altitudes=list(a.altitudes)), [*(history or []), *tasks],
+                    actions[i + 1:], planned=bool(tasks))]
             else:
                 last = self._action_tasks(a, [*(history or []), *tasks], actions[i + 1:],
                                           planned=bool(tasks))
@@ -959,9 +1042,13 @@ class SemanticParser:
                     if a.altitudes and not ground:
                         p["z"] = a.altitudes[0]  # "fly to the same point at 2 m"
                     return [Task(robot, "goPosition" if ground else "goToPoint", p)]
-            if ground:
-                return [Task(robot, "goToUavLoc", {})]
-            raise RefusalError("where should the robot go?")
+            if a.code:
+                return []  # "goToNum" alone: its parameters are asked for
+            if ground and (any(self._kind(r) == "aerial" for r in a.robots) or (
+                    PRONOUNS | UNDER_CUES) & set(a.tokens)):
+                return [Task(robot, "goToUavLoc", {})]  # "the car goes to where the drone is"
+            raise RefusalError(f"where should the {robot} go? ({a.surface!r} names no place "
+                               "of the arena)")
         raise RefusalError(f"not understood: {a.text!r}")
 
     @staticmethod
@@ -969,7 +1056,8 @@ class SemanticParser:
         """Whether the verb of ``robot`` in ``a`` is a flight ("the car flies above the drone",
         "car, fly there"), not a word about another robot ("under the flying drone")."""
         own = CANON_NAME.get(robot, robot)
-        words = [w for w in a.words if w not in ("should", "will", "must", "can", "to", ",")]
+        words = [w for w in a.words if w not in AUXILIARIES | {"will", "to", ",", "wants",
+                                                               "want", "need", "going", "try"}]
         return bool(words) and (words[0] in AERIAL_WORDS or any(
             w == own and nxt in AERIAL_WORDS for w, nxt in zip(words, words[1:], strict=False)))
 

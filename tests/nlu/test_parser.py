@@ -132,3 +132,41 @@ def test_negation_and_notations(parser: SemanticParser, command: str, expected: 
 def test_codes_with_a_robot_also_and_use(parser: SemanticParser, command: str,
                                          expected: list) -> None:
     assert codes(parser.parse(command)) == expected
+
+
+RTS = [("uav", "returnToStart", {}), ("ugv", "returnToStart", {})]
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    # two robots as one subject: each does it (the first one was lost as a vocative)
+    ("the drone and the car return to start", RTS),
+    ("Drone and car, both return to start position please.", RTS),
+    ("both robots go home", RTS),
+    ("both robots go home: car first, then the drone", RTS[::-1]),
+    # a robot named after another's step, with or without values: its own step
+    ("drone to 2 2, car 3 3", [("uav", "goToPoint", {"x": 2.0, "y": 2.0}),
+                               ("ugv", "goPosition", {"x": 3.0, "y": 3.0})]),
+    ("the drone flies to 3 3, then the car", [("uav", "goToPoint", {"x": 3.0, "y": 3.0}),
+                                              ("ugv", "goPosition", {"x": 3.0, "y": 3.0})]),
+    # not a joint subject: the drone is what the car goes under
+    ("go under the drone and the car goes to 3 3",
+     [("ugv", "goToUavLoc", {}), ("ugv", "goPosition", {"x": 3.0, "y": 3.0})]),
+    ("get under the drone, rover", [("ugv", "goToUavLoc", {})]),
+])
+def test_every_robot_named_gets_its_step(parser: SemanticParser, command: str,
+                                         expected: list) -> None:
+    assert codes(parser.parse(command)) == expected
+
+
+@pytest.mark.parametrize("command", [
+    "uav and ugv both take off to 3 m",  # the ground robot's takeoff was dropped
+    "the drone takes off, and the car",
+    "Car needs to fly over obstacle.",
+    "Rover, drive out to the car park by the main gate.",  # drove under the drone
+    "the car goes there",  # no place said before: not the drone's
+    "drone fly out of the window",  # took off
+    "in the air",
+])
+def test_nothing_unasked_moves(parser: SemanticParser, command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
