@@ -8,7 +8,8 @@ from pathlib import Path
 # generated (dev) and written by hand (heldout*, zh); probe is measured on request only
 SETS = ("dev", "heldout", "heldout2", "heldout3", "heldout4", "heldout5", "heldout6", "heldout7",
         "heldout8", "heldout9", "heldout10", "heldout11", "heldout12", "heldout13", "heldout14",
-        "heldout15", "heldout16", "zh")
+        "heldout15", "heldout16", "heldout17", "heldout18", "heldout19", "heldout20", "heldout21",
+        "heldout22", "heldout23", "heldout24", "zh")
 OPTIONAL_SETS = ("probe",)
 
 

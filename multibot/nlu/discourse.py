@@ -51,6 +51,13 @@ TAKE_BACK_PAIRS = frozenset({("never", "mind"), ("scratch", "that"), ("forget", 
                              ("disregard", "that"), ("actually", "no"), ("no", "wait"),
                              ("wait", "no"), ("second", "thought"), ("not", "anymore")})
 TAKE_BACK_WORDS = frozenset({"cancel", "abort", "disregard", "nevermind"})
+# A piece that corrects what was just said ("fly to 3, 4. No, 4, 3."): what follows replaces
+# the value or the step before it; with nothing after it, a take-back.
+CORRECTIONS = frozenset({("no",), ("no", "wait"), ("wait", "no"), ("correction",), ("sorry",),
+                         ("i", "mean"), ("no", "sorry"), ("sorry", "no"), ("make", "that"),
+                         ("or", "rather"), ("rather",), ("actually",), ("actually", "no"),
+                         ("no", "no"), ("oops",), ("wrong",), ("my", "mistake"), ("my", "bad"),
+                         ("sorry", "i", "mean"), ("no", "i", "mean"), ("correction", "no")})
 # A call to every robot, without a task of its own ("both of you move!", "all robots, go")
 GROUP_WORDS = frozenset({"both", "all", "everyone", "everybody", "guys", "team", "robots"})
 GROUP_CALL = GROUP_WORDS | frozenset({"of", "you", "move", "go", "now", "get", "going",
@@ -84,6 +91,24 @@ SMALL_TALK = frozenset("""weather sky sun sunny rain rainy raining windy wind cl
 lovely beautiful nice fine today tonight day week weekend anyway looks seems feels going things
 outside here lunch coffee break bit strong battery low getting running late""".split())
 TASK_LABELS = frozenset({"NONE", "UNREAD", "UNKNOWN"})  # the labels of no task
+# How things stand: words of state that end a remark, nouns of alarms that open one, subjects,
+# and the verbs of a statement (copulas, auxiliaries, saying, thinking)
+STATE_WORDS = frozenset("""ready here clear done over starting started finished complete set low
+hot live busy alarm alert warning check inspection progress nominal green go rolling""".split())
+STATE_LEXICON = frozenset({"ready", "check", "starting", "set", "spot", "done", "finished", "here",
+                           "there", "over"})  # domain words that also say how things stand
+ALARM_NOUNS = frozenset({"battery", "alarm", "warning", "emergency", "alert", "fire", "gust",
+                         "wind", "person", "people", "someone", "somebody", "intruder"})
+SUBJECTS = frozenset({"someone", "somebody", "everyone", "everybody", "nobody", "he", "she",
+                      "they", "it", "there", "people", "person"})
+DETERMINERS = frozenset({"the", "a", "an", "our", "your", "my", "this", "that", "his", "her",
+                         "their"})
+STATEMENT_VERBS = COPULAS | frozenset({"will", "would", "has", "have", "had", "says", "said",
+                                       "told", "thinks", "wants", "reported", "reports",
+                                       "needs"})
+ATTITUDES = frozenset({"hoping", "hope", "think", "guess", "know", "believe", "wonder",
+                       "wondering", "feel", "suppose", "reckon", "figure", "mean", "see"})
+IMPERATIVES = frozenset({"let", "make", "have", "get", "keep", "do", "please", "go", "tell"})
 
 
 def _words(tokens: list[str]) -> list[str]:
@@ -104,6 +129,25 @@ def is_talk(tokens: list[str], label: str, lexicon: frozenset[str],
         return False  # "that is where the car is": talk; "... where the car has to go": not
     domain = set(words) & (lexicon - LEXICON_FUNCTION - robot_words)
     return not domain or (label in TASK_LABELS and not named)
+
+
+def is_situation(words: list[str], lexicon: frozenset[str]) -> bool:
+    """Whether a piece without values or robots only tells how things stand: "the arena is
+    clear", "someone is walking near you", "film crew ready", "battery alarm", "the professor
+    says", "I was hoping" -- a statement (a subject, then a copula, an auxiliary or a verb of
+    saying or thinking) or a noun phrase that ends in a word of state. An imperative of a skill
+    that no robot has ("wrap it up", "do a barrel roll") is neither, and stays unread."""
+    w = _words(words)
+    if not w or set(w) & (lexicon - LEXICON_FUNCTION - STATE_LEXICON) or w[0] in IMPERATIVES:
+        return False  # "keep it low": a manner asked for, not a state
+    if w[-1] in STATE_WORDS or w[0] in ALARM_NOUNS:
+        return True  # "surveyor here", "shift over", "battery warning on the drone"
+    subject = 1 if w[0] in SUBJECTS else (2 if w[0] in DETERMINERS and len(w) > 2 else 0)
+    if not subject and len(w) > 2 and w[1] in STATEMENT_VERBS and w[0] not in IMPERATIVES:
+        subject = 1  # "range is hot", "victim reported", "professor says"
+    if w[:1] in (["i"], ["we"]) and len(w) > 1 and w[1] in ATTITUDES | COPULAS:
+        return True  # "I was hoping", "I know everyone's busy"
+    return bool(subject) and any(v in STATEMENT_VERBS for v in w[subject:subject + 2])
 
 
 def is_manner(tokens: list[str]) -> bool:
@@ -184,6 +228,12 @@ def takes_back(tokens: list[str]) -> bool:
     pairs = set(zip(words, words[1:], strict=False))
     do_not_do = any(words[i:i + 3] == ["do", "not", "do"] for i in range(len(words)))
     return bool(pairs & TAKE_BACK_PAIRS or set(words) & TAKE_BACK_WORDS or do_not_do)
+
+
+def is_correction(tokens: list[str]) -> bool:
+    """Whether a piece only says that what came before was wrong ("no", "correction:", "no
+    wait", "I mean")."""
+    return tuple(_words(tokens)) in CORRECTIONS
 
 
 def is_group_call(tokens: list[str]) -> bool:

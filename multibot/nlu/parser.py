@@ -19,6 +19,8 @@ from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task, without_repeats
 from multibot.nlu.datagen import template_words
 from multibot.nlu.discourse import (
+    is_correction,
+    is_situation,
     is_group_call,
     is_manner,
     is_report,
@@ -248,6 +250,8 @@ CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise
                          "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
 JOIN_WORDS = frozenset({"and", "&", "plus"})
+STILL_WORDS = frozenset({"nothing", "nobody", "anything", "yet", "stay", "stays", "keep", "remain",
+                         "where"})  # after a take-back: nothing is to be done
 JOINED = "<and>"  # the "and" between two robots that are one subject
 # Tokens after which a clause, and so its subject, begins
 CLAUSE_OPENERS = frozenset({",", ".", ";", ":", "!", "?", "then", "and", "now", "first", "please",
@@ -287,6 +291,10 @@ class Piece:
     @property
     def valued(self) -> bool:
         return bool(self.points or self.numbers or self.altitudes or self.durations)
+
+def _words_of(p: Piece) -> list[str]:
+    return [w for w in p.words if w.isalpha()]
+
 
 class SemanticParser:
     """``parse(command) -> list[Task]`` (unvalidated) or a ``RefusalError`` with a reason."""
@@ -534,7 +542,8 @@ class SemanticParser:
             if not piece.valued and piece.label != "NEGATED" and (
                     is_talk(piece.tokens, piece.label, self.normalizer.lexicon,
                             self.robot_words, bool(piece.robots))
-                    or (is_group_call(piece.tokens) or is_manner(piece.tokens))
+                    or (is_group_call(piece.tokens) or is_manner(piece.tokens)
+                        or is_situation(piece.words, self.normalizer.lexicon))
                     and not piece.robots or is_state(piece.words, ROBOT_WORDS)) and not any(
                     never_task(t, self.normalizer.english) for t in piece.tokens):
                 piece.label, piece.prob = "TALK", 1.0  # around the orders: dropped
@@ -568,8 +577,8 @@ class SemanticParser:
                     v in MOTION_WORDS | AERIAL_WORDS and nxt in ("to", "out", "through", "away")
                     for v, nxt in zip(piece.tokens, piece.tokens[1:], strict=False)):
                 piece.label = "UNREAD"  # "fly to the moon": no point of the arena
-            elif uncued and not piece.robots and not (
-                    MOTION_WORDS | AERIAL_WORDS | {"get", "gets", "put", "send"}) & words:
+            elif uncued and not piece.robots and words <= {"in", "into", "the", "air", "sky",
+                                                           "up", "high", "aloft", "above"}:
                 piece.label = "UNREAD"  # "in the air": no robot, no verb
             if not piece.valued and COMPASS & words and words <= COMPASS | PLACE_NOUNS | {
                     "to", "towards", "the", "far", "of", "arena", "field", ","}:
@@ -675,6 +684,7 @@ class SemanticParser:
                          for r, spec in self.library.robots.items())
 
     def resolve(self, pieces: list[Piece], history: list[Task] | None = None) -> list[Task]:
+        pieces = self._corrected(pieces)
         for p in pieces:
             if takes_back(p.tokens):
                 raise RefusalError(f"{p.surface!r} takes the command back: nothing is done")
@@ -719,6 +729,45 @@ class SemanticParser:
             tasks = [Task(t.robot, t.task, {**t.params, "z": level}) if t.task == "goToPoint"
                      and "z" not in t.params else t for t in tasks]
         return tasks
+
+    def _corrected(self, pieces: list[Piece]) -> list[Piece]:
+        """Corrections applied: "fly to 3, 4. No, 4, 3." (the value replaced), "go to 3, 3 ...
+        cancel that, just land" (the steps before dropped), "fly to 2 2, no, land" (the step
+        before replaced). A correction or take-back with nothing after it is left as it is."""
+        out: list[Piece] = []
+        for i, p in enumerate(pieces):
+            rest = [q for q in pieces[i + 1:] if q.label != "TALK"]
+            steps = [q for q in out if q.label not in ("NONE", "TALK", "NEGATED")]
+            back, fix = takes_back(p.tokens), is_correction(p.tokens)
+            if any(q.label == "NEGATED" or STILL_WORDS & set(q.tokens) for q in rest):
+                back = fix = False  # "cancel that, don't send it": nothing is done
+            if not (back or fix) or not rest or not steps:
+                if fix and not steps:
+                    p.label = "TALK"  # "no, fly to 3 3": nothing to correct
+                out.append(p)
+                continue
+            new = rest[0]
+            named = [r for q in out for r in q.robots]
+            if fix and new.label == "NONE" and new.valued and self._only_values(new):
+                last = steps[-1]  # "No, three.": the value of the step before
+                if new.points:
+                    last.points = new.points
+                elif new.numbers and last.numbers:
+                    last.numbers = new.numbers
+                elif new.numbers or new.altitudes:
+                    last.altitudes = new.altitudes or [float(new.numbers[0])]
+                new.label = "TALK"
+                continue
+            if back and not p.valued and len(_words_of(p)) <= 3:  # "cancel that, just land"
+                out = []
+            elif fix:
+                out.remove(steps[-1])  # "fly to 2 2, no, land": the other step instead
+            else:
+                out.append(p)  # a take-back that says more: refused below
+                continue
+            if not new.robots and named:
+                new.robots = named[-1:]
+        return out
 
     @staticmethod
     def _sets_level(p: Piece) -> bool:

@@ -87,7 +87,8 @@ def test_the_uav_sent_to_the_same_point_flies_there(parser: SemanticParser) -> N
 
 def test_self_corrections_and_thanks(parser: SemanticParser) -> None:
     with pytest.raises(RefusalError, match="takes the command back"):
-        parser.parse("drone, take off. actually no, land.")
+        parser.parse("drone, take off. actually no.")
+    assert codes(parser, "drone, take off. actually no, land.") == [("uav", "land", {})]
     assert codes(parser, "Hello! Could the drone please take off? Thank you very much.") == [
         ("uav", "takeoff", {})]
     assert codes(parser, "uav waypoint 3 4") == [("uav", "goToPoint", {"x": 3.0, "y": 4.0})]
@@ -282,3 +283,47 @@ def test_demo_day_visitors(parser, command: str, expected: list) -> None:
 def test_no_flight_to_a_place_outside_the_arena(parser: SemanticParser) -> None:
     with pytest.raises(RefusalError):
         parser.parse("fly to the moon")
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("Drone to 3, 4. No, 4, 3.", [("uav", "goToPoint", {"x": 4.0, "y": 3.0})]),
+    ("Take off to five metres. No, three. Three metres.", [("uav", "takeoff", {"altitude": 3.0})]),
+    ("Car, go to number 5. No wait, number 2.", [("ugv", "goToNum", {"number": 2})]),
+    ("Fly to 1, 1, no, 1, -1, then land.", [("uav", "goToPoint", {"x": 1.0, "y": -1.0}),
+                                            ("uav", "land", {})]),
+    ("Drone go to 3, 3... cancel that, just land.", [("uav", "land", {})]),
+])
+def test_a_correction_replaces_what_it_corrects(parser: SemanticParser, command: str,
+                                                expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+@pytest.mark.parametrize("command", [
+    "fly the drone to (4, 5)... no wait, cancel that",
+    "Rover to plate 6. Wait, cancel that, don't send it.",
+    "Drone take off and search for number 4. Actually, cancel that, do nothing.",
+])
+def test_a_take_back_with_nothing_to_do_after_it_refuses(parser: SemanticParser,
+                                                         command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("Range is hot, quadcopter launch to 6 meters.", [("uav", "takeoff", {"altitude": 6.0})]),
+    ("Rover, back off to -5, 0, someone is walking near you.",
+     [("ugv", "goPosition", {"x": -5.0, "y": 0.0})]),
+    ("Battery alarm! Bring it down right where it is, land.", [("uav", "land", {})]),
+    ("Surveyor here, I need the drone over control point (-7.5, 4).",
+     [("uav", "goToPoint", {"x": -7.5, "y": 4.0})]),
+])
+def test_how_things_stand_is_no_order(parser: SemanticParser, command: str,
+                                      expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+@pytest.mark.parametrize("command", ["drone fly to 3 3, wrap it up",
+                                     "Fly the drone to 5, -5, keep it low."])
+def test_an_unknown_imperative_is_no_remark(parser: SemanticParser, command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
