@@ -67,14 +67,44 @@ def _sub_word_at(tokens: list[str], i: int) -> tuple[str, int] | None:
     return None
 
 
+def _after_means_then(step: list[str], i: int) -> bool:
+    """"lands and after flies home", "first A, after B", "A, after it comes back": "after" as
+    an adverb (afterwards), the way it is said in other languages, not "after B happens"."""
+    if step[i] != "after" or i == 0 or step[i + 1:i + 2] in (["that"], ["this"], ["which"]):
+        return False
+    if step[i - 1] == "and":
+        return True
+    if step[i - 1] != ",":
+        return False
+    verb = step[i + 2] if len(step) > i + 2 else ""
+    return "first" in step[:i] or "firstly" in step[:i] or (
+        step[i + 1] == "it" and verb.endswith("s") and verb not in ("has", "is", "was", "does"))
+
+
+def _sub_end(rest: list[str]) -> int | None:
+    """Where a subordinate clause that ends in a pronoun ends, if a new subject follows it
+    without a comma ("once it has found it the car goes there")."""
+    if "," in rest:
+        return None
+    for j in range(2, len(rest) - 2):
+        if rest[j] in ("it", "that", "them", "there") and rest[j + 1] in ("the", "then"):
+            return j + 1
+    return None
+
+
 def order_subordinates(step: list[str]) -> list[list[str]]:
     """A step with a subordinate clause as clauses in the order they are carried out."""
     for i in range(len(step)):
         found = _sub_word_at(step, i)
         if not found:
             continue
+        if _after_means_then(step, i):
+            return [p for p in (_strip(step[:i]), *order_subordinates(step[i + 1:])) if p]
         kind, length = found
         rest = step[i + length:]
+        end = _sub_end(rest) if i > 0 and step[i - 1] in (",", "and") else None
+        if end is not None:  # "the drone finds 5, once it has found it the car goes there"
+            rest = [*rest[:end], ",", *rest[end:]]
         if i == 0 or (step[i - 1] in (",", "and", ";") and "," in rest):
             head = _strip(step[:i])
             if "," in rest:  # "once B, A"
