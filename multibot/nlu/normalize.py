@@ -18,6 +18,7 @@ from functools import cache
 
 from multibot.core.preprocess import normalize_punctuation
 from multibot.nlu.chinese import to_english
+from multibot.nlu.guards import FOREIGN_AGENTS
 
 _TOKEN = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?|\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[^\sa-z0-9]")
 
@@ -86,8 +87,22 @@ _CENTRE = (rf"\b(?:the )?(?:very |exact )?(?:(?:arena|field|map)(?:'s)? )?"
            rf"(?:centre|center){_AREA}?\b"
            rf"|(?<=\b(?:to|at) )the (?:very |exact )?middle{_AREA}?\b"
            rf"|\bthe (?:very |exact )?middle{_AREA}\b")
+# Abbreviations that open a line as a heading ("cmd: takeoff"), dropped as headings are
+HEADING_ABBREVIATIONS = frozenset({"cmd", "msg", "nb", "ps", "fyi", "req", "todo", "re", "info",
+                                   "obj", "ack", "txt", "op", "ops"})
 PURPOSE_HEADINGS = frozenset({"mission", "purpose", "goal", "objective", "aim", "job", "plan",
                               "background", "context", "situation", "intent"})
+# A decimal comma ("2,5 m" is 2.5 m): directly before a unit of length with no space after the
+# comma (a point "(2, 5)" and "fly to 3,4 at 5 m" keep their comma), and in the value of an axis
+# label where the sentence labels two axes ("x = -3,5 and y = 2"; "x=3,y=4" is two values)
+_DECIMAL_UNIT = re.compile(r"(?<![\d.,(])(-?\d+),(\d{1,2})(?=\s*(?:m|cm|mm|meters?|metres?|mtrs?|"
+                           r"centimet(?:er|re)s?)\b)")
+_AXIS_LABEL = re.compile(r"(?<![\w,])(?<!, )([xyz])\s*[=:]")
+_AXIS_DECIMAL = re.compile(r"(?<![\w,])(?<!, )([xyz]\s*[=:]\s*-?\d+),(\d+)(?![\d,]|\.\d)")
+_ARROW = re.compile(r"\s*(?:->|=>|→)\s*")
+# Verbs of motion an arrow may follow as "to" ("go -> (1, 2)")
+_ARROW_TO = re.compile(r"\b(?:go|goes|goto|fly|flies|drive|drives|move|moves|navigate|nav|head|"
+                       r"heads|travel|proceed|send|return|returns)\s*$")
 INDEX_PREFIX = "ridx"  # robot index token: ridx + digits as letters (drone3 -> drone ridxd)
 _UNIT_AFTER = r"(?!\s*(?:m\b|meters?\b|metres?\b|mtrs?\b|,\s*-?\d|and\b|then\b|\.\d|\d))"
 
@@ -173,6 +188,20 @@ class Normalizer:
         for cand in sorted(self.lexicon):
             self._anagrams.setdefault(_anagram_key(cand), cand)
 
+    def _arrows(self, text: str) -> str:
+        """``->``, ``=>``, ``→``: right after a robot's name or a verb of motion the arrow is
+        "to" ("rover -> digit 6", "ugv -> uav_loc"); between steps it is "then" ("takeoff 2m ->
+        goto (1, 1) -> land")."""
+        def arrow(m: re.Match[str]) -> str:
+            before = text[:m.start()]
+            if _ARROW_TO.search(before) or (
+                    self._robot_names is not None and re.search(
+                        rf"(?:{self._robot_names.pattern})(?:\s*(?:#|no\.?|number)?\s*\d+)?\s*$",
+                        before)):
+                return " to "
+            return " then "
+        return _ARROW.sub(arrow, text)
+
     def _names_robot(self, text: str) -> bool:
         return self._robot_names is not None and bool(self._robot_names.search(text))
 
@@ -187,6 +216,12 @@ class Normalizer:
             if self._names_robot(m.group(2)) or (
                     set(words) & keep and not set(words) & PURPOSE_HEADINGS):
                 return m.group(0)  # "UAV:", "the ground vehicle's next job:" name who does it
+            if set(words) & FOREIGN_AGENTS or (
+                    len(words) == 1 and words[0] not in self._english
+                    and words[0] not in DISFLUENCIES and words[0] not in HEADING_ABBREVIATIONS):
+                # "quadruped: goto (1, 2)", "manipulator: ...": who is addressed is no robot
+                # of ours (the guard refuses it); dropping it would give the order to ours
+                return m.group(0)
             # "Mission:", "Our job today:": what follows is the purpose, unless it is all
             return m.group(1) + (". purpose :" if set(words) & PURPOSE_HEADINGS else ". ")
         text = _HEADING.sub(heading, text)
@@ -243,9 +278,11 @@ class Normalizer:
         text = to_english(normalize_punctuation(text)).lower().replace("’", "'")
         text = re.sub(r"\bi\.e\.?(?=\s|,|$)", "that is", text)
         text = re.sub(r"\be\.g\.?(?=\s|,|$)", "for example", text)
+        text = decimal_commas(text)
         text = self._drop_items(text)
         if self._one is not None:
             text = self._one.sub(lambda m: self._one_alias[m.group(1)], text)
+        text = self._arrows(text)
         text = re.sub(r"(?<=[a-z])_(?=[a-z])", "", text)  # go_to_num -> gotonum
         text = re.sub(r"\b(uav|ugv)\.(?=[a-z])", r"\1 ", text)  # uav.searchNum
         text = re.sub(r"\b(gotonum|searchnum|gotopoint|goposition|takeoff|hold)\s*\(\s*"
@@ -285,9 +322,38 @@ class Normalizer:
 
 
 # Phrases said in many ways, rewritten to the one the parser reads (before tokenising)
-_PHRASES: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(p), r) for p, r in (
+_MAV_CMD = {"takeoff": " take off ", "land": " land ", "waypoint": " go to ",
+            "returntolaunch": " return to start ", "loitertime": " hold "}
+_LIGHT_NOUN = {"research": "search", "search": "search", "searching": "search",
+               "takeoff": "take off", "take off": "take off", "landing": "land"}
+_PHRASES: tuple[tuple[re.Pattern[str], object], ...] = tuple((re.compile(p), r) for p, r in (
     (r"\bequals? to\b", "equals"),  # "x equal to 2.5"
-    (r"\s*(?:->|=>|→)\s*", " to "),  # "rover -> digit 6"
+    # engineers' words: MAVLink command names, waypoints, nav goals, arming
+    (r"\bmavcmdnav(takeoff|land|waypoint|returntolaunch|loitertime)\b",
+     lambda m: _MAV_CMD[m.group(1)]),
+    (r"@\s*(?=-?\d)", " at "),  # "@ 5m"
+    (r"(?:[;,]\s*)?\btarget ?alt(?:itude)?\s*[:=]\s*", " to an altitude of "),  # "target_alt: 6m"
+    (r"\bwp ?\d*(?=\s*(?:\(|\[|-?\d+(?:\.\d+)?\s*,))", " waypoint "),  # "WP1 (2,2)"
+    (r"\bnav ?2? goal\b", "goal"), (r"\bnav(?: ?2)?(?= to\b)", "go"),  # "nav2 goal", "nav to"
+    (r"\breturnto(home|launch|base|start)\b", r"return to \1"),  # "return-to-home"
+    (r"\buav ?(?:loc|pos)\b", "uav location"),  # "ugv -> uav_loc"
+    # arming is part of a takeoff, disarming part of a landing ("arm and take off", "arm,
+    # takeoff 3m", "land in place and disarm"); spinning the rotors up is a takeoff
+    (r"\barm(?:s|ed|ing)?\b(?:\s*(?:and|then|&|\+|,)\s*)+(?=(?:take ?off|lift off|launch|spin)\b)",
+     " "),
+    (r"\bspins? up(?: the (?:motors|rotors|props|propellers))?(?:\s*(?:,|and|then))*\s+"
+     r"(?:go to |climb to )?hover (?:at|to)\b", "take off to"),
+    (r"\bspins? up(?: the (?:motors|rotors|props|propellers))?(?:\s*(?:,|and|then))*\s+"
+     r"(?=take ?off|lift off|launch)", ""),
+    (r"(\bland(?:s|ing)?\b[^.;]*?)(?:\s*(?:,|and|then))*\s*\bdisarms?\b"
+     r"(?: (?:the )?(?:motors|rotors|props|propellers))?", r"\1"),
+    # light verbs of translated English: "effectuate a research of 9", "carry out take-off"
+    (r"\b(?:effectuates?|carr(?:y|ies|ying) out|performs?|conducts?|executes?|makes?|does|do)\s+"
+     r"(?:a |an |the )?(research|searching|search|takeoff|take off|landing)(?:\s+(?:of|for))?\b",
+     lambda m: _LIGHT_NOUN[m.group(1)]),
+    # "stop and wait 20 seconds": one hold ("stop" alone stays unread)
+    (r"\bstop(?:\s+(?:here|there|moving|now))?(?:\s*(?:,|and|then|&))+\s*"
+     r"(?=(?:wait|hold|pause|stay|loiter|hover)\b)", ""),
     # phrases of other Englishes that carry no order ("do the needful", "no worries", "can?")
     (r"\b(?:do the needful|do one thing|no worries|game on)\b", " "), (r"\bcan\s*\?", " please"),
     (r"\bstand ?by\b", "wait"),
@@ -302,7 +368,8 @@ _PHRASES: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(p), r) for
     (r"\blift ?of{1,2}\b", "lift off"), (r"\btouch ?down\b", "land"), (r"\balights?\b", "land"),
     (r"\bset (?:it |yourself )?down\b", "land"), (r"\bscour\b", "search"), (r"\bcomb\b", "search"),
     (r"\b(?:about|around|roughly|approximately|approx|some)(?= -?\d)", ""),  # "about 4 metres"
-    (r"\b(?:the )?origin(?: of the (?:arena|field|map|frame))?\b", " (0, 0) "),
+    (r"\b(?:the )?(?:(?:arena|field|map)(?:'s)? )?origin(?: of the (?:arena|field|map|frame))?\b",
+     " (0, 0) "),
     (r"\ba quarter of an? (minute|hour)\b", r"0.25 \1s"),
     (r"\bto where (?:it|you|they|he|she|the \w+) (?:took off|started|began|launched|"
      r"came from|set off|was launched)(?: from)?\b", "to the start"),
@@ -313,10 +380,11 @@ _PHRASES: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(p), r) for
     (r"\b([xyz])(?=[-+]?\d)", r"\1 "),  # "x4 y-4"
     (r"(?<![\w.])\+(?=\d)", ""),  # "+3"
     (r"(?<![\w.])-0(?![.\d])", "0"),  # "-0"
-    (r"\bplus (?=\d|zero|one|two|three|four|five|six|seven|eight|nine|ten)", ""),  # "y plus 4"
+    (r"\b(?:plus|positive) (?=\d|zero|one|two|three|four|five|six|seven|eight|nine|ten)", ""),
+    # "y plus 4", "negative 1.5, positive 3"
     (r"\bunder no circumstances\b", "never"),
     (r"\bno more\b", "not"),  # "no more searching"
-    (r"\bhalf an? (metres?|meters?|m|minutes?|hours?|seconds?)\b", r"0.5 \1"),
+    (r"(?<!\ba )\bhalf (?:an? )?(metres?|meters?|m|minutes?|hours?|seconds?)\b", r"0.5 \1"),  # "half minute"
     (r"\ban? (metre|meter|minute|hour|second) and a half\b", r"1.5 \1s"),
     # a clock time or a count of people or things is no value of a task
     (r"\b\d{1,2}(?::\d\d)?\s*(?:o'clock|am|pm|a\.m\.|p\.m\.)(?![a-z])", " time "),
@@ -340,6 +408,15 @@ _PHRASES: tuple[tuple[re.Pattern[str], str], ...] = tuple((re.compile(p), r) for
     (r"\bthe (?:number|digit|landmark|marker)(?: that| which)?(?: (?:the|our|your) [a-z]+| it)? "
      r"(?:has |had |just )?(?:found|located|spotted|detected|discovered|saw)\b", "it"),
 ))
+
+
+def decimal_commas(text: str) -> str:
+    """``2,5 m`` -> ``2.5 m``, ``x = -3,5 and y = 2`` -> ``x = -3.5 and y = 2`` (see
+    ``_DECIMAL_UNIT``); other commas between numbers stay as they are."""
+    text = _DECIMAL_UNIT.sub(r"\1.\2", text)
+    if len({m.group(1) for m in _AXIS_LABEL.finditer(text)}) >= 2:
+        text = _AXIS_DECIMAL.sub(r"\1.\2", text)
+    return text
 
 
 def _anagram_key(word: str) -> tuple[str, str]:
@@ -387,35 +464,51 @@ _LENGTHS = frozenset({"m", "meter", "meters", "metre", "metres"})
 
 
 def compass_points(tokens: list[str]) -> list[str]:
-    """``position 7 east, 1 north`` -> ``position ( 7 , 1 )``: after a word for a point, two
-    values with compass words are the arena's x (east) and y (north), not a relative move."""
+    """``position 7 east, 1 north`` -> ``position ( 7 , 1 )``: after a word for a point or after
+    "to", two values with compass words are the arena's x (east) and y (north), not a relative
+    move ("fly to 3 east 4 north", "nav to east 5, north -2", "3 m north and 4 m west of the
+    origin"); "fly 3 m east" and "to 3 east 4 north of the car" stay relative moves."""
     out = list(tokens)
     i = 0
     while i < len(out):
-        if out[i] in _POINT_HEADS or _is_num(out[i]) and (i == 0 or not _is_num(out[i - 1])):
+        starts = _compass_pair(out, i) is not None and (i == 0 or not _is_num(out[i - 1]))
+        if out[i] in _POINT_HEADS or starts:
             head = out[i] in _POINT_HEADS
             axes: dict[str, float] = {}
             j = i + 1 if head else i
-            while len(axes) < 2 and j < len(out) and _is_num(out[j]):
-                k = j + 1 + (j + 1 < len(out) and out[j + 1] in _LENGTHS)
-                if k >= len(out) or out[k] not in _COMPASS:
-                    break
-                axis, sign = _COMPASS[out[k]]
+            while len(axes) < 2 and (pair := _compass_pair(out, j)) is not None:
+                axis, value, k = pair
                 if axis in axes:
                     break
-                axes[axis] = sign * float(out[j])
-                j = k + 1
+                axes[axis] = value
+                j = k
                 while j < len(out) and out[j] in (",", "and") and len(axes) < 2:
                     j += 1
             centre = out[j:j + 6] in (["of", "(", "0", ",", "0", ")"],
                                       ["from", "(", "0", ",", "0", ")"])
-            if len(axes) == 2 and (head or centre):  # "3 m east and 5 m north of the centre"
+            after_to = not head and i > 0 and out[i - 1] == "to" and (
+                j >= len(out) or out[j] not in ("of", "from"))
+            if len(axes) == 2 and (head or centre or after_to):  # "3 m east and 5 m north of"
                 x, y = (f"{axes[a]:g}" for a in ("x", "y"))
                 if centre:
                     j += 6  # "... south of the centre": the origin itself
                 out[i + int(head):j] = ["(", x, ",", y, ")"]
         i += 1
     return out
+
+
+def _compass_pair(out: list[str], j: int) -> tuple[str, float, int] | None:
+    """``3 [m] east`` or ``east 3 [m]`` at ``out[j]``: (axis, signed value, index after)."""
+    if j < len(out) and _is_num(out[j]):
+        k = j + 1 + (j + 1 < len(out) and out[j + 1] in _LENGTHS)
+        if k < len(out) and out[k] in _COMPASS:
+            axis, sign = _COMPASS[out[k]]
+            return axis, sign * float(out[j]), k + 1
+    elif j + 1 < len(out) and out[j] in _COMPASS and _is_num(out[j + 1]):
+        axis, sign = _COMPASS[out[j]]
+        k = j + 2 + (j + 2 < len(out) and out[j + 2] in _LENGTHS)
+        return axis, sign * float(out[j + 1]), k
+    return None
 
 
 def _is_num(tok: str) -> bool:
@@ -458,16 +551,14 @@ def _read_number(words: list[str], i: int) -> tuple[str | None, int]:
         return None, i
     if w == "oh":  # only as a digit inside a number
         return None, i
-    total = 0
-    if w in TENS:
-        total = TENS[w]
-        i += 1
-        if i < len(words) and words[i] in UNITS and 0 < UNITS[words[i]] < 10:
-            total += UNITS[words[i]]
-            i += 1
-    else:
-        total = UNITS[w]
-        i += 1
+    total, i = _below_hundred(words, i)
+    if i < len(words) and words[i] == "hundred" and 0 < total < 10 and w != "hundred":
+        total, i = total * 100, i + 1  # "two hundred and fifty" -> 250
+        k = i + 1 if i + 1 < len(words) and words[i] == "and" else i
+        if k < len(words) and words[k] != "hundred" and (words[k] in TENS or (
+                words[k] in UNITS and words[k] != "oh")):
+            rest, i = _below_hundred(words, k)
+            total += rest
     text = str(total)
     if i + 1 < len(words) and words[i] == "point" and (words[i + 1] in UNITS):
         digits = ""
@@ -477,3 +568,16 @@ def _read_number(words: list[str], i: int) -> tuple[str | None, int]:
             i += 1
         text = f"{text}.{digits}"
     return text, i
+
+
+def _below_hundred(words: list[str], i: int) -> tuple[int, int]:
+    """Tens and units from ``words[i]`` (a number word): (value, index after it)."""
+    w = words[i]
+    if w in TENS:
+        total = TENS[w]
+        i += 1
+        if w != "hundred" and i < len(words) and words[i] in UNITS and 0 < UNITS[words[i]] < 10:
+            total += UNITS[words[i]]
+            i += 1
+        return total, i
+    return UNITS[w], i + 1

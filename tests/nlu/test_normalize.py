@@ -102,3 +102,104 @@ def test_other_units_become_metres(library) -> None:
     assert n.tokens("fly 3 km north")[1:3] == ["3000", "m"]
     assert n.tokens("hover for a minute and a half")[-2:] == ["1.5", "minutes"]
     assert n.tokens("fly to 0,0 at half a metre")[-2:] == ["0.5", "metre"]
+
+
+@pytest.fixture(scope="module")
+def fleet_norm(library) -> Normalizer:
+    return Normalizer({a for r in library.robots.values() for a in r.aliases})
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    # a decimal comma right before a unit of length, or after an axis label of a pair
+    ("drone take off to 2,5 m", ["drone", "take", "off", "to", "2.5", "m"]),
+    ("at a height of 3,5 meters", ["at", "a", "height", "of", "3.5", "meters"]),
+    ("x = -3,5 and y = 2", ["x", "=", "-3.5", "and", "y", "=", "2"]),
+    ("x = 5,5 and y = -2,5", ["x", "=", "5.5", "and", "y", "=", "-2.5"]),
+    # a comma between two values stays a comma
+    ("fly to 3,4 at 5 m", ["fly", "to", "3", ",", "4", "at", "5", "m"]),
+    ("x=3,y=4", ["x", "=", "3", ",", "y", "=", "4"]),
+    ("go to (2,5) at 3 m", ["go", "to", "(", "2", ",", "5", ")", "at", "3", "m"]),
+    ("x,y = 3,4", ["x", ",", "y", "=", "3", ",", "4"]),
+])
+def test_decimal_commas(fleet_norm: Normalizer, text: str, expected: list[str]) -> None:
+    assert fleet_norm.tokens(text) == expected
+
+
+@pytest.mark.parametrize(("words", "expected"), [
+    (["two", "hundred", "and", "fifty"], ["250"]),
+    (["one", "hundred", "fifty", "five"], ["155"]),
+    (["three", "hundred"], ["300"]),
+    (["hundred"], ["100"]),
+    (["two", "hundred", "and", "also"], ["200", "and", "also"]),
+])
+def test_hundreds(words: list[str], expected: list[str]) -> None:
+    assert numbers_from_words(words) == expected
+
+
+def test_hundreds_of_centimetres(fleet_norm: Normalizer) -> None:
+    assert fleet_norm.tokens("at two hundred and fifty centimetres")[-2:] == ["2.5", "m"]
+
+
+def test_arrows_are_to_after_a_robot_and_then_between_steps(fleet_norm: Normalizer) -> None:
+    assert fleet_norm.tokens("uav takeoff 2m -> goto (1, 1) -> land") == [
+        "uav", "takeoff", "2", "m", "then", "go", "to", "(", "1", ",", "1", ")", "then", "land"]
+    assert fleet_norm.tokens("ugv: goal (1,1) → wait 3s => return to start").count("then") == 2
+    assert fleet_norm.tokens("rover -> digit 6") == ["rover", "to", "digit", "6"]
+    assert fleet_norm.tokens("ugv -> uav_loc") == ["ugv", "to", "uav", "location"]
+    assert fleet_norm.tokens("uav -> 3,4 -> land") == ["uav", "to", "3", ",", "4", "then",
+                                                        "land"]
+
+
+@pytest.mark.parametrize(("text", "point"), [
+    ("fly to 3 east 4 north", ["(", "3", ",", "4", ")"]),
+    ("fly to 4 east 3 south", ["(", "4", ",", "-3", ")"]),
+    ("go to east 5, north -2", ["(", "5", ",", "-2", ")"]),
+    ("fly to 3 m north and 4 m west of the arena origin", ["(", "-4", ",", "3", ")"]),
+])
+def test_compass_coordinates_in_the_arena_frame(fleet_norm: Normalizer, text: str,
+                                                 point: list[str]) -> None:
+    assert fleet_norm.tokens(text)[-5:] == point
+
+
+@pytest.mark.parametrize("text", ["fly 3 m east", "fly 3 m east and 4 m north", "fly to 3 m east",
+                                  "fly to 3 east 4 north of the car", "fly east 5 m"])
+def test_moves_from_the_robot_stay_relative(fleet_norm: Normalizer, text: str) -> None:
+    assert "(" not in fleet_norm.tokens(text)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("car to negative 1.5, positive 3", ["car", "to", "-1.5", ",", "3"]),
+    ("wait there half minute", ["wait", "there", "0.5", "minute"]),
+    ("take off to one and a half metres", ["take", "off", "to", "1.5", "metres"]),
+    ("drone: wp (7, 7) @ 5m", ["drone", ":", "waypoint", "(", "7", ",", "7", ")", "at", "5",
+                               "m"]),
+    ("go @5 m", ["go", "at", "5", "m"]),
+    ("cmd: takeoff; target_alt: 6m", ["takeoff", "to", "an", "altitude", "of", "6", "m"]),
+    ("MAV_CMD_NAV_TAKEOFF alt 8 m", ["take", "off", "altitude", "8", "m"]),
+    ("WP1 (2,2) WP2 (4,-3)", ["waypoint", "(", "2", ",", "2", ")", "waypoint", "(", "4", ",",
+                              "-3", ")"]),
+    ("ugv nav to landmark 4", ["ugv", "go", "to", "landmark", "4"]),
+    ("send a nav2 goal to the ugv", ["send", "a", "goal", "to", "the", "ugv"]),
+    ("uav return-to-home", ["uav", "return", "to", "home"]),
+    ("arm and take off to 3 m", ["take", "off", "to", "3", "m"]),
+    ("arm, takeoff 3m", ["takeoff", "3", "m"]),
+    ("drone arm + takeoff", ["drone", "takeoff"]),
+    ("drone: land in place and disarm", ["drone", ":", "land", "in", "place"]),
+    ("uav, spin up and go to hover at 1.5 m", ["uav", ",", "take", "off", "to", "1.5", "m"]),
+    ("effectuate a research of the number 9", ["search", "the", "number", "9"]),
+    ("carry out searching of the digit 5", ["search", "the", "digit", "5"]),
+    ("the uav carry out take-off", ["the", "uav", "take", "off"]),
+    ("ugv: stop and wait 20 seconds", ["ugv", ":", "wait", "20", "seconds"]),
+    ("stop", ["stop"]),
+])
+def test_engineers_and_translated_phrases(fleet_norm: Normalizer, text: str,
+                                          expected: list[str]) -> None:
+    assert fleet_norm.tokens(text) == expected
+
+
+def test_a_heading_that_names_another_robot_is_kept(fleet_norm: Normalizer) -> None:
+    # the guard refuses it; dropped as a heading, the order would go to one of ours
+    assert fleet_norm.tokens("quadruped: goto (1, 2)")[:2] == ["quadruped", ":"]
+    assert fleet_norm.tokens("manipulator: goto (1, 2)")[:2] == ["manipulator", ":"]
+    assert fleet_norm.tokens("note: uav land")[0] == "uav"
+    assert fleet_norm.tokens("cmd: land") == ["land"]
