@@ -285,6 +285,7 @@ class Normalizer:
         text = self._arrows(text)
         text = re.sub(r"(?<=[a-z])_(?=[a-z])", "", text)  # go_to_num -> gotonum
         text = re.sub(r"\b(uav|ugv)\.(?=[a-z])", r"\1 ", text)  # uav.searchNum
+        text = re.sub(r"\bhold\s*\(\s*(\d+(?:\.\d+)?)\s*\)", r"hold \1 seconds", text)  # hold(10)
         text = re.sub(r"\b(gotonum|searchnum|gotopoint|goposition|takeoff|hold)\s*\(\s*"
                       r"(-?\d+(?:\.\d+)?)\s*\)", r"\1 \2", text)  # searchNum(3)
         text = re.sub(r"\(\s*\)", " ", text)  # goToUavLoc()
@@ -351,6 +352,15 @@ _PHRASES: tuple[tuple[re.Pattern[str], object], ...] = tuple((re.compile(p), r) 
     (r"\b(?:effectuates?|carr(?:y|ies|ying) out|performs?|conducts?|executes?|makes?|does|do)\s+"
      r"(?:a |an |the )?(research|searching|search|takeoff|take off|landing)(?:\s+(?:of|for))?\b",
      lambda m: _LIGHT_NOUN[m.group(1)]),
+    # translated English: "searches after the number 4" (sucht nach), "mount at 6 meters"
+    # (monter), "its point of departure" (the start), "... and after lands" (afterwards)
+    (r"\b(search(?:es|ing)?) after\b", r"\1 for"),
+    (r"\bmount(?:s|ing)?(?= (?:at|to|up to) -?\d)", "climb"),
+    (r"\b(?:the |its |their )?(?:position|point|place|location) of (?:origin|departure)\b",
+     "the start"),
+    (r"(,|\band) after (?=(?:it )?(?:lands|flies|comes|goes|returns|drives|searches|takes|"
+     r"hovers|heads|moves|travels)\b(?:[^,;()]|\([^()]*\))*(?:[.!?]\s*)?$)", r"\1 then "),
+    (r"\btouched ?down\b", "landed"), (r"\btouches ?down\b", "lands"),
     # "stop and wait 20 seconds": one hold ("stop" alone stays unread)
     (r"\bstop(?:\s+(?:here|there|moving|now))?(?:\s*(?:,|and|then|&))+\s*"
      r"(?=(?:wait|hold|pause|stay|loiter|hover)\b)", ""),
