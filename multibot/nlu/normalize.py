@@ -191,7 +191,7 @@ class Normalizer:
     def _arrows(self, text: str) -> str:
         """``->``, ``=>``, ``→``: right after a robot's name or a verb of motion the arrow is
         "to" ("rover -> digit 6", "ugv -> uav_loc"); between steps it is "then" ("takeoff 2m ->
-        goto (1, 1) -> land")."""
+        goto (1, 1) -> land"), and before a point "then go to" ("(1,1) -> (2,2)")."""
         def arrow(m: re.Match[str]) -> str:
             before = text[:m.start()]
             if _ARROW_TO.search(before) or (
@@ -199,7 +199,8 @@ class Normalizer:
                         rf"(?:{self._robot_names.pattern})(?:\s*(?:#|no\.?|number)?\s*\d+)?\s*$",
                         before)):
                 return " to "
-            return " then "
+            # "(1,1) -> (2,2)": the next point is the next place to go to
+            return " , then go to " if re.match(r"[(\[]?\s*-?\d", text[m.end():]) else " , then "
         return _ARROW.sub(arrow, text)
 
     def _names_robot(self, text: str) -> bool:
@@ -340,7 +341,8 @@ _PHRASES: tuple[tuple[re.Pattern[str], object], ...] = tuple((re.compile(p), r) 
     (r"\buav ?(?:loc|pos)\b", "uav location"),  # "ugv -> uav_loc"
     # arming is part of a takeoff, disarming part of a landing ("arm and take off", "arm,
     # takeoff 3m", "land in place and disarm"); spinning the rotors up is a takeoff
-    (r"\barm(?:s|ed|ing)?\b(?:\s*(?:and|then|&|\+|,)\s*)+(?=(?:take ?off|lift off|launch|spin)\b)",
+    (r"(?<!robot )(?<!robotic )(?<!the )(?<!an )(?<!manipulator )(?<!mechanical )"
+     r"\barm(?:s|ed|ing)?\b(?:\s*(?:and|then|&|\+|,)\s*)+(?=(?:take ?off|lift off|launch|spin)\b)",
      " "),
     (r"\bspins? up(?: the (?:motors|rotors|props|propellers))?(?:\s*(?:,|and|then))*\s+"
      r"(?:go to |climb to )?hover (?:at|to)\b", "take off to"),

@@ -142,12 +142,15 @@ def test_hundreds_of_centimetres(fleet_norm: Normalizer) -> None:
 
 def test_arrows_are_to_after_a_robot_and_then_between_steps(fleet_norm: Normalizer) -> None:
     assert fleet_norm.tokens("uav takeoff 2m -> goto (1, 1) -> land") == [
-        "uav", "takeoff", "2", "m", "then", "go", "to", "(", "1", ",", "1", ")", "then", "land"]
+        "uav", "takeoff", "2", "m", ",", "then", "go", "to", "(", "1", ",", "1", ")", ",",
+        "then", "land"]
+    assert fleet_norm.tokens("go to (1,1) -> (2,2)")[7:] == [",", "then", "go", "to", "(", "2",
+                                                             ",", "2", ")"]
     assert fleet_norm.tokens("ugv: goal (1,1) → wait 3s => return to start").count("then") == 2
     assert fleet_norm.tokens("rover -> digit 6") == ["rover", "to", "digit", "6"]
     assert fleet_norm.tokens("ugv -> uav_loc") == ["ugv", "to", "uav", "location"]
-    assert fleet_norm.tokens("uav -> 3,4 -> land") == ["uav", "to", "3", ",", "4", "then",
-                                                        "land"]
+    assert fleet_norm.tokens("uav -> 3,4 -> land") == ["uav", "to", "3", ",", "4", ",",
+                                                        "then", "land"]
 
 
 @pytest.mark.parametrize(("text", "point"), [
@@ -191,10 +194,28 @@ def test_moves_from_the_robot_stay_relative(fleet_norm: Normalizer, text: str) -
     ("the uav carry out take-off", ["the", "uav", "take", "off"]),
     ("ugv: stop and wait 20 seconds", ["ugv", ":", "wait", "20", "seconds"]),
     ("stop", ["stop"]),
+    ("robot arm, take off", ["robot", "arm", ",", "take", "off"]),  # an arm is no arming
+    ("uav disarm", ["uav", "disarm"]),
+    # translated English
+    ("it searches after the number 4", ["it", "searches", "for", "the", "number", "4"]),
+    ("the drone must mount at 6 meters", ["the", "drone", "must", "climb", "at", "6", "meters"]),
+    ("it comes back to its point of departure", ["it", "comes", "back", "to", "the", "start"]),
+    ("flies to (4, 6) and after lands.", ["flies", "to", "(", "4", ",", "6", ")", "and", "then",
+                                          "lands", "."]),
+    ("takes off, after it flies to (2, 2).", ["takes", "off", ",", "then", "it", "flies", "to",
+                                              "(", "2", ",", "2", ")", "."]),
+    ("ugv.hold(10)", ["ugv", "hold", "10", "seconds"]),
+    ("land where it touched down", ["land", "where", "it", "landed"]),
 ])
 def test_engineers_and_translated_phrases(fleet_norm: Normalizer, text: str,
                                           expected: list[str]) -> None:
     assert fleet_norm.tokens(text) == expected
+
+
+def test_after_that_opens_a_clause_stays(fleet_norm: Normalizer) -> None:
+    # "after it lands, ..." and "land after it finds 1" say when, not "then"
+    assert "then" not in fleet_norm.tokens("go to (1,1), after it lands, the car goes to it")
+    assert "then" not in fleet_norm.tokens("land after it finds the number 1")
 
 
 def test_a_heading_that_names_another_robot_is_kept(fleet_norm: Normalizer) -> None:
