@@ -14,6 +14,7 @@ words to numerals (``minus three point five`` -> ``-3.5``, ``twenty five`` -> ``
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from functools import cache
 
 from multibot.core.preprocess import normalize_punctuation
@@ -328,7 +329,8 @@ _MAV_CMD = {"takeoff": " take off ", "land": " land ", "waypoint": " go to ",
             "returntolaunch": " return to start ", "loitertime": " hold "}
 _LIGHT_NOUN = {"research": "search", "search": "search", "searching": "search",
                "takeoff": "take off", "take off": "take off", "landing": "land"}
-_PHRASES: tuple[tuple[re.Pattern[str], object], ...] = tuple((re.compile(p), r) for p, r in (
+_Repl = str | Callable[[re.Match[str]], str]
+_PHRASES: tuple[tuple[re.Pattern[str], _Repl], ...] = tuple((re.compile(p), r) for p, r in (
     (r"\bequals? to\b", "equals"),  # "x equal to 2.5"
     # engineers' words: MAVLink command names, waypoints, nav goals, arming
     (r"\bmavcmdnav(takeoff|land|waypoint|returntolaunch|loitertime)\b",
@@ -396,7 +398,8 @@ _PHRASES: tuple[tuple[re.Pattern[str], object], ...] = tuple((re.compile(p), r) 
     # "y plus 4", "negative 1.5, positive 3"
     (r"\bunder no circumstances\b", "never"),
     (r"\bno more\b", "not"),  # "no more searching"
-    (r"(?<!\ba )\bhalf (?:an? )?(metres?|meters?|m|minutes?|hours?|seconds?)\b", r"0.5 \1"),  # "half minute"
+    # "half a metre", "half minute" (not "two and a half metres")
+    (r"(?<!\ba )\bhalf (?:an? )?(metres?|meters?|m|minutes?|hours?|seconds?)\b", r"0.5 \1"),
     (r"\ban? (metre|meter|minute|hour|second) and a half\b", r"1.5 \1s"),
     # a clock time or a count of people or things is no value of a task
     (r"\b\d{1,2}(?::\d\d)?\s*(?:o'clock|am|pm|a\.m\.|p\.m\.)(?![a-z])", " time "),
