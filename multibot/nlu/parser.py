@@ -208,6 +208,7 @@ photographs film films record records spray sprays paint paints painting dig dig
 grabs pick picks drop drops shoot shoots honk honks sing sings dance dances flip flips spin
 spins rotate rotates orbit orbits circle circles patrol patrols dock docks charge charges
 recharge recharges open opens close closes destroy destroys kill kills explode explodes
+switch switches reboot reboots restart restarts calibrate calibrates
 """.split())
 def never_task(token: str, english: frozenset[str]) -> bool:
     """``token`` is a never-task verb, or a typo of one that is no English word ("attaacks")."""
@@ -586,7 +587,10 @@ class SemanticParser:
             if piece.label in ("NONE", "UNREAD") and UNDER_CUES & words and words <= (
                     UNDER_CUES | REF_WORDS | POINTING | self.robot_words | FILLER_WORDS):
                 piece.label = "UNDER"  # "..., right under it!": the step before, said again
-            if piece.label == "LAND" and TAKEOFF_CUES & words and not LAND_CUES & words:
+            if piece.label == "LAND" and "where" in words and words & {"landed", "touched"} and (
+                    MOTION_WORDS & words):
+                piece.label = "REF"  # "drives to where it landed": the place, no landing
+            elif piece.label == "LAND" and TAKEOFF_CUES & words and not LAND_CUES & words:
                 piece.label = "TAKEOFF"  # opposites: "leaves the ground" is no landing
             elif piece.label == "TAKEOFF" and LAND_CUES & words and not TAKEOFF_CUES & words:
                 piece.label = "LAND"
@@ -845,11 +849,11 @@ class SemanticParser:
                 p.label = "NONE"  # "send the car to the south-west, to (-8, -8)": the point
         for idx, p in enumerate(pieces):
             if p.label != "NONE":
-                for q in pending:  # values and names said before the action
-                    p.points += q.points
-                    p.altitudes += q.altitudes
-                    p.numbers += q.numbers
-                    p.durations += q.durations
+                for q in reversed(pending):  # values and names said before the action, first
+                    p.points = q.points + p.points
+                    p.altitudes = q.altitudes + p.altitudes
+                    p.numbers = q.numbers + p.numbers
+                    p.durations = q.durations + p.durations
                     if q.robots:  # a vocative names the subject: "car, go under the drone"
                         p.robots = q.robots[:1] + p.robots
                     if q.joint and not p.joint:  # "drone and car, both return to start"
@@ -858,6 +862,15 @@ class SemanticParser:
                 actions.append(p)
                 continue
             later_action = any(q.label != "NONE" for q in pieces[idx + 1:])
+            if later_action and p.points and any(q.points for q in pending) and (
+                    self._only_values(p)):  # "uav: (1,1), then (2,2), then land": waypoints
+                for q in pending:
+                    if q.points:
+                        q.label = "POINT"
+                        q.robots = self._vocatives(pieces[:idx]) + q.robots
+                        actions.append(q)
+                pending = [q for q in pending if not q.points] + [p]
+                continue
             if actions and p.points and actions[-1].label in ("REF", "UNDER") and not (
                     actions[-1].valued or UNDER_CUES & set(actions[-1].tokens)):
                 actions[-1].label = "POINT"  # "uav waypoint: x=2, y=5": where it goes
