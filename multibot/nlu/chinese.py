@@ -6,7 +6,10 @@ longest lexicon words (maximum matching, the classic baseline of Chinese word se
 each word is replaced by its English counterpart, Chinese numerals become digits (``十二`` ->
 ``12``, ``三点五`` -> ``3.5``, ``两`` -> ``2``), and three orders that differ from English are
 rewritten: ``数字6的位置`` -> ``the position of number 6``, ``无人机下方`` -> ``under the drone``,
-``8号`` -> ``number 8``. Latin text passes through unchanged, so mixed commands
+``8号`` -> ``number 8``. Spoken Chinese is rewritten first (``_colloquial``): the goal before
+the verb (``往(2,-1)飞``), the object before a search (``把数字八找出来``, ``数字5，你去找一下``),
+``A和B都…`` (the verb phrase on each robot), ``停一分钟`` (a hold), ``…，搜到了车子就…`` (once
+found); verb phrases strung without a connective (``飞到(1,1)悬停十秒``) become steps. Latin text passes through unchanged, so mixed commands
 (``让UAV搜索数字7``, ``drone 去找 number 6``) come out as English. A Han character the lexicon
 does not know is kept as it is; the parser refuses a command that still holds one (it cannot
 read it), so an unknown Chinese verb never becomes a guess.
@@ -15,6 +18,7 @@ read it), so an unknown Chinese verb never becomes a guess.
 from __future__ import annotations
 
 import re
+import unicodedata
 
 _HAN = re.compile(r"[\u3400-\u9fff\uf900-\ufaff]")
 
@@ -95,6 +99,40 @@ LEXICON: dict[str, str] = {
     "别": "do not", "不": "not", "向": "toward", "北": "north", "南": "south", "东": "east",
     "西": "west", "左": "left", "右": "right", "天气": "weather", "今天": "today",
     "怎么样": "how", "上方": "above", "上空": "above",
+    # colloquial speech: how an operator talks to the robots
+    "车子": "car", "小车子": "car", "那个": "the", "那辆": "the", "那架": "the", "这辆": "the",
+    "这架": "the", "你": "you", "您": "you", "你们": "you",
+    "给我": "", "呗": "", "直接": "", "一下子": "", "赶紧": "now", "快": "now",
+    "就": "then", "能不能": "can you", "能否": "can you", "可不可以": "can you", "可以": "can",
+    "我希望": "please", "我想让": "please", "我想": "please", "我要": "please", "希望": "please",
+    "紧急": "emergency",
+    # the arena's centre is the point (0, 0)
+    "场地": "the arena", "中心": "centre", "中心点": "centre", "中央": "centre", "中间": "centre",
+    "正中间": "centre", "正中心": "centre", "正中央": "centre", "原点": "the origin",
+    # search: 找出来, 找下, 找找, 看看 (have a look for), 写着4的牌子 (the sign showing 4)
+    "找出来": "find", "搜出来": "find", "找下": "search for", "搜下": "search for",
+    "找找": "search for", "搜搜": "search for", "找找看": "search for", "找完": "search for", "搜完": "search for",
+    "写着": "number", "标着": "number", "印着": "number", "牌子": "landmark", "牌": "landmark",
+    "标志牌": "landmark", "标牌": "landmark", "指示牌": "landmark", "数字牌子": "number",
+    # motion and places
+    "挪到": "move to", "挪去": "move to", "挪": "move", "待着": "stay", "呆着": "stay",
+    "待在": "stay at", "呆在": "stay at", "那个位置": "@POS", "那个地方": "@POS",
+    "那个点": "@POS", "现在的位置": "@POS", "现在的地方": "@POS", "当前的位置": "@POS",
+    "现在所在的位置": "@POS",
+    # land: 落下来, (飞机)下来, 可以落了
+    "落下来": "land", "落下": "land", "落": "land", "下来": "land", "降下来": "land",
+    "降到地面": "land", "落到地面": "land", "落到地上": "land", "降落到地面": "land",
+    "升起来": "take off", "快点": "now", "赶快": "now", "尽快": "now",
+    # return to the start: 开回, 出发的地方, 回原位
+    "开回": "return to", "飞回": "return to", "开回去": "return to the start",
+    "飞回去": "return to the start", "回去": "return to the start",
+    "回来": "return to the start", "飞回来": "return to the start", "开回来": "return to the start", "原位": "the start",
+    "出发的地方": "the start", "出发的位置": "the start", "起飞的地方": "the start",
+    "起飞的位置": "the start", "原来的位置": "the start", "原来的地方": "the start",
+    "原处": "the start",
+    # taking the order back
+    "哎": "", "唉": "", "嗯": "", "哦": "", "诶": "", "什么都别做": "do nothing",
+    "什么也别做": "do nothing", "不对": "no wait", "算了": "never mind", "不用了": "never mind", "取消": "cancel",
 }
 _MAX_WORD = max(len(w) for w in LEXICON)
 
@@ -175,6 +213,51 @@ def _words(text: str) -> list[str]:
     return out
 
 
+_N = r"[\d一二两三四五六七八九十零〇]+"
+_CUT = r",，。;；!！?？"
+_ROBOT_ZH = (r"(?:无人机|小飞机|飞机|飞行器|无人车|小车|车子|车|UAV|UGV|uav|ugv|drone|Drone|"
+             r"car|Car|机器狗|机器人)")  # robots we do not have too: refused by name, not by 都
+_STEP_VERBS = ("hover|land|take off|search for|fly to|drive to|return to|return home|hold|"
+               "wait|go to|move to|climb to|find|stay")
+_TOWARD_VERB = {"飞": "飞到", "开": "开到", "走": "走到", "去": "前往", "挪": "挪到",
+                "移动": "移动到"}
+
+
+def _colloquial(text: str) -> str:
+    """Spoken Chinese orders rewritten into the orders the lexicon reads word by word."""
+    # 飞机和小车都回起点: 都 / 一起 puts the verb phrase on each robot
+    text = re.sub(rf"({_ROBOT_ZH})\s*(?:和|跟|与|、|,|，)\s*({_ROBOT_ZH})\s*(?:都|一起|两个都)"
+                  rf"\s*([^{_CUT}]+)", r"\1\3, \2\3", text)
+    # 往(2,-1)飞 / 朝数字3开: the goal before the verb
+    goal = (rf"\([^()]*\)|(?:负|-)?[\d一二两三四五六七八九十零.]+\s*[,，]\s*(?:负|-)?"
+            rf"[\d一二两三四五六七八九十零.]+|(?:数字|号码)\s*{_N}\s*号?|{_N}\s*号")
+    text = re.sub(rf"(?:往|朝)\s*({goal})\s*(那边|那儿|那里)?\s*(飞|开|走|去|挪|移动)(?:过去|去)?",
+                  lambda m: f"{_TOWARD_VERB[m.group(3)]}{m.group(1)}{m.group(2) or ''}", text)
+    # 把数字八找出来: the object of a search before its verb
+    search = r"找出来|找到|找出|找|搜出来|搜到|搜索|搜|寻找|查找"
+    text = re.sub(rf"把\s*((?:数字|号码)?\s*{_N}\s*号?)\s*({search})", r"\2\1", text)
+    # 数字５，你去找一下: the number named first, then the search
+    text = re.sub(rf"(^|[{_CUT}])\s*((?:数字|号码)\s*{_N}\s*号?|{_N}\s*号)\s*[,，]\s*"
+                  rf"([^{_CUT}\d]*?(?:找|搜|寻)[^{_CUT}\d]*?)(?=[{_CUT}]|$)", r"\1\3\2", text)
+    # 看看九在哪儿: have a look for a number is a search (看看 alone is no task)
+    text = re.sub(rf"(?:看看|看一看|看一下|看下|瞧瞧)(?=\s*(?:数字|号码)?\s*{_N})", "找", text)
+    # 扫一圈，找数字6: the sweep is how it searches
+    text = re.sub(r"(?:扫|转|绕|巡|飞)(?:一|两)?圈\s*[,，]?\s*(?=(?:去)?(?:找|搜|寻))", "", text)
+    # ..., 搜到了车子就开过去: once it is found
+    text = re.sub(rf"([,，]\s*)(?:找|搜)到了?(?=\s*(?:就|让|叫|{_ROBOT_ZH}))", r"\1 once found ",
+                  text)
+    # 停一分钟: hold for a time
+    text = re.sub(r"(?<![悬暂])停(?=\s*(?:[\d一二两三四五六七八九十]+(?:\.\d+)?\s*个?\s*(?:秒|分|小时)|半分钟))",
+                  " hold for ", text)
+    # 停一分钟别动, 原地待着别动: "do not move" says how it holds (elsewhere, 先别动……可以了,
+    # it is a wait the lexicon does not read)
+    text = re.sub(r"(秒钟?|分钟?|小时|原地|待着|呆着)\s*(?:别动|不要动)", r"\1, do not move", text)
+    # 飞低一点，一米五: the altitude that follows says how low
+    text = re.sub(r"飞?(?:低|高)一?点儿?\s*[,，]?\s*(?=[\d一二两三四五六七八九十点.]+\s*米)",
+                  " at altitude ", text)
+    return text
+
+
 _NP = r"((?:the )?(?:number|digit|landmark|marker) )?(-?\d+(?:\.\d+)?)"
 _ROBOT_NP = r"\b([A-Za-z]+)"
 
@@ -183,6 +266,7 @@ def to_english(text: str) -> str:
     """``text`` with its Chinese words in English (unchanged if it has no Han character)."""
     if not has_han(text):
         return text
+    text = unicodedata.normalize("NFKC", text)  # full-width digits and marks: （２，－３）
     text = re.sub(r"(\d)\s*点\s*(\d)", r"\1.\2", text)  # 3点5米
     text = re.sub(r"负\s*(?=[\d零〇一二两三四五六七八九十])", " minus ", text)
     text = re.sub(r"([一二两三四五六七八九\d])米五", r"\1点五米", text)  # 两米五: 2.5 m
@@ -197,6 +281,7 @@ def to_english(text: str) -> str:
                   lambda m: f"{m.group(2)} {_DIGITS.get(m.group(1), m.group(1))} ", text)
     # 小车到数字3了吗？: a question, not an order
     text = re.sub(r"([^，。！？；,.!?;]+?)了?吗\s*(?=[？?。！!，,]|$)", r" did \1 ?", text)
+    text = _colloquial(text)
     text = re.sub(r"(\d+)\s*号", r" number \1 ", text)  # 8号
     text = re.sub(r"第?([一二三四五六七八九])号", lambda m: f" number {_DIGITS[m.group(1)]} ", text)
     out = " ".join("".join(_words(text)).split())
@@ -204,6 +289,7 @@ def to_english(text: str) -> str:
     out = re.sub(r"\b(?:number|landmark) (?:number|landmark)\b", "number", out)
     # y等于2的地方, 坐标负六、负二那里: the point itself, not a digit's position
     out = re.sub(r"((?:=|,|\bx|\by|coordinates?)\s*(?:minus )?-?\d+(?:\.\d+)?) @POS", r"\1", out)
+    out = re.sub(r"@POS (?=@UNDER)", "", out)  # 无人机现在的位置下面: under the drone
     out = re.sub(_NP + r" @POS", lambda m: f"the position of number {m.group(2)}", out)
     out = re.sub(_ROBOT_NP + r" @UNDER", r"under the \1", out)
     out = re.sub(r"\b(to|at|go|drive|fly|move|reach) @POS", r"\1 there", out)  # 开到那里
@@ -214,4 +300,8 @@ def to_english(text: str) -> str:
                  "", out)  # 去找: go and search
     out = re.sub(r"\bto under\b", "under", out)
     out = re.sub(r"\s*\bgo to\s*(?=[,.!?;，。]|$)", " ", out)  # a final 去: no destination
+    # 飞到(1,1)悬停十秒再降落: Chinese strings verb phrases without a connective; a step that
+    # follows a point or a quantity directly is the next step
+    out = re.sub(r"(\)|\d|\bm|\bseconds|\bminutes) (?=(?:" + _STEP_VERBS + r")\b)",
+                 r"\1, then ", out)
     return " ".join(out.split())
