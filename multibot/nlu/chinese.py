@@ -9,7 +9,8 @@ rewritten: ``数字6的位置`` -> ``the position of number 6``, ``无人机下�
 ``8号`` -> ``number 8``. Spoken Chinese is rewritten first (``_colloquial``): the goal before
 the verb (``往(2,-1)飞``), the object before a search (``把数字八找出来``, ``数字5，你去找一下``),
 ``A和B都…`` (the verb phrase on each robot), ``停一分钟`` (a hold), ``…，搜到了车子就…`` (once
-found); verb phrases strung without a connective (``飞到(1,1)悬停十秒``) become steps. Latin text passes through unchanged, so mixed commands
+found); verb phrases strung without a connective (``飞到(1,1)悬停十秒``) become steps. Latin
+text passes through unchanged, so mixed commands
 (``让UAV搜索数字7``, ``drone 去找 number 6``) come out as English. A Han character the lexicon
 does not know is kept as it is; the parser refuses a command that still holds one (it cannot
 read it), so an unknown Chinese verb never becomes a guess.
@@ -111,7 +112,8 @@ LEXICON: dict[str, str] = {
     "正中间": "centre", "正中心": "centre", "正中央": "centre", "原点": "the origin",
     # search: 找出来, 找下, 找找, 看看 (have a look for), 写着4的牌子 (the sign showing 4)
     "找出来": "find", "搜出来": "find", "找下": "search for", "搜下": "search for",
-    "找找": "search for", "搜搜": "search for", "找找看": "search for", "找完": "search for", "搜完": "search for",
+    "找找": "search for", "搜搜": "search for", "找找看": "search for",
+    "找完": "search for", "搜完": "search for",
     "写着": "number", "标着": "number", "印着": "number", "牌子": "landmark", "牌": "landmark",
     "标志牌": "landmark", "标牌": "landmark", "指示牌": "landmark", "数字牌子": "number",
     # motion and places
@@ -126,13 +128,15 @@ LEXICON: dict[str, str] = {
     # return to the start: 开回, 出发的地方, 回原位
     "开回": "return to", "飞回": "return to", "开回去": "return to the start",
     "飞回去": "return to the start", "回去": "return to the start",
-    "回来": "return to the start", "飞回来": "return to the start", "开回来": "return to the start", "原位": "the start",
+    "回来": "return to the start", "飞回来": "return to the start", "开回来": "return to the start",
+    "原位": "the start",
     "出发的地方": "the start", "出发的位置": "the start", "起飞的地方": "the start",
     "起飞的位置": "the start", "原来的位置": "the start", "原来的地方": "the start",
     "原处": "the start",
     # taking the order back
     "哎": "", "唉": "", "嗯": "", "哦": "", "诶": "", "什么都别做": "do nothing",
-    "什么也别做": "do nothing", "不对": "no wait", "算了": "never mind", "不用了": "never mind", "取消": "cancel",
+    "什么也别做": "do nothing", "不对": "no wait", "算了": "never mind",
+    "不用了": "never mind", "取消": "cancel",
 }
 _MAX_WORD = max(len(w) for w in LEXICON)
 
@@ -247,7 +251,8 @@ def _colloquial(text: str) -> str:
     text = re.sub(rf"([,，]\s*)(?:找|搜)到了?(?=\s*(?:就|让|叫|{_ROBOT_ZH}))", r"\1 once found ",
                   text)
     # 停一分钟: hold for a time
-    text = re.sub(r"(?<![悬暂])停(?=\s*(?:[\d一二两三四五六七八九十]+(?:\.\d+)?\s*个?\s*(?:秒|分|小时)|半分钟))",
+    duration = r"[\d一二两三四五六七八九十]+(?:\.\d+)?\s*个?\s*(?:秒|分|小时)|半分钟"
+    text = re.sub(rf"(?<![悬暂])停(?=\s*(?:{duration}))",
                   " hold for ", text)
     # 停一分钟别动, 原地待着别动: "do not move" says how it holds (elsewhere, 先别动……可以了,
     # it is a wait the lexicon does not read)
