@@ -118,6 +118,7 @@ LEXICON: dict[str, str] = {
     "标志牌": "landmark", "标牌": "landmark", "指示牌": "landmark", "数字牌子": "number",
     # motion and places
     "挪到": "move to", "挪去": "move to", "挪": "move", "待着": "stay", "呆着": "stay",
+    "等着": "wait",
     "待在": "stay at", "呆在": "stay at", "那个位置": "@POS", "那个地方": "@POS",
     "那个点": "@POS", "现在的位置": "@POS", "现在的地方": "@POS", "当前的位置": "@POS",
     "现在所在的位置": "@POS",
@@ -237,6 +238,10 @@ def _colloquial(text: str) -> str:
             rf"[\d一二两三四五六七八九十零.]+|(?:数字|号码)\s*{_N}\s*号?|{_N}\s*号")
     text = re.sub(rf"(?:往|朝)\s*({goal})\s*(那边|那儿|那里)?\s*(飞|开|走|去|挪|移动)(?:过去|去)?",
                   lambda m: f"{_TOWARD_VERB[m.group(3)]}{m.group(1)}{m.group(2) or ''}", text)
+    # 在(2,2)悬停十秒 / 在数字3那儿等着: go there, then hold
+    text = re.sub(rf"在\s*({goal})\s*(那边|那儿|那里)?\s*(?:上空|上方|上面)?\s*"
+                  r"(?=悬停|停|等|待|呆)",
+                  lambda m: f"到{m.group(1)}{m.group(2) or ''}", text)
     # 把数字八找出来: the object of a search before its verb
     search = r"找出来|找到|找出|找|搜出来|搜到|搜索|搜|寻找|查找"
     text = re.sub(rf"把\s*((?:数字|号码)?\s*{_N}\s*号?)\s*({search})", r"\2\1", text)
@@ -307,6 +312,7 @@ def to_english(text: str) -> str:
     out = re.sub(r"\s*\bgo to\s*(?=[,.!?;，。]|$)", " ", out)  # a final 去: no destination
     # 飞到(1,1)悬停十秒再降落: Chinese strings verb phrases without a connective; a step that
     # follows a point or a quantity directly is the next step
-    out = re.sub(r"(\)|\d|\bm|\bseconds|\bminutes) (?=(?:" + _STEP_VERBS + r")\b)",
+    out = re.sub(r"(\)|\d|\bm|\bseconds|\bminutes|\bcentre|\borigin|\bstart) "
+                 r"(?=(?:" + _STEP_VERBS + r")\b)",
                  r"\1, then ", out)
     return " ".join(out.split())

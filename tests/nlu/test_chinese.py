@@ -89,6 +89,9 @@ def test_colloquial_word_order_is_rewritten():
     # steps: serial verbs, 都, 找完…就…, once found
     ("无人机飞到（１，１）悬停十秒再降落",
      ["uav.goToPoint(x=1.0, y=1.0)", "uav.hold(seconds=10.0)", "uav.land()"]),
+    ("小飞机飞到场地中央悬停5秒", ["uav.goToPoint(x=0.0, y=0.0)", "uav.hold(seconds=5.0)"]),
+    ("无人机在（2，2）悬停10秒", ["uav.goToPoint(x=2.0, y=2.0)", "uav.hold(seconds=10.0)"]),
+    ("小车在数字3那儿等十秒", ["ugv.goToNum(number=3)", "ugv.hold(seconds=10.0)"]),
     ("飞机和小车都回起点", ["uav.returnToStart()", "ugv.returnToStart()"]),
     ("飞机找完数字二就降落", ["uav.searchNum(number=2)", "uav.land()"]),
     ("飞机搜一下数字四，搜到了车子就开过去",
