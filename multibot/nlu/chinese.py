@@ -49,7 +49,9 @@ LEXICON: dict[str, str] = {
     "移至": "move to",
     "开到": "drive to", "开往": "drive to", "开去": "drive to", "驶向": "drive to",
     "行驶到": "drive to", "驶往": "drive to", "驾驶到": "drive to", "开": "drive",
-    "走到": "walk to", "走": "go", "跑到": "run to", "过去": "there", "过来": "here",
+    "走到": "walk to", "走": "go", "跑到": "run to", "过去": "go there",
+    "开过去": "drive there", "飞过去": "fly there",
+    "走过去": "go there", "过来": "here",
     "前进到": "go to", "来到": "come to", "导航到": "navigate to",
     "寻找": "search for", "搜索": "search for", "查找": "search for", "搜寻": "search for",
     "找": "search for", "搜": "search for", "寻": "search for", "找到": "find",
@@ -242,6 +244,9 @@ def _colloquial(text: str) -> str:
     text = re.sub(rf"在\s*({goal})\s*(那边|那儿|那里)?\s*(?:上空|上方|上面)?\s*"
                   r"(?=悬停|停|等|待|呆)",
                   lambda m: f"到{m.group(1)}{m.group(2) or ''}", text)
+    # 等无人机找到数字2，小车再过去: "wait until" opens the first step, 再 the next
+    text = re.sub(rf"(^|[{_CUT}])\s*等\s*((?:{_ROBOT_ZH}|它)[^{_CUT}]*?)"
+                  rf"(?:(?:了|以后|之后|后)\s*[,，]?|[,，])\s*(?=[^{_CUT}]*?再)", r"\1\2, ", text)
     # 把数字八找出来: the object of a search before its verb
     search = r"找出来|找到|找出|找|搜出来|搜到|搜索|搜|寻找|查找"
     text = re.sub(rf"把\s*((?:数字|号码)?\s*{_N}\s*号?)\s*({search})", r"\2\1", text)

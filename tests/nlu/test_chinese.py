@@ -93,6 +93,8 @@ def test_colloquial_word_order_is_rewritten():
     ("无人机在（2，2）悬停10秒", ["uav.goToPoint(x=2.0, y=2.0)", "uav.hold(seconds=10.0)"]),
     ("小车在数字3那儿等十秒", ["ugv.goToNum(number=3)", "ugv.hold(seconds=10.0)"]),
     ("飞机和小车都回起点", ["uav.returnToStart()", "ugv.returnToStart()"]),
+    ("等无人机找到数字2了小车再开过去", ["uav.searchNum(number=2)", "ugv.goToNum(number=2)"]),
+    ("等飞机降落了，车再回起点", ["uav.land()", "ugv.returnToStart()"]),
     ("飞机找完数字二就降落", ["uav.searchNum(number=2)", "uav.land()"]),
     ("飞机搜一下数字四，搜到了车子就开过去",
      ["uav.searchNum(number=4)", "ugv.goToNum(number=4)"]),
