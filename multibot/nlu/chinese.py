@@ -244,6 +244,8 @@ def _colloquial(text: str) -> str:
     text = re.sub(rf"在\s*({goal})\s*(那边|那儿|那里)?\s*(?:上空|上方|上面)?\s*"
                   r"(?=悬停|停|等|待|呆)",
                   lambda m: f"到{m.group(1)}{m.group(2) or ''}", text)
+    # 无人机找到以后就降落: found what? (its object is "it", which the parser asks about)
+    text = re.sub(rf"({_ROBOT_ZH})\s*(找到|搜到)\s*(?=了?(?:以后|之后|后))", r"\1\2它", text)
     # 等无人机找到数字2，小车再过去: "wait until" opens the first step, 再 the next
     text = re.sub(rf"(^|[{_CUT}])\s*等\s*((?:{_ROBOT_ZH}|它)[^{_CUT}]*?)"
                   rf"(?:(?:了|以后|之后|后)\s*[,，]?|[,，])\s*(?=[^{_CUT}]*?再)", r"\1\2, ", text)

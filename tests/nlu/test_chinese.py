@@ -112,6 +112,8 @@ def test_colloquial_chinese_commands_plan(parser, library, text, expected):
     "飞机往(15,1)飞",  # outside the arena
     "把数字十二找出来",  # no such digit
     "无人机飞到(3,4)看看",  # 看看 alone is no task
+    "无人机找到以后就降落",  # found what?
+    "去那边",  # no place named
     "小车先别动……好了，可以了，开到(0, 4)",  # a wait the lexicon does not read
 ])
 def test_colloquial_chinese_that_must_stay_refused(parser, library, text):
