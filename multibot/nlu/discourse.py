@@ -31,7 +31,7 @@ LEXICON_FUNCTION = frozenset({"there", "where", "it", "your", "our", "the", "my"
 COPULAS = frozenset({"is", "was", "are", "were"})
 MODALS = frozenset({"has", "have", "must", "should", "needs", "need", "will", "shall", "can"})
 STATES = frozenset({"in", "place", "position", "ready", "done", "finished", "set", "there",
-                    "here", "back", "on", "ground", "landed", "parked", "airborne", "idle",
+                    "here", "back", "on", "ground", "landed", "parked", "idle",
                     "still", "stopped", "already"})
 # A report of what is done: one of these with a verb of the past or the present.
 REPORT_MARKERS = frozenset({"already", "earlier", "previously"})

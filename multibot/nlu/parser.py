@@ -842,7 +842,15 @@ class SemanticParser:
         actions: list[Piece] = []
         pending: list[Piece] = []
         vocative_back: list[tuple[int, str]] = []
-        pieces = [p for p in pieces if p.label != "NEGATED"]
+        kept: list[Piece] = []
+        for k, p in enumerate(pieces):  # "car, do not move yet ... drive to (0, 4)": the car's
+            nxt = next((q for q in pieces[k + 1:] if q.label not in ("NONE", "NEGATED")), None)
+            if p.label == "NEGATED" and p.robots and nxt is not None and not nxt.robots:
+                kept.append(Piece([], robots=p.robots[:1], words=[CANON_NAME.get(
+                    p.robots[0], p.robots[0])]))
+            elif p.label != "NEGATED":
+                kept.append(p)
+        pieces = kept
         for p, nxt in zip(pieces, pieces[1:], strict=False):
             if p.label == "REF" and not p.valued and COMPASS & set(p.tokens) and nxt.points \
                     and not REF_WORDS & set(p.tokens):
@@ -977,6 +985,11 @@ class SemanticParser:
             else:
                 last = self._action_tasks(a, [*(history or []), *tasks], actions[i + 1:],
                                           planned=bool(tasks))
+                if a.durations and a.label != "HOLD" and last:  # "fly to (1,1) hover 10 s"
+                    if not (HOLD_CUES | {"hover", "hovers", "loiter", "loiters"}) & set(a.tokens):
+                        raise RefusalError(f"what are the {a.durations[0]:g} s in {a.surface!r} "
+                                           "for? nothing is done")
+                    last = [*last, Task(last[-1].robot, "hold", {"seconds": a.durations[0]})]
                 if a.code and not any(t.task in CODE_CLASS[a.code] for t in last):
                     raise RefusalError(f"{a.surface!r}: {a.code} needs its parameters (see the "
                                        "competency library): nothing is done")
@@ -1020,6 +1033,10 @@ class SemanticParser:
                                    "seconds')")
             pre = [Task(robot, "takeoff", {"altitude": a.altitudes[0]})] if (
                 a.altitudes and not ground) else []
+            if a.points:  # "hover at (2, 2) for 10 s": there, then the hold
+                x, y, z = a.points[0]
+                pre = [Task(robot, "goPosition", {"x": x, "y": y})] if ground else [
+                    Task(robot, "goToPoint", {"x": x, "y": y, **({"z": z} if z else {})})]
             return [*pre, Task(robot, "hold", {"seconds": a.durations[0]})]
         label = a.label
         if not ground and label == "NUMGO" and a.numbers:

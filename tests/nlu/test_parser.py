@@ -170,3 +170,35 @@ def test_every_robot_named_gets_its_step(parser: SemanticParser, command: str,
 def test_nothing_unasked_moves(parser: SemanticParser, command: str) -> None:
     with pytest.raises(RefusalError):
         parser.parse(command)
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    # the robot named in a negation is who the next order is for (the drone flew)
+    ("car do not move yet... ok, go ahead, drive to (0,4)", [("ugv", "goPosition",
+                                                              {"x": 0.0, "y": 4.0})]),
+    # the point of a hold and a hold said inside another step were lost
+    ("hover at (2,2) for 10 seconds", [("uav", "goToPoint", {"x": 2.0, "y": 2.0}),
+                                       ("uav", "hold", {"seconds": 10.0})]),
+    ("fly to (1,1) hover 10 seconds then land", [("uav", "goToPoint", {"x": 1.0, "y": 1.0}),
+                                                 ("uav", "hold", {"seconds": 10.0}),
+                                                 ("uav", "land", {})]),
+    # waypoints after a robot's name, in the order said (one was lost, two were reversed)
+    ("uav: (1,1), then (2,2), then land", [("uav", "goToPoint", {"x": 1.0, "y": 1.0}),
+                                           ("uav", "goToPoint", {"x": 2.0, "y": 2.0}),
+                                           ("uav", "land", {})]),
+    ("uav (1,1) then go to (2,2)", [("uav", "goToPoint", {"x": 1.0, "y": 1.0}),
+                                    ("uav", "goToPoint", {"x": 2.0, "y": 2.0})]),
+    ("land the uav, then the ugv drives to where it touched down",
+     [("uav", "land", {}), ("ugv", "goToUavLoc", {})]),
+    ("the drone finds 5, once it has found it the car goes there",
+     [("uav", "searchNum", {"number": 5}), ("ugv", "goToNum", {"number": 5})]),
+    ("The drone flies until the point (4, 6) and after lands.",
+     [("uav", "goToPoint", {"x": 4.0, "y": 6.0}), ("uav", "land", {})]),
+])
+def test_no_step_lost_or_reordered(parser: SemanticParser, command: str, expected: list) -> None:
+    assert codes(parser.parse(command)) == expected
+
+
+def test_a_duration_no_step_uses_is_refused(parser: SemanticParser) -> None:
+    with pytest.raises(RefusalError, match="10 s"):
+        parser.parse("fly to 3 3 in 10 seconds")
