@@ -37,7 +37,8 @@ STATES = frozenset({"in", "place", "position", "ready", "done", "finished", "set
 REPORT_MARKERS = frozenset({"already", "earlier", "previously"})
 REPORT_VERBS = frozenset({"found", "has", "have", "had", "was", "were", "is", "are", "took",
                           "went", "reached", "landed", "located", "spotted", "did", "flew",
-                          "drove", "got", "arrived", "saw", "knows", "searched"})
+                          "drove", "got", "arrived", "saw", "knows", "searched", "logged",
+                          "recorded", "mapped", "marked", "identified"})
 # Narration of what someone said or did, which is no order ("yesterday he told the drone ...")
 NARRATION_TIMES = frozenset({"yesterday"})
 NARRATORS = frozenset({"he", "she", "someone", "somebody", "friend", "colleague", "boss",

@@ -218,7 +218,7 @@ class Normalizer:
             if self._names_robot(m.group(2)) or (
                     set(words) & keep and not set(words) & PURPOSE_HEADINGS):
                 return m.group(0)  # "UAV:", "the ground vehicle's next job:" name who does it
-            if set(words) & FOREIGN_AGENTS or (
+            if set(words) & FOREIGN_AGENTS or set(words) & CORRECTION_HEADINGS or (
                     len(words) == 1 and words[0] not in self._english
                     and words[0] not in DISFLUENCIES and words[0] not in HEADING_ABBREVIATIONS):
                 # "quadruped: goto (1, 2)", "manipulator: ...": who is addressed is no robot
@@ -321,7 +321,7 @@ class Normalizer:
                     ("then", "and", "to", "now", "please", "first")):
                 tok = "off"
             words.append(self.correct(tok))
-        return compass_points(in_metres(numbers_from_words(words)))
+        return landmark_nouns(compass_points(in_metres(numbers_from_words(words))))
 
 
 # Phrases said in many ways, rewritten to the one the parser reads (before tokenising)
@@ -330,8 +330,36 @@ _MAV_CMD = {"takeoff": " take off ", "land": " land ", "waypoint": " go to ",
 _LIGHT_NOUN = {"research": "search", "search": "search", "searching": "search",
                "takeoff": "take off", "take off": "take off", "landing": "land"}
 _Repl = str | Callable[[re.Match[str]], str]
+CORRECTION_HEADINGS = frozenset({"correction", "correct", "corrected"})  # "Correction: (-3, 4)"
+# Nouns of a landmark before its digit ("tag 6", "numbered pad 5", "board 1"): the marker
+LANDMARK_NOUNS = frozenset({"tag", "pad", "plate", "board", "placard", "signboard", "card",
+                            "panel", "plaque", "target", "tile", "post"})
+
+
+def landmark_nouns(tokens: list[str]) -> list[str]:
+    """``tag 6`` -> ``marker 6`` (a digit 1-9 right after; "numbered" before it dropped)."""
+    out: list[str] = []
+    for i, tok in enumerate(tokens):
+        nxt = tokens[i + 1:i + 3]
+        if nxt[:1] in (["number"], ["#"]):
+            nxt = nxt[1:]
+        if tok in LANDMARK_NOUNS and nxt and nxt[0] in "123456789" and len(nxt[0]) == 1:
+            if out[-1:] == ["numbered"]:
+                out.pop()
+            out.append("marker")
+        else:
+            out.append(tok)
+    return out
+
+
 _PHRASES: tuple[tuple[re.Pattern[str], _Repl], ...] = tuple((re.compile(p), r) for p, r in (
     (r"\bequals? to\b", "equals"),  # "x equal to 2.5"
+    # a share ("battery at 30 %") and "no rush" are no value and no order
+    (r"-?\d+(?:\.\d+)?\s*(?:%|percent\b|per cent\b)", " percent "),
+    (r"\b(?:no rush|no hurry|take your time|before anything else|(?:before )?(?:the [a-z]+|we|"
+     r"you|it) (?:does|do) anything(?: else)?)\b", " "),
+    (r"\b(that|it|there|this|which)'d\b", r"\1 would"),  # "that'd be perfect"
+    (r"\b(?:the )?eye in the sky\b", "the drone"),  # a name of the camera drone
     # engineers' words: MAVLink command names, waypoints, nav goals, arming
     (r"\bmavcmdnav(takeoff|land|waypoint|returntolaunch|loitertime)\b",
      lambda m: _MAV_CMD[m.group(1)]),

@@ -1101,6 +1101,9 @@ class SemanticParser:
         if label == "UNDER" and not ground and not UNDER_CUES & set(a.tokens):
             label = a.label = "REF"  # "the UAV flies to the same point": where the last went
         if label == "UNDER":
+            if not a.robots and not done and not (MOTION_WORDS | MOTION_FILLERS) & set(
+                    a.tokens) - {"to", "be", "over"}:
+                raise RefusalError(f"{a.surface!r} names no robot and no motion: nothing is done")
             if not ground:
                 raise RefusalError(f"the {robot} cannot go to the point under the UAV")
             return [Task(robot, "goToUavLoc", {})]

@@ -224,3 +224,15 @@ def test_a_heading_that_names_another_robot_is_kept(fleet_norm: Normalizer) -> N
     assert fleet_norm.tokens("manipulator: goto (1, 2)")[:2] == ["manipulator", ":"]
     assert fleet_norm.tokens("note: uav land")[0] == "uav"
     assert fleet_norm.tokens("cmd: land") == ["land"]
+
+
+def test_landmark_nouns_shares_and_asides(library) -> None:
+    from multibot.nlu.parser import SemanticParser
+
+    tokens = SemanticParser(library).normalizer.tokens
+    assert tokens("go to numbered pad 5") == ["go", "to", "marker", "5"]
+    assert tokens("board 1, tag 9") == ["marker", "1", ",", "marker", "9"]
+    assert tokens("the tag") == ["the", "tag"]  # no digit after it: left as it is
+    assert "30" not in tokens("battery at 30 percent") and "10" not in tokens("10% left")
+    assert tokens("no rush") == [] and tokens("that'd be perfect")[:2] == ["that", "would"]
+    assert tokens("eye in the sky, land")[:2] == ["the", "drone"]
