@@ -20,10 +20,10 @@ from multibot.domain.tasks import Task, without_repeats
 from multibot.nlu.datagen import template_words
 from multibot.nlu.discourse import (
     is_correction,
-    is_situation,
     is_group_call,
     is_manner,
     is_report,
+    is_situation,
     is_small_talk,
     is_state,
     is_talk,
@@ -1101,8 +1101,8 @@ class SemanticParser:
         if label == "UNDER" and not ground and not UNDER_CUES & set(a.tokens):
             label = a.label = "REF"  # "the UAV flies to the same point": where the last went
         if label == "UNDER":
-            if not a.robots and not done and not (MOTION_WORDS | MOTION_FILLERS) & set(
-                    a.tokens) - {"to", "be", "over"}:
+            moves = (MOTION_WORDS | MOTION_FILLERS) & set(a.tokens) - {"to", "be", "over"}
+            if not a.robots and not a.implied and not done and not moves:
                 raise RefusalError(f"{a.surface!r} names no robot and no motion: nothing is done")
             if not ground:
                 raise RefusalError(f"the {robot} cannot go to the point under the UAV")
