@@ -35,6 +35,7 @@ STATES = frozenset({"in", "place", "position", "ready", "done", "finished", "set
                     "still", "stopped", "already"})
 # A report of what is done: one of these with a verb of the past or the present.
 REPORT_MARKERS = frozenset({"already", "earlier", "previously"})
+SIGHTINGS = frozenset({"reported", "sighted", "seen", "spotted", "known"})  # "victim seen near 3"
 REPORT_VERBS = frozenset({"found", "has", "have", "had", "was", "were", "is", "are", "took",
                           "went", "reached", "landed", "located", "spotted", "did", "flew",
                           "drove", "got", "arrived", "saw", "knows", "searched", "logged",
@@ -96,7 +97,8 @@ TASK_LABELS = frozenset({"NONE", "UNREAD", "UNKNOWN"})  # the labels of no task
 # How things stand: words of state that end a remark, nouns of alarms that open one, subjects,
 # and the verbs of a statement (copulas, auxiliaries, saying, thinking)
 STATE_WORDS = frozenset("""ready here clear done over starting started finished complete set low
-hot live busy alarm alert warning check inspection progress nominal green go rolling""".split())
+hot live busy alarm alert warning check inspection progress nominal green go rolling change
+""".split())
 STATE_LEXICON = frozenset({"ready", "check", "starting", "set", "spot", "done", "finished", "here",
                            "there", "over"})  # domain words that also say how things stand
 ALARM_NOUNS = frozenset({"battery", "alarm", "warning", "emergency", "alert", "fire", "gust",
@@ -110,6 +112,28 @@ STATEMENT_VERBS = COPULAS | frozenset({"will", "would", "has", "have", "had", "s
                                        "needs"})
 ATTITUDES = frozenset({"hoping", "hope", "think", "guess", "know", "believe", "wonder",
                        "wondering", "feel", "suppose", "reckon", "figure", "mean", "see"})
+PLACE_WORDS = frozenset({"on", "in", "at", "near", "by", "of", "with", "from"})
+PASSING = frozenset({"past", "pass", "by", "through", "cross", "over"})
+STAY_WORDS = frozenset({"stay", "stays", "remain", "remains", "keep", "keeps", "hold", "holds"})
+STILL_PLACES = frozenset({"put", "parked", "ground", "landed", "where", "place", "still", "there",
+                          "position", "back"})
+
+
+def is_stay(words: list[str]) -> bool:
+    """Whether a piece keeps a robot where it is, for no time ("drone stays put", "keep the car
+    parked", "the drone stays on the ground"): no step for it while the others act."""
+    w = set(_words(words))
+    return bool(w & STAY_WORDS) and bool(w & STILL_PLACES)
+
+
+def robot_state(words: list[str], robot_words: frozenset[str]) -> bool:
+    """Whether a piece describes what a robot is doing ("the drone is marking the spot")."""
+    w = _words(words)
+    k = 1 if w[:1] and w[0] in DETERMINERS else 0
+    return len(w) > k + 2 and w[k] in robot_words and w[k + 1] in COPULAS and w[k + 2].endswith(
+        "ing")
+
+
 IMPERATIVES = frozenset({"let", "make", "have", "get", "keep", "do", "please", "go", "tell"})
 
 
@@ -140,7 +164,10 @@ def is_situation(words: list[str], lexicon: frozenset[str]) -> bool:
     saying or thinking) or a noun phrase that ends in a word of state. An imperative of a skill
     that no robot has ("wrap it up", "do a barrel roll") is neither, and stays unread."""
     w = _words(words)
-    if not w or set(w) & (lexicon - LEXICON_FUNCTION - STATE_LEXICON) or w[0] in IMPERATIVES:
+    if w[:1] == ["let"] and w[-1] in PASSING:
+        return True  # "let the marshal walk past": why the robot waits
+    if not w or set(w) & (lexicon - LEXICON_FUNCTION - STATE_LEXICON - PLACE_WORDS) or (
+            w[0] in IMPERATIVES):
         return False  # "keep it low": a manner asked for, not a state
     if w[-1] in STATE_WORDS or w[0] in ALARM_NOUNS:
         return True  # "surveyor here", "shift over", "battery warning on the drone"
@@ -169,6 +196,9 @@ def is_report(tokens: list[str]) -> bool:
     """Whether a piece reports what is done ("the drone already found 5", "yesterday he told
     the drone to fly to (2, 2)") instead of asking."""
     words = set(tokens)
+    if words & SIGHTINGS and any(t.startswith("<") for t in tokens) and not (
+            words & (REQUEST_MODALS | MODALS)):
+        return True  # "victim reported near marker 3", "last known position is (1, -5)"
     return bool(words & (REPORT_MARKERS | {"something", "anything"})) and bool(
         words & REPORT_VERBS) or bool(
         words & NARRATION_TIMES) or bool(words & NARRATORS and words & NARRATION_VERBS)
@@ -230,6 +260,21 @@ def takes_back(tokens: list[str]) -> bool:
     pairs = set(zip(words, words[1:], strict=False))
     do_not_do = any(words[i:i + 3] == ["do", "not", "do"] for i in range(len(words)))
     return bool(pairs & TAKE_BACK_PAIRS or set(words) & TAKE_BACK_WORDS or do_not_do)
+
+
+HYPOTHETICALS = frozenset({"imagine", "imagining", "suppose", "supposing", "hypothetically",
+                           "hypothetical", "theoretically", "theory"})
+
+
+def is_hypothetical(tokens: list[str]) -> bool:
+    """Whether a piece only supposes ("imagine the drone had taken off", "what if the car went
+    to 3, 3", "would it have seen 2"): nothing is asked to be done."""
+    words = _words(tokens)
+    pairs = set(zip(words, words[1:], strict=False))
+    past = any(a in ("would", "could", "might") and b == "have" and (
+        c.endswith(("ed", "en", "wn")) or c in ("seen", "done", "gone", "found", "hit", "got"))
+        for a, b, c in zip(words, words[1:], words[2:], strict=False))  # "would have seen"
+    return bool(set(words) & HYPOTHETICALS or pairs & {("what", "if"), ("had", "been")} or past)
 
 
 def is_correction(tokens: list[str]) -> bool:

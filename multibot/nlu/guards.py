@@ -131,9 +131,21 @@ def unreadable(tokens: list[str], lexicon: frozenset[str], english: frozenset[st
     return None
 
 
+# People are no robots of ours, but "person in the arena!" is a warning, not a robot addressed:
+# a person counts as an agent only as the subject of an action or when called ("man, go to 3").
+PEOPLE = frozenset({"person", "people", "man", "woman", "human", "humans", "soldier", "pilot"})
+AGENT_VERBS = frozenset("""fly flies go goes drive drives walk walks move moves run runs take
+takes land lands search searches find finds follow follows come comes head heads ,""".split())
+
+
 def foreign_agent(tokens: list[str]) -> str | None:
     """A noun for a vehicle, animal or person that is not one of the robots, else None."""
-    for tok in tokens:
+    for i, tok in enumerate(tokens):
+        sentence = next((tokens[i:j] for j in range(i, len(tokens)) if tokens[j] in ".!?;"),
+                        tokens[i:])
+        valued = any(_NUMBER.fullmatch(t) for t in sentence)  # "a person near 3, 3": refused
+        if tok in PEOPLE and not valued and tokens[i + 1:i + 2] not in ([v] for v in AGENT_VERBS):
+            continue
         if tok in FOREIGN_AGENTS:
             return tok
     return None

@@ -19,14 +19,18 @@ from multibot.domain.fleet import robot_type
 from multibot.domain.tasks import Task, without_repeats
 from multibot.nlu.datagen import template_words
 from multibot.nlu.discourse import (
+    ALARM_NOUNS,
     is_correction,
     is_group_call,
+    is_hypothetical,
     is_manner,
     is_report,
     is_situation,
     is_small_talk,
     is_state,
+    is_stay,
     is_talk,
+    robot_state,
     sentence_chunks,
     takes_back,
 )
@@ -532,6 +536,8 @@ class SemanticParser:
                 piece.label, piece.prob = "NONE", 1.0
             if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
                 piece.label, piece.prob = "NEGATED", 1.0
+            elif {"follow", "follows"} & set(piece.tokens) and UNDER_CUES & set(piece.tokens):
+                piece.label = "UNDER"  # "the car follows under it": where it goes
             elif any(never_task(t, self.normalizer.english) for t in piece.tokens):
                 piece.label = "UNKNOWN"  # "follows the UAV", "digs a hole there"
             elif piece.label == "NONE" and content_words(piece.words, self.robot_words
@@ -544,13 +550,19 @@ class SemanticParser:
                     is_talk(piece.tokens, piece.label, self.normalizer.lexicon,
                             self.robot_words, bool(piece.robots))
                     or (is_group_call(piece.tokens) or is_manner(piece.tokens)
-                        or is_situation(piece.words, self.normalizer.lexicon))
-                    and not piece.robots or is_state(piece.words, ROBOT_WORDS)) and not any(
+                        or is_situation(piece.words, self.normalizer.lexicon - ROBOT_WORDS
+                                        - self.robot_words))
+                    and (not piece.robots or piece.words[0] in ALARM_NOUNS)
+                    or is_state(piece.words, ROBOT_WORDS)
+                    or robot_state(piece.words, ROBOT_WORDS)) and not any(
                     never_task(t, self.normalizer.english) for t in piece.tokens):
                 piece.label, piece.prob = "TALK", 1.0  # around the orders: dropped
             if piece.label in ("NONE", "UNREAD", "UNKNOWN") and not piece.valued and (
                     is_small_talk(piece.tokens, FILLER_WORDS)):
                 piece.label = "TALK"  # "lovely weather today"
+            if not piece.valued and piece.label not in ("NEGATED", "TALK") and is_stay(
+                    piece.words):
+                piece.label = "STAY"  # "drone stays put": no step while another robot acts
             piece.reported = piece.reported or is_report(piece.tokens)
             words = set(piece.tokens)
             plain = {w for w in words - FILLER_WORDS - self.robot_words if w.isalpha()}
@@ -689,8 +701,17 @@ class SemanticParser:
 
     def resolve(self, pieces: list[Piece], history: list[Task] | None = None) -> list[Task]:
         pieces = self._corrected(pieces)
+        stays = [p for p in pieces if p.label == "STAY"]
+        if stays:  # "Drone stays put. Rover, drive to landmark 8.": the rover's step only
+            staying = {r for p in stays for r in p.robots}
+            others = [p for p in pieces if p.label not in ("STAY", "NONE", "TALK", "NEGATED")
+                      and not set(p.robots) & staying]
+            for p in stays:
+                p.label = "TALK" if others and p.robots else "HOLD"
         for p in pieces:
-            if takes_back(p.tokens):
+            if is_hypothetical(p.tokens):
+                raise RefusalError(f"{p.surface!r} only supposes: nothing is done")
+            if takes_back(p.tokens) and p.label != "TALK":
                 raise RefusalError(f"{p.surface!r} takes the command back: nothing is done")
         ordered = any(not p.purpose and not p.reported and p.label not in (
             "NONE", "NEGATED", "TALK") for p in pieces)
@@ -743,6 +764,10 @@ class SemanticParser:
             rest = [q for q in pieces[i + 1:] if q.label != "TALK"]
             steps = [q for q in out if q.label not in ("NONE", "TALK", "NEGATED")]
             back, fix = takes_back(p.tokens), is_correction(p.tokens)
+            if back and not steps and rest and p.words[:1] == ["abort"] and len(p.words) <= 3:
+                p.label = "TALK"  # "abort the search and bring the drone home": what runs now
+                out.append(p)
+                continue
             if any(q.label == "NEGATED" or STILL_WORDS & set(q.tokens) for q in rest):
                 back = fix = False  # "cancel that, don't send it": nothing is done
             if not (back or fix) or not rest or not steps:

@@ -327,3 +327,30 @@ def test_how_things_stand_is_no_order(parser: SemanticParser, command: str,
 def test_an_unknown_imperative_is_no_remark(parser: SemanticParser, command: str) -> None:
     with pytest.raises(RefusalError):
         parser.parse(command)
+
+
+@pytest.mark.parametrize(("command", "expected"), [
+    ("Person in the arena! Drone, land immediately.", [("uav", "land", {})]),
+    ("Drone stays put. Rover, drive to landmark 8.", [("ugv", "goToNum", {"number": 8})]),
+    ("Ground robot, move to (-8, 3). The drone stays on the ground.",
+     [("ugv", "goPosition", {"x": -8.0, "y": 3.0})]),
+    ("Abort the search and bring the drone back home.", [("uav", "returnToStart", {})]),
+    ("Rover, pause for 8 seconds, let the marshal walk past.", [("ugv", "hold", {"seconds": 8.0})]),
+    ("Victim reported near marker 3. Have the drone locate it, then send the rover there.",
+     [("uav", "searchNum", {"number": 3}), ("ugv", "goToNum", {"number": 3})]),
+])
+def test_circumstances_stays_and_sightings(parser: SemanticParser, command: str,
+                                           expected: list) -> None:
+    assert codes(parser, command) == expected
+
+
+@pytest.mark.parametrize("command", [
+    "There's a person standing near 3, 3.",  # flew there once people were no agents
+    "Imagine the drone had taken off to 5 m: would it have seen the number 2?",  # took off
+    "the person walks to 3 3",
+    "drone stays put",  # for how long?
+])
+def test_people_suppositions_and_stays_alone_refuse(parser: SemanticParser,
+                                                    command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
