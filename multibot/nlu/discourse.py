@@ -53,7 +53,8 @@ TAKE_BACK_PAIRS = frozenset({("never", "mind"), ("scratch", "that"), ("forget", 
                              ("ignore", "that"),
                              ("disregard", "that"), ("actually", "no"), ("no", "wait"),
                              ("wait", "no"), ("second", "thought"), ("not", "anymore")})
-TAKE_BACK_WORDS = frozenset({"cancel", "abort", "disregard", "nevermind"})
+TAKE_BACK_WORDS = frozenset({"cancel", "abort", "disregard", "nevermind", "cancelled", "canceled",
+                             "scrapped", "postponed", "aborted"})
 # A piece that corrects what was just said ("fly to 3, 4. No, 4, 3."): what follows replaces
 # the value or the step before it; with nothing after it, a take-back.
 CORRECTIONS = frozenset({("no",), ("no", "wait"), ("wait", "no"), ("correction",), ("sorry",),

@@ -19,6 +19,7 @@ from functools import cache
 
 from multibot.core.preprocess import normalize_punctuation
 from multibot.nlu.chinese import to_english
+from multibot.nlu.document import plain_text
 from multibot.nlu.guards import FOREIGN_AGENTS
 
 _TOKEN = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?|\d+(?:\.\d+)?|[a-z]+(?:'[a-z]+)?|[^\sa-z0-9]")
@@ -277,7 +278,7 @@ class Normalizer:
 
     def tokens(self, text: str) -> list[str]:
         """Normalised tokens of ``text`` (see the module docstring)."""
-        text = to_english(normalize_punctuation(text)).lower().replace("’", "'")
+        text = to_english(normalize_punctuation(plain_text(text))).lower().replace("’", "'")
         text = re.sub(r"\bi\.e\.?(?=\s|,|$)", "that is", text)
         text = re.sub(r"\be\.g\.?(?=\s|,|$)", "for example", text)
         text = decimal_commas(text)

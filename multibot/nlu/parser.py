@@ -34,6 +34,7 @@ from multibot.nlu.discourse import (
     sentence_chunks,
     takes_back,
 )
+from multibot.nlu.document import marked_not_to_run
 from multibot.nlu.fleet import fleet_plan, fleet_tokens
 from multibot.nlu.followup import FILL, TOO_WORDS, follow_up, retarget
 from multibot.nlu.guards import (
@@ -255,6 +256,8 @@ CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise
                          "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
 JOIN_WORDS = frozenset({"and", "&", "plus"})
+DONE_WORDS = frozenset({"done", "skip", "skipped", "cancelled", "canceled", "already", "completed",
+                        "finished"})  # an aside that says a step is not to be done
 STILL_WORDS = frozenset({"nothing", "nobody", "anything", "yet", "stay", "stays", "keep", "remain",
                          "where"})  # after a take-back: nothing is to be done
 JOINED = "<and>"  # the "and" between two robots that are one subject
@@ -339,7 +342,7 @@ class SemanticParser:
         for chunk, kind in sentence_chunks(masked):
             if kind == "purpose" and chunk[:2] == ["purpose", ":"]:
                 chunk = chunk[2:]
-            for seg in segment(self._join_subjects(chunk)):
+            for seg in segment(self._join_subjects(self._asides(chunk))):
                 for toks in self._split_run_on(seg):
                     piece = self._piece(toks, slots)
                     piece.reported = kind == "question"
@@ -377,6 +380,27 @@ class SemanticParser:
             if last.endswith("s") and key[:-1] + (last[:-1],) in self._alias:
                 return self._alias[key[:-1] + (last[:-1],)], n
         return None
+
+    def _asides(self, toks: list[str]) -> list[str]:
+        """Words in parentheses: with a value they belong to the order ("(keep it at 3 m)"); with
+        a robot's name they are a piece of their own ("(drone already mapped it)"); else an
+        aside that asks nothing ("(coords from the landmark library)") and is left out."""
+        out: list[str] = []
+        i = 0
+        while i < len(toks):
+            j = toks.index(")", i) if toks[i] == "(" and ")" in toks[i:] else -1
+            if j < 0:
+                out.append(toks[i])
+                i += 1
+                continue
+            inner = toks[i + 1:j]
+            if any(self._alias_at(inner, k) for k in range(len(inner))) or DONE_WORDS & set(inner):
+                out.extend([",", *inner, ","])  # "(drone already mapped it)", "(done, skip)"
+            elif any(placeholder_kind(t) for t in inner) or set(inner) & (
+                    self._known - FILLER_WORDS):
+                out.extend(toks[i:j + 1])  # "(keep it at 3 m)", "(RTL)": part of the order
+            i = j + 1
+        return out
 
     def _join_subjects(self, toks: list[str]) -> list[str]:
         """``the drone and the car return to start``: one piece whose subject is both robots
@@ -655,6 +679,8 @@ class SemanticParser:
         the normalised tokens of ``command``); raises RefusalError."""
         quoted = command.strip()
         quoted = repr(quoted if len(quoted) <= 80 else quoted[:77] + "...")
+        if marked_not_to_run(command):
+            raise RefusalError(f"{quoted} is marked as a draft or not to be run: nothing is done")
         special = frozenset(t for t in tokens if index_value(t) is not None)
         bad = unreadable(tokens, self._known, self.normalizer.english, special)
         if bad is not None:
@@ -1106,7 +1132,7 @@ class SemanticParser:
             if not a.numbers:
                 if planned and done and done[-1].task == "searchNum":
                     return []  # "once it has found it": the search already asked for
-                if later and later[0].label == "SEARCH" and later[0].numbers:
+                if any(q.label == "SEARCH" and q.numbers for q in later):
                     return []  # "scout the area and locate digit 6": one search
                 nxt = next((q.numbers for q in later if q.numbers), None)
                 ref = self._last_number(done)
