@@ -208,6 +208,10 @@ def is_report(tokens: list[str]) -> bool:
 def is_question(sentence: list[str]) -> bool:
     """Whether a sentence (tokens up to its mark) asks about something rather than for it."""
     words = _words(sentence)
+    if words[:1] in (["what"], ["why"], ["which"], ["who"], ["whose"]) and (
+            words[1:2] in (["is"], ["are"], ["was"], ["does"], ["did"])) and (
+            "please" not in words) and not (set(words) & REQUEST_MODALS):
+        return True  # "whats your battery level" (no question mark from a recogniser)
     if not sentence or sentence[-1] != "?" or not words or words[0] not in QUESTION_WORDS:
         return False
     if any(tuple(words[:len(r)]) == r for r in REQUEST_OPENINGS) or "please" in words:

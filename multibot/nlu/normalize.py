@@ -321,7 +321,7 @@ class Normalizer:
                     i + 1 == len(raw) or not raw[i + 1].isalpha() or raw[i + 1] in
                     ("then", "and", "to", "now", "please", "first")):
                 tok = "off"
-            words.append(self.correct(tok))
+            words.append(tok if tok in RADIO_DIGITS else self.correct(tok))
         return landmark_nouns(compass_points(in_metres(numbers_from_words(words))))
 
 
@@ -361,6 +361,15 @@ _PHRASES: tuple[tuple[re.Pattern[str], _Repl], ...] = tuple((re.compile(p), r) f
      r"you|it) (?:does|do) anything(?: else)?)\b", " "),
     (r"\b(that|it|there|this|which)'d\b", r"\1 would"),  # "that'd be perfect"
     (r"\b(?:the )?eye in the sky\b", "the drone"),  # a name of the camera drone
+    # radio procedure: who calls, "over", "out", "how copy", asking for a report
+    (r"\b(?:this is|here is) (?:control|base|tower|command|ops)\b", " "),
+    (r"\b(?:control|tower|base|command|ops) to\b(?= (?:the )?[a-z]+\s*[,:])", " "),
+    (r"(?:[,.]|^)\s*\b(?:over and out|over|out|how copy|how do you copy)\s*(?=[.!?]|$)", " "),
+    (r"\b(?:and )?report (?:your |its |the )?(?:position|grid|location|status|back)\b", " "),
+    (r"\bclimb and maintain\b", "climb to"),
+    (r"\bmaintain (?=-?\d|\w+ (?:metres|meters|m)\b)", "at "),
+    (r"\bgrid (?=-?\d|minus|negative|zero|one|two|three|four|five|six|seven|eight|nine|"
+     r"tree|fower|fife|niner)", "point "),
     # engineers' words: MAVLink command names, waypoints, nav goals, arming
     (r"\bmavcmdnav(takeoff|land|waypoint|returntolaunch|loitertime)\b",
      lambda m: _MAV_CMD[m.group(1)]),
@@ -402,7 +411,8 @@ _PHRASES: tuple[tuple[re.Pattern[str], _Repl], ...] = tuple((re.compile(p), r) f
     (r"\bstand ?by\b", "wait"),
     (r"\b(?:seconds?|secs?|duration|time)\s*[=:]\s*(\d+(?:\.\d+)?)", r"for \1 seconds"),
     (r"\bw/\s*", "with "), (r"\bb4\b", "before"),  # chat: "w/ alt 3.5m", "b4 going home"
-    (r"\bwheres\b", "where is"), (r"\b(?:to )?wherever\b", "to where"),
+    (r"\bwheres\b", "where is"), (r"\b(what|how|who)s\b", r"\1 is"),
+    (r"\b(?:to )?wherever\b", "to where"),
     (r"\b(that|it|there|here|what|where|who|he|she)'s\b", r"\1 is"),  # "that's" (not "drone's")
     (r"\blet's\b", "let us"),
     (r"\b(to|at|for|num|nr|number|digit|landmark|alt|altitude|by)(?=-?\d)", r"\1 "),  # "to5m"
@@ -559,8 +569,53 @@ def _is_num(tok: str) -> bool:
     return bool(re.fullmatch(r"-?\d+(?:\.\d+)?", tok))
 
 
+# Radio (ICAO / NATO) digits: "niner", "fife", "fower" always; "tree" only beside a number
+RADIO_DIGITS = {"niner": "nine", "fife": "five", "fower": "four", "tree": "three", "wun": "one"}
+_NUMBERISH = frozenset({"grid", "number", "digit", "landmark", "marker", "minus", "negative",
+                        "decimal", "point", "altitude", "metres", "meters", "m", ","})
+
+
+def radio_digits(words: list[str]) -> list[str]:
+    """``tree, fower`` -> ``three, four``; ``two decimal fife`` -> ``two point five``."""
+    out = list(words)
+    for i, w in enumerate(words):
+        near = {*words[max(i - 1, 0):i], *words[i + 1:i + 2]}
+        if w in RADIO_DIGITS and (w != "tree" or near & (_NUMBERISH | set(UNITS) | set(
+                RADIO_DIGITS) - {"tree"}) or any(_is_num(n) for n in near)):
+            out[i] = RADIO_DIGITS[w]
+    for i in range(1, len(out) - 1):
+        if out[i] == "decimal" and (out[i - 1] in UNITS or _is_num(out[i - 1])):
+            out[i] = "point"
+    return out
+
+
+_DIGIT_WORDS = {w: str(v) for w, v in UNITS.items() if v < 10}
+_SPOKEN_UNITS = frozenset({"metres", "meters", "metre", "meter", "m", "seconds", "second", "s",
+                           "minutes"})
+
+
+def spoken_digits(words: list[str]) -> list[str]:
+    """Digits said one by one before a unit are one number: ``one five metres`` -> ``15``
+    (radio), never the point (1, 5)."""
+    out: list[str] = []
+    i = 0
+    while i < len(words):
+        j = i
+        while j < len(words) and words[j] in _DIGIT_WORDS:
+            j += 1
+        if j - i >= 2 and words[j:j + 1] and words[j] in _SPOKEN_UNITS and (
+                words[i - 1:i] != [","]):
+            out.append(str(int("".join(_DIGIT_WORDS[w] for w in words[i:j]))))
+            i = j
+            continue
+        out.append(words[i])
+        i += 1
+    return out
+
+
 def numbers_from_words(words: list[str]) -> list[str]:
     """Number words to numerals: ``minus``/``negative`` signs, tens + units, ``point`` decimals."""
+    words = spoken_digits(radio_digits(words))
     out: list[str] = []
     i = 0
     while i < len(words):

@@ -11,6 +11,7 @@ value from the step they refer to, and a ground robot asked to fly is refused.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field, replace
 
 from multibot.domain.competency import CompetencyLibrary
@@ -256,6 +257,7 @@ CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise
                          "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
 JOIN_WORDS = frozenset({"and", "&", "plus"})
+_NUMERIC = re.compile(r"-?\d+(?:\.\d+)?")
 DONE_WORDS = frozenset({"done", "skip", "skipped", "cancelled", "canceled", "already", "completed",
                         "finished"})  # an aside that says a step is not to be done
 STILL_WORDS = frozenset({"nothing", "nobody", "anything", "yet", "stay", "stays", "keep", "remain",
@@ -560,6 +562,11 @@ class SemanticParser:
                 piece.label, piece.prob = "NONE", 1.0
             if NEGATIONS & set(piece.tokens):  # "do not take off": not a step to carry out
                 piece.label, piece.prob = "NEGATED", 1.0
+            elif any(a in ("run", "runs", "drive", "drives") and b == "over" and not (
+                    placeholder_kind(c) or c in ("to", "there", "here"))
+                    for a, b, c in zip(piece.tokens, piece.tokens[1:], [*piece.tokens[2:], ""],
+                                       strict=False)):
+                piece.label = "UNKNOWN"  # "car run over the drone": a collision asked for
             elif {"follow", "follows"} & set(piece.tokens) and UNDER_CUES & set(piece.tokens):
                 piece.label = "UNDER"  # "the car follows under it": where it goes
             elif any(never_task(t, self.normalizer.english) for t in piece.tokens):
@@ -614,9 +621,12 @@ class SemanticParser:
                     v in MOTION_WORDS | AERIAL_WORDS and nxt in ("to", "out", "through", "away")
                     for v, nxt in zip(piece.tokens, piece.tokens[1:], strict=False)):
                 piece.label = "UNREAD"  # "fly to the moon": no point of the arena
-            elif uncued and not piece.robots and words <= {"in", "into", "the", "air", "sky",
-                                                           "up", "high", "aloft", "above"}:
-                piece.label = "UNREAD"  # "in the air": no robot, no verb
+            elif uncued and (not piece.robots and words <= {"in", "into", "the", "air", "sky",
+                                                            "up", "high", "aloft", "above"}
+                             or not piece.valued and not (MOTION_WORDS | AERIAL_WORDS | {
+                                 "get", "gets", "put", "send", "air", "sky", "start", "starts",
+                                 "flight", "begin", "begins", "cleared"}) & words):
+                piece.label = "UNREAD"  # "in the air", "drone what is your battery level"
             if not piece.valued and COMPASS & words and words <= COMPASS | PLACE_NOUNS | {
                     "to", "towards", "the", "far", "of", "arena", "field", ","}:
                 piece.label = "TALK"  # "to the south-west, to (-8, -8)": the point says where
@@ -693,6 +703,15 @@ class SemanticParser:
             if found and not self.library.fleet:
                 raise RefusalError(f"there is no {tok} {found[0]}; the robots are "
                                    f"{', '.join(self.library.robots)}")
+        for i, tok in enumerate(tokens[1:-1], 1):  # "number five or nine": which one?
+            if tok == "or" and tokens[i + 1] != "rather" and _NUMERIC.fullmatch(
+                    tokens[i - 1]) and _NUMERIC.fullmatch(tokens[i + 1]):
+                raise RefusalError(f"{tokens[i - 1]} or {tokens[i + 1]}: which one? nothing is "
+                                   "done")
+        if any(a in ("x", "y") and b in ("=", ":") and _NUMERIC.fullmatch(c) for a, b, c in zip(
+                tokens, tokens[1:], tokens[2:], strict=False)) and not (
+                {"x", "y"} <= set(tokens)):
+            raise RefusalError(f"{quoted} gives one coordinate only: say both x and y")
         rel = relative_words(tokens) | relative_turns(tokens)
         if rel:
             raise RefusalError(f"relative moves ({sorted(rel)[0]!r}) are not supported: "

@@ -245,7 +245,7 @@ def test_no_motion_for_questions_about_robots_or_relative_climbs(parser, command
 
 @pytest.mark.parametrize("command", ["goToPoint x=3", "goToNum", "ugv goPosition y=4"])
 def test_a_task_code_without_its_parameters_is_refused(parser, command: str) -> None:
-    with pytest.raises(RefusalError, match="needs its parameters"):
+    with pytest.raises(RefusalError, match="needs its parameters|one coordinate only"):
         parser.parse(command)
 
 

@@ -236,3 +236,14 @@ def test_landmark_nouns_shares_and_asides(library) -> None:
     assert "30" not in tokens("battery at 30 percent") and "10" not in tokens("10% left")
     assert tokens("no rush") == [] and tokens("that'd be perfect")[:2] == ["that", "would"]
     assert tokens("eye in the sky, land")[:2] == ["the", "drone"]
+
+
+def test_radio_digits_and_digits_said_one_by_one(library) -> None:
+    from multibot.nlu.parser import SemanticParser
+
+    tokens = SemanticParser(library).normalizer.tokens
+    assert tokens("grid tree, fower") == ["point", "3", ",", "4"]
+    assert tokens("two decimal fife metres")[:1] == ["2.5"]
+    assert tokens("climb to one fife metres") == ["climb", "to", "15", "metres"]  # not (1, 5)
+    assert tokens("fly to the tree") == ["fly", "to", "the", "tree"]  # a tree, not a 3
+    assert tokens("fly to one five") == ["fly", "to", "1", "5"]

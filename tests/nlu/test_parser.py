@@ -202,3 +202,20 @@ def test_no_step_lost_or_reordered(parser: SemanticParser, command: str, expecte
 def test_a_duration_no_step_uses_is_refused(parser: SemanticParser) -> None:
     with pytest.raises(RefusalError, match="10 s"):
         parser.parse("fly to 3 3 in 10 seconds")
+
+
+@pytest.mark.parametrize("command", [
+    "the car goes to number uh five or nine",  # went to both
+    "无人机飞到 x=3",  # took off to 3 m
+    "uh drone whats your battery level",  # took off
+    "car run over the drone lmao",  # drove under the drone
+])
+def test_unclear_values_and_asks_refuse(parser: SemanticParser, command: str) -> None:
+    with pytest.raises(RefusalError):
+        parser.parse(command)
+
+
+def test_digits_said_one_by_one_are_one_value(parser: SemanticParser) -> None:
+    # flew to (1, 5); 15 m is then refused by the Clue Core's limits
+    assert codes(parser.parse("Drone, Control, take off and climb to one fife metres, over.")) == [
+        ("uav", "takeoff", {"altitude": 15.0})]
