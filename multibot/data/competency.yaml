@@ -26,7 +26,8 @@ robots:
     kind: aerial
     description: a quadrotor UAV with a downward-looking camera that recognises digit landmarks
     aliases: [uav, drone, quadcopter, quadrotor, quad, copter, multicopter, multirotor, aircraft, flyer, uas, bird,
-              aerial robot, aerial vehicle, flying robot, unmanned aerial vehicle]
+              aerial robot, aerial vehicle, flying robot, unmanned aerial vehicle,
+              flying camera, flying machine]
     limits:
       altitude_min: 0.5     # [m]
       altitude_max: 10.0    # [m] ceiling
