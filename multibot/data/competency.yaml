@@ -27,7 +27,7 @@ robots:
     description: a quadrotor UAV with a downward-looking camera that recognises digit landmarks
     aliases: [uav, drone, quadcopter, quadrotor, quad, copter, multicopter, multirotor, aircraft, flyer, uas, bird,
               aerial robot, aerial vehicle, flying robot, unmanned aerial vehicle,
-              flying camera, flying machine]
+              flying camera, flying machine, aerial platform, aerial agent]
     limits:
       altitude_min: 0.5     # [m]
       altitude_max: 10.0    # [m] ceiling
@@ -86,7 +86,8 @@ robots:
     kind: ground
     description: a four-wheel differential-drive ground vehicle with a 2D LiDAR; it cannot fly
     aliases: [ugv, car, rover, vehicle, ground robot, ground vehicle, cart, truck, buggy, robot car,
-              wheeled robot, mobile robot, ground unit, unmanned ground vehicle]
+              wheeled robot, mobile robot, ground unit, unmanned ground vehicle,
+              ground platform, wheeled platform, ground agent]
     limits:
       speed_max: 1.5        # [m/s]
       yaw_rate_max: 2.0     # [rad/s]

@@ -361,6 +361,13 @@ _PHRASES: tuple[tuple[re.Pattern[str], _Repl], ...] = tuple((re.compile(p), r) f
      r"you|it) (?:does|do) anything(?: else)?)\b", " "),
     (r"\b(that|it|there|this|which)'d\b", r"\1 would"),  # "that'd be perfect"
     (r"\b(?:the )?eye in the sky\b", "the drone"),  # a name of the camera drone
+    # formal writing: "(x, y) = (3, -2)", "(x, y, z) = (-3, 5, 6)", "is commanded to fly"
+    (r"\(\s*x\s*,\s*y\s*,\s*z\s*\)\s*=\s*\(\s*(-?\d+(?:\.\d+)?)\s*,\s*(-?\d+(?:\.\d+)?)\s*,"
+     r"\s*(-?\d+(?:\.\d+)?)\s*\)\s*(?:m\b)?", r"(\1, \2) at \3 m"),
+    (r"\(\s*x\s*,\s*y\s*\)\s*=\s*(?=\()", " "),
+    (r"\b(?:is|are) (?:commanded|instructed|ordered|tasked|requested|required|asked) to\b", " "),
+    (r"\b(?:is|are) (?:dispatched|directed|sent|driven|flown|moved|navigated) (?=to\b)",
+     "goes "),
     # radio procedure: who calls, "over", "out", "how copy", asking for a report
     (r"\b(?:this is|here is) (?:control|base|tower|command|ops)\b", " "),
     (r"\b(?:control|tower|base|command|ops) to\b(?= (?:the )?[a-z]+\s*[,:])", " "),

@@ -729,6 +729,11 @@ class SemanticParser:
             if (len(t) >= 3 and t[0] in DETERMINERS and t[1].isalpha() and verb in SUBJECT_VERBS
                     and t[1] not in self.robot_words and t[1] not in NONE_WORDS):
                 raise RefusalError(f"unknown robot {t[1]!r}: the robots are {self._roster()}")
+            if (len(t) >= 4 and t[0] in DETERMINERS and t[3] in SUBJECT_VERBS - AUXILIARIES
+                    and all(w.isalpha() and w not in self.robot_words and w not in NONE_WORDS
+                            and w not in ORDINALS for w in t[1:3])):  # "the tracked platform goes"
+                raise RefusalError(f"unknown robot {' '.join(t[1:3])!r}: the robots are "
+                                   f"{self._roster()}")
 
     def _guard_transport(self, pieces: list[Piece]) -> None:
         """``bring the 3 to the car``: a digit carried somewhere, which no robot can do."""

@@ -75,7 +75,8 @@ def test_the_flying_one_is_a_robot_not_a_number(library) -> None:
     n = Normalizer({a for r in library.robots.values() for a in r.aliases})
     assert n.tokens("the flying one goes to 4, -2")[:3] in (["the", "flying", "camera"],
                                                             ["the", "flying", "robot"])
-    assert n.tokens("ground bot, go to landmark 7")[:2] == ["ground", "robot"]
+    ground = n.tokens("ground bot, go to landmark 7")[:2]  # one of the UGV's "ground ..." names
+    assert ground[0] == "ground" and " ".join(ground) in library.robots["ugv"].aliases
     assert "1" in n.tokens("go to number one")
 
 
