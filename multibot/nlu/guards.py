@@ -103,14 +103,14 @@ def known_word_simple(word: str, lexicon: frozenset[str], english: frozenset[str
         word.endswith("s") and (word[:-1] in english or word[:-1] in lexicon))
 
 
-_NUMBER = re.compile(r"-?\d+(?:\.\d+)?")
+NUMBER = re.compile(r"-?\d+(?:\.\d+)?")  # a numeral token
 
 
 def unreadable(tokens: list[str], lexicon: frozenset[str], english: frozenset[str],
                special: frozenset[str] = frozenset()) -> str | None:
     """The first token of a normalised command the parser cannot read, else None."""
     for tok in tokens:
-        if tok in special or _NUMBER.fullmatch(tok):
+        if tok in special or NUMBER.fullmatch(tok):
             continue
         if has_han(tok):
             return tok
@@ -141,13 +141,14 @@ takes land lands search searches find finds follow follows come comes head heads
 def foreign_agent(tokens: list[str]) -> str | None:
     """A noun for a vehicle, animal or person that is not one of the robots, else None."""
     for i, tok in enumerate(tokens):
-        sentence = next((tokens[i:j] for j in range(i, len(tokens)) if tokens[j] in ".!?;"),
-                        tokens[i:])
-        valued = any(_NUMBER.fullmatch(t) for t in sentence)  # "a person near 3, 3": refused
-        if tok in PEOPLE and not valued and tokens[i + 1:i + 2] not in ([v] for v in AGENT_VERBS):
+        if tok not in FOREIGN_AGENTS:
             continue
-        if tok in FOREIGN_AGENTS:
-            return tok
+        if tok in PEOPLE and tokens[i + 1:i + 2] not in ([v] for v in AGENT_VERBS):
+            sentence = next((tokens[i:j] for j in range(i, len(tokens)) if tokens[j] in ".!?;"),
+                            tokens[i:])
+            if not any(NUMBER.fullmatch(t) for t in sentence):  # "a person near 3, 3": refused
+                continue
+        return tok
     return None
 
 

@@ -11,7 +11,6 @@ value from the step they refer to, and a ground robot asked to fly is refused.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, field, replace
 
 from multibot.domain.competency import CompetencyLibrary
@@ -41,6 +40,7 @@ from multibot.nlu.followup import FILL, TOO_WORDS, follow_up, retarget
 from multibot.nlu.guards import (
     ADJECTIVES,
     FILLER_WORDS,
+    NUMBER,
     content_words,
     foreign_agent,
     unreadable,
@@ -257,7 +257,6 @@ CLIMB_WORDS = frozenset({"descend", "descends", "down", "climb", "climbs", "rise
                          "altitude", "height"})
 CANON_NAME = {"uav": "drone", "ugv": "car"}
 JOIN_WORDS = frozenset({"and", "&", "plus"})
-_NUMERIC = re.compile(r"-?\d+(?:\.\d+)?")
 DONE_WORDS = frozenset({"done", "skip", "skipped", "cancelled", "canceled", "already", "completed",
                         "finished"})  # an aside that says a step is not to be done
 STILL_WORDS = frozenset({"nothing", "nobody", "anything", "yet", "stay", "stays", "keep", "remain",
@@ -704,11 +703,11 @@ class SemanticParser:
                 raise RefusalError(f"there is no {tok} {found[0]}; the robots are "
                                    f"{', '.join(self.library.robots)}")
         for i, tok in enumerate(tokens[1:-1], 1):  # "number five or nine": which one?
-            if tok == "or" and tokens[i + 1] != "rather" and _NUMERIC.fullmatch(
-                    tokens[i - 1]) and _NUMERIC.fullmatch(tokens[i + 1]):
+            if tok == "or" and tokens[i + 1] != "rather" and NUMBER.fullmatch(
+                    tokens[i - 1]) and NUMBER.fullmatch(tokens[i + 1]):
                 raise RefusalError(f"{tokens[i - 1]} or {tokens[i + 1]}: which one? nothing is "
                                    "done")
-        if any(a in ("x", "y") and b in ("=", ":") and _NUMERIC.fullmatch(c) for a, b, c in zip(
+        if any(a in ("x", "y") and b in ("=", ":") and NUMBER.fullmatch(c) for a, b, c in zip(
                 tokens, tokens[1:], tokens[2:], strict=False)) and not (
                 {"x", "y"} <= set(tokens)):
             raise RefusalError(f"{quoted} gives one coordinate only: say both x and y")
@@ -919,12 +918,13 @@ class SemanticParser:
         vocative_back: list[tuple[int, str]] = []
         kept: list[Piece] = []
         for k, p in enumerate(pieces):  # "car, do not move yet ... drive to (0, 4)": the car's
+            if p.label != "NEGATED":
+                kept.append(p)
+                continue
             nxt = next((q for q in pieces[k + 1:] if q.label not in ("NONE", "NEGATED")), None)
-            if p.label == "NEGATED" and p.robots and nxt is not None and not nxt.robots:
+            if p.robots and nxt is not None and not nxt.robots:
                 kept.append(Piece([], robots=p.robots[:1], words=[CANON_NAME.get(
                     p.robots[0], p.robots[0])]))
-            elif p.label != "NEGATED":
-                kept.append(p)
         pieces = kept
         for p, nxt in zip(pieces, pieces[1:], strict=False):
             if p.label == "REF" and not p.valued and COMPASS & set(p.tokens) and nxt.points \
